@@ -1,0 +1,5 @@
+//! Cameras: where the rays of each pixel come from.
+
+pub mod pinhole;
+
+pub use pinhole::{FovAxis, PinholeCamera};

@@ -1,0 +1,210 @@
+//! Writing images: the format follows the extension, and a file appears only when complete.
+//!
+//! [`OutputFile::create`] runs *before* rendering: it checks the extension and creates a
+//! temporary file beside the target, so a missing folder or a read-only location is an error
+//! before any time is spent. [`OutputFile::commit`] writes the image into the temporary file
+//! and renames it over the target, so a reader never sees a half-written image; a render that
+//! fails or is interrupted leaves only the temporary file's removal behind (on drop).
+
+use super::image::to_srgb8;
+use super::Image;
+use std::path::{Path, PathBuf};
+
+/// The image formats Snell writes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ImageFormat {
+    /// 8-bit sRGB, clamped to [0, 1].
+    Png,
+    /// Linear float32 RGB (OpenEXR).
+    Exr,
+}
+
+impl ImageFormat {
+    pub fn from_path(path: &Path) -> Option<Self> {
+        let ext = path.extension()?.to_str()?.to_ascii_lowercase();
+        match ext.as_str() {
+            "png" => Some(ImageFormat::Png),
+            "exr" => Some(ImageFormat::Exr),
+            _ => None,
+        }
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum OutputError {
+    #[error("{path}: unsupported output format (expected a file name ending in .png or .exr)")]
+    UnknownFormat { path: PathBuf },
+    #[error("{path}: cannot write the output file: {source}")]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{path}: cannot encode the image: {message}")]
+    Encode { path: PathBuf, message: String },
+}
+
+/// An output file reserved before rendering and written atomically after.
+#[derive(Debug)]
+pub struct OutputFile {
+    target: PathBuf,
+    temp: PathBuf,
+    format: ImageFormat,
+    committed: bool,
+}
+
+impl OutputFile {
+    /// Checks the format and that the target's folder accepts a new file.
+    pub fn create(target: &Path) -> Result<Self, OutputError> {
+        let format = ImageFormat::from_path(target).ok_or_else(|| OutputError::UnknownFormat {
+            path: target.to_owned(),
+        })?;
+        let name = target
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let temp = target.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
+        std::fs::File::create(&temp).map_err(|source| OutputError::Io {
+            path: target.to_owned(),
+            source,
+        })?;
+        Ok(OutputFile {
+            target: target.to_owned(),
+            temp,
+            format,
+            committed: false,
+        })
+    }
+
+    pub fn path(&self) -> &Path {
+        &self.target
+    }
+
+    /// Encodes `image` into the temporary file and renames it to the target.
+    pub fn commit(mut self, image: &Image) -> Result<(), OutputError> {
+        let encode_err = |message: String| OutputError::Encode {
+            path: self.target.clone(),
+            message,
+        };
+        match self.format {
+            ImageFormat::Png => {
+                let bytes: Vec<u8> = image
+                    .pixels
+                    .iter()
+                    .flat_map(|p| [to_srgb8(p.x), to_srgb8(p.y), to_srgb8(p.z)])
+                    .collect();
+                image::save_buffer_with_format(
+                    &self.temp,
+                    &bytes,
+                    image.width,
+                    image.height,
+                    image::ColorType::Rgb8,
+                    image::ImageFormat::Png,
+                )
+                .map_err(|e| encode_err(e.to_string()))?;
+            }
+            ImageFormat::Exr => {
+                exr::prelude::write_rgb_file(
+                    &self.temp,
+                    image.width as usize,
+                    image.height as usize,
+                    |x, y| {
+                        let p = image.get(x as u32, y as u32);
+                        (p.x, p.y, p.z)
+                    },
+                )
+                .map_err(|e| encode_err(e.to_string()))?;
+            }
+        }
+        std::fs::rename(&self.temp, &self.target).map_err(|source| OutputError::Io {
+            path: self.target.clone(),
+            source,
+        })?;
+        self.committed = true;
+        Ok(())
+    }
+}
+
+impl Drop for OutputFile {
+    fn drop(&mut self) {
+        if !self.committed {
+            let _ = std::fs::remove_file(&self.temp);
+        }
+    }
+}
+
+/// Writes `image` to `path` in the format its extension names, atomically.
+pub fn write_image(image: &Image, path: &Path) -> Result<(), OutputError> {
+    OutputFile::create(path)?.commit(image)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec3;
+
+    fn dir() -> PathBuf {
+        let d = std::env::temp_dir().join(format!("snell-output-test-{}", std::process::id()));
+        std::fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    #[test]
+    fn png_and_exr_round_trip() {
+        let mut img = Image::new(3, 2);
+        img.set(2, 1, Vec3::new(0.25, 1.5, 0.0));
+        let png = dir().join("a.png");
+        write_image(&img, &png).unwrap();
+        let back = image::open(&png).unwrap().to_rgb8();
+        assert_eq!(back.get_pixel(2, 1).0, [to_srgb8(0.25), 255, 0]);
+        let exr_path = dir().join("a.exr");
+        write_image(&img, &exr_path).unwrap();
+        let read = exr::prelude::read_first_rgba_layer_from_file(
+            &exr_path,
+            |res: exr::prelude::Vec2<usize>, _| {
+                vec![vec![(0f32, 0f32, 0f32); res.width()]; res.height()]
+            },
+            |px: &mut Vec<Vec<(f32, f32, f32)>>,
+             pos: exr::prelude::Vec2<usize>,
+             (r, g, b, _a): (f32, f32, f32, f32)| px[pos.y()][pos.x()] = (r, g, b),
+        )
+        .unwrap();
+        assert_eq!(read.layer_data.channel_data.pixels[1][2], (0.25, 1.5, 0.0));
+        // no temporary files left behind
+        let leftovers: Vec<_> = std::fs::read_dir(dir())
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+            .collect();
+        assert!(leftovers.is_empty());
+    }
+
+    #[test]
+    fn bad_targets_fail_before_rendering() {
+        assert!(matches!(
+            OutputFile::create(&dir().join("a.jpg")),
+            Err(OutputError::UnknownFormat { .. })
+        ));
+        assert!(matches!(
+            OutputFile::create(&dir().join("no/such/folder/a.png")),
+            Err(OutputError::Io { .. })
+        ));
+    }
+
+    #[test]
+    fn dropped_output_leaves_nothing() {
+        let target = dir().join("dropped.png");
+        drop(OutputFile::create(&target).unwrap());
+        assert!(!target.exists());
+        let n = std::fs::read_dir(dir())
+            .unwrap()
+            .filter(|e| {
+                e.as_ref()
+                    .unwrap()
+                    .file_name()
+                    .to_string_lossy()
+                    .contains("dropped")
+            })
+            .count();
+        assert_eq!(n, 0);
+    }
+}

@@ -1,0 +1,166 @@
+//! Recursive (Whitted) ray tracing: the COMPUTECOLOR of lecture 4.
+//!
+//! ```text
+//! function COMPUTECOLOR(ray)
+//!     hit the closest object; none: return the background
+//!     color <- ambient + Σ_lights (unshadowed) direct light          (Phong, previous class)
+//!     if material.hasSpecular():    color += k_r COMPUTECOLOR(reflected ray, depth + 1)
+//!     if material.hasTransmission():
+//!         if not total internal reflection: color += COMPUTECOLOR(refracted ray, depth + 1)
+//!         else:                             color += COMPUTECOLOR(reflected ray, depth + 1)
+//! ```
+//!
+//! The recursion stops at `max_depth`: a ray of depth `max_depth` is shaded but spawns no
+//! further rays.
+
+use super::RayCounts;
+use crate::geometry::{spawn_ray, spawn_ray_to, Ray, SurfaceHit};
+use crate::materials::{Material, Transmission};
+use crate::optics::{fresnel_dielectric, reflect, refract_at_interface, Refraction};
+use crate::scene::Scene;
+use glam::Vec3;
+
+/// The Whitted integrator's settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WhittedIntegrator {
+    /// The deepest recursion: camera rays have depth 0.
+    pub max_depth: u32,
+    /// Ambient radiance L_a: every non-specular surface adds R L_a (0 = physical).
+    pub ambient: Vec3,
+}
+
+impl Default for WhittedIntegrator {
+    fn default() -> Self {
+        WhittedIntegrator {
+            max_depth: 8,
+            ambient: Vec3::ZERO,
+        }
+    }
+}
+
+impl WhittedIntegrator {
+    /// The radiance arriving along `ray` (COMPUTECOLOR).
+    pub fn compute_color(&self, scene: &Scene, ray: &Ray, counts: &mut RayCounts) -> Vec3 {
+        let Some(hit) = scene.intersect(ray) else {
+            return scene.background;
+        };
+        let material = &scene.materials[hit.material as usize];
+        let wo = -ray.dir.normalize();
+        // Opaque surfaces are shaded on the side the ray arrives from (two-sided): the lecture
+        // does not cull back faces. Transparent ones need the true outside, see `transmit`.
+        let (n, n_geo) = if hit.front_facing(ray.dir) {
+            (hit.shading_normal, hit.geo_normal)
+        } else {
+            (-hit.shading_normal, -hit.geo_normal)
+        };
+        let mut color = Vec3::ZERO;
+        if material.has_glossy() {
+            color += self.ambient * material.diffuse_reflectance();
+            color += self.direct_light(scene, material, &hit, wo, n, n_geo, counts);
+        }
+        if ray.depth >= self.max_depth {
+            return color;
+        }
+        if let Some(k_r) = material.mirror_reflectance() {
+            color += k_r * self.reflected(scene, &hit, wo, n, n_geo, ray.depth, counts);
+        }
+        if let Some(transmission) = material.transmission() {
+            color += self.transmit(scene, &hit, transmission, wo, ray.depth, counts);
+        }
+        color
+    }
+
+    /// Σ over point lights of f(ω_o, ω_i) (I / r^2) cos θ, for the lights a shadow ray reaches.
+    #[allow(clippy::too_many_arguments)]
+    fn direct_light(
+        &self,
+        scene: &Scene,
+        material: &Material,
+        hit: &SurfaceHit,
+        wo: Vec3,
+        n: Vec3,
+        n_geo: Vec3,
+        counts: &mut RayCounts,
+    ) -> Vec3 {
+        let mut sum = Vec3::ZERO;
+        for light in &scene.lights {
+            let s = light.sample(hit.point);
+            let cos_theta = n.dot(s.wi);
+            // a light behind the surface (by either normal) does not light this side
+            if cos_theta <= 0.0 || n_geo.dot(s.wi) <= 0.0 {
+                continue;
+            }
+            counts.shadow += 1;
+            if scene.occluded(&spawn_ray_to(hit.point, n_geo, light.position)) {
+                continue;
+            }
+            sum += material.brdf(wo, s.wi, n) * s.irradiance * cos_theta;
+        }
+        sum
+    }
+
+    /// COMPUTECOLOR of the mirror ray ω_r = 2 (ω_o . n) n - ω_o.
+    #[allow(clippy::too_many_arguments)]
+    fn reflected(
+        &self,
+        scene: &Scene,
+        hit: &SurfaceHit,
+        wo: Vec3,
+        n: Vec3,
+        n_geo: Vec3,
+        depth: u32,
+        counts: &mut RayCounts,
+    ) -> Vec3 {
+        let wr = reflect(wo, n);
+        counts.secondary += 1;
+        self.compute_color(scene, &spawn_ray(hit.point, n_geo, wr, depth), counts)
+    }
+
+    /// Refraction through a transparent surface, entering or leaving it, with total internal
+    /// reflection. The perfect (lecture) material transmits everything; the dielectric splits
+    /// by the Fresnel reflectance F: F L_r + (1 - F) L_t.
+    ///
+    /// Refracted radiance is scaled by η^2 = (η_1 / η_2)^2, η_1 on the viewer's side: radiance
+    /// divided by η^2 is what is conserved along a ray crossing an interface (Veach's thesis,
+    /// section 5.2; Mitsuba's dielectric does the same). On a path that enters and leaves a
+    /// solid object the two factors cancel.
+    fn transmit(
+        &self,
+        scene: &Scene,
+        hit: &SurfaceHit,
+        tr: Transmission,
+        wo: Vec3,
+        depth: u32,
+        counts: &mut RayCounts,
+    ) -> Vec3 {
+        let n_out = hit.shading_normal;
+        let n_geo_out = hit.geo_normal;
+        match refract_at_interface(wo, n_out, tr.ior) {
+            Refraction::TotalInternalReflection { dir } => {
+                counts.secondary += 1;
+                self.compute_color(scene, &spawn_ray(hit.point, n_geo_out, dir, depth), counts)
+            }
+            Refraction::Transmitted { dir, eta } => {
+                counts.secondary += 1;
+                let l_t =
+                    self.compute_color(scene, &spawn_ray(hit.point, n_geo_out, dir, depth), counts);
+                let transmitted = tr.tint * l_t * (eta * eta);
+                if !tr.fresnel {
+                    return transmitted;
+                }
+                let (eta_i, eta_t) = if wo.dot(n_out) >= 0.0 {
+                    (1.0, tr.ior)
+                } else {
+                    (tr.ior, 1.0)
+                };
+                let f = fresnel_dielectric(wo.dot(n_out).abs(), eta_i, eta_t);
+                let n_side = if wo.dot(n_out) >= 0.0 { n_out } else { -n_out };
+                counts.secondary += 1;
+                let wr = reflect(wo, n_side);
+                let l_r =
+                    self.compute_color(scene, &spawn_ray(hit.point, n_geo_out, wr, depth), counts);
+                f * l_r + (1.0 - f) * transmitted
+            }
+        }
+    }
+}

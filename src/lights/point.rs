@@ -1,0 +1,56 @@
+//! The point light (lecture 3 recalled in lecture 4: "the contribution of point light sources").
+
+use glam::Vec3;
+
+/// An isotropic point light of radiant intensity `intensity` (W/sr per RGB channel).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PointLight {
+    pub position: Vec3,
+    pub intensity: Vec3,
+}
+
+/// The light arriving at a point from a point light.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LightSample {
+    /// Unit direction from the point to the light.
+    pub wi: Vec3,
+    /// Distance to the light.
+    pub distance: f32,
+    /// Irradiance on a surface perpendicular to `wi`: I / r^2 (W/m^2). Multiply by cos θ for
+    /// the irradiance on the surface itself.
+    pub irradiance: Vec3,
+}
+
+impl PointLight {
+    /// The inverse-square law: a point light of intensity I at distance r gives the irradiance
+    /// E = I cos θ / r^2 on a surface whose normal makes the angle θ with the light; this
+    /// returns the I / r^2 part and the direction, the caller takes the cosine with its normal.
+    #[inline]
+    pub fn sample(&self, p: Vec3) -> LightSample {
+        let to_light = self.position - p;
+        let r2 = to_light.length_squared();
+        let distance = r2.sqrt();
+        LightSample {
+            wi: to_light / distance,
+            distance,
+            irradiance: self.intensity / r2,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn inverse_square_law() {
+        let l = PointLight {
+            position: Vec3::new(0.0, 2.0, 0.0),
+            intensity: Vec3::splat(8.0),
+        };
+        let s = l.sample(Vec3::ZERO);
+        assert_eq!(s.wi, Vec3::Y);
+        assert_eq!(s.distance, 2.0);
+        assert_eq!(s.irradiance, Vec3::splat(2.0));
+    }
+}

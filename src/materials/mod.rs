@@ -1,0 +1,97 @@
+//! Materials: how a surface scatters the light that reaches it.
+//!
+//! The lecture's materials "have" up to three behaviours (lecture 4, Algorithms 1 and 2):
+//! a glossy/diffuse part lit by the point lights (the Phong model of the previous class), a
+//! perfect specular reflection (`hasSpecular`) and a perfect specular transmission
+//! (`hasTransmission`). Each variant of [`Material`] states which it has.
+//!
+//! All quantities are physical: reflectances are fractions in [0, 1] per RGB channel and the
+//! glossy part is a BRDF in 1/sr, so that a surface never reflects more than it receives.
+
+pub mod phong;
+
+pub use phong::{diffuse_brdf, phong_brdf};
+
+use glam::Vec3;
+
+/// How a surface transmits light, for the materials that do.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Transmission {
+    /// Index of refraction of the inside relative to the outside (where the normal points).
+    pub ior: f32,
+    /// Colour filter applied to the transmitted light (1 = clear).
+    pub tint: Vec3,
+    /// `false`: the lecture's perfect refraction, all light is transmitted unless it reflects
+    /// totally. `true`: a real dielectric, the Fresnel reflectance F goes to the mirror
+    /// direction and 1 - F is transmitted.
+    pub fresnel: bool,
+}
+
+/// A surface material.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Material {
+    /// Lambertian: f = R / π.
+    Diffuse { reflectance: Vec3 },
+    /// The normalised Phong model plus an optional perfect mirror term:
+    /// f = R / π + k_s (n + 2) / (2π) cos^n α, and `mirror` times the reflected radiance.
+    Phong {
+        diffuse: Vec3,
+        specular: Vec3,
+        exponent: f32,
+        mirror: Vec3,
+    },
+    /// A perfect mirror reflecting the fraction `reflectance` of the light.
+    Mirror { reflectance: Vec3 },
+    /// A smooth transparent object: glass, water.
+    Transparent(Transmission),
+}
+
+impl Material {
+    /// The BRDF of the non-specular part (the part lit by point lights through shadow rays),
+    /// for unit directions `wo` (to the viewer) and `wi` (to the light) on the side of the unit
+    /// normal `n`.
+    #[inline]
+    pub fn brdf(&self, wo: Vec3, wi: Vec3, n: Vec3) -> Vec3 {
+        match *self {
+            Material::Diffuse { reflectance } => diffuse_brdf(reflectance),
+            Material::Phong {
+                diffuse,
+                specular,
+                exponent,
+                ..
+            } => diffuse_brdf(diffuse) + phong_brdf(specular, exponent, wo, wi, n),
+            Material::Mirror { .. } | Material::Transparent(_) => Vec3::ZERO,
+        }
+    }
+
+    /// Whether point lights light this surface directly (it has a non-specular part).
+    pub fn has_glossy(&self) -> bool {
+        matches!(self, Material::Diffuse { .. } | Material::Phong { .. })
+    }
+
+    /// The diffuse reflectance R, which the ambient term multiplies.
+    pub fn diffuse_reflectance(&self) -> Vec3 {
+        match *self {
+            Material::Diffuse { reflectance } => reflectance,
+            Material::Phong { diffuse, .. } => diffuse,
+            _ => Vec3::ZERO,
+        }
+    }
+
+    /// The lecture's `hasSpecular()`: the fraction reflected into the mirror direction.
+    pub fn mirror_reflectance(&self) -> Option<Vec3> {
+        match *self {
+            Material::Mirror { reflectance } => Some(reflectance),
+            Material::Phong { mirror, .. } if mirror != Vec3::ZERO => Some(mirror),
+            _ => None,
+        }
+    }
+
+    /// The lecture's `hasTransmission()`.
+    pub fn transmission(&self) -> Option<Transmission> {
+        match *self {
+            Material::Transparent(t) => Some(t),
+            _ => None,
+        }
+    }
+}

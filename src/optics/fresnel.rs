@@ -1,0 +1,102 @@
+//! The Fresnel equations for a smooth dielectric interface, unpolarised light.
+
+/// The amplitude reflection coefficients (r_s, r_p) and cos θ_t for light arriving at angle
+/// θ_i (cos θ_i = `cos_i` > 0) from a medium of index `eta_i` into one of index `eta_t`:
+///
+/// r_s = (η_i cos θ_i - η_t cos θ_t) / (η_i cos θ_i + η_t cos θ_t)
+/// r_p = (η_t cos θ_i - η_i cos θ_t) / (η_t cos θ_i + η_i cos θ_t)
+///
+/// with cos θ_t from Snell's law (Hecht, *Optics*, 4.4; pbrt-v4 section 9.3).
+/// `None` under total internal reflection.
+pub fn fresnel_amplitudes(cos_i: f32, eta_i: f32, eta_t: f32) -> Option<(f32, f32, f32)> {
+    let eta = eta_i / eta_t;
+    let sin2_t = eta * eta * (1.0 - cos_i * cos_i).max(0.0);
+    if sin2_t > 1.0 {
+        return None;
+    }
+    let cos_t = (1.0 - sin2_t).sqrt();
+    let rs = (eta_i * cos_i - eta_t * cos_t) / (eta_i * cos_i + eta_t * cos_t);
+    let rp = (eta_t * cos_i - eta_i * cos_t) / (eta_t * cos_i + eta_i * cos_t);
+    Some((rs, rp, cos_t))
+}
+
+/// The unpolarised Fresnel reflectance F = (r_s^2 + r_p^2) / 2 from the side of index `eta_i`
+/// into `eta_t`; 1 under total internal reflection. The transmitted fraction is 1 - F.
+pub fn fresnel_dielectric(cos_i: f32, eta_i: f32, eta_t: f32) -> f32 {
+    match fresnel_amplitudes(cos_i.clamp(0.0, 1.0), eta_i, eta_t) {
+        Some((rs, rp, _)) => 0.5 * (rs * rs + rp * rp),
+        None => 1.0,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! Values from Mitsuba 3's `test_fresnel.py` and `test_dielectric.py` (peer-tests.md).
+    use super::*;
+    use approx::assert_relative_eq;
+
+    fn cos_deg(d: f64) -> f32 {
+        d.to_radians().cos() as f32
+    }
+
+    #[test]
+    fn normal_and_grazing_incidence() {
+        assert_relative_eq!(fresnel_dielectric(1.0, 1.0, 1.5), 0.04, max_relative = 1e-5);
+        assert_relative_eq!(fresnel_dielectric(0.0, 1.0, 1.5), 1.0);
+    }
+
+    #[test]
+    fn forty_five_degrees_from_outside() {
+        let (rs, rp, _) = fresnel_amplitudes(cos_deg(45.0), 1.0, 1.5).unwrap();
+        assert_relative_eq!(rs.abs(), 0.3033370452904235, max_relative = 1e-5);
+        assert_relative_eq!(rp.abs(), 0.09201336304552442, max_relative = 1e-5);
+        assert_relative_eq!(
+            fresnel_dielectric(cos_deg(45.0), 1.0, 1.5),
+            0.0502399,
+            max_relative = 1e-5
+        );
+    }
+
+    #[test]
+    fn from_inside() {
+        assert_eq!(
+            fresnel_dielectric(cos_deg(45.0), 1.5, 1.0),
+            1.0,
+            "total internal reflection"
+        );
+        assert!(fresnel_amplitudes(cos_deg(45.0), 1.5, 1.0).is_none());
+        let (rs, rp, cos_t) = fresnel_amplitudes(cos_deg(10.0), 1.5, 1.0).unwrap();
+        assert_relative_eq!(rs.abs(), 0.20949431963852014, max_relative = 1e-4);
+        assert_relative_eq!(rp.abs(), 0.19046797197779405, max_relative = 1e-4);
+        assert!(((cos_t as f64).acos().to_degrees() - 15.098086605159006).abs() < 1e-3);
+        assert_relative_eq!(
+            fresnel_dielectric(cos_deg(10.0), 1.5, 1.0),
+            0.040083,
+            max_relative = 1e-4
+        );
+    }
+
+    #[test]
+    fn eighty_degrees_from_outside() {
+        assert_relative_eq!(
+            fresnel_dielectric(cos_deg(80.0), 1.0, 1.5),
+            0.387704354691473,
+            max_relative = 1e-5
+        );
+    }
+
+    #[test]
+    fn brewster_angle() {
+        let (rs, rp, _) = fresnel_amplitudes(cos_deg(56.3099), 1.0, 1.5).unwrap();
+        assert!(rp.abs() < 1e-5);
+        assert_relative_eq!(rs.abs(), 0.3846151, max_relative = 1e-5);
+    }
+
+    #[test]
+    fn energy_is_conserved() {
+        for i in 0..=90 {
+            let f = fresnel_dielectric(cos_deg(i as f64), 1.0, 1.5);
+            assert!((0.0..=1.0).contains(&f));
+        }
+    }
+}

@@ -1,0 +1,11 @@
+//! Random numbers and the positions of the samples inside a pixel.
+//!
+//! Determinism: every sample's random numbers derive from (seed, pixel, sample index) alone,
+//! never from a shared generator, so an image does not depend on how many threads rendered it
+//! or in which order.
+
+pub mod pixel;
+pub mod rng;
+
+pub use pixel::pixel_sample_offset;
+pub use rng::SampleRng;

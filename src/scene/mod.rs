@@ -1,0 +1,115 @@
+//! The scene: one in-memory description that every loader fills (the TOML format of
+//! `docs/scene-format.md` now; Mitsuba XML, OBJ and PLY later).
+
+pub mod error;
+pub mod toml_format;
+
+pub use error::{Diagnostic, SceneError};
+pub use toml_format::{load_scene, parse_scene};
+
+use crate::accel::Accel;
+use crate::camera::{FovAxis, PinholeCamera};
+use crate::geometry::{Ray, Shapes, SurfaceHit};
+use crate::integrators::Integrator;
+use crate::lights::PointLight;
+use crate::materials::Material;
+use glam::Vec3;
+
+/// Where the camera is and what it sees (the image size is in [`ImageSettings`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CameraSettings {
+    pub eye: Vec3,
+    pub look_at: Vec3,
+    pub up: Vec3,
+    /// Full field of view in degrees along `fov_axis`.
+    pub fov: f32,
+    pub fov_axis: FovAxis,
+}
+
+/// The image to render.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ImageSettings {
+    pub width: u32,
+    pub height: u32,
+    /// Samples per pixel.
+    pub spp: u32,
+    pub seed: u64,
+}
+
+impl Default for ImageSettings {
+    fn default() -> Self {
+        ImageSettings {
+            width: 640,
+            height: 480,
+            spp: 1,
+            seed: 0,
+        }
+    }
+}
+
+/// A complete scene, ready to render.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    pub camera: CameraSettings,
+    pub image: ImageSettings,
+    pub integrator: Integrator,
+    /// Radiance of rays that hit nothing.
+    pub background: Vec3,
+    pub materials: Vec<Material>,
+    pub lights: Vec<PointLight>,
+    pub shapes: Shapes,
+    accel: Accel,
+}
+
+impl Scene {
+    /// A scene over `shapes`; builds the acceleration structure.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        camera: CameraSettings,
+        image: ImageSettings,
+        integrator: Integrator,
+        background: Vec3,
+        materials: Vec<Material>,
+        lights: Vec<PointLight>,
+        shapes: Shapes,
+    ) -> Self {
+        let accel = Accel::build(&shapes);
+        Scene {
+            camera,
+            image,
+            integrator,
+            background,
+            materials,
+            lights,
+            shapes,
+            accel,
+        }
+    }
+
+    /// The camera for the current image size.
+    pub fn pinhole_camera(&self) -> PinholeCamera {
+        let c = &self.camera;
+        PinholeCamera::new(
+            c.eye,
+            c.look_at,
+            c.up,
+            c.fov,
+            c.fov_axis,
+            self.image.width,
+            self.image.height,
+        )
+    }
+
+    /// The closest surface along `ray`, if any.
+    #[inline]
+    pub fn intersect(&self, ray: &Ray) -> Option<SurfaceHit> {
+        let hit = self.accel.intersect(&self.shapes, ray)?;
+        Some(self.shapes.surface(ray, &hit))
+    }
+
+    /// Whether anything lies on `ray` within its interval.
+    #[inline]
+    pub fn occluded(&self, ray: &Ray) -> bool {
+        self.accel.occluded(&self.shapes, ray)
+    }
+}
