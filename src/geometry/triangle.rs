@@ -46,7 +46,8 @@ impl Triangle {
     /// A triangle with zero area (collinear or coincident vertices) has no normal and no hit.
     pub fn is_degenerate(&self) -> bool {
         let n = self.normal();
-        !(n.length_squared() > 0.0) || !n.is_finite()
+        let area2 = n.length_squared();
+        area2.is_nan() || area2 == 0.0 || !n.is_finite()
     }
 
     /// The lecture's two-step ray-triangle test.
@@ -172,6 +173,8 @@ mod tests {
     }
 
     /// pbrt-v4 `shapes_test.cpp` bad case (peer-tests.md): must miss with t_max = 0.9999.
+    /// The digits are pbrt's, kept verbatim.
+    #[allow(clippy::excessive_precision)]
     #[test]
     fn pbrt_bad_case_misses() {
         let t = Triangle::new(

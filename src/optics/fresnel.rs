@@ -31,7 +31,9 @@ pub fn fresnel_dielectric(cos_i: f32, eta_i: f32, eta_t: f32) -> f32 {
 
 #[cfg(test)]
 mod tests {
-    //! Values from Mitsuba 3's `test_fresnel.py` and `test_dielectric.py` (peer-tests.md).
+    //! Values from Mitsuba 3's `test_fresnel.py` and `test_dielectric.py` (peer-tests.md),
+    //! with their digits kept verbatim.
+    #![allow(clippy::excessive_precision)]
     use super::*;
     use approx::assert_relative_eq;
 
