@@ -84,20 +84,46 @@ fn files_in(dir: &Path) -> Vec<String> {
 
 /// Replaces `from` by `to` in the good scene, renders, and checks the error.
 fn check(name: &str, from: &str, to: &str, line: usize, col: usize, message: &str) {
-    assert!(GOOD.contains(from), "{name}: the good scene has no `{from}`");
+    assert!(
+        GOOD.contains(from),
+        "{name}: the good scene has no `{from}`"
+    );
     let bad = GOOD.replacen(from, to, 1);
     let run = render(name, &bad, "out.png");
     assert_eq!(run.status, Some(2), "{name}: exit status\n{}", run.stderr);
     let location = format!("scene.toml:{line}:{col}: ");
-    assert!(run.stderr.contains(&location), "{name}: expected `{location}` in\n{}", run.stderr);
-    assert!(run.stderr.contains(message), "{name}: expected `{message}` in\n{}", run.stderr);
+    assert!(
+        run.stderr.contains(&location),
+        "{name}: expected `{location}` in\n{}",
+        run.stderr
+    );
+    assert!(
+        run.stderr.contains(message),
+        "{name}: expected `{message}` in\n{}",
+        run.stderr
+    );
     // the caret line sits under the quoted line, at the column
     let lines: Vec<&str> = run.stderr.lines().collect();
-    let caret = lines.iter().find(|l| l.contains('^')).expect("a caret line");
-    let quoted = lines.iter().find(|l| l.starts_with(&format!("{line} | "))).expect("the quoted line");
-    assert_eq!(caret.find('^').unwrap(), quoted.find(" | ").unwrap() + 3 + col - 1, "{name}: caret column\n{}", run.stderr);
+    let caret = lines
+        .iter()
+        .find(|l| l.contains('^'))
+        .expect("a caret line");
+    let quoted = lines
+        .iter()
+        .find(|l| l.starts_with(&format!("{line} | ")))
+        .expect("the quoted line");
+    assert_eq!(
+        caret.find('^').unwrap(),
+        quoted.find(" | ").unwrap() + 3 + col - 1,
+        "{name}: caret column\n{}",
+        run.stderr
+    );
     assert!(!run.stderr.contains("panicked"), "{name}: panicked");
-    assert_eq!(files_in(&run.dir), vec!["scene.toml"], "{name}: an output file appeared");
+    assert_eq!(
+        files_in(&run.dir),
+        vec!["scene.toml"],
+        "{name}: an output file appeared"
+    );
 }
 
 #[test]
@@ -109,22 +135,50 @@ fn good_scene_renders() {
 
 #[test]
 fn unknown_key() {
-    check("unknown-key", "radius = 1\n", "radius = 1\nradus = 2\n", 23, 1, "unknown field `radus`");
+    check(
+        "unknown-key",
+        "radius = 1\n",
+        "radius = 1\nradus = 2\n",
+        23,
+        1,
+        "unknown field `radus`",
+    );
 }
 
 #[test]
 fn key_of_another_shape_type() {
-    check("foreign-key", "radius = 1\n", "radius = 1\nnormal = [0, 1, 0]\n", 23, 10, "`normal` is not a parameter of a sphere");
+    check(
+        "foreign-key",
+        "radius = 1\n",
+        "radius = 1\nnormal = [0, 1, 0]\n",
+        23,
+        10,
+        "`normal` is not a parameter of a sphere",
+    );
 }
 
 #[test]
 fn wrong_type() {
-    check("wrong-type", "radius = 1", "radius = \"big\"", 22, 10, "invalid type: string \"big\", expected f32");
+    check(
+        "wrong-type",
+        "radius = 1",
+        "radius = \"big\"",
+        22,
+        10,
+        "invalid type: string \"big\", expected f32",
+    );
 }
 
 #[test]
 fn missing_field() {
-    check("missing-field", "radius = 1\n", "", 20, 8, "a sphere needs the parameter `radius`");
+    check(
+        "missing-field",
+        "radius = 1\n",
+        "",
+        20,
+        8,
+        "a sphere needs the parameter `radius`",
+    );
 }
 
 #[test]
@@ -134,18 +188,46 @@ fn missing_camera_field() {
 
 #[test]
 fn negative_radius() {
-    check("negative-radius", "radius = 1", "radius = -0.5", 22, 10, "radius must be greater than 0, not -0.5");
+    check(
+        "negative-radius",
+        "radius = 1",
+        "radius = -0.5",
+        22,
+        10,
+        "radius must be greater than 0, not -0.5",
+    );
 }
 
 #[test]
 fn zero_ior() {
-    check("zero-ior", "ior = 1.5", "ior = 0", 17, 7, "ior must be greater than 0, not 0");
+    check(
+        "zero-ior",
+        "ior = 1.5",
+        "ior = 0",
+        17,
+        7,
+        "ior must be greater than 0, not 0",
+    );
 }
 
 #[test]
 fn non_finite_numbers() {
-    check("nan", "center = [0, 0, 0]", "center = [0, nan, 0]", 21, 10, "center must have 3 finite numbers");
-    check("inf", "radius = 1", "radius = inf", 22, 10, "radius must be a finite number, not inf");
+    check(
+        "nan",
+        "center = [0, 0, 0]",
+        "center = [0, nan, 0]",
+        21,
+        10,
+        "center must have 3 finite numbers",
+    );
+    check(
+        "inf",
+        "radius = 1",
+        "radius = inf",
+        22,
+        10,
+        "radius must be a finite number, not inf",
+    );
 }
 
 #[test]
@@ -162,34 +244,73 @@ fn degenerate_triangle() {
 
 #[test]
 fn unknown_material_name() {
-    check("unknown-material", "material = \"red\"", "material = \"rde\"", 23, 12, "unknown material `rde` (the file defines: glass, red)");
+    check(
+        "unknown-material",
+        "material = \"red\"",
+        "material = \"rde\"",
+        23,
+        12,
+        "unknown material `rde` (the file defines: glass, red)",
+    );
 }
 
 #[test]
 fn zero_up_vector() {
-    check("zero-up", "up = [0, 1, 0]", "up = [0, 0, 0]", 4, 6, "up must not be the zero vector");
+    check(
+        "zero-up",
+        "up = [0, 1, 0]",
+        "up = [0, 0, 0]",
+        4,
+        6,
+        "up must not be the zero vector",
+    );
 }
 
 #[test]
 fn unknown_shape_type() {
-    check("unknown-shape", "type = \"sphere\"", "type = \"torus\"", 20, 8, "unknown shape type `torus`");
+    check(
+        "unknown-shape",
+        "type = \"sphere\"",
+        "type = \"torus\"",
+        20,
+        8,
+        "unknown shape type `torus`",
+    );
 }
 
 #[test]
 fn toml_syntax_error() {
-    check("syntax", "fov = 40", "fov = 40 40", 5, 10, "expected newline");
+    check(
+        "syntax",
+        "fov = 40",
+        "fov = 40 40",
+        5,
+        10,
+        "expected newline",
+    );
 }
 
 #[test]
 fn wrong_vector_length() {
-    check("short-vector", "center = [0, 0, 0]", "center = [0, 0]", 21, 10, "expected an array of length 3");
+    check(
+        "short-vector",
+        "center = [0, 0, 0]",
+        "center = [0, 0]",
+        21,
+        10,
+        "expected an array of length 3",
+    );
 }
 
 #[test]
 fn missing_output_folder_fails_before_rendering() {
     let run = render("no-folder", GOOD, "no/such/folder/out.png");
     assert_eq!(run.status, Some(2));
-    assert!(run.stderr.contains("cannot write the output file"), "{}", run.stderr);
+    assert!(
+        run.stderr.contains("cannot write the output file"),
+        "{}",
+        run.stderr
+    );
     assert_eq!(files_in(&run.dir), vec!["scene.toml"]);
 }
 
@@ -197,7 +318,12 @@ fn missing_output_folder_fails_before_rendering() {
 fn unknown_output_format() {
     let run = render("bad-format", GOOD, "out.jpg");
     assert_eq!(run.status, Some(2));
-    assert!(run.stderr.contains("expected a file name ending in .png or .exr"), "{}", run.stderr);
+    assert!(
+        run.stderr
+            .contains("expected a file name ending in .png or .exr"),
+        "{}",
+        run.stderr
+    );
     assert_eq!(files_in(&run.dir), vec!["scene.toml"]);
 }
 
@@ -213,7 +339,10 @@ fn missing_scene_file() {
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
     let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(stderr.contains("nope.toml: cannot read the scene file"), "{stderr}");
+    assert!(
+        stderr.contains("nope.toml: cannot read the scene file"),
+        "{stderr}"
+    );
     assert!(files_in(&dir).is_empty());
 }
 
@@ -227,7 +356,18 @@ fn exr_output_and_overrides() {
         .arg(&scene_path)
         .args(["-o"])
         .arg(dir.join("out.exr"))
-        .args(["--width", "5", "--height", "4", "--spp", "2", "--threads", "1", "--seed", "3"])
+        .args([
+            "--width",
+            "5",
+            "--height",
+            "4",
+            "--spp",
+            "2",
+            "--threads",
+            "1",
+            "--seed",
+            "3",
+        ])
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(0));

@@ -28,7 +28,11 @@ impl Rng {
         Vec3::new(s * phi.cos(), s * phi.sin(), z)
     }
     fn point(&mut self, scale: f32) -> Vec3 {
-        Vec3::new(self.range(-1.0, 1.0), self.range(-1.0, 1.0), self.range(-1.0, 1.0)) * scale
+        Vec3::new(
+            self.range(-1.0, 1.0),
+            self.range(-1.0, 1.0),
+            self.range(-1.0, 1.0),
+        ) * scale
     }
 }
 
@@ -47,7 +51,11 @@ fn triangles_are_never_reintersected() {
         // a ray from a random point towards a random point of the triangle finds the hit point
         let (u, v) = {
             let (a, b) = (rng.uniform(), rng.uniform());
-            if a + b > 1.0 { (1.0 - a, 1.0 - b) } else { (a, b) }
+            if a + b > 1.0 {
+                (1.0 - a, 1.0 - b)
+            } else {
+                (a, b)
+            }
         };
         let target = tri.point_at(u, v);
         let from = target + rng.unit_vector() * scale * 2.0;
@@ -59,9 +67,15 @@ fn triangles_are_never_reintersected() {
         for _ in 0..1000 {
             let dir = rng.unit_vector();
             let r = spawn_ray(p, n, dir, 0);
-            assert!(tri.intersect(&r).is_none(), "re-hit: {tri:?} from {p:?} along {dir:?}");
+            assert!(
+                tri.intersect(&r).is_none(),
+                "re-hit: {tri:?} from {p:?} along {dir:?}"
+            );
             let to = spawn_ray_to(p, n, rng.point(scale * 4.0));
-            assert!(tri.intersect(&to).is_none(), "re-hit towards a point: {tri:?} from {p:?}");
+            assert!(
+                tri.intersect(&to).is_none(),
+                "re-hit towards a point: {tri:?} from {p:?}"
+            );
         }
         tested += 1;
     }
@@ -89,7 +103,11 @@ fn spheres_are_never_reintersected_leaving_outwards() {
                 dir = -dir;
             }
             let r = spawn_ray(p, n, dir, 0);
-            assert_eq!(s.intersect(&r), None, "re-hit: {s:?} from {p:?} along {dir:?}");
+            assert_eq!(
+                s.intersect(&r),
+                None,
+                "re-hit: {s:?} from {p:?} along {dir:?}"
+            );
         }
     }
 }
@@ -104,12 +122,18 @@ fn planes_are_never_reintersected() {
         let plane = Plane::new(rng.point(offset), rng.unit_vector());
         let from = plane.point + rng.unit_vector() * rng.log_uniform(-2.0, 3.0);
         let ray = Ray::new(from, plane.point + rng.point(1.0) - from);
-        let Some(t) = plane.intersect(&ray) else { continue };
+        let Some(t) = plane.intersect(&ray) else {
+            continue;
+        };
         let p = plane.hit_point(&ray, t);
         for _ in 0..200 {
             let dir = rng.unit_vector();
             let r = spawn_ray(p, plane.normal, dir, 0);
-            assert_eq!(plane.intersect(&r), None, "re-hit: {plane:?} from {p:?} along {dir:?}");
+            assert_eq!(
+                plane.intersect(&r),
+                None,
+                "re-hit: {plane:?} from {p:?} along {dir:?}"
+            );
         }
     }
 }

@@ -165,7 +165,9 @@ material = "half"
         );
         for _ in 0..lights {
             let i = PI / lights as f32;
-            toml += &format!("[[lights]]\ntype = \"point\"\nposition = [0, 0, 0]\nintensity = [{i}, {i}, {i}]\n");
+            toml += &format!(
+                "[[lights]]\ntype = \"point\"\nposition = [0, 0, 0]\nintensity = [{i}, {i}, {i}]\n"
+            );
         }
         let img = render_image(&scene(&toml));
         for p in &img.pixels {
@@ -217,9 +219,13 @@ material = "g"
 
 #[test]
 fn recursion_stops_at_max_depth() {
-    // two parallel mirrors facing each other with a white background between: the camera sees
-    // a pixel that only ever hits mirrors, so every bounce is a mirror until max_depth
-    let s = |depth: u32| {
+    // a mirror in front of the camera and, optionally, one behind it facing it
+    let s = |depth: u32, mirror_behind: bool| {
+        let behind = if mirror_behind {
+            "[[shapes]]\ntype = \"plane\"\npoint = [0, 0, 1]\nnormal = [0, 0, -1]\nmaterial = \"m\"\n"
+        } else {
+            ""
+        };
         scene(&format!(
             r#"
 background = [1, 1, 1]
@@ -241,33 +247,22 @@ type = "plane"
 point = [0, 0, -1]
 normal = [0, 0, 1]
 material = "m"
-[[shapes]]
-type = "plane"
-point = [0, 0, 1]
-normal = [0, 0, -1]
-material = "m"
-"#
+{behind}"#
         ))
     };
-    // every ray hits a mirror; the deepest ray is shaded without recursion and returns 0
-    // (and the recursion ends: no stack overflow)
+    // between two mirrors every ray hits a mirror; the deepest ray is shaded without recursion
+    // and returns 0 (and the recursion ends: no stack overflow)
     for depth in [0u32, 1, 3, 50] {
-        assert_eq!(render_image(&s(depth)).get(0, 0), Vec3::ZERO, "depth {depth}");
-    }
-    // with the mirror behind the camera removed, the reflection escapes to the background:
-    // max_depth 0 shades the camera ray's hit without recursing, max_depth 1 sees 0.5 x 1
-    let one_mirror = |depth: u32| {
-        let toml = s(depth);
-        let mut toml = toml.clone();
-        toml.shapes.planes.truncate(1);
-        let sc = snell::scene::Scene::new(
-            toml.camera, toml.image, toml.integrator, toml.background, toml.materials.clone(),
-            toml.lights.clone(), toml.shapes.clone(),
+        assert_eq!(
+            render_image(&s(depth, true)).get(0, 0),
+            Vec3::ZERO,
+            "depth {depth}"
         );
-        render_image(&sc).get(0, 0)
-    };
-    assert_eq!(one_mirror(0), Vec3::ZERO);
-    assert_eq!(one_mirror(1), Vec3::splat(0.5));
+    }
+    // with one mirror the reflection escapes to the background: max_depth 0 shades the camera
+    // ray's hit without recursing, max_depth 1 sees 0.5 x 1
+    assert_eq!(render_image(&s(0, false)).get(0, 0), Vec3::ZERO);
+    assert_eq!(render_image(&s(1, false)).get(0, 0), Vec3::splat(0.5));
 }
 
 #[test]
@@ -285,7 +280,11 @@ fn same_image_on_one_and_two_threads() {
     };
     let one = with(&s, 1);
     let two = with(&s, 2);
-    assert!(one.pixels.iter().zip(&two.pixels).all(|(a, b)| a.to_array().map(f32::to_bits) == b.to_array().map(f32::to_bits)));
+    assert!(one
+        .pixels
+        .iter()
+        .zip(&two.pixels)
+        .all(|(a, b)| a.to_array().map(f32::to_bits) == b.to_array().map(f32::to_bits)));
     // and the seed matters
     s.image.seed += 1;
     assert_ne!(with(&s, 2).pixels, two.pixels);
