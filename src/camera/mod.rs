@@ -2,4 +2,4 @@
 
 pub mod pinhole;
 
-pub use pinhole::{FovAxis, PinholeCamera};
+pub use pinhole::{CameraFrame, FovAxis, PinholeCamera};

@@ -10,6 +10,36 @@ pub enum FovAxis {
     X,
     /// Vertical (the usual choice of OpenGL-style cameras and of our TOML scenes).
     Y,
+    /// The image diagonal.
+    Diagonal,
+    /// The shorter of the two image sides.
+    Smaller,
+    /// The longer of the two image sides.
+    Larger,
+}
+
+impl FovAxis {
+    /// The tangents of half the field of view along x and y, for a full angle `fov_degrees`
+    /// along this axis of a `width` x `height` image.
+    pub fn half_tangents(self, fov_degrees: f32, width: u32, height: u32) -> (f32, f32) {
+        let t = (0.5 * fov_degrees.to_radians()).tan();
+        let (w, h) = (width as f32, height as f32);
+        let axis = match self {
+            FovAxis::Smaller if w <= h => FovAxis::X,
+            FovAxis::Smaller => FovAxis::Y,
+            FovAxis::Larger if w >= h => FovAxis::X,
+            FovAxis::Larger => FovAxis::Y,
+            other => other,
+        };
+        match axis {
+            FovAxis::X => (t, t * h / w),
+            FovAxis::Y => (t * w / h, t),
+            _ => {
+                let d = (w * w + h * h).sqrt();
+                (t * w / d, t * h / d)
+            }
+        }
+    }
 }
 
 /// A pinhole camera at `eye` looking at a point, with an up vector and a field of view.
@@ -32,39 +62,65 @@ pub struct PinholeCamera {
     tan_y: f32,
     width: f32,
     height: f32,
+    near: f32,
+    far: f32,
 }
 
-impl PinholeCamera {
-    /// `fov_degrees` is the full angle along `axis`. The up vector need not be orthogonal to the
-    /// viewing direction (it is re-orthogonalised); the scene loader rejects a zero or parallel
-    /// up vector and a field of view outside (0, 180).
-    pub fn new(
-        eye: Vec3,
-        look_at: Vec3,
-        up: Vec3,
-        fov_degrees: f32,
-        axis: FovAxis,
-        width: u32,
-        height: u32,
-    ) -> Self {
+/// Where a camera is and where it looks, independent of the image size.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CameraFrame {
+    pub eye: Vec3,
+    /// Unit viewing direction.
+    pub forward: Vec3,
+    /// Unit vector towards the image's right edge, orthogonal to `forward`.
+    pub right: Vec3,
+    /// Unit vector towards the image's top edge, orthogonal to both.
+    pub up: Vec3,
+    /// Full field of view in degrees along `fov_axis`.
+    pub fov: f32,
+    pub fov_axis: FovAxis,
+    /// Rays start at this distance along `forward` and end at `far_clip` (Mitsuba's clip
+    /// planes; 0 and infinity for the TOML format).
+    pub near_clip: f32,
+    pub far_clip: f32,
+}
+
+impl CameraFrame {
+    /// A camera at `eye` looking at `look_at`. The up vector need not be orthogonal to the
+    /// viewing direction (it is re-orthogonalised); the scene loaders reject a zero or
+    /// parallel up vector and a field of view outside (0, 180).
+    pub fn look_at(eye: Vec3, look_at: Vec3, up: Vec3, fov: f32, fov_axis: FovAxis) -> Self {
         let forward = (look_at - eye).normalize();
         let right = forward.cross(up).normalize();
         let up = right.cross(forward);
-        let t = (0.5 * fov_degrees.to_radians()).tan();
-        let aspect = width as f32 / height as f32;
-        let (tan_x, tan_y) = match axis {
-            FovAxis::X => (t, t / aspect),
-            FovAxis::Y => (t * aspect, t),
-        };
-        PinholeCamera {
+        CameraFrame {
             eye,
             forward,
             right,
             up,
+            fov,
+            fov_axis,
+            near_clip: 0.0,
+            far_clip: f32::INFINITY,
+        }
+    }
+}
+
+impl PinholeCamera {
+    /// The camera of `frame` for a `width` x `height` image.
+    pub fn new(frame: &CameraFrame, width: u32, height: u32) -> Self {
+        let (tan_x, tan_y) = frame.fov_axis.half_tangents(frame.fov, width, height);
+        PinholeCamera {
+            eye: frame.eye,
+            forward: frame.forward,
+            right: frame.right,
+            up: frame.up,
             tan_x,
             tan_y,
             width: width as f32,
             height: height as f32,
+            near: frame.near_clip,
+            far: frame.far_clip,
         }
     }
 
@@ -75,7 +131,12 @@ impl PinholeCamera {
         let v = 1.0 - 2.0 * y / self.height;
         let dir =
             (self.forward + u * self.tan_x * self.right + v * self.tan_y * self.up).normalize();
-        Ray::new(self.eye, dir)
+        // the clip planes are perpendicular to the viewing direction
+        let cos = dir.dot(self.forward);
+        let mut ray = Ray::new(self.eye, dir);
+        ray.t_min = self.near / cos;
+        ray.t_max = self.far / cos;
+        ray
     }
 }
 
@@ -85,7 +146,11 @@ mod tests {
     use approx::assert_relative_eq;
 
     fn cam(axis: FovAxis) -> PinholeCamera {
-        PinholeCamera::new(Vec3::ZERO, -Vec3::Z, Vec3::Y, 90.0, axis, 200, 100)
+        PinholeCamera::new(
+            &CameraFrame::look_at(Vec3::ZERO, -Vec3::Z, Vec3::Y, 90.0, axis),
+            200,
+            100,
+        )
     }
 
     #[test]
@@ -110,17 +175,40 @@ mod tests {
     }
 
     #[test]
-    fn up_vector_need_not_be_orthogonal() {
-        let a = PinholeCamera::new(
-            Vec3::ZERO,
-            -Vec3::Z,
-            Vec3::new(0.0, 1.0, 0.7),
-            60.0,
-            FovAxis::Y,
-            10,
-            10,
+    fn fov_axes() {
+        let t = 1.0; // tan 45
+        let (x, y) = FovAxis::Diagonal.half_tangents(90.0, 300, 400);
+        assert_relative_eq!(x, t * 0.6, max_relative = 1e-6);
+        assert_relative_eq!(y, t * 0.8, max_relative = 1e-6);
+        assert_eq!(
+            FovAxis::Smaller.half_tangents(90.0, 300, 400),
+            FovAxis::X.half_tangents(90.0, 300, 400)
         );
-        let b = PinholeCamera::new(Vec3::ZERO, -Vec3::Z, Vec3::Y, 60.0, FovAxis::Y, 10, 10);
+        assert_eq!(
+            FovAxis::Larger.half_tangents(90.0, 300, 400),
+            FovAxis::Y.half_tangents(90.0, 300, 400)
+        );
+        let (x, y) = FovAxis::X.half_tangents(90.0, 300, 400);
+        assert_relative_eq!(x, 1.0, max_relative = 1e-6);
+        assert_relative_eq!(y, 4.0 / 3.0, max_relative = 1e-6);
+    }
+
+    #[test]
+    fn clip_planes_bound_the_ray() {
+        let mut f = CameraFrame::look_at(Vec3::ZERO, -Vec3::Z, Vec3::Y, 90.0, FovAxis::X);
+        f.near_clip = 0.5;
+        f.far_clip = 10.0;
+        let c = PinholeCamera::new(&f, 2, 2);
+        let r = c.ray(2.0, 1.0); // right edge, 45 degrees
+        assert_relative_eq!(r.at(r.t_min).z, -0.5, max_relative = 1e-6);
+        assert_relative_eq!(r.at(r.t_max).z, -10.0, max_relative = 1e-6);
+    }
+
+    #[test]
+    fn up_vector_need_not_be_orthogonal() {
+        let frame = |up| CameraFrame::look_at(Vec3::ZERO, -Vec3::Z, up, 60.0, FovAxis::Y);
+        let a = PinholeCamera::new(&frame(Vec3::new(0.0, 1.0, 0.7)), 10, 10);
+        let b = PinholeCamera::new(&frame(Vec3::Y), 10, 10);
         assert!((a.ray(1.0, 2.0).dir - b.ray(1.0, 2.0).dir).length() < 1e-6);
     }
 }

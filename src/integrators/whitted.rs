@@ -15,7 +15,7 @@
 
 use super::RayCounts;
 use crate::geometry::{spawn_ray, spawn_ray_to, Ray, SurfaceHit};
-use crate::materials::{Material, Transmission};
+use crate::materials::{Bsdf, Transmission};
 use crate::optics::{fresnel_dielectric, reflect, refract_at_interface, Refraction};
 use crate::scene::Scene;
 use glam::Vec3;
@@ -45,26 +45,33 @@ impl WhittedIntegrator {
             return scene.background;
         };
         let material = &scene.materials[hit.material as usize];
+        let bsdf = &material.bsdf;
         let wo = -ray.dir.normalize();
-        // Opaque surfaces are shaded on the side the ray arrives from (two-sided): the lecture
-        // does not cull back faces. Transparent ones need the true outside, see `transmit`.
-        let (n, n_geo) = if hit.front_facing(ray.dir) {
+        let front = hit.front_facing(ray.dir);
+        // An area light emits from its front side only.
+        let mut color = if front { material.emission } else { Vec3::ZERO };
+        // Opaque two-sided surfaces are shaded on the side the ray arrives from: the lecture does
+        // not cull back faces. One-sided ones are black from behind. Transparent ones need the
+        // true outside, see `transmit`.
+        if !material.scatters_on(front) {
+            return color;
+        }
+        let (n, n_geo) = if front {
             (hit.shading_normal, hit.geo_normal)
         } else {
             (-hit.shading_normal, -hit.geo_normal)
         };
-        let mut color = Vec3::ZERO;
-        if material.has_glossy() {
-            color += self.ambient * material.diffuse_reflectance();
-            color += self.direct_light(scene, material, &hit, wo, n, n_geo, counts);
+        if bsdf.has_glossy() {
+            color += self.ambient * bsdf.diffuse_reflectance();
+            color += self.direct_light(scene, bsdf, &hit, wo, n, n_geo, counts);
         }
         if ray.depth >= self.max_depth {
             return color;
         }
-        if let Some(k_r) = material.mirror_reflectance() {
+        if let Some(k_r) = bsdf.mirror_reflectance(wo.dot(n)) {
             color += k_r * self.reflected(scene, &hit, wo, n, n_geo, ray.depth, counts);
         }
-        if let Some(transmission) = material.transmission() {
+        if let Some(transmission) = bsdf.transmission() {
             color += self.transmit(scene, &hit, transmission, wo, ray.depth, counts);
         }
         color
@@ -75,7 +82,7 @@ impl WhittedIntegrator {
     fn direct_light(
         &self,
         scene: &Scene,
-        material: &Material,
+        bsdf: &Bsdf,
         hit: &SurfaceHit,
         wo: Vec3,
         n: Vec3,
@@ -94,7 +101,7 @@ impl WhittedIntegrator {
             if scene.occluded(&spawn_ray_to(hit.point, n_geo, light.position)) {
                 continue;
             }
-            sum += material.brdf(wo, s.wi, n) * s.irradiance * cos_theta;
+            sum += bsdf.brdf(wo, s.wi, n) * s.irradiance * cos_theta;
         }
         sum
     }

@@ -3,7 +3,7 @@
 //! The lecture's materials "have" up to three behaviours (lecture 4, Algorithms 1 and 2):
 //! a glossy/diffuse part lit by the point lights (the Phong model of the previous class), a
 //! perfect specular reflection (`hasSpecular`) and a perfect specular transmission
-//! (`hasTransmission`). Each variant of [`Material`] states which it has.
+//! (`hasTransmission`). Each variant of [`Bsdf`] states which it has.
 //!
 //! All quantities are physical: reflectances are fractions in [0, 1] per RGB channel and the
 //! glossy part is a BRDF in 1/sr, so that a surface never reflects more than it receives.
@@ -27,9 +27,48 @@ pub struct Transmission {
     pub fresnel: bool,
 }
 
-/// A surface material.
+/// A surface material: how it scatters light, from which sides, and what it emits.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Material {
+pub struct Material {
+    pub bsdf: Bsdf,
+    /// Whether an opaque surface scatters on both sides. One-sided surfaces (Mitsuba's
+    /// `diffuse` and `conductor` without `twosided`) are black seen from the back; the lecture's
+    /// surfaces (and Snell's TOML materials) are two-sided. Transparent materials are two-sided
+    /// by nature and ignore this.
+    pub two_sided: bool,
+    /// Radiance emitted from the front side (an area light), zero for most surfaces.
+    pub emission: Vec3,
+}
+
+impl Material {
+    /// A two-sided, non-emissive material.
+    pub fn two_sided(bsdf: Bsdf) -> Self {
+        Material {
+            bsdf,
+            two_sided: true,
+            emission: Vec3::ZERO,
+        }
+    }
+
+    /// A one-sided, non-emissive material.
+    pub fn one_sided(bsdf: Bsdf) -> Self {
+        Material {
+            bsdf,
+            two_sided: false,
+            emission: Vec3::ZERO,
+        }
+    }
+
+    /// Whether the surface scatters light arriving at the side the ray comes from.
+    #[inline]
+    pub fn scatters_on(&self, front: bool) -> bool {
+        front || self.two_sided || self.bsdf.transmission().is_some()
+    }
+}
+
+/// How a surface scatters light.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Bsdf {
     /// Lambertian: f = R / π.
     Diffuse { reflectance: Vec3 },
     /// The normalised Phong model plus an optional perfect mirror term:
@@ -42,47 +81,54 @@ pub enum Material {
     },
     /// A perfect mirror reflecting the fraction `reflectance` of the light.
     Mirror { reflectance: Vec3 },
+    /// A smooth metal: the complex Fresnel reflectance of index `eta` + i `k` (per channel,
+    /// relative to the outside), times `specular`.
+    Conductor { eta: Vec3, k: Vec3, specular: Vec3 },
     /// A smooth transparent object: glass, water.
     Transparent(Transmission),
 }
 
-impl Material {
+impl Bsdf {
     /// The BRDF of the non-specular part (the part lit by point lights through shadow rays),
     /// for unit directions `wo` (to the viewer) and `wi` (to the light) on the side of the unit
     /// normal `n`.
     #[inline]
     pub fn brdf(&self, wo: Vec3, wi: Vec3, n: Vec3) -> Vec3 {
         match *self {
-            Material::Diffuse { reflectance } => diffuse_brdf(reflectance),
-            Material::Phong {
+            Bsdf::Diffuse { reflectance } => diffuse_brdf(reflectance),
+            Bsdf::Phong {
                 diffuse,
                 specular,
                 exponent,
                 ..
             } => diffuse_brdf(diffuse) + phong_brdf(specular, exponent, wo, wi, n),
-            Material::Mirror { .. } | Material::Transparent(_) => Vec3::ZERO,
+            Bsdf::Mirror { .. } | Bsdf::Conductor { .. } | Bsdf::Transparent(_) => Vec3::ZERO,
         }
     }
 
     /// Whether point lights light this surface directly (it has a non-specular part).
     pub fn has_glossy(&self) -> bool {
-        matches!(self, Material::Diffuse { .. } | Material::Phong { .. })
+        matches!(self, Bsdf::Diffuse { .. } | Bsdf::Phong { .. })
     }
 
     /// The diffuse reflectance R, which the ambient term multiplies.
     pub fn diffuse_reflectance(&self) -> Vec3 {
         match *self {
-            Material::Diffuse { reflectance } => reflectance,
-            Material::Phong { diffuse, .. } => diffuse,
+            Bsdf::Diffuse { reflectance } => reflectance,
+            Bsdf::Phong { diffuse, .. } => diffuse,
             _ => Vec3::ZERO,
         }
     }
 
-    /// The lecture's `hasSpecular()`: the fraction reflected into the mirror direction.
-    pub fn mirror_reflectance(&self) -> Option<Vec3> {
+    /// The lecture's `hasSpecular()`: the fraction reflected into the mirror direction, for
+    /// light arriving at cos θ = `cos_theta` from the normal.
+    pub fn mirror_reflectance(&self, cos_theta: f32) -> Option<Vec3> {
         match *self {
-            Material::Mirror { reflectance } => Some(reflectance),
-            Material::Phong { mirror, .. } if mirror != Vec3::ZERO => Some(mirror),
+            Bsdf::Mirror { reflectance } => Some(reflectance),
+            Bsdf::Conductor { eta, k, specular } => {
+                Some(specular * crate::optics::fresnel_conductor(cos_theta, eta, k))
+            }
+            Bsdf::Phong { mirror, .. } if mirror != Vec3::ZERO => Some(mirror),
             _ => None,
         }
     }
@@ -90,7 +136,7 @@ impl Material {
     /// The lecture's `hasTransmission()`.
     pub fn transmission(&self) -> Option<Transmission> {
         match *self {
-            Material::Transparent(t) => Some(t),
+            Bsdf::Transparent(t) => Some(t),
             _ => None,
         }
     }

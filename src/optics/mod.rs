@@ -9,6 +9,6 @@ pub mod fresnel;
 pub mod reflect;
 pub mod refract;
 
-pub use fresnel::{fresnel_amplitudes, fresnel_dielectric};
+pub use fresnel::{fresnel_amplitudes, fresnel_conductor, fresnel_dielectric};
 pub use reflect::reflect;
 pub use refract::{refract, refract_at_interface, Refraction};

@@ -8,23 +8,12 @@ pub use error::{Diagnostic, SceneError};
 pub use toml_format::{load_scene, parse_scene};
 
 use crate::accel::Accel;
-use crate::camera::{FovAxis, PinholeCamera};
+use crate::camera::{CameraFrame, PinholeCamera};
 use crate::geometry::{Ray, Shapes, SurfaceHit};
 use crate::integrators::Integrator;
 use crate::lights::PointLight;
 use crate::materials::Material;
 use glam::Vec3;
-
-/// Where the camera is and what it sees (the image size is in [`ImageSettings`]).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct CameraSettings {
-    pub eye: Vec3,
-    pub look_at: Vec3,
-    pub up: Vec3,
-    /// Full field of view in degrees along `fov_axis`.
-    pub fov: f32,
-    pub fov_axis: FovAxis,
-}
 
 /// The image to render.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -50,7 +39,7 @@ impl Default for ImageSettings {
 /// A complete scene, ready to render.
 #[derive(Clone, Debug)]
 pub struct Scene {
-    pub camera: CameraSettings,
+    pub camera: CameraFrame,
     pub image: ImageSettings,
     pub integrator: Integrator,
     /// Radiance of rays that hit nothing.
@@ -65,7 +54,7 @@ impl Scene {
     /// A scene over `shapes`; builds the acceleration structure.
     #[allow(clippy::too_many_arguments)]
     pub fn new(
-        camera: CameraSettings,
+        camera: CameraFrame,
         image: ImageSettings,
         integrator: Integrator,
         background: Vec3,
@@ -88,16 +77,7 @@ impl Scene {
 
     /// The camera for the current image size.
     pub fn pinhole_camera(&self) -> PinholeCamera {
-        let c = &self.camera;
-        PinholeCamera::new(
-            c.eye,
-            c.look_at,
-            c.up,
-            c.fov,
-            c.fov_axis,
-            self.image.width,
-            self.image.height,
-        )
+        PinholeCamera::new(&self.camera, self.image.width, self.image.height)
     }
 
     /// The closest surface along `ray`, if any.

@@ -6,12 +6,12 @@
 //! the value it is about: unknown keys, wrong types and missing fields by the TOML reader,
 //! invalid values (a radius <= 0, a NaN, an unknown material name, ...) by [`Checker`].
 
-use super::{CameraSettings, Diagnostic, ImageSettings, Scene, SceneError};
-use crate::camera::FovAxis;
+use super::{Diagnostic, ImageSettings, Scene, SceneError};
+use crate::camera::{CameraFrame, FovAxis};
 use crate::geometry::{Plane, Shapes, Sphere, Triangle, TriangleMesh, WithMaterial};
 use crate::integrators::{Integrator, WhittedIntegrator};
 use crate::lights::PointLight;
-use crate::materials::{Material, Transmission};
+use crate::materials::{Bsdf, Material, Transmission};
 use glam::Vec3;
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -269,13 +269,13 @@ impl Checker<'_> {
             None => Vec3::ZERO,
         };
 
-        let mut materials = vec![Material::Diffuse {
+        let mut materials = vec![Material::two_sided(Bsdf::Diffuse {
             reflectance: Vec3::splat(0.5),
-        }];
+        })];
         let mut names = BTreeMap::new();
         for (name, m) in &file.materials {
             names.insert(name.get_ref().clone(), materials.len() as u32);
-            materials.push(self.material(m.get_ref())?);
+            materials.push(Material::two_sided(self.material(m.get_ref())?));
         }
 
         let mut shapes = Shapes::default();
@@ -316,7 +316,7 @@ impl Checker<'_> {
         Ok(image)
     }
 
-    fn camera(&self, c: &S<CameraFile>) -> Result2<CameraSettings> {
+    fn camera(&self, c: &S<CameraFile>) -> Result2<CameraFrame> {
         let f = c.get_ref();
         let eye = self.vec3(&f.eye, "eye")?;
         let look_at = self.vec3(&f.look_at, "look_at")?;
@@ -356,13 +356,7 @@ impl Checker<'_> {
                 }
             },
         };
-        Ok(CameraSettings {
-            eye,
-            look_at,
-            up,
-            fov,
-            fov_axis,
-        })
+        Ok(CameraFrame::look_at(eye, look_at, up, fov, fov_axis))
     }
 
     fn integrator(&self, i: &S<IntegratorFile>) -> Result2<Integrator> {
@@ -385,7 +379,7 @@ impl Checker<'_> {
         }
     }
 
-    fn material(&self, m: &MaterialFile) -> Result2<Material> {
+    fn material(&self, m: &MaterialFile) -> Result2<Bsdf> {
         let span = |v: &Option<S<[f32; 3]>>| v.as_ref().map(|v| v.span());
         let given = [
             ("reflectance", span(&m.reflectance)),
@@ -403,7 +397,7 @@ impl Checker<'_> {
         match kind.get_ref().as_str() {
             "diffuse" => {
                 self.only(kind, &given, &["reflectance"])?;
-                Ok(Material::Diffuse {
+                Ok(Bsdf::Diffuse {
                     reflectance: or(&m.reflectance, "reflectance", Vec3::splat(0.5))?,
                 })
             }
@@ -425,7 +419,7 @@ impl Checker<'_> {
                     }
                     None => 20.0,
                 };
-                Ok(Material::Phong {
+                Ok(Bsdf::Phong {
                     diffuse,
                     specular,
                     exponent,
@@ -434,7 +428,7 @@ impl Checker<'_> {
             }
             "mirror" => {
                 self.only(kind, &given, &["reflectance"])?;
-                Ok(Material::Mirror {
+                Ok(Bsdf::Mirror {
                     reflectance: or(&m.reflectance, "reflectance", Vec3::ONE)?,
                 })
             }
@@ -444,7 +438,7 @@ impl Checker<'_> {
                     Some(i) => self.positive(i, "ior")?,
                     None => 1.5,
                 };
-                Ok(Material::Transparent(Transmission {
+                Ok(Bsdf::Transparent(Transmission {
                     ior,
                     tint: or(&m.tint, "tint", Vec3::ONE)?,
                     fresnel: kind.get_ref() == "dielectric",
