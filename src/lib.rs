@@ -30,6 +30,7 @@ pub mod geometry;
 pub mod integrators;
 pub mod lights;
 pub mod materials;
+pub mod meshio;
 pub mod optics;
 pub mod render;
 pub mod sampling;

@@ -1,11 +1,19 @@
 //! Acceleration: finding the closest hit of a ray among all the shapes of a scene.
 //!
-//! [`linear`] tests every primitive: the readable reference, and the ground truth that faster
-//! structures are tested against.
+//! * [`linear`] tests every primitive: the readable reference, and the ground truth that the
+//!   faster structure is tested against.
+//! * [`bvh`] is a wide bounding volume hierarchy over the triangles and spheres (built by
+//!   [`bvh_build`], traversed by [`bvh_traverse`]), with the watertight triangle test of
+//!   [`watertight`]. Infinite planes have no bounds and are tested beside it.
 
+pub mod bvh;
+pub mod bvh_build;
+pub mod bvh_traverse;
 pub mod linear;
+pub mod watertight;
 
-use crate::geometry::{PrimitiveHit, Ray, Shapes};
+use crate::geometry::{PrimitiveHit, PrimitiveId, Ray, Shapes};
+use bvh::Bvh;
 
 /// The structure a scene's rays are traced through.
 #[derive(Clone, Debug, Default)]
@@ -13,19 +21,42 @@ pub enum Accel {
     /// Every primitive, one after the other.
     #[default]
     Linear,
+    /// The BVH over triangles and spheres; planes are tested one after the other.
+    Bvh(Box<Bvh>),
 }
 
 impl Accel {
-    /// Builds the structure for `shapes`.
-    pub fn build(_shapes: &Shapes) -> Self {
+    /// Builds the BVH for `shapes` (in parallel on the current rayon pool).
+    pub fn build(shapes: &Shapes) -> Self {
+        Accel::Bvh(Box::new(Bvh::build(shapes)))
+    }
+
+    /// The brute-force reference.
+    pub fn build_linear(_shapes: &Shapes) -> Self {
         Accel::Linear
     }
 
-    /// The closest hit in the ray's interval.
+    /// The closest hit in the ray's interval (t_min, t_max].
     #[inline]
     pub fn intersect(&self, shapes: &Shapes, ray: &Ray) -> Option<PrimitiveHit> {
         match self {
             Accel::Linear => linear::intersect(shapes, ray),
+            Accel::Bvh(bvh) => {
+                let mut ray = *ray;
+                let mut best = None;
+                for (i, p) in shapes.planes.iter().enumerate() {
+                    if let Some(t) = p.shape.intersect(&ray) {
+                        ray.t_max = t;
+                        best = Some(PrimitiveHit {
+                            t,
+                            u: 0.0,
+                            v: 0.0,
+                            prim: PrimitiveId::Plane(i as u32),
+                        });
+                    }
+                }
+                bvh.intersect(shapes, &ray).or(best)
+            }
         }
     }
 
@@ -34,6 +65,13 @@ impl Accel {
     pub fn occluded(&self, shapes: &Shapes, ray: &Ray) -> bool {
         match self {
             Accel::Linear => linear::occluded(shapes, ray),
+            Accel::Bvh(bvh) => {
+                shapes
+                    .planes
+                    .iter()
+                    .any(|p| p.shape.intersect(ray).is_some())
+                    || bvh.occluded(shapes, ray)
+            }
         }
     }
 }

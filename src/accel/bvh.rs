@@ -1,0 +1,182 @@
+//! The bounding volume hierarchy: a wide tree (`WIDTH` children a node) over the scene's
+//! triangles and spheres, built by binned SAH (`bvh_build`) and traversed one ray at a time
+//! with all child boxes of a node tested at once (`bvh_traverse`).
+//!
+//! The layout follows Embree's BVH8 (I. Wald, S. Woop, C. Benthin, G. S. Johnson, M. Ernst,
+//! "Embree: A Kernel Framework for Efficient CPU Ray Tracing", ACM TOG 33(4), 2014):
+//! * a node keeps its children's boxes as structure of arrays, `bounds[plane][child]`, so the
+//!   slab test of all children is a handful of vector instructions;
+//! * leaves hold blocks of four triangles with their vertices copied in SoA order
+//!   (`Block::v[vertex][axis][lane]`), which is what the watertight test reads, so a leaf test
+//!   touches one or two cache-line pairs and never the mesh's index buffer.
+//!
+//! Infinite planes have no bounds: `Accel` tests them beside the tree.
+
+use super::bvh_build;
+use super::bvh_traverse;
+use crate::geometry::{PrimitiveHit, PrimitiveId, Ray, Shapes};
+
+/// Children per node. 8 matches AVX (one 256-bit register per slab plane).
+pub const WIDTH: usize = 8;
+/// Primitives per block of a leaf (one SSE register per vertex coordinate).
+pub const LANES: usize = 4;
+
+/// A child reference: an inner node index, or (top bit set) a leaf.
+///
+/// Leaf bits: 0..27 first block, 27..29 triangle blocks, 29..31 sphere blocks.
+pub type NodeRef = u32;
+pub const LEAF_BIT: u32 = 1 << 31;
+pub const EMPTY: NodeRef = u32::MAX;
+pub const FIRST_MASK: u32 = (1 << 27) - 1;
+/// Lane id of an unused lane of a block.
+pub const INVALID: u32 = u32::MAX;
+
+/// A node: the boxes of its `WIDTH` children and references to them. An unused child slot has
+/// an empty box (min = +inf, max = -inf) that no ray enters, and the reference [`EMPTY`].
+#[derive(Clone, Copy, Debug)]
+#[repr(C, align(32))]
+pub struct WideNode {
+    /// Planes min x, min y, min z, max x, max y, max z, each for every child.
+    pub bounds: [[f32; WIDTH]; 6],
+    pub child: [NodeRef; WIDTH],
+}
+
+impl WideNode {
+    pub const EMPTY: WideNode = WideNode {
+        bounds: [
+            [f32::INFINITY; WIDTH],
+            [f32::INFINITY; WIDTH],
+            [f32::INFINITY; WIDTH],
+            [f32::NEG_INFINITY; WIDTH],
+            [f32::NEG_INFINITY; WIDTH],
+            [f32::NEG_INFINITY; WIDTH],
+        ],
+        child: [EMPTY; WIDTH],
+    };
+}
+
+/// Four primitives of a leaf in SoA order. Triangles: `v[vertex][axis][lane]` for vertices
+/// a, b, c. Spheres: `v[0][axis]` the centres and `v[1][0]` the radii. Unused lanes have NaN
+/// coordinates (every comparison fails, so they are never hit) and the id [`INVALID`].
+#[derive(Clone, Copy, Debug)]
+#[repr(C, align(16))]
+pub struct Block {
+    pub v: [[[f32; LANES]; 3]; 3],
+    /// Primitive ids (see [`Bvh::primitive_id`]).
+    pub ids: [u32; LANES],
+}
+
+impl Block {
+    pub const EMPTY: Block = Block {
+        v: [[[f32::NAN; LANES]; 3]; 3],
+        ids: [INVALID; LANES],
+    };
+}
+
+/// A hit inside the tree: distance, barycentrics and the tree's primitive id.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BvhHit {
+    pub t: f32,
+    pub u: f32,
+    pub v: f32,
+    pub id: u32,
+}
+
+/// The wide BVH over a scene's triangles and spheres.
+#[derive(Clone, Debug, Default)]
+pub struct Bvh {
+    pub nodes: Vec<WideNode>,
+    pub blocks: Vec<Block>,
+    /// The root: an inner node, a leaf, or [`EMPTY`] for a tree without primitives.
+    pub root: NodeRef,
+    /// Primitive ids: triangle `index` of mesh `m` is `tri_offsets[m] + index`; sphere `i`
+    /// is `tri_offsets.last() + i`.
+    pub tri_offsets: Vec<u32>,
+    /// Triangles in the tree (degenerate and non-finite ones are left out: no ray hits them).
+    pub triangles: usize,
+    /// Triangles left out.
+    pub skipped: usize,
+    /// Whether the traversal may use AVX2 (detected at build time).
+    pub(crate) avx2: bool,
+}
+
+/// Leaf reference from its first block and its triangle and sphere block counts.
+#[inline]
+pub fn leaf_ref(first: usize, tri_blocks: usize, sphere_blocks: usize) -> NodeRef {
+    assert!(first <= FIRST_MASK as usize, "too many leaf blocks");
+    debug_assert!(tri_blocks < 4 && sphere_blocks < 4);
+    LEAF_BIT | first as u32 | (tri_blocks as u32) << 27 | (sphere_blocks as u32) << 29
+}
+
+/// (first block, triangle blocks, sphere blocks) of a leaf reference.
+#[inline(always)]
+pub fn leaf_parts(r: NodeRef) -> (usize, usize, usize) {
+    (
+        (r & FIRST_MASK) as usize,
+        ((r >> 27) & 3) as usize,
+        ((r >> 29) & 3) as usize,
+    )
+}
+
+impl Bvh {
+    /// Builds the tree over the triangles and spheres of `shapes` (in parallel on the current
+    /// rayon pool).
+    pub fn build(shapes: &Shapes) -> Bvh {
+        bvh_build::build(shapes)
+    }
+
+    /// The closest hit of `ray` in its interval among the tree's primitives.
+    #[inline]
+    pub fn intersect(&self, shapes: &Shapes, ray: &Ray) -> Option<PrimitiveHit> {
+        let h = bvh_traverse::intersect(self, shapes, ray)?;
+        Some(PrimitiveHit {
+            t: h.t,
+            u: h.u,
+            v: h.v,
+            prim: self.primitive_id(h.id),
+        })
+    }
+
+    /// Whether any of the tree's primitives lies in the ray's interval.
+    #[inline]
+    pub fn occluded(&self, shapes: &Shapes, ray: &Ray) -> bool {
+        bvh_traverse::occluded(self, shapes, ray)
+    }
+
+    /// The scene's name of the tree's primitive `id`.
+    pub fn primitive_id(&self, id: u32) -> PrimitiveId {
+        let n_tri = *self.tri_offsets.last().unwrap_or(&0);
+        if id >= n_tri {
+            return PrimitiveId::Sphere(id - n_tri);
+        }
+        let mesh = self.tri_offsets.partition_point(|&o| o <= id) - 1;
+        PrimitiveId::Triangle {
+            mesh: mesh as u32,
+            index: id - self.tri_offsets[mesh],
+        }
+    }
+
+    /// Bytes of the structure itself: nodes and leaf blocks (the shapes' own vertex and index
+    /// buffers not included).
+    pub fn bytes(&self) -> usize {
+        self.nodes.len() * std::mem::size_of::<WideNode>()
+            + self.blocks.len() * std::mem::size_of::<Block>()
+            + self.tri_offsets.len() * 4
+    }
+
+    /// Depth of the tree in nodes (a leaf root has depth 0).
+    pub fn depth(&self) -> usize {
+        fn go(b: &Bvh, r: NodeRef) -> usize {
+            if r == EMPTY || r & LEAF_BIT != 0 {
+                return 0;
+            }
+            1 + b.nodes[r as usize]
+                .child
+                .iter()
+                .map(|&c| go(b, c))
+                .max()
+                .unwrap_or(0)
+        }
+        go(self, self.root)
+    }
+}

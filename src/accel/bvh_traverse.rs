@@ -1,0 +1,368 @@
+//! Traversing the wide BVH with one ray: all `WIDTH` child boxes of a node are tested at once,
+//! the children hit are visited nearest first (the others wait on a fixed-size stack with
+//! their entry distance, and are skipped when a closer hit has been found meanwhile), and
+//! leaves are tested a block of four triangles at a time with the watertight test.
+//!
+//! The code is written over fixed-size arrays so that LLVM turns every per-child and
+//! per-lane loop into vector instructions: SSE2 everywhere on x86_64, and AVX2 + FMA where the
+//! CPU has them (`is_x86_feature_detected!` at build time selects a copy of the same code
+//! compiled with `#[target_feature]`; the choice is one predictable branch per ray, no dynamic
+//! dispatch). Other architectures get the same portable code.
+//!
+//! The slab test is robust in the sense of T. Ize, "Robust BVH Ray Traversal", JCGT 2(2),
+//! 2013: the exit distance is enlarged by 1 + 2 gamma(3) so that rounding never makes a ray
+//! miss a box it touches, which the watertight triangle test needs to stay watertight.
+
+use super::bvh::{leaf_parts, Block, Bvh, BvhHit, NodeRef, WideNode, INVALID, LANES, LEAF_BIT, WIDTH};
+use super::bvh_build::MAX_DEPTH;
+use super::watertight::{edges_f64, WatertightRay};
+use crate::geometry::{Ray, Shapes, Sphere};
+use glam::Vec3;
+
+/// Stack entries: at most WIDTH - 1 children wait per level.
+const STACK: usize = MAX_DEPTH * (WIDTH - 1) + 1;
+
+/// 1 + 2 gamma(3), gamma(n) = n u / (1 - n u), u = 2^-24 (Ize 2013; pbrt-v4 `Bounds3::IntersectP`).
+const ROBUST: f32 = 1.0 + 2.0 * (3.0 * f32::EPSILON * 0.5) / (1.0 - 3.0 * f32::EPSILON * 0.5);
+
+#[inline(always)]
+fn fmin(a: f32, b: f32) -> f32 {
+    if a < b {
+        a
+    } else {
+        b
+    }
+}
+
+#[inline(always)]
+fn fmax(a: f32, b: f32) -> f32 {
+    if a > b {
+        a
+    } else {
+        b
+    }
+}
+
+/// The per-ray constants of the slab test.
+#[derive(Clone, Copy)]
+struct BoxRay {
+    origin: Vec3,
+    inv: Vec3,
+    /// Plane index (into `WideNode::bounds`) of the near and far slab on each axis.
+    near: [usize; 3],
+    far: [usize; 3],
+    t_min: f32,
+}
+
+impl BoxRay {
+    #[inline(always)]
+    fn new(ray: &Ray) -> Self {
+        // a zero component would give 0 * inf = NaN at a slab through the origin; a tiny one
+        // gives the same boxes (as Embree does)
+        let clamp = |d: f32| {
+            if d.abs() < 1e-18 {
+                1e-18f32.copysign(d)
+            } else {
+                d
+            }
+        };
+        let d = Vec3::new(clamp(ray.dir.x), clamp(ray.dir.y), clamp(ray.dir.z));
+        let inv = d.recip();
+        let n = |a: usize, neg: bool| if neg { a + 3 } else { a };
+        let near = [n(0, inv.x < 0.0), n(1, inv.y < 0.0), n(2, inv.z < 0.0)];
+        BoxRay {
+            origin: ray.origin,
+            inv,
+            near,
+            far: [(near[0] + 3) % 6, (near[1] + 3) % 6, (near[2] + 3) % 6],
+            t_min: ray.t_min,
+        }
+    }
+
+    /// Entry distances of the children and the mask of those entered before `t_max`.
+    #[inline(always)]
+    fn hit(&self, node: &WideNode, t_max: f32) -> (u32, [f32; WIDTH]) {
+        let b = &node.bounds;
+        let (nx, ny, nz) = (&b[self.near[0]], &b[self.near[1]], &b[self.near[2]]);
+        let (fx, fy, fz) = (&b[self.far[0]], &b[self.far[1]], &b[self.far[2]]);
+        let (o, inv) = (self.origin, self.inv);
+        let mut t_near = [0.0f32; WIDTH];
+        let mut hit = [false; WIDTH];
+        for i in 0..WIDTH {
+            let x0 = (nx[i] - o.x) * inv.x;
+            let y0 = (ny[i] - o.y) * inv.y;
+            let z0 = (nz[i] - o.z) * inv.z;
+            let x1 = (fx[i] - o.x) * inv.x;
+            let y1 = (fy[i] - o.y) * inv.y;
+            let z1 = (fz[i] - o.z) * inv.z;
+            let t0 = fmax(fmax(x0, y0), fmax(z0, self.t_min));
+            let t1 = fmin(fmin(fmin(x1, y1), z1) * ROBUST, t_max);
+            t_near[i] = t0;
+            hit[i] = t0 <= t1;
+        }
+        let mut mask = 0u32;
+        for (i, &h) in hit.iter().enumerate() {
+            mask |= (h as u32) << i;
+        }
+        (mask, t_near)
+    }
+}
+
+/// The watertight test of four triangles: per lane the distance, the barycentrics and
+/// whether it is a hit in (t_min, t_max].
+#[inline(always)]
+fn triangles4(b: &Block, wr: &WatertightRay) -> ([bool; LANES], [f32; LANES], [f32; LANES], [f32; LANES]) {
+    let (kx, ky, kz) = (wr.kx, wr.ky, wr.kz);
+    let (ox, oy, oz) = (wr.origin[kx], wr.origin[ky], wr.origin[kz]);
+    let mut px = [[0.0f32; LANES]; 3];
+    let mut py = [[0.0f32; LANES]; 3];
+    let mut pz = [[0.0f32; LANES]; 3];
+    for vi in 0..3 {
+        let v = &b.v[vi];
+        let (vx, vy, vz) = (&v[kx], &v[ky], &v[kz]);
+        for l in 0..LANES {
+            let z = vz[l] - oz;
+            px[vi][l] = (vx[l] - ox) - wr.sx * z;
+            py[vi][l] = (vy[l] - oy) - wr.sy * z;
+            pz[vi][l] = z;
+        }
+    }
+    let mut eu = [0.0f32; LANES];
+    let mut ev = [0.0f32; LANES];
+    let mut ew = [0.0f32; LANES];
+    let mut zero = [false; LANES];
+    for l in 0..LANES {
+        let (ax, ay) = (px[0][l], py[0][l]);
+        let (bx, by) = (px[1][l], py[1][l]);
+        let (cx, cy) = (px[2][l], py[2][l]);
+        eu[l] = cx * by - cy * bx;
+        ev[l] = ax * cy - ay * cx;
+        ew[l] = bx * ay - by * ax;
+        zero[l] = (eu[l] == 0.0) | (ev[l] == 0.0) | (ew[l] == 0.0);
+    }
+    if zero.iter().any(|&z| z) {
+        for l in 0..LANES {
+            if zero[l] {
+                [eu[l], ev[l], ew[l]] = edges_f64(
+                    [px[0][l], py[0][l]],
+                    [px[1][l], py[1][l]],
+                    [px[2][l], py[2][l]],
+                );
+            }
+        }
+    }
+    let mut ok = [false; LANES];
+    let mut t = [0.0f32; LANES];
+    let mut u = [0.0f32; LANES];
+    let mut v = [0.0f32; LANES];
+    for l in 0..LANES {
+        let neg = (eu[l] < 0.0) | (ev[l] < 0.0) | (ew[l] < 0.0);
+        let pos = (eu[l] > 0.0) | (ev[l] > 0.0) | (ew[l] > 0.0);
+        let det = eu[l] + ev[l] + ew[l];
+        let tt = wr.sz * (eu[l] * pz[0][l] + ev[l] * pz[1][l] + ew[l] * pz[2][l]) / det;
+        let inv = 1.0 / det;
+        ok[l] = !(neg & pos) & (det != 0.0) & (tt > wr.t_min) & (tt <= wr.t_max);
+        t[l] = tt;
+        u[l] = ev[l] * inv;
+        v[l] = ew[l] * inv;
+    }
+    (ok, t, u, v)
+}
+
+/// The closest sphere of a sphere block in the ray's current interval.
+#[inline(never)]
+fn spheres4(b: &Block, ray: &Ray, t_max: f32) -> Option<(f32, u32)> {
+    let mut r = *ray;
+    r.t_max = t_max;
+    let mut best = None;
+    for l in 0..LANES {
+        if b.ids[l] == INVALID {
+            continue;
+        }
+        let s = Sphere::new(
+            Vec3::new(b.v[0][0][l], b.v[0][1][l], b.v[0][2][l]),
+            b.v[1][0][l],
+        );
+        if let Some(t) = s.intersect(&r) {
+            r.t_max = t;
+            best = Some((t, b.ids[l]));
+        }
+    }
+    best
+}
+
+/// Tests the leaf `r`, shortening `wr.t_max` and recording closer hits in `best`.
+#[inline(always)]
+fn leaf_closest(bvh: &Bvh, r: NodeRef, ray: &Ray, wr: &mut WatertightRay, best: &mut Option<BvhHit>) {
+    let (first, nt, ns) = leaf_parts(r);
+    for b in &bvh.blocks[first..first + nt] {
+        let (ok, t, u, v) = triangles4(b, wr);
+        for l in 0..LANES {
+            if ok[l] && t[l] <= wr.t_max {
+                wr.t_max = t[l];
+                *best = Some(BvhHit {
+                    t: t[l],
+                    u: u[l],
+                    v: v[l],
+                    id: b.ids[l],
+                });
+            }
+        }
+    }
+    for b in &bvh.blocks[first + nt..first + nt + ns] {
+        if let Some((t, id)) = spheres4(b, ray, wr.t_max) {
+            wr.t_max = t;
+            *best = Some(BvhHit { t, u: 0.0, v: 0.0, id });
+        }
+    }
+}
+
+#[inline(always)]
+fn leaf_any(bvh: &Bvh, r: NodeRef, ray: &Ray, wr: &WatertightRay) -> bool {
+    let (first, nt, ns) = leaf_parts(r);
+    for b in &bvh.blocks[first..first + nt] {
+        let (ok, _, _, _) = triangles4(b, wr);
+        if ok.iter().any(|&o| o) {
+            return true;
+        }
+    }
+    bvh.blocks[first + nt..first + nt + ns]
+        .iter()
+        .any(|b| spheres4(b, ray, wr.t_max).is_some())
+}
+
+/// The closest hit in the tree.
+#[inline(always)]
+fn intersect_impl(bvh: &Bvh, ray: &Ray) -> Option<BvhHit> {
+    let br = BoxRay::new(ray);
+    let mut wr = WatertightRay::new(ray);
+    let mut best = None;
+    let mut stack = [(0 as NodeRef, 0.0f32); STACK];
+    let mut sp = 0usize;
+    let mut cur = bvh.root;
+    loop {
+        if cur & LEAF_BIT == 0 {
+            let node = &bvh.nodes[cur as usize];
+            let (mask, t_near) = br.hit(node, wr.t_max);
+            if mask != 0 {
+                if mask & (mask - 1) == 0 {
+                    cur = node.child[mask.trailing_zeros() as usize];
+                    continue;
+                }
+                // push the children hit, then sort them far to near so the nearest is on top
+                let base = sp;
+                let mut m = mask;
+                while m != 0 {
+                    let i = m.trailing_zeros() as usize;
+                    m &= m - 1;
+                    let e = (node.child[i], t_near[i]);
+                    let mut j = sp;
+                    while j > base && stack[j - 1].1 < e.1 {
+                        stack[j] = stack[j - 1];
+                        j -= 1;
+                    }
+                    stack[j] = e;
+                    sp += 1;
+                }
+                sp -= 1;
+                cur = stack[sp].0;
+                continue;
+            }
+        } else {
+            leaf_closest(bvh, cur, ray, &mut wr, &mut best);
+        }
+        loop {
+            if sp == 0 {
+                return best;
+            }
+            sp -= 1;
+            let (r, d) = stack[sp];
+            if d <= wr.t_max {
+                cur = r;
+                break;
+            }
+        }
+    }
+}
+
+/// Whether anything in the tree lies in the ray's interval: any order, stop at the first.
+#[inline(always)]
+fn occluded_impl(bvh: &Bvh, ray: &Ray) -> bool {
+    let br = BoxRay::new(ray);
+    let wr = WatertightRay::new(ray);
+    let mut stack = [0 as NodeRef; STACK];
+    let mut sp = 0usize;
+    let mut cur = bvh.root;
+    loop {
+        if cur & LEAF_BIT == 0 {
+            let node = &bvh.nodes[cur as usize];
+            let (mask, t_near) = br.hit(node, wr.t_max);
+            if mask != 0 {
+                // still nearest first: a hit near the origin ends the search soonest
+                let mut m = mask;
+                let mut best_i = m.trailing_zeros() as usize;
+                m &= m - 1;
+                while m != 0 {
+                    let i = m.trailing_zeros() as usize;
+                    m &= m - 1;
+                    if t_near[i] < t_near[best_i] {
+                        stack[sp] = node.child[best_i];
+                        best_i = i;
+                    } else {
+                        stack[sp] = node.child[i];
+                    }
+                    sp += 1;
+                }
+                cur = node.child[best_i];
+                continue;
+            }
+        } else if leaf_any(bvh, cur, ray, &wr) {
+            return true;
+        }
+        if sp == 0 {
+            return false;
+        }
+        sp -= 1;
+        cur = stack[sp];
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn intersect_avx2(bvh: &Bvh, ray: &Ray) -> Option<BvhHit> {
+    intersect_impl(bvh, ray)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn occluded_avx2(bvh: &Bvh, ray: &Ray) -> bool {
+    occluded_impl(bvh, ray)
+}
+
+/// The closest hit of `ray` among the tree's primitives.
+#[inline]
+pub fn intersect(bvh: &Bvh, _shapes: &Shapes, ray: &Ray) -> Option<BvhHit> {
+    if bvh.root == super::bvh::EMPTY {
+        return None;
+    }
+    #[cfg(target_arch = "x86_64")]
+    if bvh.avx2 {
+        // SAFETY: `avx2` is set only where the CPU has AVX2 and FMA (bvh_build::detect_avx2).
+        return unsafe { intersect_avx2(bvh, ray) };
+    }
+    intersect_impl(bvh, ray)
+}
+
+/// Whether any of the tree's primitives lies in the ray's interval.
+#[inline]
+pub fn occluded(bvh: &Bvh, _shapes: &Shapes, ray: &Ray) -> bool {
+    if bvh.root == super::bvh::EMPTY {
+        return false;
+    }
+    #[cfg(target_arch = "x86_64")]
+    if bvh.avx2 {
+        // SAFETY: as in `intersect`.
+        return unsafe { occluded_avx2(bvh, ray) };
+    }
+    occluded_impl(bvh, ray)
+}

@@ -1,0 +1,134 @@
+//! Mesh files: PLY ([`ply`], through the crate `ply-rs-bw`) and Wavefront OBJ ([`obj`],
+//! through `tobj`), read into [`TriangleMesh`]es.
+//!
+//! Polygons are fan-triangulated. Degenerate triangles (zero area) are skipped, since no
+//! ray can hit them, and counted so that the caller can warn. Bad input is an error naming
+//! the file and the element, never a panic.
+
+pub mod obj;
+pub mod ply;
+
+use crate::geometry::{Triangle, TriangleMesh};
+use glam::Vec3;
+use std::path::{Path, PathBuf};
+
+/// What can be wrong with a mesh file.
+#[derive(Debug, thiserror::Error)]
+pub enum MeshError {
+    #[error("{file}: cannot read: {source}")]
+    Io {
+        file: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{file}: truncated: {detail}")]
+    Truncated { file: PathBuf, detail: String },
+    #[error("{file}: not a valid {format} file: {detail}")]
+    Malformed {
+        file: PathBuf,
+        format: &'static str,
+        detail: String,
+    },
+    #[error("{file}: {element} {item}: vertex index {index} out of range (the file has {count} vertices)")]
+    IndexOutOfRange {
+        file: PathBuf,
+        element: String,
+        item: usize,
+        index: i64,
+        count: usize,
+    },
+    #[error("{file}: {element} {item}: coordinate is NaN or infinite")]
+    NanCoordinate {
+        file: PathBuf,
+        element: String,
+        item: usize,
+    },
+    #[error("{file}: {element} {item} has {count} vertices, fewer than 3")]
+    ShortFace {
+        file: PathBuf,
+        element: String,
+        item: usize,
+        count: usize,
+    },
+    #[error("{file}: element '{element}' property '{property}': unsupported type ({ty})")]
+    UnsupportedType {
+        file: PathBuf,
+        element: String,
+        property: String,
+        ty: String,
+    },
+    #[error("{file}: missing {what}")]
+    Missing { file: PathBuf, what: String },
+    #[error("{file}: unknown mesh format (expected .ply or .obj)")]
+    UnknownFormat { file: PathBuf },
+}
+
+/// One mesh read from a file, with its optional per-vertex texture coordinates (empty when
+/// the file has none; `TriangleMesh` has no place for them yet).
+#[derive(Clone, Debug, PartialEq)]
+pub struct LoadedMesh {
+    pub mesh: TriangleMesh,
+    pub uvs: Vec<[f32; 2]>,
+}
+
+/// The meshes of a file and how many degenerate triangles were skipped.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Loaded {
+    pub meshes: Vec<LoadedMesh>,
+    pub degenerate: usize,
+}
+
+impl Loaded {
+    /// Total triangles kept.
+    pub fn triangles(&self) -> usize {
+        self.meshes.iter().map(|m| m.mesh.len()).sum()
+    }
+}
+
+/// Reads a .ply or .obj file (by extension, case-insensitive); every mesh gets `material`.
+pub fn load_mesh(path: &Path, material: u32) -> Result<Loaded, MeshError> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(|e| e.to_ascii_lowercase());
+    match ext.as_deref() {
+        Some("ply") => ply::load_ply(path, material),
+        Some("obj") => obj::load_obj(path, material),
+        _ => Err(MeshError::UnknownFormat {
+            file: path.to_path_buf(),
+        }),
+    }
+}
+
+/// Collects fan-triangulated faces, skipping and counting degenerate triangles.
+pub(crate) struct FaceSink<'a> {
+    pub positions: &'a [Vec3],
+    pub indices: Vec<[u32; 3]>,
+    pub degenerate: usize,
+}
+
+impl<'a> FaceSink<'a> {
+    pub fn new(positions: &'a [Vec3]) -> Self {
+        FaceSink {
+            positions,
+            indices: Vec::new(),
+            degenerate: 0,
+        }
+    }
+
+    /// Adds the fan (p0, p_i, p_{i+1}) of a polygon whose indices are already checked.
+    pub fn polygon(&mut self, poly: &[u32]) {
+        for i in 1..poly.len().saturating_sub(1) {
+            let tri = [poly[0], poly[i], poly[i + 1]];
+            let t = Triangle::new(
+                self.positions[tri[0] as usize],
+                self.positions[tri[1] as usize],
+                self.positions[tri[2] as usize],
+            );
+            if t.is_degenerate() {
+                self.degenerate += 1;
+            } else {
+                self.indices.push(tri);
+            }
+        }
+    }
+}
