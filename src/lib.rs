@@ -24,6 +24,7 @@
 //! The small public API: [`scene::load_scene`], [`render::render`], [`film::write_image`].
 
 pub mod accel;
+pub mod bench;
 pub mod camera;
 pub mod film;
 pub mod geometry;

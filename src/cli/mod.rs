@@ -1,5 +1,6 @@
-//! The command line: `snell render`.
+//! The command line: `snell render`, `snell bench`.
 
+mod bench;
 mod render;
 
 use clap::{Parser, Subcommand};
@@ -17,6 +18,8 @@ struct Cli {
 enum Command {
     /// Render a scene to a PNG (8-bit sRGB) or EXR (linear float) image.
     Render(render::RenderArgs),
+    /// Benchmarks (`snell bench rays`: the acceleration structure on ray files).
+    Bench(bench::BenchArgs),
 }
 
 /// Exit status for bad input: a scene that does not load, an output that cannot be written.
@@ -26,6 +29,7 @@ pub fn run() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Render(args) => render::run(args),
+        Command::Bench(args) => bench::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

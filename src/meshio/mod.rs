@@ -68,6 +68,9 @@ pub enum MeshError {
 pub struct LoadedMesh {
     pub mesh: TriangleMesh,
     pub uvs: Vec<[f32; 2]>,
+    /// For each triangle, the index of the file's face (polygon) it comes from: the
+    /// primitive numbering of the file, which skipped degenerate triangles and fans shift.
+    pub source_face: Vec<u32>,
 }
 
 /// The meshes of a file and how many degenerate triangles were skipped.
@@ -103,7 +106,9 @@ pub fn load_mesh(path: &Path, material: u32) -> Result<Loaded, MeshError> {
 pub(crate) struct FaceSink<'a> {
     pub positions: &'a [Vec3],
     pub indices: Vec<[u32; 3]>,
+    pub source_face: Vec<u32>,
     pub degenerate: usize,
+    faces: u32,
 }
 
 impl<'a> FaceSink<'a> {
@@ -111,7 +116,9 @@ impl<'a> FaceSink<'a> {
         FaceSink {
             positions,
             indices: Vec::new(),
+            source_face: Vec::new(),
             degenerate: 0,
+            faces: 0,
         }
     }
 
@@ -128,7 +135,9 @@ impl<'a> FaceSink<'a> {
                 self.degenerate += 1;
             } else {
                 self.indices.push(tri);
+                self.source_face.push(self.faces);
             }
         }
+        self.faces += 1;
     }
 }

@@ -107,6 +107,7 @@ pub fn load_obj(path: &Path, material: u32) -> Result<Loaded, MeshError> {
         }
         degenerate += sink.degenerate;
         let indices = sink.indices;
+        let source_face = sink.source_face;
         let normals = if m.normals.len() == m.positions.len() {
             m.normals
                 .chunks_exact(3)
@@ -128,6 +129,7 @@ pub fn load_obj(path: &Path, material: u32) -> Result<Loaded, MeshError> {
                 material,
             },
             uvs,
+            source_face,
         });
     }
     Ok(Loaded { meshes, degenerate })

@@ -214,6 +214,7 @@ pub fn load_ply(path: &Path, material: u32) -> Result<Loaded, MeshError> {
     }
     let degenerate = sink.degenerate;
     let indices = sink.indices;
+    let source_face = sink.source_face;
     Ok(Loaded {
         meshes: vec![LoadedMesh {
             mesh: TriangleMesh {
@@ -223,6 +224,7 @@ pub fn load_ply(path: &Path, material: u32) -> Result<Loaded, MeshError> {
                 material,
             },
             uvs,
+            source_face,
         }],
         degenerate,
     })

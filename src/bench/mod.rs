@@ -1,0 +1,250 @@
+//! Benchmarks of the acceleration structure on the shared ray files, measured the way the
+//! Embree runner measures (`shared/bench/embree/bench.cpp`), so both can be compared in one
+//! run on one machine.
+//!
+//! Timing: wall clock (`std::time::Instant`) per pass, median of `passes` passes after one
+//! warm-up pass. CPU time: the process's user + system time from `/proc/self/stat` (fields
+//! 14 and 15, in USER_HZ = 100 ticks a second as Linux always reports there) over the same
+//! passes; where that is not available, wall time x threads. Mrays per CPU-second is robust
+//! to other load on the machine, wall Mrays/s is not.
+
+pub mod rays;
+
+use crate::accel::Accel;
+use crate::geometry::{PrimitiveId, Ray, Shapes};
+use rayon::prelude::*;
+use rays::{closest_mismatch, RefHit};
+use std::time::Instant;
+
+/// Rays a rayon task traces.
+const CHUNK: usize = 4096;
+
+/// The query measured.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Query {
+    Closest,
+    Any,
+}
+
+impl Query {
+    pub fn name(self) -> &'static str {
+        match self {
+            Query::Closest => "closest",
+            Query::Any => "any",
+        }
+    }
+}
+
+/// One measurement.
+#[derive(Clone, Debug)]
+pub struct Report {
+    pub rays_name: String,
+    pub order: &'static str,
+    pub query: Query,
+    pub threads: usize,
+    pub rays: usize,
+    pub mrays_per_s: f64,
+    pub mrays_per_s_min: f64,
+    pub mrays_per_s_max: f64,
+    pub mrays_per_cpu_s: f64,
+    pub hit_fraction: f64,
+    /// Disagreements with the reference hits (`None` without a reference).
+    pub mismatches: Option<usize>,
+    pub build_ms: f64,
+    pub bvh_bytes_per_triangle: f64,
+    pub mesh_bytes_per_triangle: f64,
+}
+
+impl Report {
+    /// One JSON object (no external dependency: the fields are numbers and fixed strings).
+    pub fn to_json(&self) -> String {
+        format!(
+            concat!(
+                "{{\"rays\":\"{}\",\"order\":\"{}\",\"query\":\"{}\",\"threads\":{},\"nrays\":{},",
+                "\"mrays_per_s\":{:.4},\"mrays_per_s_min\":{:.4},\"mrays_per_s_max\":{:.4},",
+                "\"mrays_per_cpu_s\":{:.4},\"hit_fraction\":{:.6},\"mismatches\":{},",
+                "\"build_ms\":{:.3},\"bvh_bytes_per_triangle\":{:.2},\"mesh_bytes_per_triangle\":{:.2}}}"
+            ),
+            self.rays_name.replace(['"', '\\'], "_"),
+            self.order,
+            self.query.name(),
+            self.threads,
+            self.rays,
+            self.mrays_per_s,
+            self.mrays_per_s_min,
+            self.mrays_per_s_max,
+            self.mrays_per_cpu_s,
+            self.hit_fraction,
+            self.mismatches
+                .map_or("null".to_string(), |m| m.to_string()),
+            self.build_ms,
+            self.bvh_bytes_per_triangle,
+            self.mesh_bytes_per_triangle,
+        )
+    }
+
+    /// One human-readable line.
+    pub fn to_text(&self) -> String {
+        format!(
+            "{:<12} {:<6} {:<7} threads {:>2}: {:>8.3} Mrays/s (min {:.3} max {:.3}), {:>7.3} Mrays/CPU-s, hits {:.4}, mismatches {}, build {:.1} ms, BVH {:.1} B/tri ({:.1} with mesh)",
+            self.rays_name,
+            self.order,
+            self.query.name(),
+            self.threads,
+            self.mrays_per_s,
+            self.mrays_per_s_min,
+            self.mrays_per_s_max,
+            self.mrays_per_cpu_s,
+            self.hit_fraction,
+            self.mismatches.map_or("-".to_string(), |m| m.to_string()),
+            self.build_ms,
+            self.bvh_bytes_per_triangle,
+            self.mesh_bytes_per_triangle,
+        )
+    }
+}
+
+/// The process's CPU time in seconds (user + system), if `/proc/self/stat` is readable.
+pub fn process_cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // the command name (field 2) is in parentheses and may contain spaces
+    let rest = &stat[stat.rfind(')')? + 2..];
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    // rest starts at field 3; utime and stime are fields 14 and 15
+    let utime: f64 = f.get(11)?.parse().ok()?;
+    let stime: f64 = f.get(12)?.parse().ok()?;
+    Some((utime + stime) / 100.0)
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(|a, b| a.total_cmp(b));
+    v[v.len() / 2]
+}
+
+/// What the benchmark runs on.
+pub struct Setup<'a> {
+    pub shapes: &'a Shapes,
+    /// For each triangle of mesh 0, the file's primitive index (what the reference hits name).
+    pub source_face: &'a [u32],
+    pub rays: &'a [Ray],
+    pub rays_name: String,
+    pub reference: Option<&'a [RefHit]>,
+    pub builds: usize,
+    pub passes: usize,
+}
+
+/// Build time (median ms) and the structure built on the current rayon pool.
+pub fn time_builds(shapes: &Shapes, builds: usize) -> (f64, Accel) {
+    let mut times = Vec::with_capacity(builds);
+    let mut accel = Accel::build(shapes);
+    for _ in 0..builds {
+        let start = Instant::now();
+        accel = Accel::build(shapes);
+        times.push(start.elapsed().as_secs_f64() * 1e3);
+    }
+    (median(&mut times), accel)
+}
+
+/// Traces the rays in the order `order` (indices into `setup.rays`), both queries, on a pool of
+/// `threads` threads.
+pub fn run(setup: &Setup, threads: usize, order: Option<&[u32]>, order_name: &'static str) -> Result<Vec<Report>, String> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| e.to_string())?;
+    let (build_ms, accel) = pool.install(|| time_builds(setup.shapes, setup.builds));
+    let n_tri: usize = setup.shapes.meshes.iter().map(|m| m.len()).sum();
+    let (bvh_bytes, bvh_triangles) = match &accel {
+        Accel::Bvh(b) => (b.bytes(), b.triangles.max(1)),
+        Accel::Linear => (0, n_tri.max(1)),
+    };
+    let mesh_bytes: usize = setup
+        .shapes
+        .meshes
+        .iter()
+        .map(|m| m.positions.len() * 12 + m.indices.len() * 12 + m.normals.len() * 12)
+        .sum();
+    let ordered: Vec<Ray> = match order {
+        Some(o) => o.iter().map(|&i| setup.rays[i as usize]).collect(),
+        None => setup.rays.to_vec(),
+    };
+    let n = ordered.len();
+    let mut reports = Vec::new();
+    for query in [Query::Closest, Query::Any] {
+        let mut closest: Vec<RefHit> = vec![None; n];
+        let mut any = vec![false; n];
+        let mut walls = Vec::new();
+        let mut cpus = Vec::new();
+        for pass in 0..=setup.passes {
+            let cpu0 = process_cpu_seconds();
+            let start = Instant::now();
+            pool.install(|| match query {
+                Query::Closest => closest
+                    .par_chunks_mut(CHUNK)
+                    .zip(ordered.par_chunks(CHUNK))
+                    .for_each(|(out, rays)| {
+                        for (o, r) in out.iter_mut().zip(rays) {
+                            *o = accel.intersect(setup.shapes, r).map(|h| {
+                                let id = match h.prim {
+                                    PrimitiveId::Triangle { index, .. } => setup
+                                        .source_face
+                                        .get(index as usize)
+                                        .copied()
+                                        .unwrap_or(index),
+                                    PrimitiveId::Sphere(i) | PrimitiveId::Plane(i) => i,
+                                };
+                                (id, h.t)
+                            });
+                        }
+                    }),
+                Query::Any => any
+                    .par_chunks_mut(CHUNK)
+                    .zip(ordered.par_chunks(CHUNK))
+                    .for_each(|(out, rays)| {
+                        for (o, r) in out.iter_mut().zip(rays) {
+                            *o = accel.occluded(setup.shapes, r);
+                        }
+                    }),
+            });
+            let wall = start.elapsed().as_secs_f64();
+            let cpu = match (cpu0, process_cpu_seconds()) {
+                (Some(a), Some(b)) if b > a => b - a,
+                _ => wall * threads as f64,
+            };
+            if pass > 0 {
+                walls.push(n as f64 / wall / 1e6);
+                cpus.push(n as f64 / cpu / 1e6);
+            }
+        }
+        let hits = match query {
+            Query::Closest => closest.iter().filter(|h| h.is_some()).count(),
+            Query::Any => any.iter().filter(|&&h| h).count(),
+        };
+        let mismatches = setup.reference.map(|reference| {
+            let refs = |i: usize| reference[order.map_or(i, |o| o[i] as usize)];
+            match query {
+                Query::Closest => (0..n).filter(|&i| closest_mismatch(closest[i], refs(i))).count(),
+                Query::Any => (0..n).filter(|&i| any[i] != refs(i).is_some()).count(),
+            }
+        });
+        let min = walls.iter().cloned().fold(f64::INFINITY, f64::min);
+        let max = walls.iter().cloned().fold(0.0, f64::max);
+        reports.push(Report {
+            rays_name: setup.rays_name.clone(),
+            order: order_name,
+            query,
+            threads,
+            rays: n,
+            mrays_per_s: median(&mut walls),
+            mrays_per_s_min: min,
+            mrays_per_s_max: max,
+            mrays_per_cpu_s: median(&mut cpus),
+            hit_fraction: hits as f64 / n.max(1) as f64,
+            mismatches,
+            build_ms,
+            bvh_bytes_per_triangle: bvh_bytes as f64 / bvh_triangles as f64,
+            mesh_bytes_per_triangle: (bvh_bytes + mesh_bytes) as f64 / bvh_triangles as f64,
+        });
+    }
+    Ok(reports)
+}

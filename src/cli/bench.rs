@@ -1,0 +1,122 @@
+//! `snell bench rays --mesh M.ply --rays R.rays [--hits H.hits] [--threads 1,2] [--json]`:
+//! the ray-casting benchmark of `snell::bench` on the shared benchmark files.
+
+use clap::{Args, Subcommand, ValueEnum};
+use snell::bench::{self, rays, Setup};
+use snell::geometry::Shapes;
+use snell::meshio::load_mesh;
+use std::path::PathBuf;
+
+#[derive(Args)]
+pub struct BenchArgs {
+    #[command(subcommand)]
+    command: BenchCommand,
+}
+
+#[derive(Subcommand)]
+enum BenchCommand {
+    /// Trace a ray file against a mesh: build time, memory, Mrays/s (closest and any hit).
+    Rays(RaysArgs),
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Order {
+    /// The order of the file.
+    File,
+    /// Sorted by the Morton code of the origins (reported beside the file order).
+    Morton,
+}
+
+#[derive(Args)]
+struct RaysArgs {
+    /// The mesh (.ply or .obj).
+    #[arg(long)]
+    mesh: PathBuf,
+    /// The rays: raw f32 [ox, oy, oz, dx, dy, dz] records.
+    #[arg(long)]
+    rays: PathBuf,
+    /// Reference closest hits (u32 primitive, f32 t) to count mismatches against.
+    #[arg(long)]
+    hits: Option<PathBuf>,
+    /// Thread counts to measure, comma separated.
+    #[arg(long, value_delimiter = ',', default_value = "1")]
+    threads: Vec<usize>,
+    /// Timed passes (median reported) after one warm-up pass.
+    #[arg(long, default_value_t = 5)]
+    passes: usize,
+    /// Builds timed (median reported).
+    #[arg(long, default_value_t = 5)]
+    builds: usize,
+    /// Also trace the rays in this order.
+    #[arg(long)]
+    order: Option<Order>,
+    /// One JSON object per line instead of text.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn run(args: BenchArgs) -> Result<(), String> {
+    match args.command {
+        BenchCommand::Rays(a) => run_rays(a),
+    }
+}
+
+fn run_rays(a: RaysArgs) -> Result<(), String> {
+    let loaded = load_mesh(&a.mesh, 0).map_err(|e| e.to_string())?;
+    if loaded.degenerate > 0 {
+        eprintln!(
+            "warning: {}: {} degenerate triangles skipped",
+            a.mesh.display(),
+            loaded.degenerate
+        );
+    }
+    let mut meshes = loaded.meshes;
+    if meshes.len() != 1 {
+        return Err(format!(
+            "{}: {} meshes; the benchmark needs exactly one",
+            a.mesh.display(),
+            meshes.len()
+        ));
+    }
+    let m = meshes.remove(0);
+    let source_face = m.source_face;
+    let shapes = Shapes {
+        meshes: vec![m.mesh],
+        ..Shapes::default()
+    };
+    let ray_list = rays::read_rays(&a.rays)?;
+    let reference = a.hits.as_deref().map(rays::read_hits).transpose()?;
+    if let Some(r) = &reference {
+        if r.len() != ray_list.len() {
+            return Err(format!(
+                "{} rays but {} reference hits",
+                ray_list.len(),
+                r.len()
+            ));
+        }
+    }
+    let setup = Setup {
+        shapes: &shapes,
+        source_face: &source_face,
+        rays: &ray_list,
+        rays_name: a
+            .rays
+            .file_name()
+            .map(|f| f.to_string_lossy().into_owned())
+            .unwrap_or_default(),
+        reference: reference.as_deref(),
+        builds: a.builds.max(1),
+        passes: a.passes.max(1),
+    };
+    let morton = (a.order == Some(Order::Morton)).then(|| rays::morton_order(&ray_list));
+    for &threads in &a.threads {
+        let mut reports = bench::run(&setup, threads.max(1), None, "file")?;
+        if let Some(o) = &morton {
+            reports.extend(bench::run(&setup, threads.max(1), Some(o), "morton")?);
+        }
+        for r in reports {
+            println!("{}", if a.json { r.to_json() } else { r.to_text() });
+        }
+    }
+    Ok(())
+}
