@@ -25,6 +25,35 @@ const STACK: usize = MAX_DEPTH * (WIDTH - 1) + 1;
 /// 1 + 2 gamma(3), gamma(n) = n u / (1 - n u), u = 2^-24 (Ize 2013; pbrt-v4 `Bounds3::IntersectP`).
 const ROBUST: f32 = 1.0 + 2.0 * (3.0 * f32::EPSILON * 0.5) / (1.0 - 3.0 * f32::EPSILON * 0.5);
 
+/// The traversal stack: a fixed array on the call stack, not initialised (zeroing 4 KiB a
+/// ray costs more than a shallow traversal). Only slots below the stack pointer are read,
+/// and each was written before; the bound `STACK` holds by `MAX_DEPTH` (checked anyway).
+struct Stack<T: Copy> {
+    slots: [std::mem::MaybeUninit<T>; STACK],
+}
+
+impl<T: Copy> Stack<T> {
+    #[inline(always)]
+    fn new() -> Self {
+        Stack {
+            slots: [const { std::mem::MaybeUninit::uninit() }; STACK],
+        }
+    }
+
+    #[inline(always)]
+    fn set(&mut self, i: usize, v: T) {
+        self.slots[i] = std::mem::MaybeUninit::new(v);
+    }
+
+    /// # Panics
+    /// Out of bounds. Reading a slot never written would be undefined: callers never do.
+    #[inline(always)]
+    fn get(&self, i: usize) -> T {
+        // SAFETY: the traversal reads only slots below its stack pointer, all written.
+        unsafe { self.slots[i].assume_init() }
+    }
+}
+
 #[inline(always)]
 fn fmin(a: f32, b: f32) -> f32 {
     if a < b {
@@ -77,6 +106,72 @@ impl BoxRay {
             far: [(near[0] + 3) % 6, (near[1] + 3) % 6, (near[2] + 3) % 6],
             t_min: ray.t_min,
         }
+    }
+
+    /// [`BoxRay::hit`] with AVX intrinsics: the same arithmetic, and the mask straight from
+    /// `vmovmskps` (LLVM builds it from the bools with a chain of packs).
+    ///
+    /// # Safety
+    /// The CPU must have AVX.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    #[inline]
+    unsafe fn hit_avx(&self, node: &WideNode, t_max: f32) -> (u32, [f32; WIDTH]) {
+        use std::arch::x86_64::*;
+        const _: () = assert!(WIDTH == 8, "the AVX slab test is for 8-wide nodes");
+        let b = &node.bounds;
+        // SAFETY: each bounds row is 8 f32 at a 32-byte aligned address (WideNode is
+        // align(32) and a row is 32 bytes).
+        let nx = _mm256_load_ps(b[self.near[0]].as_ptr());
+        let ny = _mm256_load_ps(b[self.near[1]].as_ptr());
+        let nz = _mm256_load_ps(b[self.near[2]].as_ptr());
+        let fx = _mm256_load_ps(b[self.far[0]].as_ptr());
+        let fy = _mm256_load_ps(b[self.far[1]].as_ptr());
+        let fz = _mm256_load_ps(b[self.far[2]].as_ptr());
+        let (ox, oy, oz) = (
+            _mm256_set1_ps(self.origin.x),
+            _mm256_set1_ps(self.origin.y),
+            _mm256_set1_ps(self.origin.z),
+        );
+        let (ix, iy, iz) = (
+            _mm256_set1_ps(self.inv.x),
+            _mm256_set1_ps(self.inv.y),
+            _mm256_set1_ps(self.inv.z),
+        );
+        let x0 = _mm256_mul_ps(_mm256_sub_ps(nx, ox), ix);
+        let y0 = _mm256_mul_ps(_mm256_sub_ps(ny, oy), iy);
+        let z0 = _mm256_mul_ps(_mm256_sub_ps(nz, oz), iz);
+        let x1 = _mm256_mul_ps(_mm256_sub_ps(fx, ox), ix);
+        let y1 = _mm256_mul_ps(_mm256_sub_ps(fy, oy), iy);
+        let z1 = _mm256_mul_ps(_mm256_sub_ps(fz, oz), iz);
+        let t0 = _mm256_max_ps(
+            _mm256_max_ps(x0, y0),
+            _mm256_max_ps(z0, _mm256_set1_ps(self.t_min)),
+        );
+        let t1 = _mm256_min_ps(
+            _mm256_mul_ps(
+                _mm256_min_ps(_mm256_min_ps(x1, y1), z1),
+                _mm256_set1_ps(ROBUST),
+            ),
+            _mm256_set1_ps(t_max),
+        );
+        let mask = _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(t0, t1)) as u32;
+        let mut t_near = [0.0f32; WIDTH];
+        _mm256_storeu_ps(t_near.as_mut_ptr(), t0);
+        (mask, t_near)
+    }
+
+    /// The slab test with the AVX version where `AVX` (checked by the caller), else the
+    /// portable one.
+    #[inline(always)]
+    fn hit_with<const AVX: bool>(&self, node: &WideNode, t_max: f32) -> (u32, [f32; WIDTH]) {
+        #[cfg(target_arch = "x86_64")]
+        if AVX {
+            // SAFETY: AVX is true only in the copies of the traversal compiled for, and
+            // selected on, CPUs with AVX2 (see `intersect`).
+            return unsafe { self.hit_avx(node, t_max) };
+        }
+        self.hit(node, t_max)
     }
 
     /// Entry distances of the children and the mask of those entered before `t_max`.
@@ -233,17 +328,17 @@ fn leaf_any(bvh: &Bvh, r: NodeRef, ray: &Ray, wr: &WatertightRay) -> bool {
 
 /// The closest hit in the tree.
 #[inline(always)]
-fn intersect_impl(bvh: &Bvh, ray: &Ray) -> Option<BvhHit> {
+fn intersect_impl<const AVX: bool>(bvh: &Bvh, ray: &Ray) -> Option<BvhHit> {
     let br = BoxRay::new(ray);
     let mut wr = WatertightRay::new(ray);
     let mut best = None;
-    let mut stack = [(0 as NodeRef, 0.0f32); STACK];
+    let mut stack = Stack::<(NodeRef, f32)>::new();
     let mut sp = 0usize;
     let mut cur = bvh.root;
     loop {
         if cur & LEAF_BIT == 0 {
             let node = &bvh.nodes[cur as usize];
-            let (mask, t_near) = br.hit(node, wr.t_max);
+            let (mask, t_near) = br.hit_with::<AVX>(node, wr.t_max);
             if mask != 0 {
                 if mask & (mask - 1) == 0 {
                     cur = node.child[mask.trailing_zeros() as usize];
@@ -257,15 +352,15 @@ fn intersect_impl(bvh: &Bvh, ray: &Ray) -> Option<BvhHit> {
                     m &= m - 1;
                     let e = (node.child[i], t_near[i]);
                     let mut j = sp;
-                    while j > base && stack[j - 1].1 < e.1 {
-                        stack[j] = stack[j - 1];
+                    while j > base && stack.get(j - 1).1 < e.1 {
+                        stack.set(j, stack.get(j - 1));
                         j -= 1;
                     }
-                    stack[j] = e;
+                    stack.set(j, e);
                     sp += 1;
                 }
                 sp -= 1;
-                cur = stack[sp].0;
+                cur = stack.get(sp).0;
                 continue;
             }
         } else {
@@ -276,7 +371,7 @@ fn intersect_impl(bvh: &Bvh, ray: &Ray) -> Option<BvhHit> {
                 return best;
             }
             sp -= 1;
-            let (r, d) = stack[sp];
+            let (r, d) = stack.get(sp);
             if d <= wr.t_max {
                 cur = r;
                 break;
@@ -287,16 +382,16 @@ fn intersect_impl(bvh: &Bvh, ray: &Ray) -> Option<BvhHit> {
 
 /// Whether anything in the tree lies in the ray's interval: any order, stop at the first.
 #[inline(always)]
-fn occluded_impl(bvh: &Bvh, ray: &Ray) -> bool {
+fn occluded_impl<const AVX: bool>(bvh: &Bvh, ray: &Ray) -> bool {
     let br = BoxRay::new(ray);
     let wr = WatertightRay::new(ray);
-    let mut stack = [0 as NodeRef; STACK];
+    let mut stack = Stack::<NodeRef>::new();
     let mut sp = 0usize;
     let mut cur = bvh.root;
     loop {
         if cur & LEAF_BIT == 0 {
             let node = &bvh.nodes[cur as usize];
-            let (mask, t_near) = br.hit(node, wr.t_max);
+            let (mask, t_near) = br.hit_with::<AVX>(node, wr.t_max);
             if mask != 0 {
                 // still nearest first: a hit near the origin ends the search soonest
                 let mut m = mask;
@@ -306,10 +401,10 @@ fn occluded_impl(bvh: &Bvh, ray: &Ray) -> bool {
                     let i = m.trailing_zeros() as usize;
                     m &= m - 1;
                     if t_near[i] < t_near[best_i] {
-                        stack[sp] = node.child[best_i];
+                        stack.set(sp, node.child[best_i]);
                         best_i = i;
                     } else {
-                        stack[sp] = node.child[i];
+                        stack.set(sp, node.child[i]);
                     }
                     sp += 1;
                 }
@@ -323,20 +418,20 @@ fn occluded_impl(bvh: &Bvh, ray: &Ray) -> bool {
             return false;
         }
         sp -= 1;
-        cur = stack[sp];
+        cur = stack.get(sp);
     }
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 unsafe fn intersect_avx2(bvh: &Bvh, ray: &Ray) -> Option<BvhHit> {
-    intersect_impl(bvh, ray)
+    intersect_impl::<true>(bvh, ray)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 unsafe fn occluded_avx2(bvh: &Bvh, ray: &Ray) -> bool {
-    occluded_impl(bvh, ray)
+    occluded_impl::<true>(bvh, ray)
 }
 
 /// The closest hit of `ray` among the tree's primitives.
@@ -350,7 +445,7 @@ pub fn intersect(bvh: &Bvh, _shapes: &Shapes, ray: &Ray) -> Option<BvhHit> {
         // SAFETY: `avx2` is set only where the CPU has AVX2 and FMA (bvh_build::detect_avx2).
         return unsafe { intersect_avx2(bvh, ray) };
     }
-    intersect_impl(bvh, ray)
+    intersect_impl::<false>(bvh, ray)
 }
 
 /// Whether any of the tree's primitives lies in the ray's interval.
@@ -364,5 +459,5 @@ pub fn occluded(bvh: &Bvh, _shapes: &Shapes, ray: &Ray) -> bool {
         // SAFETY: as in `intersect`.
         return unsafe { occluded_avx2(bvh, ray) };
     }
-    occluded_impl(bvh, ray)
+    occluded_impl::<false>(bvh, ray)
 }
