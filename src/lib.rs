@@ -24,12 +24,14 @@
 //! The small public API: [`scene::load_scene`], [`render::render`], [`film::write_image`].
 
 pub mod accel;
+pub mod bench;
 pub mod camera;
 pub mod film;
 pub mod geometry;
 pub mod integrators;
 pub mod lights;
 pub mod materials;
+pub mod meshio;
 pub mod optics;
 pub mod render;
 pub mod sampling;
