@@ -4,9 +4,10 @@
 //! through [`SampleRng`]; its samples are summed in index order by one thread. So the image is
 //! bit-identical whatever the number of threads or the order in which tiles finish.
 
+use crate::camera::PinholeCamera;
 use crate::film::Image;
 use crate::integrators::{Integrator, RayCounts};
-use crate::sampling::{pixel_sample_offset, SampleRng};
+use crate::sampling::{pixel_sample, SampleRng, SamplerKind};
 use crate::scene::Scene;
 use glam::Vec3;
 use rayon::prelude::*;
@@ -21,32 +22,53 @@ pub struct RenderOutput {
     pub rays: RayCounts,
 }
 
+/// Why a scene cannot be rendered.
+#[derive(Debug, thiserror::Error)]
+pub enum RenderError {
+    #[error("the {0} integrator is not available yet: use --integrator whitted")]
+    UnsupportedIntegrator(&'static str),
+}
+
 /// The number of tiles of a render, for progress bars.
 pub fn tile_count(scene: &Scene) -> u64 {
-    let w = scene.image.width.div_ceil(TILE_SIZE) as u64;
-    let h = scene.image.height.div_ceil(TILE_SIZE) as u64;
-    w * h
+    let [_, _, w, h] = scene.image.window();
+    (w.div_ceil(TILE_SIZE) * h.div_ceil(TILE_SIZE)) as u64
 }
 
 /// Renders `scene` on the current rayon thread pool, calling `on_tile` after each finished
 /// tile (from any thread).
-pub fn render(scene: &Scene, on_tile: &(dyn Fn() + Sync)) -> RenderOutput {
-    let (w, h) = (scene.image.width, scene.image.height);
+pub fn render(scene: &Scene, on_tile: &(dyn Fn() + Sync)) -> Result<RenderOutput, RenderError> {
+    let camera = scene.pinhole_camera();
+    let (image, rays) = match &scene.integrator {
+        Integrator::Whitted(w) => render_tiles(scene, on_tile, |x, y, counts| {
+            pixel_mean(scene, &camera, x, y, counts, |ray, counts| {
+                w.compute_color(scene, ray, counts)
+            })
+        }),
+        other => return Err(RenderError::UnsupportedIntegrator(other.name())),
+    };
+    Ok(RenderOutput { image, rays })
+}
+
+/// Runs `pixel` for every pixel of the scene's window, tile by tile in parallel, and
+/// assembles the image in a fixed order.
+fn render_tiles<F>(scene: &Scene, on_tile: &(dyn Fn() + Sync), pixel: F) -> (Image, RayCounts)
+where
+    F: Fn(u32, u32, &mut RayCounts) -> Vec3 + Sync,
+{
+    let [wx, wy, w, h] = scene.image.window();
     let tiles_x = w.div_ceil(TILE_SIZE);
     let tiles: Vec<(u32, u32)> = (0..h.div_ceil(TILE_SIZE))
-        .flat_map(|ty| (0..tiles_x).map(move |tx| (tx, ty)))
+        .flat_map(|ty| (0..tiles_x).map(move |tx| (tx * TILE_SIZE, ty * TILE_SIZE)))
         .collect();
-    let camera = scene.pinhole_camera();
     let rendered: Vec<(Vec<Vec3>, RayCounts)> = tiles
         .par_iter()
-        .map(|&(tx, ty)| {
+        .map(|&(x0, y0)| {
             let mut counts = RayCounts::default();
-            let x0 = tx * TILE_SIZE;
-            let y0 = ty * TILE_SIZE;
             let mut pixels = Vec::with_capacity((TILE_SIZE * TILE_SIZE) as usize);
             for y in y0..(y0 + TILE_SIZE).min(h) {
                 for x in x0..(x0 + TILE_SIZE).min(w) {
-                    pixels.push(render_pixel(scene, &camera, x, y, &mut counts));
+                    pixels.push(pixel(wx + x, wy + y, &mut counts));
                 }
             }
             on_tile();
@@ -55,26 +77,25 @@ pub fn render(scene: &Scene, on_tile: &(dyn Fn() + Sync)) -> RenderOutput {
         .collect();
     let mut image = Image::new(w, h);
     let mut rays = RayCounts::default();
-    for (&(tx, ty), (pixels, counts)) in tiles.iter().zip(&rendered) {
+    for (&(x0, y0), (pixels, counts)) in tiles.iter().zip(&rendered) {
         rays.add(counts);
-        let x0 = tx * TILE_SIZE;
-        let y0 = ty * TILE_SIZE;
         let tw = (x0 + TILE_SIZE).min(w) - x0;
         for (i, p) in pixels.iter().enumerate() {
-            let (x, y) = (x0 + i as u32 % tw, y0 + i as u32 / tw);
-            image.set(x, y, *p);
+            image.set(x0 + i as u32 % tw, y0 + i as u32 / tw, *p);
         }
     }
-    RenderOutput { image, rays }
+    (image, rays)
 }
 
-/// The box-filtered mean of the pixel's samples.
-fn render_pixel(
+/// The filtered mean of the pixel's samples: each sample's position comes from the sampler
+/// and the pixel filter, its radiance from `radiance`.
+fn pixel_mean(
     scene: &Scene,
-    camera: &crate::camera::PinholeCamera,
+    camera: &PinholeCamera,
     x: u32,
     y: u32,
     counts: &mut RayCounts,
+    radiance: impl Fn(&crate::geometry::Ray, &mut RayCounts) -> Vec3,
 ) -> Vec3 {
     let spp = scene.image.spp;
     let seed = scene.image.seed;
@@ -82,15 +103,73 @@ fn render_pixel(
         let mut r = SampleRng::new(seed, x, y, u32::MAX);
         ((r.next_u32() as u64) << 32) | r.next_u32() as u64
     };
+    let centre_only = spp == 1 && scene.image.sampler == SamplerKind::Stratified;
     let mut sum = Vec3::ZERO;
     for s in 0..spp {
         let mut rng = SampleRng::new(seed, x, y, s);
-        let (dx, dy) = pixel_sample_offset(s, spp, pixel_key, &mut rng);
+        let u = pixel_sample(scene.image.sampler, s, spp, pixel_key, &mut rng);
+        // one stratified sample goes through the pixel centre, whatever the filter
+        let (dx, dy) = if centre_only {
+            u
+        } else {
+            scene.image.filter.place(u)
+        };
         let ray = camera.ray(x as f32 + dx, y as f32 + dy);
         counts.camera += 1;
-        sum += match &scene.integrator {
-            Integrator::Whitted(w) => w.compute_color(scene, &ray, counts),
-        };
+        sum += radiance(&ray, counts);
     }
     sum / spp as f32
+}
+
+/// The first-hit quantities `snell render --aov` writes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Aov {
+    /// World position xyz of the first hit.
+    Position,
+    /// Geometric normal xyz (on the shape's front side, not turned towards the camera).
+    Normal,
+    /// Distance from the camera origin, in all three channels.
+    Distance,
+    /// Distance along the viewing direction, in all three channels.
+    Depth,
+    /// The diffuse reflectance of the surface.
+    Albedo,
+}
+
+impl Aov {
+    pub fn by_name(name: &str) -> Option<Self> {
+        Some(match name {
+            "position" => Aov::Position,
+            "normal" => Aov::Normal,
+            "distance" => Aov::Distance,
+            "depth" => Aov::Depth,
+            "albedo" => Aov::Albedo,
+            _ => return None,
+        })
+    }
+
+    pub const NAMES: &'static str = "position, normal, distance, depth, albedo";
+}
+
+/// One ray through each pixel centre, writing `aov` of its first hit (0 for a miss).
+pub fn render_aov(scene: &Scene, aov: Aov) -> Image {
+    let camera = scene.pinhole_camera();
+    let forward = scene.camera.forward;
+    render_tiles(scene, &|| {}, |x, y, counts| {
+        let ray = camera.ray(x as f32 + 0.5, y as f32 + 0.5);
+        counts.camera += 1;
+        let Some(hit) = scene.intersect(&ray) else {
+            return Vec3::ZERO;
+        };
+        match aov {
+            Aov::Position => hit.point,
+            Aov::Normal => hit.geo_normal,
+            Aov::Distance => Vec3::splat((hit.point - ray.origin).length()),
+            Aov::Depth => Vec3::splat((hit.point - ray.origin).dot(forward)),
+            Aov::Albedo => scene.materials[hit.material as usize]
+                .bsdf
+                .diffuse_reflectance(),
+        }
+    })
+    .0
 }

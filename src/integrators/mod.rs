@@ -25,10 +25,87 @@ impl RayCounts {
     }
 }
 
+/// Settings of the path tracer (Mitsuba's `path` plugin).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PathSettings {
+    /// Maximum number of path segments, the camera ray included; -1 = unlimited (Mitsuba's
+    /// `max_depth`: 1 = directly visible emitters only, 2 = direct lighting).
+    pub max_depth: i32,
+    /// Russian roulette starts at this depth.
+    pub rr_depth: u32,
+    /// Directly visible emitters (and the environment) are black.
+    pub hide_emitters: bool,
+}
+
+impl Default for PathSettings {
+    fn default() -> Self {
+        PathSettings {
+            max_depth: -1,
+            rr_depth: 5,
+            hide_emitters: false,
+        }
+    }
+}
+
 /// The integrator a scene asks for.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Integrator {
+    /// Recursive ray tracing of the lecture.
     Whitted(WhittedIntegrator),
+    /// Unidirectional path tracing with next event estimation and MIS.
+    Path(PathSettings),
+    /// Direct lighting only: the path tracer with two segments.
+    Direct { hide_emitters: bool },
+}
+
+impl Integrator {
+    /// The integrator called `name` with its default settings (`--integrator`), and
+    /// `max_depth` if given (`--max-depth`).
+    pub fn by_name(name: &str, max_depth: Option<i32>) -> Option<Self> {
+        match name {
+            "whitted" => {
+                let mut w = WhittedIntegrator::default();
+                if let Some(d) = max_depth {
+                    w.max_depth = d.max(0) as u32;
+                }
+                Some(Integrator::Whitted(w))
+            }
+            "path" => Some(Integrator::Path(PathSettings {
+                max_depth: max_depth.unwrap_or(-1),
+                ..PathSettings::default()
+            })),
+            "direct" => Some(Integrator::Direct {
+                hide_emitters: false,
+            }),
+            _ => None,
+        }
+    }
+
+    /// The names `by_name` knows.
+    pub const NAMES: &'static str = "whitted, path, direct";
+
+    /// Replaces the maximum depth (`--max-depth`), keeping the other settings.
+    pub fn with_max_depth(self, depth: i32) -> Self {
+        match self {
+            Integrator::Whitted(mut w) => {
+                w.max_depth = depth.max(0) as u32;
+                Integrator::Whitted(w)
+            }
+            Integrator::Path(mut p) => {
+                p.max_depth = depth;
+                Integrator::Path(p)
+            }
+            direct => direct,
+        }
+    }
+
+    pub fn name(&self) -> &'static str {
+        match self {
+            Integrator::Whitted(_) => "whitted",
+            Integrator::Path(_) => "path",
+            Integrator::Direct { .. } => "direct",
+        }
+    }
 }
 
 impl Default for Integrator {

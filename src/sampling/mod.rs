@@ -7,5 +7,5 @@
 pub mod pixel;
 pub mod rng;
 
-pub use pixel::pixel_sample_offset;
+pub use pixel::{pixel_sample, pixel_sample_offset, PixelFilter, SamplerKind};
 pub use rng::SampleRng;

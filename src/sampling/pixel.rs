@@ -2,6 +2,60 @@
 
 use super::SampleRng;
 
+/// How the samples of one pixel are placed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SamplerKind {
+    /// Jittered grid or Latin hypercube (see [`pixel_sample_offset`]); 1 sample = the centre.
+    Stratified,
+    /// Every sample uniform over the pixel, independently (Mitsuba's `independent`).
+    Independent,
+}
+
+/// The pixel reconstruction filter, applied by filter importance sampling: each sample is
+/// placed around the pixel centre with the filter's distribution and counts with weight 1
+/// (pbrt-v4, section 8.8.1: the estimate of the filtered image is unbiased and each sample
+/// lands in exactly one pixel, which keeps rendering deterministic per pixel).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum PixelFilter {
+    /// Uniform over the pixel (Mitsuba's `box`): the plain mean of its samples.
+    Box,
+    /// The tent 1 - |x| / r on [-r, r] per axis (Mitsuba's `tent`, r = 1 pixel).
+    Tent { radius: f32 },
+    /// A Gaussian of standard deviation `stddev` pixels, truncated at 4 stddev (Mitsuba's
+    /// `gaussian`, stddev 0.5).
+    Gaussian { stddev: f32 },
+}
+
+impl PixelFilter {
+    /// Where a sample with uniform numbers `u` in [0, 1)^2 falls, from the pixel's top-left
+    /// corner in pixels.
+    pub fn place(&self, u: (f32, f32)) -> (f32, f32) {
+        match *self {
+            PixelFilter::Box => u,
+            PixelFilter::Tent { radius } => {
+                // inverse of the tent's cumulative distribution on [-1, 1]
+                let inv = |u: f32| {
+                    if u < 0.5 {
+                        -1.0 + (2.0 * u).sqrt()
+                    } else {
+                        1.0 - (2.0 - 2.0 * u).sqrt()
+                    }
+                };
+                (0.5 + radius * inv(u.0), 0.5 + radius * inv(u.1))
+            }
+            PixelFilter::Gaussian { stddev } => {
+                // the 2D Gaussian in polar form: the radius has the cumulative distribution
+                // 1 - exp(-r^2 / 2σ^2), truncated at R = 4σ and inverted exactly
+                let r_max = 4.0 * stddev;
+                let mass = 1.0 - (-r_max * r_max / (2.0 * stddev * stddev)).exp();
+                let r = stddev * (-2.0 * (1.0 - u.0 * mass).ln()).sqrt();
+                let phi = std::f32::consts::TAU * u.1;
+                (0.5 + r * phi.cos(), 0.5 + r * phi.sin())
+            }
+        }
+    }
+}
+
 /// The offset in [0, 1)^2 inside the pixel of sample `index` out of `spp`.
 ///
 /// * 1 sample goes through the pixel centre (0.5, 0.5).
@@ -24,6 +78,26 @@ pub fn pixel_sample_offset(
     }
     let jx = rng.next_f32();
     let jy = rng.next_f32();
+    stratify(index, spp, pixel_key, jx, jy)
+}
+
+/// The uniform numbers of sample `index` in [0, 1)^2 for `sampler` (then placed by the
+/// filter).
+pub fn pixel_sample(
+    sampler: SamplerKind,
+    index: u32,
+    spp: u32,
+    pixel_key: u64,
+    rng: &mut SampleRng,
+) -> (f32, f32) {
+    match sampler {
+        SamplerKind::Stratified => pixel_sample_offset(index, spp, pixel_key, rng),
+        SamplerKind::Independent => (rng.next_f32(), rng.next_f32()),
+    }
+}
+
+/// Jittered grid for square counts, Latin hypercube otherwise, with jitter (jx, jy).
+fn stratify(index: u32, spp: u32, pixel_key: u64, jx: f32, jy: f32) -> (f32, f32) {
     let n = (spp as f64).sqrt() as u32;
     if n * n == spp {
         let (cx, cy) = (index % n, index / n);
@@ -61,6 +135,34 @@ fn permute(i: u32, n: u32, key: u64) -> u32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The filters place samples with their own distribution: mean at the centre, and the
+    /// variance per axis r^2 / 6 for the tent, σ^2 for the Gaussian (truncation at 4σ aside).
+    #[test]
+    fn filter_sample_moments() {
+        for (filter, var) in [
+            (PixelFilter::Box, 1.0 / 12.0),
+            (PixelFilter::Tent { radius: 1.0 }, 1.0 / 6.0),
+            (PixelFilter::Gaussian { stddev: 0.5 }, 0.25),
+        ] {
+            let n = 200_000;
+            let (mut sx, mut sxx) = (0.0f64, 0.0f64);
+            let mut rng = SampleRng::new(5, 0, 0, 0);
+            for _ in 0..n {
+                let (x, _) = filter.place((rng.next_f32(), rng.next_f32()));
+                let x = x as f64 - 0.5;
+                sx += x;
+                sxx += x * x;
+            }
+            let mean = sx / n as f64;
+            let v = sxx / n as f64 - mean * mean;
+            assert!(mean.abs() < 0.005, "{filter:?}: mean {mean}");
+            assert!(
+                (v - var).abs() < 0.01 * var + 0.001,
+                "{filter:?}: variance {v} vs {var}"
+            );
+        }
+    }
 
     #[test]
     fn one_sample_is_the_centre() {

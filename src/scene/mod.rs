@@ -16,13 +16,19 @@ use crate::materials::Material;
 use glam::Vec3;
 
 /// The image to render.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ImageSettings {
     pub width: u32,
     pub height: u32,
     /// Samples per pixel.
     pub spp: u32,
     pub seed: u64,
+    /// The pixel reconstruction filter.
+    pub filter: PixelFilter,
+    /// How the samples of a pixel are placed.
+    pub sampler: SamplerKind,
+    /// Render only this window of the image: x, y of its top-left pixel, width, height.
+    pub crop: Option<[u32; 4]>,
 }
 
 impl Default for ImageSettings {
@@ -32,9 +38,21 @@ impl Default for ImageSettings {
             height: 480,
             spp: 1,
             seed: 0,
+            filter: PixelFilter::Box,
+            sampler: SamplerKind::Stratified,
+            crop: None,
         }
     }
 }
+
+impl ImageSettings {
+    /// The window that is rendered: the crop window, or the whole image.
+    pub fn window(&self) -> [u32; 4] {
+        self.crop.unwrap_or([0, 0, self.width, self.height])
+    }
+}
+
+pub use crate::sampling::{PixelFilter, SamplerKind};
 
 /// A complete scene, ready to render.
 #[derive(Clone, Debug)]
