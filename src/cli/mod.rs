@@ -1,6 +1,7 @@
-//! The command line: `snell render`, `snell bench`.
+//! The command line: `snell render`, `snell compare`, `snell bench`.
 
 mod bench;
+mod compare;
 mod render;
 
 use clap::{Parser, Subcommand};
@@ -18,6 +19,8 @@ struct Cli {
 enum Command {
     /// Render a scene to a PNG (8-bit sRGB) or EXR (linear float) image.
     Render(render::RenderArgs),
+    /// Compare an EXR image with a reference EXR: relative MSE, channel means, worst tile.
+    Compare(compare::CompareArgs),
     /// Benchmarks (`snell bench rays`: the acceleration structure on ray files).
     Bench(bench::BenchArgs),
 }
@@ -30,6 +33,12 @@ pub fn run() -> ExitCode {
     let result = match cli.command {
         Command::Render(args) => render::run(args),
         Command::Bench(args) => bench::run(args),
+        Command::Compare(args) => match compare::run(args) {
+            // the images differ by more than the thresholds given
+            Ok(false) => return ExitCode::from(1),
+            Ok(true) => Ok(()),
+            Err(e) => Err(e),
+        },
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

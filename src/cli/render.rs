@@ -3,14 +3,15 @@
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use snell::film::OutputFile;
-use snell::render::{render, tile_count};
-use snell::scene::load_scene;
+use snell::integrators::Integrator;
+use snell::render::{render, render_aov, tile_count, Aov};
+use snell::scene::{load_scene_with, MitsubaOptions};
 use std::path::PathBuf;
 use std::time::Instant;
 
 #[derive(Args)]
 pub struct RenderArgs {
-    /// The scene file (.toml, see docs/scene-format.md).
+    /// The scene file: Snell's TOML (see docs/scene-format.md) or a Mitsuba 3 XML scene.
     scene: PathBuf,
     /// The image to write; the format follows the extension: .png or .exr.
     #[arg(short, long)]
@@ -24,19 +25,57 @@ pub struct RenderArgs {
     /// Random seed (overrides the scene's).
     #[arg(long)]
     seed: Option<u64>,
-    /// Image width in pixels (overrides the scene's).
+    /// Image width in pixels (overrides the scene's, and drops its crop window).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
     width: Option<u32>,
-    /// Image height in pixels (overrides the scene's).
+    /// Image height in pixels (overrides the scene's, and drops its crop window).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
     height: Option<u32>,
+    /// Replace the scene's integrator: whitted, path or direct (with their defaults).
+    #[arg(long)]
+    integrator: Option<String>,
+    /// The integrator's maximum depth (Mitsuba's max_depth for path; recursion depth for whitted).
+    #[arg(long, allow_hyphen_values = true, value_parser = clap::value_parser!(i32).range(-1..))]
+    max_depth: Option<i32>,
+    /// Write a first-hit quantity instead of rendering: position, normal, distance, depth, albedo
+    /// (one ray through each pixel centre; use an .exr output).
+    #[arg(long)]
+    aov: Option<String>,
+    /// Mitsuba scenes: set a $name parameter, overriding the file's <default> (repeatable).
+    #[arg(short = 'D', value_name = "NAME=VALUE")]
+    define: Vec<String>,
+    /// Mitsuba scenes: unsupported parameters and elements are warnings, not errors.
+    #[arg(long)]
+    lenient: bool,
     /// No progress bar and no summary.
     #[arg(short, long)]
     quiet: bool,
 }
 
 pub fn run(args: RenderArgs) -> Result<(), String> {
-    let mut scene = load_scene(&args.scene).map_err(|e| e.to_string())?;
+    let mut defines = Vec::new();
+    for d in &args.define {
+        let (name, value) = d
+            .split_once('=')
+            .ok_or_else(|| format!("-D {d}: expected NAME=VALUE"))?;
+        defines.push((name.to_owned(), value.to_owned()));
+    }
+    let aov = match &args.aov {
+        None => None,
+        Some(name) => Some(Aov::by_name(name).ok_or_else(|| {
+            format!("unknown AOV `{name}` (expected one of: {})", Aov::NAMES)
+        })?),
+    };
+    let options = MitsubaOptions {
+        defines,
+        lenient: args.lenient,
+    };
+    let load_start = Instant::now();
+    let (mut scene, warnings) = load_scene_with(&args.scene, &options).map_err(|e| e.to_string())?;
+    let load_seconds = load_start.elapsed().as_secs_f64();
+    for w in &warnings {
+        eprintln!("{w}");
+    }
     if let Some(spp) = args.spp {
         scene.image.spp = spp;
     }
@@ -45,9 +84,18 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
     }
     if let Some(w) = args.width {
         scene.image.width = w;
+        scene.image.crop = None;
     }
     if let Some(h) = args.height {
         scene.image.height = h;
+        scene.image.crop = None;
+    }
+    if let Some(name) = &args.integrator {
+        scene.integrator = Integrator::by_name(name, args.max_depth).ok_or_else(|| {
+            format!("unknown integrator `{name}` (expected one of: {})", Integrator::NAMES)
+        })?;
+    } else if let Some(d) = args.max_depth {
+        scene.integrator = scene.integrator.with_max_depth(d);
     }
     // reserve the output before spending time on the render
     let output = OutputFile::create(&args.output).map_err(|e| e.to_string())?;
@@ -58,16 +106,18 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
     }
     let pool = pool.build().map_err(|e| e.to_string())?;
 
+    if let Some(aov) = aov {
+        let image = pool.install(|| render_aov(&scene, aov));
+        return output.commit(&image).map_err(|e| e.to_string());
+    }
+
     let bar = if args.quiet {
         ProgressBar::hidden()
     } else {
-        let bar =
-            ProgressBar::with_draw_target(Some(tile_count(&scene)), ProgressDrawTarget::stderr());
+        let bar = ProgressBar::with_draw_target(Some(tile_count(&scene)), ProgressDrawTarget::stderr());
         bar.set_style(
-            ProgressStyle::with_template(
-                "{spinner} [{elapsed_precise}] {wide_bar} {percent:>3}% tiles, ETA {eta}",
-            )
-            .expect("a valid template"),
+            ProgressStyle::with_template("{spinner} [{elapsed_precise}] {wide_bar} {percent:>3}% tiles, ETA {eta}")
+                .expect("a valid template"),
         );
         bar
     };
@@ -80,13 +130,16 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
     output.commit(&out.image).map_err(|e| e.to_string())?;
     if !args.quiet {
         let rays = out.rays.total() as f64;
+        let [_, _, w, h] = scene.image.window();
         eprintln!(
-            "{}: {}x{} at {} spp in {:.2} s, {:.2} M rays ({:.2} M camera, {:.2} M reflected/refracted, {:.2} M shadow), {:.2} M rays/s on {} threads",
+            "{}: {}x{} at {} spp ({}) in {:.2} s (+{:.2} s loading), {:.2} M rays ({:.2} M camera, {:.2} M reflected/refracted, {:.2} M shadow), {:.2} M rays/s on {} threads",
             args.output.display(),
-            scene.image.width,
-            scene.image.height,
+            w,
+            h,
             scene.image.spp,
+            scene.integrator.name(),
             seconds,
+            load_seconds,
             rays / 1e6,
             out.rays.camera as f64 / 1e6,
             out.rays.secondary as f64 / 1e6,

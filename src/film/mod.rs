@@ -1,7 +1,11 @@
 //! The film: the image being rendered, and its output as PNG or EXR.
 
+pub mod compare;
 pub mod image;
+pub mod input;
 pub mod output;
 
+pub use compare::{compare, error_image, Comparison};
 pub use image::Image;
+pub use input::read_exr;
 pub use output::{write_image, ImageFormat, OutputError, OutputFile};

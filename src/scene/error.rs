@@ -76,7 +76,7 @@ pub enum SceneError {
         path: PathBuf,
         source: std::io::Error,
     },
-    #[error("{}: unsupported scene format (expected a .toml file)", path.display())]
+    #[error("{}: unsupported scene format (expected a .toml or a Mitsuba .xml file)", path.display())]
     UnknownFormat { path: PathBuf },
     #[error("{0}")]
     Invalid(Box<Diagnostic>),

@@ -2,10 +2,32 @@
 //! `docs/scene-format.md` now; Mitsuba XML, OBJ and PLY later).
 
 pub mod error;
+pub mod mitsuba;
 pub mod toml_format;
 
 pub use error::{Diagnostic, SceneError};
-pub use toml_format::{load_scene, parse_scene};
+pub use mitsuba::{load_mitsuba, MitsubaOptions};
+pub use toml_format::{load_toml_scene, parse_scene};
+
+use std::path::Path;
+
+/// Loads the scene at `path` by its extension: `.toml` (Snell's format) or `.xml` (Mitsuba 3,
+/// with `options`). Returns the scene and the warnings to show the user.
+pub fn load_scene_with(path: &Path, options: &MitsubaOptions) -> Result<(Scene, Vec<String>), SceneError> {
+    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    match ext.as_deref() {
+        Some("toml") => Ok((load_toml_scene(path)?, Vec::new())),
+        Some("xml") => load_mitsuba(path, options),
+        _ => Err(SceneError::UnknownFormat {
+            path: path.to_owned(),
+        }),
+    }
+}
+
+/// Loads the scene at `path` (`.toml` or `.xml`) with default options, dropping warnings.
+pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
+    load_scene_with(path, &MitsubaOptions::default()).map(|(s, _)| s)
+}
 
 use crate::accel::Accel;
 use crate::camera::{CameraFrame, PinholeCamera};

@@ -110,16 +110,8 @@ struct LightFile {
     intensity: S<[f32; 3]>,
 }
 
-/// Reads and loads the scene file at `path`.
-pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
-    let is_toml = path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("toml"));
-    if !is_toml {
-        return Err(SceneError::UnknownFormat {
-            path: path.to_owned(),
-        });
-    }
+/// Reads and loads the TOML scene file at `path`.
+pub fn load_toml_scene(path: &Path) -> Result<Scene, SceneError> {
     let source = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
         path: path.to_owned(),
         source,

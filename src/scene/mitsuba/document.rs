@@ -1,0 +1,247 @@
+//! The mechanics of Mitsuba 3's XML: files and `<include>`, `<default>` and `$name`
+//! substitution, `id` and `<ref>`. The result is one tree of [`Element`]s that remembers, for
+//! every element and attribute, the file and byte range it came from, so that every later error
+//! can name file, line and column.
+
+use crate::scene::{Diagnostic, SceneError};
+use std::collections::HashMap;
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+
+/// Where something is: a file of [`Sources`] and a byte range in it.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Loc {
+    pub file: usize,
+    pub span: Range<usize>,
+}
+
+/// An attribute with its (substituted) value and where the value is written.
+#[derive(Clone, Debug)]
+pub struct Attr {
+    pub name: String,
+    pub value: String,
+    pub loc: Loc,
+}
+
+/// An XML element after includes and substitution.
+#[derive(Clone, Debug)]
+pub struct Element {
+    pub tag: String,
+    pub attrs: Vec<Attr>,
+    pub children: Vec<Element>,
+    /// The element's start tag.
+    pub loc: Loc,
+}
+
+impl Element {
+    pub fn attr(&self, name: &str) -> Option<&Attr> {
+        self.attrs.iter().find(|a| a.name == name)
+    }
+}
+
+/// The text of every file read, for error messages.
+#[derive(Debug, Default)]
+pub struct Sources {
+    pub files: Vec<(PathBuf, String)>,
+}
+
+impl Sources {
+    /// A located error.
+    pub fn error(&self, loc: &Loc, message: impl Into<String>) -> SceneError {
+        let (path, text) = &self.files[loc.file];
+        SceneError::Invalid(Box::new(Diagnostic::at(path, text, loc.span.clone(), message)))
+    }
+
+    /// The folder of the file `loc` is in: paths in it resolve from there.
+    pub fn dir_of(&self, loc: &Loc) -> PathBuf {
+        self.files[loc.file]
+            .0
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_default()
+    }
+}
+
+/// A parsed scene document.
+pub struct Document {
+    pub sources: Sources,
+    pub root: Element,
+    /// Every element with an `id`, for `<ref>`.
+    pub ids: HashMap<String, Element>,
+}
+
+/// Reads `path` with the `-D name=value` overrides `defines`.
+pub fn read_document(path: &Path, defines: &[(String, String)]) -> Result<Document, SceneError> {
+    let mut reader = Reader {
+        sources: Sources::default(),
+        params: defines.iter().cloned().collect(),
+        stack: Vec::new(),
+    };
+    let root = reader.file(path, None)?;
+    if root.tag != "scene" {
+        return Err(reader
+            .sources
+            .error(&root.loc, format!("the root element must be <scene>, not <{}>", root.tag)));
+    }
+    if root.attr("version").is_none() {
+        return Err(reader.sources.error(
+            &root.loc,
+            "<scene> needs a version attribute, e.g. version=\"3.0.0\"",
+        ));
+    }
+    let mut ids = HashMap::new();
+    collect_ids(&root, &mut ids, &reader.sources)?;
+    Ok(Document {
+        sources: reader.sources,
+        root,
+        ids,
+    })
+}
+
+fn collect_ids(e: &Element, ids: &mut HashMap<String, Element>, sources: &Sources) -> Result<(), SceneError> {
+    for c in &e.children {
+        if c.tag != "ref" {
+            if let Some(id) = c.attr("id") {
+                if ids.insert(id.value.clone(), c.clone()).is_some() {
+                    return Err(sources.error(&id.loc, format!("the id `{}` is used twice", id.value)));
+                }
+            }
+        }
+        collect_ids(c, ids, sources)?;
+    }
+    Ok(())
+}
+
+struct Reader {
+    sources: Sources,
+    /// `<default>` values and `-D` overrides (which win).
+    params: HashMap<String, String>,
+    /// The files being read, to detect cyclic includes.
+    stack: Vec<PathBuf>,
+}
+
+impl Reader {
+    /// Reads one file; `from` is the `<include>` that asked for it.
+    fn file(&mut self, path: &Path, from: Option<&Loc>) -> Result<Element, SceneError> {
+        let canonical = path.canonicalize().unwrap_or_else(|_| path.to_path_buf());
+        if self.stack.contains(&canonical) {
+            let loc = from.expect("only includes can cycle");
+            return Err(self.sources.error(
+                loc,
+                format!("cyclic include: {} includes itself", path.display()),
+            ));
+        }
+        let text = std::fs::read_to_string(path).map_err(|source| match from {
+            Some(loc) => self.sources.error(loc, format!("cannot read {}: {source}", path.display())),
+            None => SceneError::Io {
+                path: path.to_path_buf(),
+                source,
+            },
+        })?;
+        let file = self.sources.files.len();
+        self.sources.files.push((path.to_path_buf(), text));
+        let text = self.sources.files[file].1.clone();
+        let doc = roxmltree::Document::parse(&text).map_err(|e| {
+            let pos = e.pos();
+            let offset = offset_of(&text, pos.row as usize, pos.col as usize);
+            self.sources.error(&Loc { file, span: offset..offset + 1 }, format!("malformed XML: {e}"))
+        })?;
+        self.stack.push(canonical);
+        let root = self.element(doc.root_element(), file)?;
+        self.stack.pop();
+        Ok(root)
+    }
+
+    fn element(&mut self, node: roxmltree::Node, file: usize) -> Result<Element, SceneError> {
+        let loc = Loc {
+            file,
+            span: node.range().start..node.range().start + 1 + node.tag_name().name().len(),
+        };
+        let mut attrs = Vec::new();
+        for a in node.attributes() {
+            let aloc = Loc { file, span: a.range_value() };
+            let value = self.substitute(a.value(), &aloc)?;
+            attrs.push(Attr {
+                name: a.name().to_owned(),
+                value,
+                loc: aloc,
+            });
+        }
+        let mut e = Element {
+            tag: node.tag_name().name().to_owned(),
+            attrs,
+            children: Vec::new(),
+            loc,
+        };
+        for child in node.children().filter(|c| c.is_element()) {
+            match child.tag_name().name() {
+                "default" => {
+                    let d = self.element(child, file)?;
+                    let (Some(name), Some(value)) = (d.attr("name"), d.attr("value")) else {
+                        return Err(self.sources.error(&d.loc, "<default> needs name and value attributes"));
+                    };
+                    // `-D` on the command line wins over the file's default
+                    self.params.entry(name.value.clone()).or_insert(value.value.clone());
+                }
+                "include" => {
+                    let inc = self.element(child, file)?;
+                    let Some(name) = inc.attr("filename") else {
+                        return Err(self.sources.error(&inc.loc, "<include> needs a filename attribute"));
+                    };
+                    let path = self.sources.dir_of(&inc.loc).join(&name.value);
+                    let included = self.file(&path, Some(&name.loc))?;
+                    if included.tag == "scene" {
+                        e.children.extend(included.children);
+                    } else {
+                        e.children.push(included);
+                    }
+                }
+                _ => {
+                    let c = self.element(child, file)?;
+                    e.children.push(c);
+                }
+            }
+        }
+        Ok(e)
+    }
+
+    /// Replaces every `$name` by its parameter's value.
+    fn substitute(&self, value: &str, loc: &Loc) -> Result<String, SceneError> {
+        if !value.contains('$') {
+            return Ok(value.to_owned());
+        }
+        let mut out = String::new();
+        let mut rest = value;
+        while let Some(i) = rest.find('$') {
+            out.push_str(&rest[..i]);
+            let after = &rest[i + 1..];
+            let len = after
+                .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+                .unwrap_or(after.len());
+            let name = &after[..len];
+            match self.params.get(name) {
+                Some(v) => out.push_str(v),
+                None => {
+                    return Err(self.sources.error(
+                        loc,
+                        format!("`${name}` has no value: add <default name=\"{name}\" value=\"...\"/> or -D {name}=..."),
+                    ))
+                }
+            }
+            rest = &after[len..];
+        }
+        out.push_str(rest);
+        Ok(out)
+    }
+}
+
+/// The byte offset of 1-based (row, column in characters).
+fn offset_of(text: &str, row: usize, col: usize) -> usize {
+    let line_start: usize = text.split_inclusive('\n').take(row.saturating_sub(1)).map(str::len).sum();
+    let line = &text[line_start.min(text.len())..];
+    line_start
+        + line
+            .char_indices()
+            .nth(col.saturating_sub(1))
+            .map_or(line.len(), |(i, _)| i)
+}

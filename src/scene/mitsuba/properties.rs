@@ -1,0 +1,286 @@
+//! The parameters of one plugin (`<float name=... value=.../>` and friends), read by name,
+//! typed, and checked off: whatever a plugin does not read is reported, so that nothing in a
+//! scene is ignored silently.
+
+use super::document::{Document, Element, Loc};
+use super::spectrum::spectrum_to_rgb;
+use super::transform::parse_transform;
+use crate::scene::SceneError;
+use glam::{Mat4, Vec3};
+
+type Result<T> = std::result::Result<T, SceneError>;
+
+/// Mitsuba 0.x scenes write parameter names in camelCase (`toWorld`, `intIOR`): the same name
+/// in Mitsuba 3's snake_case.
+pub fn canonical_name(name: &str) -> String {
+    let mut out = String::with_capacity(name.len() + 4);
+    let mut prev_lower = false;
+    for c in name.chars() {
+        if c.is_ascii_uppercase() && prev_lower {
+            out.push('_');
+        }
+        prev_lower = c.is_ascii_lowercase() || c.is_ascii_digit();
+        out.push(c.to_ascii_lowercase());
+    }
+    out
+}
+
+/// The property tags and what they hold.
+const PROPERTY_TAGS: &[&str] = &[
+    "float", "integer", "boolean", "string", "point", "vector", "rgb", "spectrum", "transform",
+];
+
+/// The parameters and nested objects of one plugin element.
+pub struct Props<'a> {
+    pub doc: &'a Document,
+    pub elem: &'a Element,
+    used: Vec<bool>,
+    /// Unused parameters become warnings instead of errors.
+    lenient: bool,
+}
+
+impl<'a> Props<'a> {
+    pub fn new(doc: &'a Document, elem: &'a Element, lenient: bool) -> Self {
+        Props {
+            doc,
+            elem,
+            used: vec![false; elem.children.len()],
+            lenient,
+        }
+    }
+
+    pub fn error(&self, loc: &Loc, message: impl Into<String>) -> SceneError {
+        self.doc.sources.error(loc, message)
+    }
+
+    /// The plugin's `type` attribute.
+    pub fn plugin_type(&self) -> Result<&'a str> {
+        self.elem.attr("type").map(|a| a.value.as_str()).ok_or_else(|| {
+            self.error(&self.elem.loc, format!("<{}> needs a type attribute", self.elem.tag))
+        })
+    }
+
+    /// The property named `name` (camelCase accepted), marking it read.
+    pub fn find(&mut self, name: &str) -> Option<&'a Element> {
+        let elem = self.elem;
+        for (i, c) in elem.children.iter().enumerate() {
+            if PROPERTY_TAGS.contains(&c.tag.as_str())
+                && c.attr("name").is_some_and(|n| canonical_name(&n.value) == name)
+            {
+                self.used[i] = true;
+                return Some(c);
+            }
+        }
+        None
+    }
+
+    fn value_attr<'e>(&self, e: &'e Element) -> Result<&'e super::document::Attr> {
+        e.attr("value")
+            .ok_or_else(|| self.error(&e.loc, format!("<{}> needs a value attribute", e.tag)))
+    }
+
+    fn expect_tag(&self, e: &Element, tags: &[&str], name: &str) -> Result<()> {
+        if tags.contains(&e.tag.as_str()) {
+            Ok(())
+        } else {
+            Err(self.error(
+                &e.loc,
+                format!("`{name}` must be given as <{}>, not <{}>", tags.join("> or <"), e.tag),
+            ))
+        }
+    }
+
+    pub fn float(&mut self, name: &str) -> Result<Option<f32>> {
+        let Some(e) = self.find(name) else { return Ok(None) };
+        self.expect_tag(e, &["float", "integer"], name)?;
+        let a = self.value_attr(e)?;
+        let v = parse_number(&a.value).ok_or_else(|| {
+            self.error(&a.loc, format!("`{name}` must be a number, not `{}`", a.value))
+        })?;
+        Ok(Some(v))
+    }
+
+    pub fn float_or(&mut self, name: &str, default: f32) -> Result<f32> {
+        Ok(self.float(name)?.unwrap_or(default))
+    }
+
+    pub fn integer(&mut self, name: &str) -> Result<Option<i64>> {
+        let Some(e) = self.find(name) else { return Ok(None) };
+        self.expect_tag(e, &["integer"], name)?;
+        let a = self.value_attr(e)?;
+        let v = a.value.trim().parse::<i64>().map_err(|_| {
+            self.error(&a.loc, format!("`{name}` must be a whole number, not `{}`", a.value))
+        })?;
+        Ok(Some(v))
+    }
+
+    pub fn boolean(&mut self, name: &str) -> Result<Option<bool>> {
+        let Some(e) = self.find(name) else { return Ok(None) };
+        self.expect_tag(e, &["boolean"], name)?;
+        let a = self.value_attr(e)?;
+        match a.value.trim() {
+            "true" => Ok(Some(true)),
+            "false" => Ok(Some(false)),
+            other => Err(self.error(&a.loc, format!("`{name}` must be true or false, not `{other}`"))),
+        }
+    }
+
+    pub fn string(&mut self, name: &str) -> Result<Option<(String, Loc)>> {
+        let Some(e) = self.find(name) else { return Ok(None) };
+        self.expect_tag(e, &["string"], name)?;
+        let a = self.value_attr(e)?;
+        Ok(Some((a.value.clone(), a.loc.clone())))
+    }
+
+    /// A `<point>` or `<vector>`: `value="x, y, z"` or `x=`, `y=`, `z=` attributes.
+    pub fn point(&mut self, name: &str) -> Result<Option<Vec3>> {
+        let Some(e) = self.find(name) else { return Ok(None) };
+        self.expect_tag(e, &["point", "vector"], name)?;
+        xyz(self.doc, e, 0.0).map(Some)
+    }
+
+    /// A colour: `<rgb>`, a `<float>` used as grey, or a `<spectrum>` (one value, or
+    /// wavelength:value pairs).
+    pub fn color(&mut self, name: &str) -> Result<Option<Vec3>> {
+        let Some(e) = self.find(name) else { return Ok(None) };
+        self.expect_tag(e, &["rgb", "float", "spectrum"], name)?;
+        let a = self.value_attr(e)?;
+        let bad = || self.error(&a.loc, format!("`{name}` must be a colour, not `{}`", a.value));
+        match e.tag.as_str() {
+            "spectrum" if a.value.contains(':') => {
+                let mut pairs = Vec::new();
+                for item in split_list(&a.value) {
+                    let (l, v) = item.split_once(':').ok_or_else(bad)?;
+                    let (l, v) = (parse_number(l).ok_or_else(bad)?, parse_number(v).ok_or_else(bad)?);
+                    pairs.push((l, v));
+                }
+                if pairs.len() < 2 || pairs.windows(2).any(|w| w[1].0 <= w[0].0) {
+                    return Err(self.error(
+                        &a.loc,
+                        "a spectrum needs at least two wavelength:value pairs in increasing wavelength",
+                    ));
+                }
+                Ok(Some(spectrum_to_rgb(&pairs)))
+            }
+            _ => {
+                let v: Option<Vec<f32>> = split_list(&a.value).map(parse_number).collect();
+                match v.as_deref() {
+                    Some([g]) => Ok(Some(Vec3::splat(*g))),
+                    Some([r, g, b]) if e.tag == "rgb" => Ok(Some(Vec3::new(*r, *g, *b))),
+                    _ => Err(bad()),
+                }
+            }
+        }
+    }
+
+    /// A `<transform name=...>`, composed in document order.
+    pub fn transform(&mut self, name: &str) -> Result<Option<Mat4>> {
+        let Some(e) = self.find(name) else { return Ok(None) };
+        self.expect_tag(e, &["transform"], name)?;
+        parse_transform(self.doc, e).map(Some)
+    }
+
+    /// The nested objects `<tag>` (and `<ref>`s to objects of that tag), resolved and marked read.
+    pub fn objects(&mut self, tag: &str) -> Result<Vec<&'a Element>> {
+        let elem = self.elem;
+        let mut out = Vec::new();
+        for (i, c) in elem.children.iter().enumerate() {
+            if c.tag == tag {
+                self.used[i] = true;
+                out.push(c);
+            } else if c.tag == "ref" {
+                let id = c
+                    .attr("id")
+                    .ok_or_else(|| self.error(&c.loc, "<ref> needs an id attribute"))?;
+                let target = self.doc.ids.get(&id.value).ok_or_else(|| {
+                    self.error(&id.loc, format!("<ref id=\"{}\"> refers to no element with that id", id.value))
+                })?;
+                if target.tag == tag {
+                    self.used[i] = true;
+                    out.push(target);
+                }
+            }
+        }
+        Ok(out)
+    }
+
+    /// At most one nested `<tag>`.
+    pub fn object(&mut self, tag: &str) -> Result<Option<&'a Element>> {
+        let objs = self.objects(tag)?;
+        if objs.len() > 1 {
+            return Err(self.error(&objs[1].loc, format!("only one <{tag}> is allowed here")));
+        }
+        Ok(objs.first().copied())
+    }
+
+    /// Everything the plugin did not read is an error (or, lenient, a warning) that names what
+    /// the plugin supports.
+    pub fn finish(self, supported: &[&str], warnings: &mut Vec<String>) -> Result<()> {
+        let kind = self.elem.attr("type").map_or("", |a| a.value.as_str());
+        for (i, c) in self.elem.children.iter().enumerate() {
+            if self.used[i] {
+                continue;
+            }
+            let what = match c.attr("name") {
+                Some(n) => format!("parameter `{}`", n.value),
+                None => format!("<{}>", c.tag),
+            };
+            let message = format!(
+                "unsupported {what} in <{} type=\"{kind}\"> (supported: {})",
+                self.elem.tag,
+                if supported.is_empty() { "none".to_owned() } else { supported.join(", ") }
+            );
+            let err = self.error(&c.loc, message);
+            if self.lenient {
+                warnings.push(format!("warning: {err} (ignored: --lenient)"));
+            } else {
+                return Err(err);
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Splits "1, 2 3" into its numbers' texts.
+pub fn split_list(s: &str) -> impl Iterator<Item = &str> {
+    s.split(|c: char| c == ',' || c.is_whitespace()).filter(|t| !t.is_empty())
+}
+
+pub fn parse_number(s: &str) -> Option<f32> {
+    s.trim().parse::<f32>().ok()
+}
+
+/// `value="x, y, z"` (one number: all three) or x, y, z attributes (missing ones `default`).
+pub fn xyz(doc: &Document, e: &Element, default: f32) -> Result<Vec3> {
+    if let Some(a) = e.attr("value") {
+        let v: Option<Vec<f32>> = split_list(&a.value).map(parse_number).collect();
+        return match v.as_deref() {
+            Some([x]) => Ok(Vec3::splat(*x)),
+            Some([x, y, z]) => Ok(Vec3::new(*x, *y, *z)),
+            _ => Err(doc.sources.error(&a.loc, format!("expected three numbers \"x, y, z\", not `{}`", a.value))),
+        };
+    }
+    let mut v = Vec3::splat(default);
+    for (i, axis) in ["x", "y", "z"].iter().enumerate() {
+        if let Some(a) = e.attr(axis) {
+            v[i] = parse_number(&a.value).ok_or_else(|| {
+                doc.sources.error(&a.loc, format!("`{axis}` must be a number, not `{}`", a.value))
+            })?;
+        }
+    }
+    Ok(v)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn camel_case_names() {
+        assert_eq!(canonical_name("toWorld"), "to_world");
+        assert_eq!(canonical_name("intIOR"), "int_ior");
+        assert_eq!(canonical_name("sampleCount"), "sample_count");
+        assert_eq!(canonical_name("max_depth"), "max_depth");
+        assert_eq!(canonical_name("maxDepth"), "max_depth");
+    }
+}
