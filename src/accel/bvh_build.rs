@@ -24,7 +24,7 @@ use rayon::prelude::*;
 /// Bins per axis.
 const BINS: usize = 16;
 /// At most this many primitives in a leaf.
-const MAX_LEAF: usize = 8;
+const MAX_LEAF: usize = 4;
 /// Cost of visiting a node relative to testing a block of primitives.
 const TRAVERSAL_COST: f32 = 1.0;
 /// Ranges at least this large are built in parallel with their siblings.

@@ -112,10 +112,10 @@ impl BoxRay {
     /// `vmovmskps` (LLVM builds it from the bools with a chain of packs).
     ///
     /// # Safety
-    /// The CPU must have AVX.
+    /// The CPU must have AVX. Not itself a `#[target_feature]` function so that it can be
+    /// inlined (always) into the AVX2 copies of the traversal, whose features it uses.
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx")]
-    #[inline]
+    #[inline(always)]
     unsafe fn hit_avx(&self, node: &WideNode, t_max: f32) -> (u32, [f32; WIDTH]) {
         use std::arch::x86_64::*;
         const _: () = assert!(WIDTH == 8, "the AVX slab test is for 8-wide nodes");

@@ -41,6 +41,7 @@ impl Accel {
     pub fn intersect(&self, shapes: &Shapes, ray: &Ray) -> Option<PrimitiveHit> {
         match self {
             Accel::Linear => linear::intersect(shapes, ray),
+            Accel::Bvh(bvh) if shapes.planes.is_empty() => bvh.intersect(shapes, ray),
             Accel::Bvh(bvh) => {
                 let mut ray = *ray;
                 let mut best = None;
