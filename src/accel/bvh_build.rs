@@ -18,15 +18,13 @@ use super::bvh::{
     leaf_ref, Block, Bvh, NodeRef, WideNode, EMPTY, FIRST_MASK, LANES, LEAF_BIT, WIDTH,
 };
 use crate::geometry::{Aabb, Shapes};
-use glam::Vec3;
+use glam::{Vec3, Vec4};
 use rayon::prelude::*;
 
-/// Bins per axis.
+/// Bins per axis (fewer for small ranges: at most one per primitive).
 const BINS: usize = 16;
-/// At most this many primitives in a leaf.
-const MAX_LEAF: usize = 4;
-/// Cost of visiting a node relative to testing a block of primitives.
-const TRAVERSAL_COST: f32 = 1.0;
+/// At most this many primitives in a leaf: one block.
+const MAX_LEAF: usize = LANES;
 /// Ranges at least this large are built in parallel with their siblings.
 const PARALLEL_BUILD: usize = 4096;
 /// Ranges at least this large are binned in parallel.
@@ -37,19 +35,73 @@ const MEDIAN_DEPTH: usize = 40;
 /// The most nodes a root-to-leaf path can have.
 pub const MAX_DEPTH: usize = MEDIAN_DEPTH + 33;
 
-/// A primitive during the build: its box and its id.
+/// A primitive during the build: its box, with the id in the w lane of `lo` (32 bytes, and
+/// every box operation one SSE instruction).
 #[derive(Clone, Copy, Debug)]
 struct Prim {
-    lo: Vec3,
-    hi: Vec3,
-    id: u32,
+    lo: Vec4,
+    hi: Vec4,
 }
 
 impl Prim {
-    /// Twice the centroid (the factor does not matter for binning).
+    fn new(lo: Vec3, hi: Vec3, id: u32) -> Self {
+        Prim {
+            lo: lo.extend(f32::from_bits(id)),
+            hi: hi.extend(0.0),
+        }
+    }
+
     #[inline(always)]
-    fn c2(&self) -> Vec3 {
+    fn id(&self) -> u32 {
+        self.lo.w.to_bits()
+    }
+
+    /// Twice the centroid (the factor does not matter for binning); w is meaningless.
+    #[inline(always)]
+    fn c2(&self) -> Vec4 {
         self.lo + self.hi
+    }
+}
+
+/// A box in the build's Vec4 form (w meaningless).
+#[derive(Clone, Copy, Debug)]
+struct Box4 {
+    lo: Vec4,
+    hi: Vec4,
+}
+
+impl Box4 {
+    const EMPTY: Box4 = Box4 {
+        lo: Vec4::splat(f32::INFINITY),
+        hi: Vec4::splat(f32::NEG_INFINITY),
+    };
+
+    #[inline(always)]
+    fn grow(&mut self, lo: Vec4, hi: Vec4) {
+        self.lo = self.lo.min(lo);
+        self.hi = self.hi.max(hi);
+    }
+
+    #[inline(always)]
+    fn union(self, o: Box4) -> Box4 {
+        Box4 {
+            lo: self.lo.min(o.lo),
+            hi: self.hi.max(o.hi),
+        }
+    }
+
+    /// Half the surface area (the factor does not matter for SAH); 0 when empty.
+    #[inline(always)]
+    fn half_area(&self) -> f32 {
+        let e = (self.hi - self.lo).max(Vec4::ZERO);
+        e.x * e.y + e.y * e.z + e.z * e.x
+    }
+
+    fn aabb(&self) -> Aabb {
+        Aabb {
+            min: self.lo.truncate(),
+            max: self.hi.truncate(),
+        }
     }
 }
 
@@ -58,8 +110,8 @@ impl Prim {
 struct Range {
     start: usize,
     len: usize,
-    bounds: Aabb,
-    cbounds: Aabb,
+    bounds: Box4,
+    cbounds: Box4,
 }
 
 /// Number of blocks for `n` primitives.
@@ -90,11 +142,11 @@ pub fn build(shapes: &Shapes) -> Bvh {
                 if t.is_degenerate() || !(t.a.is_finite() && t.b.is_finite() && t.c.is_finite()) {
                     return None;
                 }
-                Some(Prim {
-                    lo: t.a.min(t.b).min(t.c),
-                    hi: t.a.max(t.b).max(t.c),
-                    id: base + i as u32,
-                })
+                Some(Prim::new(
+                    t.a.min(t.b).min(t.c),
+                    t.a.max(t.b).max(t.c),
+                    base + i as u32,
+                ))
             })
         })
         .collect();
@@ -103,15 +155,12 @@ pub fn build(shapes: &Shapes) -> Bvh {
         let r = Vec3::splat(s.shape.radius.abs());
         let c = s.shape.center;
         if c.is_finite() && r.is_finite() {
-            prims.push(Prim {
-                lo: c - r,
-                hi: c + r,
-                id: n_tri + i as u32,
-            });
+            prims.push(Prim::new(c - r, c + r, n_tri + i as u32));
         }
     }
 
     let avx2 = detect_avx2();
+    let skipped = n_tri as usize - triangles;
     if prims.is_empty() {
         return Bvh {
             nodes: Vec::new(),
@@ -119,7 +168,7 @@ pub fn build(shapes: &Shapes) -> Bvh {
             root: EMPTY,
             tri_offsets,
             triangles,
-            skipped: n_tri as usize - triangles,
+            skipped,
             avx2,
         };
     }
@@ -133,7 +182,7 @@ pub fn build(shapes: &Shapes) -> Bvh {
         root,
         tri_offsets,
         triangles,
-        skipped: n_tri as usize - triangles,
+        skipped,
         avx2,
     }
 }
@@ -151,23 +200,20 @@ fn detect_avx2() -> bool {
 
 /// The bounds of `prims` as one range starting at `start`.
 fn range_of(prims: &[Prim], start: usize) -> Range {
-    let fold = |(b, c): (Aabb, Aabb), p: &Prim| {
-        (
-            Aabb {
-                min: b.min.min(p.lo),
-                max: b.max.max(p.hi),
-            },
-            c.grow(p.c2()),
-        )
+    let fold = |(mut b, mut c): (Box4, Box4), p: &Prim| {
+        b.grow(p.lo, p.hi);
+        let c2 = p.c2();
+        c.grow(c2, c2);
+        (b, c)
     };
-    let merge = |(b0, c0): (Aabb, Aabb), (b1, c1): (Aabb, Aabb)| (b0.union(b1), c0.union(c1));
+    let merge = |(b0, c0): (Box4, Box4), (b1, c1): (Box4, Box4)| (b0.union(b1), c0.union(c1));
     let (bounds, cbounds) = if prims.len() >= PARALLEL_BINNING {
         prims
             .par_chunks(8192)
-            .map(|ch| ch.iter().fold((Aabb::EMPTY, Aabb::EMPTY), fold))
-            .reduce(|| (Aabb::EMPTY, Aabb::EMPTY), merge)
+            .map(|ch| ch.iter().fold((Box4::EMPTY, Box4::EMPTY), fold))
+            .reduce(|| (Box4::EMPTY, Box4::EMPTY), merge)
     } else {
-        prims.iter().fold((Aabb::EMPTY, Aabb::EMPTY), fold)
+        prims.iter().fold((Box4::EMPTY, Box4::EMPTY), fold)
     };
     Range {
         start,
@@ -180,23 +226,27 @@ fn range_of(prims: &[Prim], start: usize) -> Range {
 /// Per-axis bins: box and count of each.
 #[derive(Clone, Copy)]
 struct Bins {
-    bounds: [[Aabb; BINS]; 3],
+    bounds: [[Box4; BINS]; 3],
     count: [[u32; BINS]; 3],
 }
 
 impl Bins {
     fn new() -> Self {
         Bins {
-            bounds: [[Aabb::EMPTY; BINS]; 3],
+            bounds: [[Box4::EMPTY; BINS]; 3],
             count: [[0; BINS]; 3],
         }
     }
 
     fn merge(mut self, o: &Bins) -> Self {
-        for a in 0..3 {
-            for b in 0..BINS {
-                self.bounds[a][b] = self.bounds[a][b].union(o.bounds[a][b]);
-                self.count[a][b] += o.count[a][b];
+        for (sb, ob) in self.bounds.iter_mut().zip(&o.bounds) {
+            for (s, o) in sb.iter_mut().zip(ob) {
+                *s = s.union(*o);
+            }
+        }
+        for (sc, oc) in self.count.iter_mut().zip(&o.count) {
+            for (s, o) in sc.iter_mut().zip(oc) {
+                *s += o;
             }
         }
         self
@@ -206,31 +256,40 @@ impl Bins {
 /// Maps doubled centroids to bin indices.
 #[derive(Clone, Copy)]
 struct Binner {
-    origin: Vec3,
-    scale: Vec3,
+    origin: Vec4,
+    scale: Vec4,
+    bins: usize,
 }
 
 impl Binner {
-    fn new(cb: &Aabb) -> Self {
-        let ext = cb.max - cb.min;
+    fn new(cb: &Box4, bins: usize) -> Self {
+        let ext = cb.hi - cb.lo;
         let s = |e: f32| {
             if e > 0.0 {
-                BINS as f32 * (1.0 - 1e-6) / e
+                bins as f32 * (1.0 - 1e-6) / e
             } else {
                 0.0
             }
         };
         Binner {
-            origin: cb.min,
-            scale: Vec3::new(s(ext.x), s(ext.y), s(ext.z)),
+            origin: cb.lo,
+            scale: Vec4::new(s(ext.x), s(ext.y), s(ext.z), 0.0),
+            bins,
         }
     }
 
     #[inline(always)]
     fn bin(&self, p: &Prim) -> [usize; 3] {
-        let b = (p.c2() - self.origin) * self.scale;
-        let f = |x: f32| (x.max(0.0) as usize).min(BINS - 1);
-        [f(b.x), f(b.y), f(b.z)]
+        let b = ((p.c2() - self.origin) * self.scale)
+            .max(Vec4::ZERO)
+            .min(Vec4::splat((self.bins - 1) as f32));
+        [b.x as usize, b.y as usize, b.z as usize]
+    }
+
+    #[inline(always)]
+    fn bin_axis(&self, p: &Prim, axis: usize) -> usize {
+        let b = (p.c2()[axis] - self.origin[axis]) * self.scale[axis];
+        (b.max(0.0) as usize).min(self.bins - 1)
     }
 }
 
@@ -239,11 +298,9 @@ fn bin_prims(prims: &[Prim], binner: &Binner) -> Bins {
         let mut bins = Bins::new();
         for p in ch {
             let b = binner.bin(p);
-            for a in 0..3 {
-                let bb = &mut bins.bounds[a][b[a]];
-                bb.min = bb.min.min(p.lo);
-                bb.max = bb.max.max(p.hi);
-                bins.count[a][b[a]] += 1;
+            for (axis, &bi) in b.iter().enumerate() {
+                bins.bounds[axis][bi].grow(p.lo, p.hi);
+                bins.count[axis][bi] += 1;
             }
         }
         bins
@@ -258,69 +315,103 @@ fn bin_prims(prims: &[Prim], binner: &Binner) -> Bins {
     }
 }
 
-/// A chosen split: axis, the first bin of the right side, and its SAH cost (in block tests
-/// weighted by area, not yet divided by the parent's area).
+/// A chosen split: axis, the first bin of the right side, its SAH cost (in block tests
+/// weighted by half area, not yet divided by the parent's), and the boxes of both sides.
 #[derive(Clone, Copy, Debug)]
 struct Split {
     axis: usize,
     bin: usize,
     cost: f32,
+    left: Box4,
+    right: Box4,
 }
 
 fn find_split(prims: &[Prim], r: &Range) -> Option<(Split, Binner)> {
-    let binner = Binner::new(&r.cbounds);
+    let binner = Binner::new(&r.cbounds, BINS.min(r.len));
+    let nb = binner.bins;
     let bins = bin_prims(prims, &binner);
     let mut best: Option<Split> = None;
     for axis in 0..3 {
         if binner.scale[axis] == 0.0 {
             continue;
         }
-        // right-to-left sweep: cost of the right side starting at bin i
+        // right-to-left sweep: cost and box of the right side starting at bin i
         let mut right_cost = [0.0f32; BINS];
-        let mut acc = Aabb::EMPTY;
+        let mut right_box = [Box4::EMPTY; BINS];
+        let mut acc = Box4::EMPTY;
         let mut n = 0usize;
-        for i in (1..BINS).rev() {
+        for i in (1..nb).rev() {
             acc = acc.union(bins.bounds[axis][i]);
             n += bins.count[axis][i] as usize;
-            right_cost[i] = acc.area() * blocks(n);
+            right_cost[i] = acc.half_area() * blocks(n);
+            right_box[i] = acc;
         }
-        let mut acc = Aabb::EMPTY;
+        let mut acc = Box4::EMPTY;
         let mut n = 0usize;
-        for i in 1..BINS {
+        for i in 1..nb {
             acc = acc.union(bins.bounds[axis][i - 1]);
             n += bins.count[axis][i - 1] as usize;
             if n == 0 || n == r.len {
                 continue;
             }
-            let cost = acc.area() * blocks(n) + right_cost[i];
+            let cost = acc.half_area() * blocks(n) + right_cost[i];
             if best.is_none_or(|b| cost < b.cost) {
-                best = Some(Split { axis, bin: i, cost });
+                best = Some(Split {
+                    axis,
+                    bin: i,
+                    cost,
+                    left: acc,
+                    right: right_box[i],
+                });
             }
         }
     }
     best.map(|s| (s, binner))
 }
 
-/// Partitions `prims` by the split, returning the two ranges.
+/// Partitions `prims` by the split (Hoare's scheme: swap only misplaced pairs), computing the
+/// centroid boxes of both sides on the way; the boxes come from the bins.
 fn partition(prims: &mut [Prim], start: usize, split: &Split, binner: &Binner) -> (Range, Range) {
-    let mut i = 0;
-    let mut j = prims.len();
-    while i < j {
-        if binner.bin(&prims[i])[split.axis] < split.bin {
+    let mut cl = Box4::EMPTY;
+    let mut cr = Box4::EMPTY;
+    let left_of = |p: &Prim| binner.bin_axis(p, split.axis) < split.bin;
+    let (mut i, mut j) = (0usize, prims.len());
+    loop {
+        while i < j && left_of(&prims[i]) {
+            let c = prims[i].c2();
+            cl.grow(c, c);
             i += 1;
-        } else {
-            j -= 1;
-            prims.swap(i, j);
         }
+        while i < j && !left_of(&prims[j - 1]) {
+            let c = prims[j - 1].c2();
+            cr.grow(c, c);
+            j -= 1;
+        }
+        if i >= j {
+            break;
+        }
+        prims.swap(i, j - 1);
     }
-    let (l, r) = prims.split_at(i);
-    (range_of(l, start), range_of(r, start + i))
+    (
+        Range {
+            start,
+            len: i,
+            bounds: split.left,
+            cbounds: cl,
+        },
+        Range {
+            start: start + i,
+            len: prims.len() - i,
+            bounds: split.right,
+            cbounds: cr,
+        },
+    )
 }
 
 /// Splits at the median along the largest centroid extent (or by index where all centroids
 /// coincide).
 fn median_split(prims: &mut [Prim], start: usize, r: &Range) -> (Range, Range) {
-    let ext = r.cbounds.max - r.cbounds.min;
+    let ext = r.cbounds.hi - r.cbounds.lo;
     let axis = if ext.x >= ext.y && ext.x >= ext.z {
         0
     } else if ext.y >= ext.z {
@@ -339,32 +430,17 @@ fn median_split(prims: &mut [Prim], start: usize, r: &Range) -> (Range, Range) {
 /// Splits `r` (relative slice `prims`) in two if that is worth it by SAH, or must be done
 /// because the range is too large for a leaf.
 fn split_range(prims: &mut [Prim], r: &Range, depth: usize) -> Option<(Range, Range)> {
-    if r.len <= 1 {
+    // a leaf of one block costs one block test; any split costs more (a node visit and
+    // two blocks), so every range of at most one block is a leaf and every larger one splits
+    if r.len <= MAX_LEAF {
         return None;
     }
     if depth >= MEDIAN_DEPTH {
-        return if r.len > MAX_LEAF {
-            Some(median_split(prims, r.start, r))
-        } else {
-            None
-        };
+        return Some(median_split(prims, r.start, r));
     }
     match find_split(prims, r) {
-        Some((split, binner)) => {
-            let area = r.bounds.area();
-            let leaf_cost = blocks(r.len);
-            let split_cost = if area > 0.0 {
-                TRAVERSAL_COST + split.cost / area
-            } else {
-                f32::INFINITY
-            };
-            if r.len <= MAX_LEAF && leaf_cost <= split_cost {
-                return None;
-            }
-            Some(partition(prims, r.start, &split, &binner))
-        }
-        None if r.len > MAX_LEAF => Some(median_split(prims, r.start, r)),
-        None => None,
+        Some((split, binner)) => Some(partition(prims, r.start, &split, &binner)),
+        None => Some(median_split(prims, r.start, r)),
     }
 }
 
@@ -383,7 +459,7 @@ fn build_range(prims: &mut [Prim], r: Range, depth: usize, out: &mut Vec<WideNod
         let (k, _) = children
             .iter()
             .enumerate()
-            .max_by(|a, b| a.1.bounds.area().total_cmp(&b.1.bounds.area()))
+            .max_by(|a, b| a.1.bounds.half_area().total_cmp(&b.1.bounds.half_area()))
             .expect("non-empty");
         let c = children.swap_remove(k);
         let slice = &mut prims[c.start - base..c.start - base + c.len];
@@ -460,12 +536,13 @@ fn build_range(prims: &mut [Prim], r: Range, depth: usize, out: &mut Vec<WideNod
     }
     let node = &mut out[me];
     for (k, &(c, _)) in all.iter().enumerate() {
-        node.bounds[0][k] = c.bounds.min.x;
-        node.bounds[1][k] = c.bounds.min.y;
-        node.bounds[2][k] = c.bounds.min.z;
-        node.bounds[3][k] = c.bounds.max.x;
-        node.bounds[4][k] = c.bounds.max.y;
-        node.bounds[5][k] = c.bounds.max.z;
+        let b = c.bounds.aabb();
+        node.bounds[0][k] = b.min.x;
+        node.bounds[1][k] = b.min.y;
+        node.bounds[2][k] = b.min.z;
+        node.bounds[3][k] = b.max.x;
+        node.bounds[4][k] = b.max.y;
+        node.bounds[5][k] = b.max.z;
         node.child[k] = refs[k];
     }
     me as NodeRef
@@ -494,34 +571,45 @@ fn make_blocks(
         let len = ((r >> 27) & 15) as usize + 1;
         let ps = &prims[start..start + len];
         let first = blocks.len();
-        let tris: Vec<u32> = ps.iter().filter(|p| p.id < n_tri).map(|p| p.id).collect();
-        let sph: Vec<u32> = ps.iter().filter(|p| p.id >= n_tri).map(|p| p.id).collect();
-        for chunk in tris.chunks(LANES) {
-            let mut b = Block::EMPTY;
-            for (lane, &id) in chunk.iter().enumerate() {
-                let mesh = tri_offsets.partition_point(|&o| o <= id) - 1;
-                let off = tri_offsets[mesh];
-                let t = shapes.meshes[mesh].triangle((id - off) as usize);
-                for (vi, p) in [t.a, t.b, t.c].into_iter().enumerate() {
-                    for axis in 0..3 {
-                        b.v[vi][axis][lane] = p[axis];
-                    }
-                }
-                b.ids[lane] = id;
+        let mut b = Block::EMPTY;
+        let mut lane = 0;
+        for id in ps.iter().map(Prim::id).filter(|&id| id < n_tri) {
+            if lane == LANES {
+                blocks.push(b);
+                b = Block::EMPTY;
+                lane = 0;
             }
+            let mesh = tri_offsets.partition_point(|&o| o <= id) - 1;
+            let t = shapes.meshes[mesh].triangle((id - tri_offsets[mesh]) as usize);
+            for (vi, p) in [t.a, t.b, t.c].into_iter().enumerate() {
+                for axis in 0..3 {
+                    b.v[vi][axis][lane] = p[axis];
+                }
+            }
+            b.ids[lane] = id;
+            lane += 1;
+        }
+        if lane > 0 {
             blocks.push(b);
         }
         let tri_blocks = blocks.len() - first;
-        for chunk in sph.chunks(LANES) {
-            let mut b = Block::EMPTY;
-            for (lane, &id) in chunk.iter().enumerate() {
-                let s = shapes.spheres[(id - n_tri) as usize].shape;
-                for axis in 0..3 {
-                    b.v[0][axis][lane] = s.center[axis];
-                }
-                b.v[1][0][lane] = s.radius;
-                b.ids[lane] = id;
+        let mut b = Block::EMPTY;
+        let mut lane = 0;
+        for id in ps.iter().map(Prim::id).filter(|&id| id >= n_tri) {
+            if lane == LANES {
+                blocks.push(b);
+                b = Block::EMPTY;
+                lane = 0;
             }
+            let s = shapes.spheres[(id - n_tri) as usize].shape;
+            for axis in 0..3 {
+                b.v[0][axis][lane] = s.center[axis];
+            }
+            b.v[1][0][lane] = s.radius;
+            b.ids[lane] = id;
+            lane += 1;
+        }
+        if lane > 0 {
             blocks.push(b);
         }
         leaf_ref(first, tri_blocks, blocks.len() - first - tri_blocks)

@@ -13,7 +13,9 @@
 //! 2013: the exit distance is enlarged by 1 + 2 gamma(3) so that rounding never makes a ray
 //! miss a box it touches, which the watertight triangle test needs to stay watertight.
 
-use super::bvh::{leaf_parts, Block, Bvh, BvhHit, NodeRef, WideNode, INVALID, LANES, LEAF_BIT, WIDTH};
+use super::bvh::{
+    leaf_parts, Block, Bvh, BvhHit, NodeRef, WideNode, INVALID, LANES, LEAF_BIT, WIDTH,
+};
 use super::bvh_build::MAX_DEPTH;
 use super::watertight::{edges_f64, WatertightRay};
 use crate::geometry::{Ray, Shapes, Sphere};
@@ -206,7 +208,10 @@ impl BoxRay {
 /// The watertight test of four triangles: per lane the distance, the barycentrics and
 /// whether it is a hit in (t_min, t_max].
 #[inline(always)]
-fn triangles4(b: &Block, wr: &WatertightRay) -> ([bool; LANES], [f32; LANES], [f32; LANES], [f32; LANES]) {
+fn triangles4(
+    b: &Block,
+    wr: &WatertightRay,
+) -> ([bool; LANES], [f32; LANES], [f32; LANES], [f32; LANES]) {
     let (kx, ky, kz) = (wr.kx, wr.ky, wr.kz);
     let (ox, oy, oz) = (wr.origin[kx], wr.origin[ky], wr.origin[kz]);
     let mut px = [[0.0f32; LANES]; 3];
@@ -256,7 +261,12 @@ fn triangles4(b: &Block, wr: &WatertightRay) -> ([bool; LANES], [f32; LANES], [f
         let det = eu[l] + ev[l] + ew[l];
         let tt = wr.sz * (eu[l] * pz[0][l] + ev[l] * pz[1][l] + ew[l] * pz[2][l]) / det;
         let inv = 1.0 / det;
-        ok[l] = !(neg & pos) & (det != 0.0) & (tt > wr.t_min) & (tt <= wr.t_max);
+        let max_x = px[0][l].abs().max(px[1][l].abs()).max(px[2][l].abs());
+        let max_y = py[0][l].abs().max(py[1][l].abs()).max(py[2][l].abs());
+        let dt = wr.t_error(
+            eu[l], ev[l], ew[l], max_x, max_y, pz[0][l], pz[1][l], pz[2][l],
+        );
+        ok[l] = !(neg & pos) & (det != 0.0) & (tt > wr.t_min) & (tt <= wr.t_max) & (tt > dt);
         t[l] = tt;
         u[l] = ev[l] * inv;
         v[l] = ew[l] * inv;
@@ -288,7 +298,13 @@ fn spheres4(b: &Block, ray: &Ray, t_max: f32) -> Option<(f32, u32)> {
 
 /// Tests the leaf `r`, shortening `wr.t_max` and recording closer hits in `best`.
 #[inline(always)]
-fn leaf_closest(bvh: &Bvh, r: NodeRef, ray: &Ray, wr: &mut WatertightRay, best: &mut Option<BvhHit>) {
+fn leaf_closest(
+    bvh: &Bvh,
+    r: NodeRef,
+    ray: &Ray,
+    wr: &mut WatertightRay,
+    best: &mut Option<BvhHit>,
+) {
     let (first, nt, ns) = leaf_parts(r);
     for b in &bvh.blocks[first..first + nt] {
         let (ok, t, u, v) = triangles4(b, wr);
@@ -307,7 +323,12 @@ fn leaf_closest(bvh: &Bvh, r: NodeRef, ray: &Ray, wr: &mut WatertightRay, best: 
     for b in &bvh.blocks[first + nt..first + nt + ns] {
         if let Some((t, id)) = spheres4(b, ray, wr.t_max) {
             wr.t_max = t;
-            *best = Some(BvhHit { t, u: 0.0, v: 0.0, id });
+            *best = Some(BvhHit {
+                t,
+                u: 0.0,
+                v: 0.0,
+                id,
+            });
         }
     }
 }

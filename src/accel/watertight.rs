@@ -10,6 +10,12 @@
 //! triangles: it is on one side or the other (or on the edge, which counts for both). Where
 //! an edge function rounds to exactly 0 it is recomputed in f64, as the paper recommends.
 //!
+//! Distances are kept conservatively away from the ray origin: a hit with t within the
+//! bound of its own rounding error is rejected, so that a ray leaving a surface never finds
+//! that surface again at t ~ 0 however large the vertex coordinates are (M. Pharr, W. Jakob,
+//! G. Humphreys, "Physically Based Rendering", 4th ed., section 6.8.7 "Robust Triangle
+//! Intersections": the error bound delta_t of t computed from the transformed vertices).
+//!
 //! Unlike the paper's listing we do not cull back faces: a hit needs U, V, W all >= 0 or
 //! all <= 0. The results mean what [`crate::geometry::Triangle::intersect`]'s `TriangleHit`
 //! means: `u` is the barycentric of vertex b (V / det), `v` that of vertex c (W / det).
@@ -93,7 +99,36 @@ impl WatertightRay {
         if e_u == 0.0 || e_v == 0.0 || e_w == 0.0 {
             [e_u, e_v, e_w] = edges_f64([ax, ay], [bx, by], [cx, cy]);
         }
-        self.finish(e_u, e_v, e_w, az, bz, cz)
+        let max_x = ax.abs().max(bx.abs()).max(cx.abs());
+        let max_y = ay.abs().max(by.abs()).max(cy.abs());
+        let h = self.finish(e_u, e_v, e_w, az, bz, cz)?;
+        let dt = self.t_error(e_u, e_v, e_w, max_x, max_y, az, bz, cz);
+        (h.t > dt).then_some(h)
+    }
+
+    /// The bound on the rounding error of t (pbrt-v4, section 6.8.7), from the edge functions,
+    /// the largest transformed |x| and |y| and the unscaled z of the vertices.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    pub fn t_error(
+        &self,
+        e_u: f32,
+        e_v: f32,
+        e_w: f32,
+        max_x: f32,
+        max_y: f32,
+        az: f32,
+        bz: f32,
+        cz: f32,
+    ) -> f32 {
+        let max_z = az.abs().max(bz.abs()).max(cz.abs()) * self.sz.abs();
+        let delta_z = gamma(3) * max_z;
+        let delta_x = gamma(5) * (max_x + max_z);
+        let delta_y = gamma(5) * (max_y + max_z);
+        let delta_e = 2.0 * (gamma(2) * max_x * max_y + delta_y * max_x + delta_x * max_y);
+        let max_e = e_u.abs().max(e_v.abs()).max(e_w.abs());
+        let det = e_u + e_v + e_w;
+        3.0 * (gamma(3) * max_e * max_z + delta_e * max_z + delta_z * max_e) / det.abs()
     }
 
     /// The second half of the test from the three edge functions and the unscaled z of the
@@ -131,6 +166,14 @@ impl WatertightRay {
     }
 }
 
+/// gamma(n) = n u / (1 - n u), u = 2^-24: the relative error bound of n floating-point
+/// operations (pbrt-v4, section 6.8.1).
+#[inline(always)]
+pub const fn gamma(n: u32) -> f32 {
+    let nu = n as f32 * f32::EPSILON * 0.5;
+    nu / (1.0 - nu)
+}
+
 /// The three edge functions (U, V, W) of the transformed 2D vertices in f64: products of f32
 /// values are exact in f64, so the sign is exact where the f32 result rounded to 0.
 #[inline(never)]
@@ -147,7 +190,14 @@ pub fn edges_f64(a: [f32; 2], b: [f32; 2], c: [f32; 2]) -> [f32; 3] {
 
 /// The watertight test for one ray and one triangle (convenience for tests and callers that
 /// test a single triangle; loops should build the [`WatertightRay`] once).
+///
+/// A degenerate triangle (zero area) is never hit: rounding in the sheared frame can make its
+/// edge functions non-zero (pbrt-v4 rejects it up front the same way). The BVH leaves such
+/// triangles out when it is built.
 pub fn intersect(tri: &Triangle, ray: &Ray) -> Option<TriangleHit> {
+    if tri.is_degenerate() {
+        return None;
+    }
     WatertightRay::new(ray).intersect(tri.a, tri.b, tri.c)
 }
 
@@ -197,6 +247,7 @@ mod tests {
 
     /// pbrt-v4 `shapes_test.cpp` bad case (peer-tests.md): must miss with t_max = 0.9999.
     #[test]
+    #[allow(clippy::excessive_precision)] // pbrt's decimal constants, as printed there
     fn pbrt_bad_case_misses() {
         let t = Triangle::new(
             Vec3::new(-1113.45459, -79.049614, -56.2431908),

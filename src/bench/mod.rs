@@ -147,7 +147,12 @@ pub fn time_builds(shapes: &Shapes, builds: usize) -> (f64, Accel) {
 
 /// Traces the rays in the order `order` (indices into `setup.rays`), both queries, on a pool of
 /// `threads` threads.
-pub fn run(setup: &Setup, threads: usize, order: Option<&[u32]>, order_name: &'static str) -> Result<Vec<Report>, String> {
+pub fn run(
+    setup: &Setup,
+    threads: usize,
+    order: Option<&[u32]>,
+    order_name: &'static str,
+) -> Result<Vec<Report>, String> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -223,7 +228,9 @@ pub fn run(setup: &Setup, threads: usize, order: Option<&[u32]>, order_name: &'s
         let mismatches = setup.reference.map(|reference| {
             let refs = |i: usize| reference[order.map_or(i, |o| o[i] as usize)];
             match query {
-                Query::Closest => (0..n).filter(|&i| closest_mismatch(closest[i], refs(i))).count(),
+                Query::Closest => (0..n)
+                    .filter(|&i| closest_mismatch(closest[i], refs(i)))
+                    .count(),
                 Query::Any => (0..n).filter(|&i| any[i] != refs(i).is_some()).count(),
             }
         });

@@ -71,18 +71,18 @@ pub fn morton3(p: Vec3, lo: Vec3, hi: Vec3) -> u32 {
         x = (x | (x << 2)) & 0x09249249;
         x
     };
-    let q = ((p - lo) / (hi - lo).max(Vec3::splat(1e-30)) * 1023.0).clamp(Vec3::ZERO, Vec3::splat(1023.0));
+    let q = ((p - lo) / (hi - lo).max(Vec3::splat(1e-30)) * 1023.0)
+        .clamp(Vec3::ZERO, Vec3::splat(1023.0));
     spread(q.x as u32) | spread(q.y as u32) << 1 | spread(q.z as u32) << 2
 }
 
 /// The permutation that sorts rays by the Morton code of their origin (ties in file order),
 /// as a renderer might sort a wavefront of secondary rays.
 pub fn morton_order(rays: &[Ray]) -> Vec<u32> {
-    let (lo, hi) = rays
-        .iter()
-        .fold((Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)), |(l, h), r| {
-            (l.min(r.origin), h.max(r.origin))
-        });
+    let (lo, hi) = rays.iter().fold(
+        (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+        |(l, h), r| (l.min(r.origin), h.max(r.origin)),
+    );
     let mut keys: Vec<(u32, u32)> = rays
         .iter()
         .enumerate()

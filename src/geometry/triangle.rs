@@ -46,7 +46,8 @@ impl Triangle {
     /// A triangle with zero area (collinear or coincident vertices) has no normal and no hit.
     pub fn is_degenerate(&self) -> bool {
         let n = self.normal();
-        !(n.length_squared() > 0.0) || !n.is_finite()
+        let l = n.length_squared();
+        l.is_nan() || l <= 0.0 || !n.is_finite()
     }
 
     /// The lecture's two-step ray-triangle test.
@@ -173,6 +174,7 @@ mod tests {
 
     /// pbrt-v4 `shapes_test.cpp` bad case (peer-tests.md): must miss with t_max = 0.9999.
     #[test]
+    #[allow(clippy::excessive_precision)] // pbrt's decimal constants, as printed there
     fn pbrt_bad_case_misses() {
         let t = Triangle::new(
             Vec3::new(-1113.45459, -79.049614, -56.2431908),

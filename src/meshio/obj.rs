@@ -65,7 +65,6 @@ pub fn load_obj(path: &Path, material: u32) -> Result<Loaded, MeshError> {
         triangulate: true,
         ignore_points: true,
         ignore_lines: true,
-        ..Default::default()
     };
     let mut reader = std::io::Cursor::new(bytes.as_slice());
     let (models, _materials) = tobj::load_obj_buf(&mut reader, &options, |_| {

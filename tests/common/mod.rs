@@ -1,0 +1,59 @@
+//! Helpers shared by the acceleration tests: a seeded generator and random directions.
+#![allow(dead_code)]
+
+use snell::geometry::TriangleMesh;
+use snell::sampling::SampleRng;
+use snell::Vec3;
+
+/// A seeded stream of uniform numbers.
+pub struct Rng(SampleRng);
+
+impl Rng {
+    pub fn new(seed: u64) -> Self {
+        Rng(SampleRng::new(seed, 0, 0, 0))
+    }
+
+    /// Uniform in [0, 1).
+    pub fn f(&mut self) -> f32 {
+        self.0.next_f32()
+    }
+
+    /// Uniform in [lo, hi).
+    pub fn range(&mut self, lo: f32, hi: f32) -> f32 {
+        lo + (hi - lo) * self.f()
+    }
+
+    /// A uniform direction on the unit sphere.
+    pub fn dir(&mut self) -> Vec3 {
+        let z = self.range(-1.0, 1.0);
+        let phi = self.range(0.0, std::f32::consts::TAU);
+        let s = (1.0 - z * z).max(0.0).sqrt();
+        Vec3::new(s * phi.cos(), s * phi.sin(), z)
+    }
+
+    /// A uniform point in the ball of radius `r`.
+    pub fn in_ball(&mut self, r: f32) -> Vec3 {
+        loop {
+            let p = Vec3::new(
+                self.range(-1.0, 1.0),
+                self.range(-1.0, 1.0),
+                self.range(-1.0, 1.0),
+            );
+            if p.length_squared() <= 1.0 {
+                return r * p;
+            }
+        }
+    }
+}
+
+/// A single mesh from a list of triangles (unshared vertices).
+pub fn soup(tris: &[[Vec3; 3]], material: u32) -> TriangleMesh {
+    TriangleMesh {
+        positions: tris.iter().flatten().copied().collect(),
+        indices: (0..tris.len() as u32)
+            .map(|i| [3 * i, 3 * i + 1, 3 * i + 2])
+            .collect(),
+        normals: Vec::new(),
+        material,
+    }
+}
