@@ -114,10 +114,10 @@ impl BoxRay {
     /// `vmovmskps` (LLVM builds it from the bools with a chain of packs).
     ///
     /// # Safety
-    /// The CPU must have AVX.
+    /// The CPU must have AVX. Not itself a `#[target_feature]` function so that it can be
+    /// inlined (always) into the AVX2 copies of the traversal, whose features it uses.
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx")]
-    #[inline]
+    #[inline(always)]
     unsafe fn hit_avx(&self, node: &WideNode, t_max: f32) -> (u32, [f32; WIDTH]) {
         use std::arch::x86_64::*;
         const _: () = assert!(WIDTH == 8, "the AVX slab test is for 8-wide nodes");
@@ -261,7 +261,12 @@ fn triangles4(
         let det = eu[l] + ev[l] + ew[l];
         let tt = wr.sz * (eu[l] * pz[0][l] + ev[l] * pz[1][l] + ew[l] * pz[2][l]) / det;
         let inv = 1.0 / det;
-        ok[l] = !(neg & pos) & (det != 0.0) & (tt > wr.t_min) & (tt <= wr.t_max);
+        let max_x = px[0][l].abs().max(px[1][l].abs()).max(px[2][l].abs());
+        let max_y = py[0][l].abs().max(py[1][l].abs()).max(py[2][l].abs());
+        let dt = wr.t_error(
+            eu[l], ev[l], ew[l], max_x, max_y, pz[0][l], pz[1][l], pz[2][l],
+        );
+        ok[l] = !(neg & pos) & (det != 0.0) & (tt > wr.t_min) & (tt <= wr.t_max) & (tt > dt);
         t[l] = tt;
         u[l] = ev[l] * inv;
         v[l] = ew[l] * inv;

@@ -176,6 +176,7 @@ mod tests {
     /// The digits are pbrt's, kept verbatim.
     #[allow(clippy::excessive_precision)]
     #[test]
+    #[allow(clippy::excessive_precision)] // pbrt's decimal constants, as printed there
     fn pbrt_bad_case_misses() {
         let t = Triangle::new(
             Vec3::new(-1113.45459, -79.049614, -56.2431908),
