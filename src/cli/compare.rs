@@ -42,12 +42,18 @@ pub fn run(args: CompareArgs) -> Result<bool, String> {
     let c = compare(&a, &r, args.tile);
     let ratio = c.mean / c.reference_mean;
     println!("relative MSE        {:.6e}", c.relative_mse);
-    println!("mean                {:.6} {:.6} {:.6}", c.mean.x, c.mean.y, c.mean.z);
+    println!(
+        "mean                {:.6} {:.6} {:.6}",
+        c.mean.x, c.mean.y, c.mean.z
+    );
     println!(
         "reference mean      {:.6} {:.6} {:.6}",
         c.reference_mean.x, c.reference_mean.y, c.reference_mean.z
     );
-    println!("mean ratio          {:.5} {:.5} {:.5}", ratio.x, ratio.y, ratio.z);
+    println!(
+        "mean ratio          {:.5} {:.5} {:.5}",
+        ratio.x, ratio.y, ratio.z
+    );
     println!("mean deviation      {:.4}%", 100.0 * c.mean_deviation);
     println!(
         "worst {}x{} tile    ({}, {}): {:.4}% off",

@@ -62,16 +62,18 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
     }
     let aov = match &args.aov {
         None => None,
-        Some(name) => Some(Aov::by_name(name).ok_or_else(|| {
-            format!("unknown AOV `{name}` (expected one of: {})", Aov::NAMES)
-        })?),
+        Some(name) => Some(
+            Aov::by_name(name)
+                .ok_or_else(|| format!("unknown AOV `{name}` (expected one of: {})", Aov::NAMES))?,
+        ),
     };
     let options = MitsubaOptions {
         defines,
         lenient: args.lenient,
     };
     let load_start = Instant::now();
-    let (mut scene, warnings) = load_scene_with(&args.scene, &options).map_err(|e| e.to_string())?;
+    let (mut scene, warnings) =
+        load_scene_with(&args.scene, &options).map_err(|e| e.to_string())?;
     let load_seconds = load_start.elapsed().as_secs_f64();
     for w in &warnings {
         eprintln!("{w}");
@@ -92,7 +94,10 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
     }
     if let Some(name) = &args.integrator {
         scene.integrator = Integrator::by_name(name, args.max_depth).ok_or_else(|| {
-            format!("unknown integrator `{name}` (expected one of: {})", Integrator::NAMES)
+            format!(
+                "unknown integrator `{name}` (expected one of: {})",
+                Integrator::NAMES
+            )
         })?;
     } else if let Some(d) = args.max_depth {
         scene.integrator = scene.integrator.with_max_depth(d);
@@ -114,10 +119,13 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
     let bar = if args.quiet {
         ProgressBar::hidden()
     } else {
-        let bar = ProgressBar::with_draw_target(Some(tile_count(&scene)), ProgressDrawTarget::stderr());
+        let bar =
+            ProgressBar::with_draw_target(Some(tile_count(&scene)), ProgressDrawTarget::stderr());
         bar.set_style(
-            ProgressStyle::with_template("{spinner} [{elapsed_precise}] {wide_bar} {percent:>3}% tiles, ETA {eta}")
-                .expect("a valid template"),
+            ProgressStyle::with_template(
+                "{spinner} [{elapsed_precise}] {wide_bar} {percent:>3}% tiles, ETA {eta}",
+            )
+            .expect("a valid template"),
         );
         bar
     };

@@ -73,10 +73,18 @@ pub fn compare(a: &Image, reference: &Image, tile: u32) -> Comparison {
 /// (logarithmic). The result is meant to be written as PNG (values in [0, 1]).
 pub fn error_image(a: &Image, reference: &Image) -> Image {
     let mut out = Image::new(a.width, a.height);
-    for (o, (&x, &r)) in out.pixels.iter_mut().zip(a.pixels.iter().zip(&reference.pixels)) {
+    for (o, (&x, &r)) in out
+        .pixels
+        .iter_mut()
+        .zip(a.pixels.iter().zip(&reference.pixels))
+    {
         let e = pixel_relative_error(x, r).sqrt();
         // position on the ramp: 1e-3 -> 0, 1 -> 1
-        let t = if e <= 1e-3 { 0.0 } else { ((e.log10() + 3.0) / 3.0).clamp(0.0, 1.0) as f32 };
+        let t = if e <= 1e-3 {
+            0.0
+        } else {
+            ((e.log10() + 3.0) / 3.0).clamp(0.0, 1.0) as f32
+        };
         let ramp = [
             Vec3::new(0.0, 0.0, 0.0),
             Vec3::new(0.0, 0.2, 1.0),
@@ -100,7 +108,10 @@ mod tests {
     #[test]
     fn identical_images_have_no_error() {
         let mut a = Image::new(20, 20);
-        a.pixels.iter_mut().enumerate().for_each(|(i, p)| *p = Vec3::splat(i as f32 / 400.0));
+        a.pixels
+            .iter_mut()
+            .enumerate()
+            .for_each(|(i, p)| *p = Vec3::splat(i as f32 / 400.0));
         let c = compare(&a, &a, 16);
         assert_eq!(c.relative_mse, 0.0);
         assert_eq!(c.mean_deviation, 0.0);

@@ -174,9 +174,8 @@ mod tests {
 
     /// pbrt-v4 `shapes_test.cpp` bad case (peer-tests.md): must miss with t_max = 0.9999.
     /// The digits are pbrt's, kept verbatim.
-    #[allow(clippy::excessive_precision)]
     #[test]
-    #[allow(clippy::excessive_precision)] // pbrt's decimal constants, as printed there
+    #[allow(clippy::excessive_precision)]
     fn pbrt_bad_case_misses() {
         let t = Triangle::new(
             Vec3::new(-1113.45459, -79.049614, -56.2431908),

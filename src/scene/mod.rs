@@ -13,8 +13,14 @@ use std::path::Path;
 
 /// Loads the scene at `path` by its extension: `.toml` (Snell's format) or `.xml` (Mitsuba 3,
 /// with `options`). Returns the scene and the warnings to show the user.
-pub fn load_scene_with(path: &Path, options: &MitsubaOptions) -> Result<(Scene, Vec<String>), SceneError> {
-    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+pub fn load_scene_with(
+    path: &Path,
+    options: &MitsubaOptions,
+) -> Result<(Scene, Vec<String>), SceneError> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
     match ext.as_deref() {
         Some("toml") => Ok((load_toml_scene(path)?, Vec::new())),
         Some("xml") => load_mitsuba(path, options),

@@ -49,7 +49,12 @@ impl Sources {
     /// A located error.
     pub fn error(&self, loc: &Loc, message: impl Into<String>) -> SceneError {
         let (path, text) = &self.files[loc.file];
-        SceneError::Invalid(Box::new(Diagnostic::at(path, text, loc.span.clone(), message)))
+        SceneError::Invalid(Box::new(Diagnostic::at(
+            path,
+            text,
+            loc.span.clone(),
+            message,
+        )))
     }
 
     /// The folder of the file `loc` is in: paths in it resolve from there.
@@ -79,9 +84,10 @@ pub fn read_document(path: &Path, defines: &[(String, String)]) -> Result<Docume
     };
     let root = reader.file(path, None)?;
     if root.tag != "scene" {
-        return Err(reader
-            .sources
-            .error(&root.loc, format!("the root element must be <scene>, not <{}>", root.tag)));
+        return Err(reader.sources.error(
+            &root.loc,
+            format!("the root element must be <scene>, not <{}>", root.tag),
+        ));
     }
     if root.attr("version").is_none() {
         return Err(reader.sources.error(
@@ -98,12 +104,18 @@ pub fn read_document(path: &Path, defines: &[(String, String)]) -> Result<Docume
     })
 }
 
-fn collect_ids(e: &Element, ids: &mut HashMap<String, Element>, sources: &Sources) -> Result<(), SceneError> {
+fn collect_ids(
+    e: &Element,
+    ids: &mut HashMap<String, Element>,
+    sources: &Sources,
+) -> Result<(), SceneError> {
     for c in &e.children {
         if c.tag != "ref" {
             if let Some(id) = c.attr("id") {
                 if ids.insert(id.value.clone(), c.clone()).is_some() {
-                    return Err(sources.error(&id.loc, format!("the id `{}` is used twice", id.value)));
+                    return Err(
+                        sources.error(&id.loc, format!("the id `{}` is used twice", id.value))
+                    );
                 }
             }
         }
@@ -132,7 +144,9 @@ impl Reader {
             ));
         }
         let text = std::fs::read_to_string(path).map_err(|source| match from {
-            Some(loc) => self.sources.error(loc, format!("cannot read {}: {source}", path.display())),
+            Some(loc) => self
+                .sources
+                .error(loc, format!("cannot read {}: {source}", path.display())),
             None => SceneError::Io {
                 path: path.to_path_buf(),
                 source,
@@ -144,7 +158,13 @@ impl Reader {
         let doc = roxmltree::Document::parse(&text).map_err(|e| {
             let pos = e.pos();
             let offset = offset_of(&text, pos.row as usize, pos.col as usize);
-            self.sources.error(&Loc { file, span: offset..offset + 1 }, format!("malformed XML: {e}"))
+            self.sources.error(
+                &Loc {
+                    file,
+                    span: offset..offset + 1,
+                },
+                format!("malformed XML: {e}"),
+            )
         })?;
         self.stack.push(canonical);
         let root = self.element(doc.root_element(), file)?;
@@ -159,7 +179,10 @@ impl Reader {
         };
         let mut attrs = Vec::new();
         for a in node.attributes() {
-            let aloc = Loc { file, span: a.range_value() };
+            let aloc = Loc {
+                file,
+                span: a.range_value(),
+            };
             let value = self.substitute(a.value(), &aloc)?;
             attrs.push(Attr {
                 name: a.name().to_owned(),
@@ -178,15 +201,21 @@ impl Reader {
                 "default" => {
                     let d = self.element(child, file)?;
                     let (Some(name), Some(value)) = (d.attr("name"), d.attr("value")) else {
-                        return Err(self.sources.error(&d.loc, "<default> needs name and value attributes"));
+                        return Err(self
+                            .sources
+                            .error(&d.loc, "<default> needs name and value attributes"));
                     };
                     // `-D` on the command line wins over the file's default
-                    self.params.entry(name.value.clone()).or_insert(value.value.clone());
+                    self.params
+                        .entry(name.value.clone())
+                        .or_insert(value.value.clone());
                 }
                 "include" => {
                     let inc = self.element(child, file)?;
                     let Some(name) = inc.attr("filename") else {
-                        return Err(self.sources.error(&inc.loc, "<include> needs a filename attribute"));
+                        return Err(self
+                            .sources
+                            .error(&inc.loc, "<include> needs a filename attribute"));
                     };
                     let path = self.sources.dir_of(&inc.loc).join(&name.value);
                     let included = self.file(&path, Some(&name.loc))?;
@@ -237,7 +266,11 @@ impl Reader {
 
 /// The byte offset of 1-based (row, column in characters).
 fn offset_of(text: &str, row: usize, col: usize) -> usize {
-    let line_start: usize = text.split_inclusive('\n').take(row.saturating_sub(1)).map(str::len).sum();
+    let line_start: usize = text
+        .split_inclusive('\n')
+        .take(row.saturating_sub(1))
+        .map(str::len)
+        .sum();
     let line = &text[line_start.min(text.len())..];
     line_start
         + line

@@ -88,14 +88,18 @@ pub fn load_mitsuba(path: &Path, options: &MitsubaOptions) -> Result<(Scene, Vec
                     format!("unsupported element <{other}> in <scene> (supported: integrator, sensor, shape, bsdf, emitter, default, include)"),
                 );
                 if b.lenient {
-                    b.warnings.push(format!("warning: {err} (ignored: --lenient)"));
+                    b.warnings
+                        .push(format!("warning: {err} (ignored: --lenient)"));
                 } else {
                     return Err(err);
                 }
             }
         }
     }
-    let camera = camera.ok_or_else(|| doc.sources.error(&doc.root.loc, "the scene needs a <sensor>"))?;
+    let camera = camera.ok_or_else(|| {
+        doc.sources
+            .error(&doc.root.loc, "the scene needs a <sensor>")
+    })?;
     let scene = Scene::new(
         camera,
         image,
@@ -129,7 +133,10 @@ impl<'a> Builder<'a> {
         let loc = p.elem.attr("type").map_or(&p.elem.loc, |a| &a.loc);
         p.error(
             loc,
-            format!("unknown {} plugin `{kind}` (supported: {supported})", p.elem.tag),
+            format!(
+                "unknown {} plugin `{kind}` (supported: {supported})",
+                p.elem.tag
+            ),
         )
     }
 
@@ -141,10 +148,16 @@ impl<'a> Builder<'a> {
                 let max_depth = p.integer("max_depth")?.unwrap_or(-1);
                 let rr_depth = p.integer("rr_depth")?.unwrap_or(5);
                 if max_depth < -1 || rr_depth < 0 {
-                    return Err(p.error(&e.loc, "max_depth must be -1 or more and rr_depth 0 or more"));
+                    return Err(p.error(
+                        &e.loc,
+                        "max_depth must be -1 or more and rr_depth 0 or more",
+                    ));
                 }
                 let hide_emitters = p.boolean("hide_emitters")?.unwrap_or(false);
-                p.finish(&["max_depth", "rr_depth", "hide_emitters"], &mut self.warnings)?;
+                p.finish(
+                    &["max_depth", "rr_depth", "hide_emitters"],
+                    &mut self.warnings,
+                )?;
                 Integrator::Path(PathSettings {
                     max_depth: max_depth as i32,
                     rr_depth: rr_depth as u32,
@@ -160,7 +173,15 @@ impl<'a> Builder<'a> {
                     }
                 }
                 let hide_emitters = p.boolean("hide_emitters")?.unwrap_or(false);
-                p.finish(&["emitter_samples", "bsdf_samples", "shading_samples", "hide_emitters"], &mut self.warnings)?;
+                p.finish(
+                    &[
+                        "emitter_samples",
+                        "bsdf_samples",
+                        "shading_samples",
+                        "hide_emitters",
+                    ],
+                    &mut self.warnings,
+                )?;
                 Integrator::Direct { hide_emitters }
             }
             "whitted" => {
@@ -188,7 +209,10 @@ impl<'a> Builder<'a> {
         // Mitsuba's default: a 50 mm lens on a 36 mm wide film
         let fov = p.float("fov")?.unwrap_or(39.597755);
         if !(fov > 0.0 && fov < 180.0) {
-            return Err(p.error(&e.loc, format!("fov must be between 0 and 180 degrees, not {fov}")));
+            return Err(p.error(
+                &e.loc,
+                format!("fov must be between 0 and 180 degrees, not {fov}"),
+            ));
         }
         let fov_axis = match p.string("fov_axis")? {
             None => FovAxis::X,
@@ -198,9 +222,12 @@ impl<'a> Builder<'a> {
                 "diagonal" => FovAxis::Diagonal,
                 "smaller" => FovAxis::Smaller,
                 "larger" => FovAxis::Larger,
-                other => {
-                    return Err(p.error(&loc, format!("unknown fov_axis `{other}` (supported: x, y, diagonal, smaller, larger)")))
-                }
+                other => return Err(p.error(
+                    &loc,
+                    format!(
+                        "unknown fov_axis `{other}` (supported: x, y, diagonal, smaller, larger)"
+                    ),
+                )),
             },
         };
         let near_clip = p.float_or("near_clip", 0.01)?;
@@ -221,7 +248,18 @@ impl<'a> Builder<'a> {
         if let Some(sampler) = p.object("sampler")? {
             self.sampler(sampler, image)?;
         }
-        p.finish(&["fov", "fov_axis", "near_clip", "far_clip", "to_world", "<film>", "<sampler>"], &mut self.warnings)?;
+        p.finish(
+            &[
+                "fov",
+                "fov_axis",
+                "near_clip",
+                "far_clip",
+                "to_world",
+                "<film>",
+                "<sampler>",
+            ],
+            &mut self.warnings,
+        )?;
         Ok(CameraFrame {
             eye: m.w_axis.truncate(),
             forward,
@@ -260,7 +298,10 @@ impl<'a> Builder<'a> {
         let cw = dim(&mut p, "crop_width", width - cx)?;
         let ch = dim(&mut p, "crop_height", height - cy)?;
         if cw == 0 || ch == 0 || cx + cw > width || cy + ch > height {
-            return Err(p.error(&e.loc, "the crop window must lie inside the film and not be empty"));
+            return Err(p.error(
+                &e.loc,
+                "the crop window must lie inside the film and not be empty",
+            ));
         }
         image.crop = ((cx, cy, cw, ch) != (0, 0, width, height))
             .then_some([cx as u32, cy as u32, cw as u32, ch as u32]);
@@ -274,7 +315,18 @@ impl<'a> Builder<'a> {
             image.filter = self.rfilter(f)?;
         }
         p.finish(
-            &["width", "height", "crop_offset_x", "crop_offset_y", "crop_width", "crop_height", "pixel_format", "component_format", "file_format", "<rfilter>"],
+            &[
+                "width",
+                "height",
+                "crop_offset_x",
+                "crop_offset_y",
+                "crop_width",
+                "crop_height",
+                "pixel_format",
+                "component_format",
+                "file_format",
+                "<rfilter>",
+            ],
             &mut self.warnings,
         )
     }
@@ -283,8 +335,12 @@ impl<'a> Builder<'a> {
         let mut p = self.props(e);
         let filter = match p.plugin_type()? {
             "box" => PixelFilter::Box,
-            "tent" => PixelFilter::Tent { radius: p.float_or("radius", 1.0)? },
-            "gaussian" => PixelFilter::Gaussian { stddev: p.float_or("stddev", 0.5)? },
+            "tent" => PixelFilter::Tent {
+                radius: p.float_or("radius", 1.0)?,
+            },
+            "gaussian" => PixelFilter::Gaussian {
+                stddev: p.float_or("stddev", 0.5)?,
+            },
             other => return Err(self.unknown_plugin(&p, other, "box, tent, gaussian")),
         };
         let ok = match filter {
@@ -305,7 +361,10 @@ impl<'a> Builder<'a> {
             "independent" => SamplerKind::Independent,
             "stratified" => {
                 if p.boolean("jitter")? == Some(false) {
-                    return Err(p.error(&e.loc, "stratified sampling without jitter is not supported"));
+                    return Err(p.error(
+                        &e.loc,
+                        "stratified sampling without jitter is not supported",
+                    ));
                 }
                 SamplerKind::Stratified
             }
@@ -313,11 +372,17 @@ impl<'a> Builder<'a> {
         };
         let spp = p.integer("sample_count")?.unwrap_or(4);
         if spp < 1 {
-            return Err(p.error(&e.loc, format!("sample_count must be at least 1, not {spp}")));
+            return Err(p.error(
+                &e.loc,
+                format!("sample_count must be at least 1, not {spp}"),
+            ));
         }
         image.spp = spp as u32;
         image.seed = p.integer("seed")?.unwrap_or(0) as u64;
-        p.finish(&["sample_count", "seed", "jitter (stratified)"], &mut self.warnings)
+        p.finish(
+            &["sample_count", "seed", "jitter (stratified)"],
+            &mut self.warnings,
+        )
     }
 
     /// The material of a BSDF element (cached, so shapes that share a BSDF share it).
@@ -379,7 +444,10 @@ impl<'a> Builder<'a> {
                     },
                     _ => return Err(p.error(&e.loc, "a conductor needs both `eta` and `k`, or neither")),
                 };
-                p.finish(&["material (\"none\")", "eta", "k", "specular_reflectance"], &mut self.warnings)?;
+                p.finish(
+                    &["material (\"none\")", "eta", "k", "specular_reflectance"],
+                    &mut self.warnings,
+                )?;
                 (bsdf, false)
             }
             "dielectric" => {
@@ -387,11 +455,17 @@ impl<'a> Builder<'a> {
                 let ext_ior = self.ior(&mut p, "ext_ior", 1.000277)?;
                 if let Some(r) = p.color("specular_reflectance")? {
                     if r != Vec3::ONE {
-                        return Err(p.error(&e.loc, "specular_reflectance other than 1 is not supported on dielectrics"));
+                        return Err(p.error(
+                            &e.loc,
+                            "specular_reflectance other than 1 is not supported on dielectrics",
+                        ));
                     }
                 }
                 let tint = p.color("specular_transmittance")?.unwrap_or(Vec3::ONE);
-                p.finish(&["int_ior", "ext_ior", "specular_transmittance"], &mut self.warnings)?;
+                p.finish(
+                    &["int_ior", "ext_ior", "specular_transmittance"],
+                    &mut self.warnings,
+                )?;
                 (
                     Bsdf::Transparent(Transmission {
                         ior: int_ior / ext_ior,
@@ -407,7 +481,10 @@ impl<'a> Builder<'a> {
                 let exponent = p.float_or("exponent", 30.0)?;
                 self.check_fraction(&p, diffuse, "diffuse_reflectance")?;
                 self.check_fraction(&p, specular, "specular_reflectance")?;
-                p.finish(&["diffuse_reflectance", "specular_reflectance", "exponent"], &mut self.warnings)?;
+                p.finish(
+                    &["diffuse_reflectance", "specular_reflectance", "exponent"],
+                    &mut self.warnings,
+                )?;
                 (
                     Bsdf::Phong {
                         diffuse,
@@ -418,21 +495,32 @@ impl<'a> Builder<'a> {
                     false,
                 )
             }
-            other => return Err(self.unknown_plugin(&p, other, "diffuse, twosided, conductor, dielectric, phong")),
+            other => {
+                return Err(self.unknown_plugin(
+                    &p,
+                    other,
+                    "diffuse, twosided, conductor, dielectric, phong",
+                ))
+            }
         };
         Ok(out)
     }
 
     fn check_fraction(&self, p: &Props, c: Vec3, name: &str) -> Result<()> {
         if !c.is_finite() || c.min_element() < 0.0 || c.max_element() > 1.0 {
-            return Err(p.error(&p.elem.loc, format!("{name} must lie in [0, 1], not {:?}", c.to_array())));
+            return Err(p.error(
+                &p.elem.loc,
+                format!("{name} must lie in [0, 1], not {:?}", c.to_array()),
+            ));
         }
         Ok(())
     }
 
     /// An index of refraction: a number or a name from Mitsuba's table.
     fn ior(&self, p: &mut Props, name: &str, default: f32) -> Result<f32> {
-        let Some(e) = p.find(name) else { return Ok(default) };
+        let Some(e) = p.find(name) else {
+            return Ok(default);
+        };
         let a = e
             .attr("value")
             .ok_or_else(|| p.error(&e.loc, format!("`{name}` needs a value")))?;
@@ -445,7 +533,11 @@ impl<'a> Builder<'a> {
             Some(v) if v > 0.0 && v.is_finite() => Ok(v),
             _ => Err(p.error(
                 &a.loc,
-                format!("`{name}` must be a positive number or one of: {}; not `{}`", ior::NAMED_IORS, a.value),
+                format!(
+                    "`{name}` must be a positive number or one of: {}; not `{}`",
+                    ior::NAMED_IORS,
+                    a.value
+                ),
             )),
         }
     }
@@ -490,7 +582,8 @@ impl<'a> Builder<'a> {
                 // texture coordinates are read by no supported plugin: flipping them changes nothing
                 p.boolean("flip_tex_coords")?;
                 let path = self.doc.sources.dir_of(&e.loc).join(&file);
-                let loaded = crate::meshio::load_mesh(&path, material).map_err(|err| p.error(&loc, err.to_string()))?;
+                let loaded = crate::meshio::load_mesh(&path, material)
+                    .map_err(|err| p.error(&loc, err.to_string()))?;
                 if loaded.degenerate > 0 {
                     self.warnings.push(format!(
                         "warning: {}: skipped {} degenerate triangles",
@@ -505,11 +598,23 @@ impl<'a> Builder<'a> {
                     }
                     meshes.push(mesh);
                 }
-                p.finish(&[&common[..], &["filename", "face_normals", "flip_tex_coords"]].concat(), &mut self.warnings)?;
+                p.finish(
+                    &[
+                        &common[..],
+                        &["filename", "face_normals", "flip_tex_coords"],
+                    ]
+                    .concat(),
+                    &mut self.warnings,
+                )?;
             }
             "rectangle" => {
                 p.finish(&common, &mut self.warnings)?;
-                meshes.push(TriangleMesh::quad(Vec3::new(-1.0, -1.0, 0.0), 2.0 * Vec3::X, 2.0 * Vec3::Y, material));
+                meshes.push(TriangleMesh::quad(
+                    Vec3::new(-1.0, -1.0, 0.0),
+                    2.0 * Vec3::X,
+                    2.0 * Vec3::Y,
+                    material,
+                ));
             }
             "cube" => {
                 p.finish(&common, &mut self.warnings)?;
@@ -518,23 +623,34 @@ impl<'a> Builder<'a> {
             "sphere" => {
                 let center = p.point("center")?.unwrap_or(Vec3::ZERO);
                 let radius = p.float_or("radius", 1.0)?;
-                if !(radius > 0.0) || !radius.is_finite() {
-                    return Err(p.error(&e.loc, format!("radius must be greater than 0, not {radius}")));
+                if radius.is_nan() || radius <= 0.0 || !radius.is_finite() {
+                    return Err(p.error(
+                        &e.loc,
+                        format!("radius must be greater than 0, not {radius}"),
+                    ));
                 }
                 if flip {
                     return Err(p.error(&e.loc, "flip_normals is not supported on spheres"));
                 }
-                p.finish(&[&common[..], &["center", "radius"]].concat(), &mut self.warnings)?;
+                p.finish(
+                    &[&common[..], &["center", "radius"]].concat(),
+                    &mut self.warnings,
+                )?;
                 // Mitsuba: to_world * translate(center) * scale(radius); only similarity
                 // transforms keep a sphere a sphere
                 let lin = Mat3::from_mat4(to_world);
                 let scale = lin.x_axis.length();
-                let similar = (lin.transpose() * lin - Mat3::from_diagonal(Vec3::splat(scale * scale)))
-                    .to_cols_array()
-                    .iter()
-                    .all(|v| v.abs() <= 1e-4 * scale * scale);
+                let similar = (lin.transpose() * lin
+                    - Mat3::from_diagonal(Vec3::splat(scale * scale)))
+                .to_cols_array()
+                .iter()
+                .all(|v| v.abs() <= 1e-4 * scale * scale);
                 if !similar {
-                    return Err(p_error(self.doc, e, "a sphere's to_world must be a rotation, uniform scale and translation"));
+                    return Err(p_error(
+                        self.doc,
+                        e,
+                        "a sphere's to_world must be a rotation, uniform scale and translation",
+                    ));
                 }
                 self.shapes.spheres.push(WithMaterial {
                     shape: Sphere::new(to_world.transform_point3(center), radius * scale),
@@ -542,7 +658,9 @@ impl<'a> Builder<'a> {
                 });
                 return Ok(());
             }
-            other => return Err(self.unknown_plugin(&p, other, "obj, ply, rectangle, cube, sphere")),
+            other => {
+                return Err(self.unknown_plugin(&p, other, "obj, ply, rectangle, cube, sphere"))
+            }
         }
         let normal_matrix = Mat3::from_mat4(to_world).inverse().transpose();
         for mut mesh in meshes {
@@ -561,7 +679,11 @@ impl<'a> Builder<'a> {
                 }
             }
             if mesh.positions.iter().any(|v| !v.is_finite()) {
-                return Err(p_error(self.doc, e, "the shape's vertices are not finite after its to_world"));
+                return Err(p_error(
+                    self.doc,
+                    e,
+                    "the shape's vertices are not finite after its to_world",
+                ));
             }
             self.shapes.meshes.push(mesh);
         }
@@ -576,14 +698,22 @@ impl<'a> Builder<'a> {
                     (Some(pos), None) => pos,
                     (None, Some(m)) => m.transform_point3(Vec3::ZERO),
                     (None, None) => Vec3::ZERO,
-                    (Some(_), Some(_)) => return Err(p.error(&e.loc, "give a point light either a position or a to_world, not both")),
+                    (Some(_), Some(_)) => {
+                        return Err(p.error(
+                            &e.loc,
+                            "give a point light either a position or a to_world, not both",
+                        ))
+                    }
                 };
                 let intensity = p.color("intensity")?.unwrap_or(Vec3::ONE);
                 if !intensity.is_finite() || intensity.min_element() < 0.0 {
                     return Err(p.error(&e.loc, "intensity must be finite and not negative"));
                 }
                 p.finish(&["position", "to_world", "intensity"], &mut self.warnings)?;
-                self.lights.push(PointLight { position, intensity });
+                self.lights.push(PointLight {
+                    position,
+                    intensity,
+                });
             }
             "constant" => {
                 let radiance = p.color("radiance")?.unwrap_or(Vec3::ONE);
@@ -593,8 +723,19 @@ impl<'a> Builder<'a> {
                 p.finish(&["radiance"], &mut self.warnings)?;
                 self.environment += radiance;
             }
-            "area" => return Err(p.error(&e.loc, "an area emitter must be inside the <shape> that emits")),
-            other => return Err(self.unknown_plugin(&p, other, "point, constant, area (inside a shape)")),
+            "area" => {
+                return Err(p.error(
+                    &e.loc,
+                    "an area emitter must be inside the <shape> that emits",
+                ))
+            }
+            other => {
+                return Err(self.unknown_plugin(
+                    &p,
+                    other,
+                    "point, constant, area (inside a shape)",
+                ))
+            }
         }
         Ok(())
     }

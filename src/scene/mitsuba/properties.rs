@@ -27,7 +27,15 @@ pub fn canonical_name(name: &str) -> String {
 
 /// The property tags and what they hold.
 const PROPERTY_TAGS: &[&str] = &[
-    "float", "integer", "boolean", "string", "point", "vector", "rgb", "spectrum", "transform",
+    "float",
+    "integer",
+    "boolean",
+    "string",
+    "point",
+    "vector",
+    "rgb",
+    "spectrum",
+    "transform",
 ];
 
 /// The parameters and nested objects of one plugin element.
@@ -55,9 +63,15 @@ impl<'a> Props<'a> {
 
     /// The plugin's `type` attribute.
     pub fn plugin_type(&self) -> Result<&'a str> {
-        self.elem.attr("type").map(|a| a.value.as_str()).ok_or_else(|| {
-            self.error(&self.elem.loc, format!("<{}> needs a type attribute", self.elem.tag))
-        })
+        self.elem
+            .attr("type")
+            .map(|a| a.value.as_str())
+            .ok_or_else(|| {
+                self.error(
+                    &self.elem.loc,
+                    format!("<{}> needs a type attribute", self.elem.tag),
+                )
+            })
     }
 
     /// The property named `name` (camelCase accepted), marking it read.
@@ -65,7 +79,8 @@ impl<'a> Props<'a> {
         let elem = self.elem;
         for (i, c) in elem.children.iter().enumerate() {
             if PROPERTY_TAGS.contains(&c.tag.as_str())
-                && c.attr("name").is_some_and(|n| canonical_name(&n.value) == name)
+                && c.attr("name")
+                    .is_some_and(|n| canonical_name(&n.value) == name)
             {
                 self.used[i] = true;
                 return Some(c);
@@ -85,17 +100,26 @@ impl<'a> Props<'a> {
         } else {
             Err(self.error(
                 &e.loc,
-                format!("`{name}` must be given as <{}>, not <{}>", tags.join("> or <"), e.tag),
+                format!(
+                    "`{name}` must be given as <{}>, not <{}>",
+                    tags.join("> or <"),
+                    e.tag
+                ),
             ))
         }
     }
 
     pub fn float(&mut self, name: &str) -> Result<Option<f32>> {
-        let Some(e) = self.find(name) else { return Ok(None) };
+        let Some(e) = self.find(name) else {
+            return Ok(None);
+        };
         self.expect_tag(e, &["float", "integer"], name)?;
         let a = self.value_attr(e)?;
         let v = parse_number(&a.value).ok_or_else(|| {
-            self.error(&a.loc, format!("`{name}` must be a number, not `{}`", a.value))
+            self.error(
+                &a.loc,
+                format!("`{name}` must be a number, not `{}`", a.value),
+            )
         })?;
         Ok(Some(v))
     }
@@ -105,28 +129,40 @@ impl<'a> Props<'a> {
     }
 
     pub fn integer(&mut self, name: &str) -> Result<Option<i64>> {
-        let Some(e) = self.find(name) else { return Ok(None) };
+        let Some(e) = self.find(name) else {
+            return Ok(None);
+        };
         self.expect_tag(e, &["integer"], name)?;
         let a = self.value_attr(e)?;
         let v = a.value.trim().parse::<i64>().map_err(|_| {
-            self.error(&a.loc, format!("`{name}` must be a whole number, not `{}`", a.value))
+            self.error(
+                &a.loc,
+                format!("`{name}` must be a whole number, not `{}`", a.value),
+            )
         })?;
         Ok(Some(v))
     }
 
     pub fn boolean(&mut self, name: &str) -> Result<Option<bool>> {
-        let Some(e) = self.find(name) else { return Ok(None) };
+        let Some(e) = self.find(name) else {
+            return Ok(None);
+        };
         self.expect_tag(e, &["boolean"], name)?;
         let a = self.value_attr(e)?;
         match a.value.trim() {
             "true" => Ok(Some(true)),
             "false" => Ok(Some(false)),
-            other => Err(self.error(&a.loc, format!("`{name}` must be true or false, not `{other}`"))),
+            other => Err(self.error(
+                &a.loc,
+                format!("`{name}` must be true or false, not `{other}`"),
+            )),
         }
     }
 
     pub fn string(&mut self, name: &str) -> Result<Option<(String, Loc)>> {
-        let Some(e) = self.find(name) else { return Ok(None) };
+        let Some(e) = self.find(name) else {
+            return Ok(None);
+        };
         self.expect_tag(e, &["string"], name)?;
         let a = self.value_attr(e)?;
         Ok(Some((a.value.clone(), a.loc.clone())))
@@ -134,7 +170,9 @@ impl<'a> Props<'a> {
 
     /// A `<point>` or `<vector>`: `value="x, y, z"` or `x=`, `y=`, `z=` attributes.
     pub fn point(&mut self, name: &str) -> Result<Option<Vec3>> {
-        let Some(e) = self.find(name) else { return Ok(None) };
+        let Some(e) = self.find(name) else {
+            return Ok(None);
+        };
         self.expect_tag(e, &["point", "vector"], name)?;
         xyz(self.doc, e, 0.0).map(Some)
     }
@@ -142,16 +180,26 @@ impl<'a> Props<'a> {
     /// A colour: `<rgb>`, a `<float>` used as grey, or a `<spectrum>` (one value, or
     /// wavelength:value pairs).
     pub fn color(&mut self, name: &str) -> Result<Option<Vec3>> {
-        let Some(e) = self.find(name) else { return Ok(None) };
+        let Some(e) = self.find(name) else {
+            return Ok(None);
+        };
         self.expect_tag(e, &["rgb", "float", "spectrum"], name)?;
         let a = self.value_attr(e)?;
-        let bad = || self.error(&a.loc, format!("`{name}` must be a colour, not `{}`", a.value));
+        let bad = || {
+            self.error(
+                &a.loc,
+                format!("`{name}` must be a colour, not `{}`", a.value),
+            )
+        };
         match e.tag.as_str() {
             "spectrum" if a.value.contains(':') => {
                 let mut pairs = Vec::new();
                 for item in split_list(&a.value) {
                     let (l, v) = item.split_once(':').ok_or_else(bad)?;
-                    let (l, v) = (parse_number(l).ok_or_else(bad)?, parse_number(v).ok_or_else(bad)?);
+                    let (l, v) = (
+                        parse_number(l).ok_or_else(bad)?,
+                        parse_number(v).ok_or_else(bad)?,
+                    );
                     pairs.push((l, v));
                 }
                 if pairs.len() < 2 || pairs.windows(2).any(|w| w[1].0 <= w[0].0) {
@@ -175,7 +223,9 @@ impl<'a> Props<'a> {
 
     /// A `<transform name=...>`, composed in document order.
     pub fn transform(&mut self, name: &str) -> Result<Option<Mat4>> {
-        let Some(e) = self.find(name) else { return Ok(None) };
+        let Some(e) = self.find(name) else {
+            return Ok(None);
+        };
         self.expect_tag(e, &["transform"], name)?;
         parse_transform(self.doc, e).map(Some)
     }
@@ -193,7 +243,13 @@ impl<'a> Props<'a> {
                     .attr("id")
                     .ok_or_else(|| self.error(&c.loc, "<ref> needs an id attribute"))?;
                 let target = self.doc.ids.get(&id.value).ok_or_else(|| {
-                    self.error(&id.loc, format!("<ref id=\"{}\"> refers to no element with that id", id.value))
+                    self.error(
+                        &id.loc,
+                        format!(
+                            "<ref id=\"{}\"> refers to no element with that id",
+                            id.value
+                        ),
+                    )
                 })?;
                 if target.tag == tag {
                     self.used[i] = true;
@@ -228,7 +284,11 @@ impl<'a> Props<'a> {
             let message = format!(
                 "unsupported {what} in <{} type=\"{kind}\"> (supported: {})",
                 self.elem.tag,
-                if supported.is_empty() { "none".to_owned() } else { supported.join(", ") }
+                if supported.is_empty() {
+                    "none".to_owned()
+                } else {
+                    supported.join(", ")
+                }
             );
             let err = self.error(&c.loc, message);
             if self.lenient {
@@ -243,7 +303,8 @@ impl<'a> Props<'a> {
 
 /// Splits "1, 2 3" into its numbers' texts.
 pub fn split_list(s: &str) -> impl Iterator<Item = &str> {
-    s.split(|c: char| c == ',' || c.is_whitespace()).filter(|t| !t.is_empty())
+    s.split(|c: char| c == ',' || c.is_whitespace())
+        .filter(|t| !t.is_empty())
 }
 
 pub fn parse_number(s: &str) -> Option<f32> {
@@ -257,14 +318,20 @@ pub fn xyz(doc: &Document, e: &Element, default: f32) -> Result<Vec3> {
         return match v.as_deref() {
             Some([x]) => Ok(Vec3::splat(*x)),
             Some([x, y, z]) => Ok(Vec3::new(*x, *y, *z)),
-            _ => Err(doc.sources.error(&a.loc, format!("expected three numbers \"x, y, z\", not `{}`", a.value))),
+            _ => Err(doc.sources.error(
+                &a.loc,
+                format!("expected three numbers \"x, y, z\", not `{}`", a.value),
+            )),
         };
     }
     let mut v = Vec3::splat(default);
     for (i, axis) in ["x", "y", "z"].iter().enumerate() {
         if let Some(a) = e.attr(axis) {
             v[i] = parse_number(&a.value).ok_or_else(|| {
-                doc.sources.error(&a.loc, format!("`{axis}` must be a number, not `{}`", a.value))
+                doc.sources.error(
+                    &a.loc,
+                    format!("`{axis}` must be a number, not `{}`", a.value),
+                )
             })?;
         }
     }

@@ -44,7 +44,9 @@ pub fn spectrum_to_rgb(pairs: &[(f32, f32)]) -> Vec3 {
         if l < first.0 as f64 || l > last.0 as f64 {
             return 0.0;
         }
-        let i = pairs.partition_point(|p| (p.0 as f64) <= l).clamp(1, pairs.len() - 1);
+        let i = pairs
+            .partition_point(|p| (p.0 as f64) <= l)
+            .clamp(1, pairs.len() - 1);
         let (l0, v0) = (pairs[i - 1].0 as f64, pairs[i - 1].1 as f64);
         let (l1, v1) = (pairs[i].0 as f64, pairs[i].1 as f64);
         v0 + (v1 - v0) * (l - l0) / (l1 - l0)
@@ -63,7 +65,11 @@ pub fn spectrum_to_rgb(pairs: &[(f32, f32)]) -> Vec3 {
     }
     let rgb = xyz_to_srgb(xyz);
     let w = xyz_to_srgb(white);
-    Vec3::new((rgb[0] / w[0]) as f32, (rgb[1] / w[1]) as f32, (rgb[2] / w[2]) as f32)
+    Vec3::new(
+        (rgb[0] / w[0]) as f32,
+        (rgb[1] / w[1]) as f32,
+        (rgb[2] / w[2]) as f32,
+    )
 }
 
 #[cfg(test)]
