@@ -111,11 +111,13 @@ mod tests {
 
     #[test]
     fn rotate_x_90_maps_z_to_minus_y_exactly() {
-        let m = DMat4::from_axis_angle(DVec3::X, 90f64.to_radians()).as_mat4();
-        // in f32 after composing in f64: exact, which keeps walls of a box closed
+        // the cbox ceiling: rotate x 90, translate y 1; composed in f64 its corners are exact
+        let m = (DMat4::from_translation(DVec3::Y)
+            * DMat4::from_axis_angle(DVec3::X, 90f64.to_radians()))
+        .as_mat4();
         assert_eq!(
-            m.transform_point3(glam::Vec3::new(1.0, 1.0, 0.0)),
-            glam::Vec3::new(1.0, 0.0, 1.0)
+            m.transform_point3(glam::Vec3::new(1.0, -1.0, 0.0)),
+            glam::Vec3::new(1.0, 1.0, -1.0)
         );
         let v = m.transform_vector3(glam::Vec3::Z);
         assert!((v + glam::Vec3::Y).length() < 1e-7);
