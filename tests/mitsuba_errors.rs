@@ -33,9 +33,7 @@ fn load(
 
 /// The error's first line, with the temporary folder taken out of paths.
 fn error(name: &str, files: &[(&str, &str)]) -> String {
-    let e = load(name, files, &MitsubaOptions::default())
-        .err()
-        .expect("an error");
+    let e = load(name, files, &MitsubaOptions::default()).expect_err("an error");
     let folder = format!("{}/", dir_path(name).display());
     e.lines().next().unwrap().replace(&folder, "")
 }
