@@ -105,6 +105,7 @@ fn random_scene(
         spheres,
         planes,
         meshes,
+        ..Shapes::default()
     }
 }
 

@@ -74,7 +74,7 @@ fn unknown_plugin() {
     let xml = "<scene version=\"3.0.0\">\n    SENSOR\n    <shape type=\"torus\"/>\n</scene>\n";
     assert_eq!(
         error("plugin", &[("s.xml", xml)]),
-        "s.xml:7:18: unknown shape plugin `torus` (supported: obj, ply, rectangle, cube, sphere)"
+        "s.xml:7:18: unknown shape plugin `torus` (supported: obj, ply, rectangle, cube, sphere, disk)"
     );
 }
 

@@ -18,16 +18,8 @@ pub fn intersect(shapes: &Shapes, ray: &Ray) -> Option<PrimitiveHit> {
             });
         }
     }
-    for (i, p) in shapes.planes.iter().enumerate() {
-        if let Some(t) = p.shape.intersect(&ray) {
-            ray.t_max = t;
-            best = Some(PrimitiveHit {
-                t,
-                u: 0.0,
-                v: 0.0,
-                prim: PrimitiveId::Plane(i as u32),
-            });
-        }
+    if let Some(h) = shapes.intersect_unbounded(&mut ray) {
+        best = Some(h);
     }
     for (m, mesh) in shapes.meshes.iter().enumerate() {
         for i in 0..mesh.len() {
@@ -54,10 +46,7 @@ pub fn occluded(shapes: &Shapes, ray: &Ray) -> bool {
         .spheres
         .iter()
         .any(|s| s.shape.intersect(ray).is_some())
-        || shapes
-            .planes
-            .iter()
-            .any(|p| p.shape.intersect(ray).is_some())
+        || shapes.occluded_unbounded(ray)
         || shapes
             .meshes
             .iter()

@@ -4,7 +4,8 @@
 //!   faster structure is tested against.
 //! * [`bvh`] is a wide bounding volume hierarchy over the triangles and spheres (built by
 //!   [`bvh_build`], traversed by [`bvh_traverse`]), with the watertight triangle test of
-//!   [`watertight`]. Infinite planes have no bounds and are tested beside it.
+//!   [`watertight`]. Infinite planes have no bounds, and disks are rare: both are tested
+//!   beside it (`Shapes::intersect_unbounded`).
 
 pub mod bvh;
 pub mod bvh_build;
@@ -12,7 +13,7 @@ pub mod bvh_traverse;
 pub mod linear;
 pub mod watertight;
 
-use crate::geometry::{PrimitiveHit, PrimitiveId, Ray, Shapes};
+use crate::geometry::{PrimitiveHit, Ray, Shapes};
 use bvh::Bvh;
 
 /// The structure a scene's rays are traced through.
@@ -21,7 +22,7 @@ pub enum Accel {
     /// Every primitive, one after the other.
     #[default]
     Linear,
-    /// The BVH over triangles and spheres; planes are tested one after the other.
+    /// The BVH over triangles and spheres; planes and disks are tested one after the other.
     Bvh(Box<Bvh>),
 }
 
@@ -41,21 +42,12 @@ impl Accel {
     pub fn intersect(&self, shapes: &Shapes, ray: &Ray) -> Option<PrimitiveHit> {
         match self {
             Accel::Linear => linear::intersect(shapes, ray),
-            Accel::Bvh(bvh) if shapes.planes.is_empty() => bvh.intersect(shapes, ray),
+            Accel::Bvh(bvh) if shapes.planes.is_empty() && shapes.disks.is_empty() => {
+                bvh.intersect(shapes, ray)
+            }
             Accel::Bvh(bvh) => {
                 let mut ray = *ray;
-                let mut best = None;
-                for (i, p) in shapes.planes.iter().enumerate() {
-                    if let Some(t) = p.shape.intersect(&ray) {
-                        ray.t_max = t;
-                        best = Some(PrimitiveHit {
-                            t,
-                            u: 0.0,
-                            v: 0.0,
-                            prim: PrimitiveId::Plane(i as u32),
-                        });
-                    }
-                }
+                let best = shapes.intersect_unbounded(&mut ray);
                 bvh.intersect(shapes, &ray).or(best)
             }
         }
@@ -66,13 +58,7 @@ impl Accel {
     pub fn occluded(&self, shapes: &Shapes, ray: &Ray) -> bool {
         match self {
             Accel::Linear => linear::occluded(shapes, ray),
-            Accel::Bvh(bvh) => {
-                shapes
-                    .planes
-                    .iter()
-                    .any(|p| p.shape.intersect(ray).is_some())
-                    || bvh.occluded(shapes, ray)
-            }
+            Accel::Bvh(bvh) => shapes.occluded_unbounded(ray) || bvh.occluded(shapes, ray),
         }
     }
 }

@@ -196,7 +196,9 @@ pub fn run(
                                         .get(index as usize)
                                         .copied()
                                         .unwrap_or(index),
-                                    PrimitiveId::Sphere(i) | PrimitiveId::Plane(i) => i,
+                                    PrimitiveId::Sphere(i)
+                                    | PrimitiveId::Plane(i)
+                                    | PrimitiveId::Disk(i) => i,
                                 };
                                 (id, h.t)
                             });

@@ -6,6 +6,7 @@
 //! which keeps the intersection loop free of work that most candidate hits never need.
 
 pub mod bounds;
+pub mod disk;
 pub mod mesh;
 pub mod offset;
 pub mod plane;
@@ -16,6 +17,7 @@ pub mod surface;
 pub mod triangle;
 
 pub use bounds::Aabb;
+pub use disk::Disk;
 pub use mesh::TriangleMesh;
 pub use offset::{offset_ray_origin, spawn_ray, spawn_ray_to};
 pub use plane::Plane;

@@ -1,12 +1,13 @@
 //! The scene's shapes, and the answer to "what is there" once a ray's closest hit is known.
 
-use super::{Plane, Ray, Sphere, SurfaceHit, TriangleMesh};
+use super::{Disk, Plane, Ray, Sphere, SurfaceHit, TriangleMesh};
 
 /// Which primitive a ray hit.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PrimitiveId {
     Sphere(u32),
     Plane(u32),
+    Disk(u32),
     Triangle { mesh: u32, index: u32 },
 }
 
@@ -33,13 +34,52 @@ pub struct WithMaterial<S> {
 pub struct Shapes {
     pub spheres: Vec<WithMaterial<Sphere>>,
     pub planes: Vec<WithMaterial<Plane>>,
+    pub disks: Vec<WithMaterial<Disk>>,
     pub meshes: Vec<TriangleMesh>,
 }
 
 impl Shapes {
     /// Number of primitives (spheres, planes and triangles).
     pub fn primitive_count(&self) -> usize {
-        self.spheres.len() + self.planes.len() + self.meshes.iter().map(|m| m.len()).sum::<usize>()
+        self.spheres.len()
+            + self.planes.len()
+            + self.disks.len()
+            + self.meshes.iter().map(|m| m.len()).sum::<usize>()
+    }
+
+    /// The closest of the shapes that acceleration structures leave outside their tree
+    /// (infinite planes, which have no bounds, and disks, which are rare), shortening
+    /// `ray.t_max` to each hit found.
+    #[inline]
+    pub fn intersect_unbounded(&self, ray: &mut Ray) -> Option<PrimitiveHit> {
+        let mut best = None;
+        let mut found = |t: f32, prim: PrimitiveId, ray: &mut Ray| {
+            ray.t_max = t;
+            best = Some(PrimitiveHit {
+                t,
+                u: 0.0,
+                v: 0.0,
+                prim,
+            });
+        };
+        for (i, p) in self.planes.iter().enumerate() {
+            if let Some(t) = p.shape.intersect(ray) {
+                found(t, PrimitiveId::Plane(i as u32), ray);
+            }
+        }
+        for (i, d) in self.disks.iter().enumerate() {
+            if let Some(t) = d.shape.intersect(ray) {
+                found(t, PrimitiveId::Disk(i as u32), ray);
+            }
+        }
+        best
+    }
+
+    /// Whether any plane or disk lies in the ray's interval.
+    #[inline]
+    pub fn occluded_unbounded(&self, ray: &Ray) -> bool {
+        self.planes.iter().any(|p| p.shape.intersect(ray).is_some())
+            || self.disks.iter().any(|d| d.shape.intersect(ray).is_some())
     }
 
     /// The local geometry at the closest hit `hit` of `ray`.
@@ -64,6 +104,16 @@ impl Shapes {
                     geo_normal: p.shape.normal,
                     shading_normal: p.shape.normal,
                     material: p.material,
+                }
+            }
+            PrimitiveId::Disk(i) => {
+                let d = &self.disks[i as usize];
+                SurfaceHit {
+                    t: hit.t,
+                    point: d.shape.hit_point(ray, hit.t),
+                    geo_normal: d.shape.normal,
+                    shading_normal: d.shape.normal,
+                    material: d.material,
                 }
             }
             PrimitiveId::Triangle { mesh, index } => {

@@ -11,7 +11,7 @@
 //!
 //! | element | plugins |
 //! | --- | --- |
-//! | `<shape>` | `obj`, `ply`, `rectangle`, `cube`, `sphere` |
+//! | `<shape>` | `obj`, `ply`, `rectangle`, `cube`, `sphere`, `disk` |
 //! | `<bsdf>` | `diffuse`, `twosided`, `conductor`, `dielectric`, `phong` (extension) |
 //! | `<emitter>` | `point`, `area` (inside a shape), `constant` |
 //! | `<sensor>` | `perspective`, with `<film type="hdrfilm">`, `<rfilter>` `box`/`tent`/`gaussian`, `<sampler>` `independent`/`stratified` |
@@ -660,8 +660,22 @@ impl<'a> Builder<'a> {
                 });
                 return Ok(());
             }
+            "disk" => {
+                p.finish(&common, &mut self.warnings)?;
+                let disk = crate::geometry::Disk::new(&to_world, flip)
+                    .ok_or_else(|| p_error(self.doc, e, "the disk's to_world flattens it"))?;
+                self.shapes.disks.push(WithMaterial {
+                    shape: disk,
+                    material,
+                });
+                return Ok(());
+            }
             other => {
-                return Err(self.unknown_plugin(&p, other, "obj, ply, rectangle, cube, sphere"))
+                return Err(self.unknown_plugin(
+                    &p,
+                    other,
+                    "obj, ply, rectangle, cube, sphere, disk",
+                ))
             }
         }
         let normal_matrix = Mat3::from_mat4(to_world).inverse().transpose();
