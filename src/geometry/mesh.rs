@@ -58,6 +58,23 @@ impl TriangleMesh {
         }
     }
 
+    /// Replaces the vertex normals by smooth ones: each vertex gets the sum of the (area
+    /// weighted) geometric normals of the triangles around it, normalised.
+    pub fn compute_smooth_normals(&mut self) {
+        let mut normals = vec![Vec3::ZERO; self.positions.len()];
+        for i in 0..self.len() {
+            // the cross product's length is twice the area: area weighting for free
+            let n = self.triangle(i).normal();
+            for &v in &self.indices[i] {
+                normals[v as usize] += n;
+            }
+        }
+        for n in &mut normals {
+            *n = n.normalize_or_zero();
+        }
+        self.normals = normals;
+    }
+
     /// A parallelogram with corners `corner`, `corner + e1`, `corner + e1 + e2`, `corner + e2`:
     /// two triangles whose front side is e1 x e2.
     pub fn quad(corner: Vec3, e1: Vec3, e2: Vec3, material: u32) -> Self {

@@ -22,7 +22,7 @@ pub fn load_scene_with(
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
     match ext.as_deref() {
-        Some("toml") => Ok((load_toml_scene(path)?, Vec::new())),
+        Some("toml") => load_toml_scene(path),
         Some("xml") => load_mitsuba(path, options),
         _ => Err(SceneError::UnknownFormat {
             path: path.to_owned(),

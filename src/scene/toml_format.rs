@@ -99,6 +99,22 @@ struct ShapeFile {
     positions: Option<S<Vec<[f32; 3]>>>,
     indices: Option<S<Vec<[u32; 3]>>>,
     normals: Option<S<Vec<[f32; 3]>>>,
+    file: Option<S<String>>,
+    transform: Option<S<Vec<S<TransformOp>>>>,
+    shading: Option<S<String>>,
+}
+
+/// One step of a mesh's transform; each table names exactly one operation.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TransformOp {
+    scale: Option<[f32; 3]>,
+    /// Axis x, y, z and the angle in degrees (right-handed: anticlockwise looking down the
+    /// axis towards the origin).
+    rotate: Option<[f32; 4]>,
+    translate: Option<[f32; 3]>,
+    /// Rows of a 4 x 4 affine matrix.
+    matrix: Option<[[f32; 4]; 4]>,
 }
 
 #[derive(Deserialize)]
@@ -110,29 +126,43 @@ struct LightFile {
     intensity: S<[f32; 3]>,
 }
 
-/// Reads and loads the TOML scene file at `path`.
-pub fn load_toml_scene(path: &Path) -> Result<Scene, SceneError> {
+/// Reads and loads the TOML scene file at `path`, with the warnings to show (degenerate
+/// triangles skipped in mesh files).
+pub fn load_toml_scene(path: &Path) -> Result<(Scene, Vec<String>), SceneError> {
     let source = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
         path: path.to_owned(),
         source,
     })?;
-    parse_scene(path, &source)
+    parse_scene_with_warnings(path, &source)
 }
 
 /// Loads a scene from the TOML text `source`; `path` names it in error messages.
 pub fn parse_scene(path: &Path, source: &str) -> Result<Scene, SceneError> {
-    let checker = Checker { path, source };
+    parse_scene_with_warnings(path, source).map(|(s, _)| s)
+}
+
+fn parse_scene_with_warnings(
+    path: &Path,
+    source: &str,
+) -> Result<(Scene, Vec<String>), SceneError> {
+    let checker = Checker {
+        path,
+        source,
+        warnings: Default::default(),
+    };
     let file: SceneFile = toml::from_str(source).map_err(|e| {
         let span = e.span().unwrap_or(0..0);
         checker.error(span, e.message().trim_end().to_owned())
     })?;
-    checker.scene(file)
+    let scene = checker.scene(file)?;
+    Ok((scene, checker.warnings.into_inner()))
 }
 
 /// Turns a parsed file into a scene, checking every value.
 struct Checker<'a> {
     path: &'a Path,
     source: &'a str,
+    warnings: std::cell::RefCell<Vec<String>>,
 }
 
 type Result2<T> = Result<T, SceneError>;
@@ -464,6 +494,9 @@ impl Checker<'_> {
             ("positions", s.positions.as_ref().map(|v| v.span())),
             ("indices", s.indices.as_ref().map(|v| v.span())),
             ("normals", s.normals.as_ref().map(|v| v.span())),
+            ("file", s.file.as_ref().map(|v| v.span())),
+            ("transform", s.transform.as_ref().map(|v| v.span())),
+            ("shading", s.shading.as_ref().map(|v| v.span())),
         ];
         let material = match &s.material {
             None => 0,
@@ -551,14 +584,115 @@ impl Checker<'_> {
                 }
                 shapes.meshes.push(TriangleMesh::aabox(min, max, material));
             }
+            "mesh" if s.file.is_some() => {
+                self.only(kind, &given, &["file", "transform", "shading"])?;
+                self.mesh_file(s, material, shapes)?;
+            }
             "mesh" => {
-                self.only(kind, &given, &["positions", "indices", "normals"])?;
-                shapes.meshes.push(self.inline_mesh(s, kind, material)?);
+                self.only(
+                    kind,
+                    &given,
+                    &["positions", "indices", "normals", "transform", "shading"],
+                )?;
+                let mut mesh = self.inline_mesh(s, kind, material)?;
+                self.place_mesh(s, &mut mesh)?;
+                shapes.meshes.push(mesh);
             }
             other => {
                 return Err(self.error(
                     kind.span(),
                     format!("unknown shape type `{other}` (expected one of: {SHAPE_TYPES})"),
+                ))
+            }
+        }
+        Ok(())
+    }
+
+    /// A mesh from an OBJ or PLY file, relative to the scene file.
+    fn mesh_file(&self, s: &ShapeFile, material: u32, shapes: &mut Shapes) -> Result2<()> {
+        let file = s.file.as_ref().expect("checked by the caller");
+        let path = self
+            .path
+            .parent()
+            .unwrap_or(Path::new(""))
+            .join(file.get_ref());
+        let loaded = crate::meshio::load_mesh(&path, material)
+            .map_err(|e| self.error(file.span(), e.to_string()))?;
+        if loaded.degenerate > 0 {
+            self.warnings.borrow_mut().push(format!(
+                "warning: {}: skipped {} degenerate triangles",
+                path.display(),
+                loaded.degenerate
+            ));
+        }
+        for m in loaded.meshes {
+            let mut mesh = m.mesh;
+            self.place_mesh(s, &mut mesh)?;
+            shapes.meshes.push(mesh);
+        }
+        Ok(())
+    }
+
+    /// Applies a mesh's `transform` (in order) and `shading`.
+    fn place_mesh(&self, s: &ShapeFile, mesh: &mut TriangleMesh) -> Result2<()> {
+        if let Some(ops) = &s.transform {
+            let mut m = glam::Mat4::IDENTITY;
+            for op in ops.get_ref() {
+                let o = op.get_ref();
+                let count = [
+                    o.scale.is_some(),
+                    o.rotate.is_some(),
+                    o.translate.is_some(),
+                    o.matrix.is_some(),
+                ]
+                .iter()
+                .filter(|&&b| b)
+                .count();
+                if count != 1 {
+                    return Err(self.error(
+                        op.span(),
+                        "each transform step names exactly one of scale, rotate, translate, matrix",
+                    ));
+                }
+                let step = if let Some(sc) = o.scale {
+                    glam::Mat4::from_scale(Vec3::from(sc))
+                } else if let Some([x, y, z, deg]) = o.rotate {
+                    let axis = Vec3::new(x, y, z);
+                    if axis.length_squared() == 0.0 || !axis.is_finite() || !deg.is_finite() {
+                        return Err(self.error(
+                            op.span(),
+                            "rotate needs a non-zero axis and a finite angle: [x, y, z, degrees]",
+                        ));
+                    }
+                    glam::Mat4::from_axis_angle(axis.normalize(), deg.to_radians())
+                } else if let Some(t) = o.translate {
+                    glam::Mat4::from_translation(Vec3::from(t))
+                } else {
+                    glam::Mat4::from_cols_array_2d(&o.matrix.expect("counted")).transpose()
+                };
+                m = step * m;
+            }
+            if !m.is_finite() || m.determinant() == 0.0 {
+                return Err(self.error(ops.span(), "the transform must be finite and invertible"));
+            }
+            let normal_matrix = glam::Mat3::from_mat4(m).inverse().transpose();
+            for p in &mut mesh.positions {
+                *p = m.transform_point3(*p);
+            }
+            for n in &mut mesh.normals {
+                *n = (normal_matrix * *n).normalize_or_zero();
+            }
+        }
+        match s.shading.as_ref().map(|v| (v.get_ref().as_str(), v.span())) {
+            None | Some(("file", _)) => {}
+            Some(("flat", _)) => mesh.normals.clear(),
+            Some(("smooth", _)) => mesh.compute_smooth_normals(),
+            Some((other, span)) => {
+                return Err(self.error(
+                    span,
+                    format!(
+                        "unknown shading `{other}` (expected \"file\", \"flat\" or \"smooth\")"
+                    ),
                 ))
             }
         }
