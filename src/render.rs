@@ -6,7 +6,7 @@
 
 use crate::camera::PinholeCamera;
 use crate::film::Image;
-use crate::integrators::{Integrator, RayCounts};
+use crate::integrators::{Integrator, PathIntegrator, PathSettings, RayCounts};
 use crate::sampling::{pixel_sample, SampleRng, SamplerKind};
 use crate::scene::Scene;
 use glam::Vec3;
@@ -19,13 +19,15 @@ pub const TILE_SIZE: u32 = 16;
 #[derive(Clone, Debug)]
 pub struct RenderOutput {
     pub image: Image,
+    /// The variance of each pixel's mean (the sample variance / spp), for statistical tests.
+    pub variance: Image,
     pub rays: RayCounts,
 }
 
 /// Why a scene cannot be rendered.
 #[derive(Debug, thiserror::Error)]
 pub enum RenderError {
-    #[error("the {0} integrator is not available yet: use --integrator whitted")]
+    #[error("the {0} integrator is not available")]
     UnsupportedIntegrator(&'static str),
 }
 
@@ -39,29 +41,47 @@ pub fn tile_count(scene: &Scene) -> u64 {
 /// tile (from any thread).
 pub fn render(scene: &Scene, on_tile: &(dyn Fn() + Sync)) -> Result<RenderOutput, RenderError> {
     let camera = scene.pinhole_camera();
-    let (image, rays) = match &scene.integrator {
+    let (pixels, rays) = match scene.integrator {
         Integrator::Whitted(w) => render_tiles(scene, on_tile, |x, y, counts| {
-            pixel_mean(scene, &camera, x, y, counts, |ray, counts| {
-                w.compute_color(scene, ray, counts)
+            pixel_mean(scene, &camera, x, y, counts, |ray, rng, counts| {
+                w.compute_color(scene, ray, rng, counts)
             })
         }),
-        other => return Err(RenderError::UnsupportedIntegrator(other.name())),
+        Integrator::Path(settings) => {
+            let p = PathIntegrator::new(settings);
+            render_tiles(scene, on_tile, |x, y, counts| {
+                pixel_mean(scene, &camera, x, y, counts, |ray, rng, counts| p.radiance(scene, ray, rng, counts))
+            })
+        }
+        Integrator::Direct { hide_emitters } => {
+            // direct light = two path segments, no Russian roulette
+            let p = PathIntegrator::new(PathSettings {
+                max_depth: 2,
+                rr_depth: u32::MAX,
+                hide_emitters,
+            });
+            render_tiles(scene, on_tile, |x, y, counts| {
+                pixel_mean(scene, &camera, x, y, counts, |ray, rng, counts| p.radiance(scene, ray, rng, counts))
+            })
+        }
     };
-    Ok(RenderOutput { image, rays })
+    let (image, variance) = pixels;
+    Ok(RenderOutput { image, variance, rays })
 }
 
 /// Runs `pixel` for every pixel of the scene's window, tile by tile in parallel, and
 /// assembles the image in a fixed order.
-fn render_tiles<F>(scene: &Scene, on_tile: &(dyn Fn() + Sync), pixel: F) -> (Image, RayCounts)
+fn render_tiles<F, P>(scene: &Scene, on_tile: &(dyn Fn() + Sync), pixel: F) -> (P::Images, RayCounts)
 where
-    F: Fn(u32, u32, &mut RayCounts) -> Vec3 + Sync,
+    F: Fn(u32, u32, &mut RayCounts) -> P + Sync,
+    P: PixelValue,
 {
     let [wx, wy, w, h] = scene.image.window();
     let tiles_x = w.div_ceil(TILE_SIZE);
     let tiles: Vec<(u32, u32)> = (0..h.div_ceil(TILE_SIZE))
         .flat_map(|ty| (0..tiles_x).map(move |tx| (tx * TILE_SIZE, ty * TILE_SIZE)))
         .collect();
-    let rendered: Vec<(Vec<Vec3>, RayCounts)> = tiles
+    let rendered: Vec<(Vec<P>, RayCounts)> = tiles
         .par_iter()
         .map(|&(x0, y0)| {
             let mut counts = RayCounts::default();
@@ -75,28 +95,58 @@ where
             (pixels, counts)
         })
         .collect();
-    let mut image = Image::new(w, h);
+    let mut images = P::images(w, h);
     let mut rays = RayCounts::default();
     for (&(x0, y0), (pixels, counts)) in tiles.iter().zip(&rendered) {
         rays.add(counts);
         let tw = (x0 + TILE_SIZE).min(w) - x0;
         for (i, p) in pixels.iter().enumerate() {
-            image.set(x0 + i as u32 % tw, y0 + i as u32 / tw, *p);
+            p.store(&mut images, x0 + i as u32 % tw, y0 + i as u32 / tw);
         }
     }
-    (image, rays)
+    (images, rays)
 }
 
-/// The filtered mean of the pixel's samples: each sample's position comes from the sampler
-/// and the pixel filter, its radiance from `radiance`.
+/// What a pixel computes: a colour (AOVs), or a mean with its variance (renders).
+trait PixelValue: Send + Sync {
+    type Images;
+    fn images(w: u32, h: u32) -> Self::Images;
+    fn store(&self, images: &mut Self::Images, x: u32, y: u32);
+}
+
+impl PixelValue for Vec3 {
+    type Images = Image;
+    fn images(w: u32, h: u32) -> Image {
+        Image::new(w, h)
+    }
+    fn store(&self, image: &mut Image, x: u32, y: u32) {
+        image.set(x, y, *self);
+    }
+}
+
+impl PixelValue for (Vec3, Vec3) {
+    type Images = (Image, Image);
+    fn images(w: u32, h: u32) -> (Image, Image) {
+        (Image::new(w, h), Image::new(w, h))
+    }
+    fn store(&self, images: &mut (Image, Image), x: u32, y: u32) {
+        images.0.set(x, y, self.0);
+        images.1.set(x, y, self.1);
+    }
+}
+
+/// The filtered mean of the pixel's samples and the variance of that mean: each sample's
+/// position comes from the sampler and the pixel filter, its radiance from `radiance` (with
+/// the sample's random numbers). A sample that is NaN or infinite is dropped (it counts as
+/// zero) and counted in `counts.dropped`.
 fn pixel_mean(
     scene: &Scene,
     camera: &PinholeCamera,
     x: u32,
     y: u32,
     counts: &mut RayCounts,
-    radiance: impl Fn(&crate::geometry::Ray, &mut RayCounts) -> Vec3,
-) -> Vec3 {
+    radiance: impl Fn(&crate::geometry::Ray, &mut SampleRng, &mut RayCounts) -> Vec3,
+) -> (Vec3, Vec3) {
     let spp = scene.image.spp;
     let seed = scene.image.seed;
     let pixel_key = {
@@ -105,6 +155,7 @@ fn pixel_mean(
     };
     let centre_only = spp == 1 && scene.image.sampler == SamplerKind::Stratified;
     let mut sum = Vec3::ZERO;
+    let mut sum_sq = Vec3::ZERO;
     for s in 0..spp {
         let mut rng = SampleRng::new(seed, x, y, s);
         let u = pixel_sample(scene.image.sampler, s, spp, pixel_key, &mut rng);
@@ -116,9 +167,22 @@ fn pixel_mean(
         };
         let ray = camera.ray(x as f32 + dx, y as f32 + dy);
         counts.camera += 1;
-        sum += radiance(&ray, counts);
+        let l = radiance(&ray, &mut rng, counts);
+        if l.is_finite() {
+            sum += l;
+            sum_sq += l * l;
+        } else {
+            counts.dropped += 1;
+        }
     }
-    sum / spp as f32
+    let n = spp as f32;
+    let mean = sum / n;
+    let variance = if spp > 1 {
+        ((sum_sq - sum * mean) / (n - 1.0)).max(Vec3::ZERO) / n
+    } else {
+        Vec3::ZERO
+    };
+    (mean, variance)
 }
 
 /// The first-hit quantities `snell render --aov` writes.

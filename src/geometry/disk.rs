@@ -15,6 +15,9 @@ pub struct Disk {
     /// Dual basis: (p - center) . du and . dv are the disk coordinates x, y of p.
     du: Vec3,
     dv: Vec3,
+    /// The images of the disk's x and y axes: p = center + x u + y v.
+    pub u: Vec3,
+    pub v: Vec3,
 }
 
 impl Disk {
@@ -35,6 +38,8 @@ impl Disk {
             w,
             du: v.cross(w) / ww,
             dv: w.cross(u) / ww,
+            u,
+            v,
         })
     }
 
@@ -53,6 +58,11 @@ impl Disk {
         let q = ray.at(t) - self.center;
         let (x, y) = (q.dot(self.du), q.dot(self.dv));
         (x * x + y * y <= 1.0).then_some(t)
+    }
+
+    /// The disk's area, π |u x v|.
+    pub fn area(&self) -> f32 {
+        std::f32::consts::PI * self.w.length()
     }
 
     /// The hit point projected back onto the disk's plane.

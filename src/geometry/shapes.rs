@@ -94,6 +94,7 @@ impl Shapes {
                     geo_normal: n,
                     shading_normal: n,
                     material: s.material,
+                    prim: hit.prim,
                 }
             }
             PrimitiveId::Plane(i) => {
@@ -104,6 +105,7 @@ impl Shapes {
                     geo_normal: p.shape.normal,
                     shading_normal: p.shape.normal,
                     material: p.material,
+                    prim: hit.prim,
                 }
             }
             PrimitiveId::Disk(i) => {
@@ -114,6 +116,7 @@ impl Shapes {
                     geo_normal: d.shape.normal,
                     shading_normal: d.shape.normal,
                     material: d.material,
+                    prim: hit.prim,
                 }
             }
             PrimitiveId::Triangle { mesh, index } => {
@@ -126,6 +129,7 @@ impl Shapes {
                     geo_normal: n,
                     shading_normal: m.shading_normal(index as usize, hit.u, hit.v, n),
                     material: m.material,
+                    prim: hit.prim,
                 }
             }
         }

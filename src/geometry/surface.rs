@@ -17,6 +17,8 @@ pub struct SurfaceHit {
     pub shading_normal: Vec3,
     /// Index of the surface's material in the scene.
     pub material: u32,
+    /// The primitive hit (to find the emitter it belongs to).
+    pub prim: super::PrimitiveId,
 }
 
 impl SurfaceHit {

@@ -1,7 +1,10 @@
 //! Integrators: the colour a ray brings back (the lecture's COMPUTECOLOR).
 
+pub mod mis;
+pub mod path;
 pub mod whitted;
 
+pub use path::PathIntegrator;
 pub use whitted::WhittedIntegrator;
 
 /// How many rays of each kind a render traced.
@@ -11,6 +14,8 @@ pub struct RayCounts {
     /// Reflected and refracted rays.
     pub secondary: u64,
     pub shadow: u64,
+    /// Samples dropped because they were NaN or infinite.
+    pub dropped: u64,
 }
 
 impl RayCounts {
@@ -22,6 +27,7 @@ impl RayCounts {
         self.camera += o.camera;
         self.secondary += o.secondary;
         self.shadow += o.shadow;
+        self.dropped += o.dropped;
     }
 }
 

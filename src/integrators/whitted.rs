@@ -15,7 +15,9 @@
 
 use super::RayCounts;
 use crate::geometry::{spawn_ray, spawn_ray_to, Ray, SurfaceHit};
+use crate::lights::Emitter;
 use crate::materials::{Bsdf, Transmission};
+use crate::sampling::SampleRng;
 use crate::optics::{fresnel_dielectric, reflect, refract_at_interface, Refraction};
 use crate::scene::Scene;
 use glam::Vec3;
@@ -40,7 +42,10 @@ impl Default for WhittedIntegrator {
 
 impl WhittedIntegrator {
     /// The radiance arriving along `ray` (COMPUTECOLOR).
-    pub fn compute_color(&self, scene: &Scene, ray: &Ray, counts: &mut RayCounts) -> Vec3 {
+    ///
+    /// `rng` supplies the points sampled on area lights (the lecture's scenes have none, and
+    /// then the result does not depend on it).
+    pub fn compute_color(&self, scene: &Scene, ray: &Ray, rng: &mut SampleRng, counts: &mut RayCounts) -> Vec3 {
         let Some(hit) = scene.intersect(ray) else {
             return scene.background;
         };
@@ -49,7 +54,11 @@ impl WhittedIntegrator {
         let wo = -ray.dir.normalize();
         let front = hit.front_facing(ray.dir);
         // An area light emits from its front side only.
-        let mut color = if front { material.emission } else { Vec3::ZERO };
+        let mut color = if front || material.emission_two_sided {
+            material.emission
+        } else {
+            Vec3::ZERO
+        };
         // Opaque two-sided surfaces are shaded on the side the ray arrives from: the lecture does
         // not cull back faces. One-sided ones are black from behind. Transparent ones need the
         // true outside, see `transmit`.
@@ -63,21 +72,22 @@ impl WhittedIntegrator {
         };
         if bsdf.has_glossy() {
             color += self.ambient * bsdf.diffuse_reflectance();
-            color += self.direct_light(scene, bsdf, &hit, wo, n, n_geo, counts);
+            color += self.direct_light(scene, bsdf, &hit, wo, n, n_geo, rng, counts);
         }
         if ray.depth >= self.max_depth {
             return color;
         }
         if let Some(k_r) = bsdf.mirror_reflectance(wo.dot(n)) {
-            color += k_r * self.reflected(scene, &hit, wo, n, n_geo, ray.depth, counts);
+            color += k_r * self.reflected(scene, &hit, wo, n, n_geo, ray.depth, rng, counts);
         }
         if let Some(transmission) = bsdf.transmission() {
-            color += self.transmit(scene, &hit, transmission, wo, ray.depth, counts);
+            color += self.transmit(scene, &hit, transmission, wo, ray.depth, rng, counts);
         }
         color
     }
 
-    /// Σ over point lights of f(ω_o, ω_i) (I / r^2) cos θ, for the lights a shadow ray reaches.
+    /// Σ over point lights of f(ω_o, ω_i) (I / r^2) cos θ, for the lights a shadow ray reaches;
+    /// and, beyond the lecture, one sampled point of each area light, f L cos θ / pdf.
     #[allow(clippy::too_many_arguments)]
     fn direct_light(
         &self,
@@ -87,6 +97,7 @@ impl WhittedIntegrator {
         wo: Vec3,
         n: Vec3,
         n_geo: Vec3,
+        rng: &mut SampleRng,
         counts: &mut RayCounts,
     ) -> Vec3 {
         let mut sum = Vec3::ZERO;
@@ -103,6 +114,24 @@ impl WhittedIntegrator {
             }
             sum += bsdf.brdf(wo, s.wi, n) * s.irradiance * cos_theta;
         }
+        for (i, e) in scene.emitters.list.iter().enumerate() {
+            if matches!(e, Emitter::Point(_) | Emitter::Environment { .. }) {
+                continue;
+            }
+            let (u_rest, u) = (rng.next_f32(), (rng.next_f32(), rng.next_f32()));
+            let Some(ls) = scene.emitters.sample_emitter(i, 1.0, &scene.shapes, &scene.materials, hit.point, u_rest, u) else {
+                continue;
+            };
+            let cos_theta = n.dot(ls.wi);
+            if cos_theta <= 0.0 || n_geo.dot(ls.wi) <= 0.0 || ls.radiance == Vec3::ZERO || ls.pdf <= 0.0 {
+                continue;
+            }
+            let Some(target) = ls.target else { continue };
+            counts.shadow += 1;
+            if !scene.occluded(&spawn_ray_to(hit.point, n_geo, target)) {
+                sum += bsdf.brdf(wo, ls.wi, n) * ls.radiance * (cos_theta / ls.pdf);
+            }
+        }
         sum
     }
 
@@ -116,11 +145,12 @@ impl WhittedIntegrator {
         n: Vec3,
         n_geo: Vec3,
         depth: u32,
+        rng: &mut SampleRng,
         counts: &mut RayCounts,
     ) -> Vec3 {
         let wr = reflect(wo, n);
         counts.secondary += 1;
-        self.compute_color(scene, &spawn_ray(hit.point, n_geo, wr, depth), counts)
+        self.compute_color(scene, &spawn_ray(hit.point, n_geo, wr, depth), rng, counts)
     }
 
     /// Refraction through a transparent surface, entering or leaving it, with total internal
@@ -138,6 +168,7 @@ impl WhittedIntegrator {
         tr: Transmission,
         wo: Vec3,
         depth: u32,
+        rng: &mut SampleRng,
         counts: &mut RayCounts,
     ) -> Vec3 {
         let n_out = hit.shading_normal;
@@ -145,12 +176,12 @@ impl WhittedIntegrator {
         match refract_at_interface(wo, n_out, tr.ior) {
             Refraction::TotalInternalReflection { dir } => {
                 counts.secondary += 1;
-                self.compute_color(scene, &spawn_ray(hit.point, n_geo_out, dir, depth), counts)
+                self.compute_color(scene, &spawn_ray(hit.point, n_geo_out, dir, depth), rng, counts)
             }
             Refraction::Transmitted { dir, eta } => {
                 counts.secondary += 1;
                 let l_t =
-                    self.compute_color(scene, &spawn_ray(hit.point, n_geo_out, dir, depth), counts);
+                    self.compute_color(scene, &spawn_ray(hit.point, n_geo_out, dir, depth), rng, counts);
                 let transmitted = tr.tint * l_t * (eta * eta);
                 if !tr.fresnel {
                     return transmitted;
@@ -165,7 +196,7 @@ impl WhittedIntegrator {
                 counts.secondary += 1;
                 let wr = reflect(wo, n_side);
                 let l_r =
-                    self.compute_color(scene, &spawn_ray(hit.point, n_geo_out, wr, depth), counts);
+                    self.compute_color(scene, &spawn_ray(hit.point, n_geo_out, wr, depth), rng, counts);
                 f * l_r + (1.0 - f) * transmitted
             }
         }

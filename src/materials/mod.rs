@@ -9,8 +9,10 @@
 //! glossy part is a BRDF in 1/sr, so that a surface never reflects more than it receives.
 
 pub mod phong;
+pub mod sampling;
 
 pub use phong::{diffuse_brdf, phong_brdf};
+pub use sampling::BsdfSample;
 
 use glam::Vec3;
 
@@ -38,6 +40,9 @@ pub struct Material {
     pub two_sided: bool,
     /// Radiance emitted from the front side (an area light), zero for most surfaces.
     pub emission: Vec3,
+    /// Whether the emission leaves both sides (Snell's TOML format) or only the front
+    /// (Mitsuba's area lights).
+    pub emission_two_sided: bool,
 }
 
 impl Material {
@@ -47,6 +52,7 @@ impl Material {
             bsdf,
             two_sided: true,
             emission: Vec3::ZERO,
+            emission_two_sided: true,
         }
     }
 
@@ -56,6 +62,7 @@ impl Material {
             bsdf,
             two_sided: false,
             emission: Vec3::ZERO,
+            emission_two_sided: false,
         }
     }
 

@@ -6,6 +6,7 @@
 
 pub mod pixel;
 pub mod rng;
+pub mod warp;
 
 pub use pixel::{pixel_sample, pixel_sample_offset, PixelFilter, SamplerKind};
 pub use rng::SampleRng;

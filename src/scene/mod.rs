@@ -39,7 +39,7 @@ use crate::accel::Accel;
 use crate::camera::{CameraFrame, PinholeCamera};
 use crate::geometry::{Ray, Shapes, SurfaceHit};
 use crate::integrators::Integrator;
-use crate::lights::PointLight;
+use crate::lights::{Emitters, PointLight};
 use crate::materials::Material;
 use glam::Vec3;
 
@@ -93,6 +93,10 @@ pub struct Scene {
     pub materials: Vec<Material>,
     pub lights: Vec<PointLight>,
     pub shapes: Shapes,
+    /// Every light source, for next event estimation.
+    pub emitters: Emitters,
+    /// Seconds spent building the acceleration structure.
+    pub build_seconds: f64,
     accel: Accel,
 }
 
@@ -108,8 +112,13 @@ impl Scene {
         lights: Vec<PointLight>,
         shapes: Shapes,
     ) -> Self {
+        let start = std::time::Instant::now();
         let accel = Accel::build(&shapes);
+        let build_seconds = start.elapsed().as_secs_f64();
+        let emitters = Emitters::new(&shapes, &materials, &lights, background);
         Scene {
+            emitters,
+            build_seconds,
             camera,
             image,
             integrator,

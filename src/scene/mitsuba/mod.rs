@@ -398,6 +398,7 @@ impl<'a> Builder<'a> {
             bsdf,
             two_sided,
             emission: Vec3::ZERO,
+            emission_two_sided: false,
         });
         self.material_of.insert(key, m);
         Ok(m)

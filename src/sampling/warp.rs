@@ -1,0 +1,129 @@
+//! Warping uniform random numbers in [0, 1)^2 to the distributions a path tracer samples:
+//! directions over the hemisphere and the sphere, points on triangles and disks
+//! (pbrt-v4, chapter A.5 "Sampling Multidimensional Functions"; the formulas are textbook).
+
+use glam::Vec3;
+use std::f32::consts::{PI, TAU};
+
+/// An orthonormal frame around a unit normal, without branches on the normal's direction:
+/// T. Duff et al., "Building an Orthonormal Basis, Revisited", JCGT 6(1), 2017.
+#[derive(Clone, Copy, Debug)]
+pub struct Frame {
+    pub s: Vec3,
+    pub t: Vec3,
+    pub n: Vec3,
+}
+
+impl Frame {
+    pub fn new(n: Vec3) -> Self {
+        let sign = 1.0f32.copysign(n.z);
+        let a = -1.0 / (sign + n.z);
+        let b = n.x * n.y * a;
+        Frame {
+            s: Vec3::new(1.0 + sign * n.x * n.x * a, sign * b, -sign * n.x),
+            t: Vec3::new(b, sign + n.y * n.y * a, -n.y),
+            n,
+        }
+    }
+
+    /// Local coordinates (x, y, z) with z along the normal, to world.
+    #[inline]
+    pub fn to_world(&self, v: Vec3) -> Vec3 {
+        v.x * self.s + v.y * self.t + v.z * self.n
+    }
+}
+
+/// A point of the unit disk with uniform density, by the concentric map of P. Shirley and
+/// K. Chiu, "A Low Distortion Map Between Disk and Square", JGT 2(3), 1997.
+pub fn uniform_disk(u: (f32, f32)) -> (f32, f32) {
+    let (a, b) = (2.0 * u.0 - 1.0, 2.0 * u.1 - 1.0);
+    if a == 0.0 && b == 0.0 {
+        return (0.0, 0.0);
+    }
+    let (r, phi) = if a.abs() > b.abs() {
+        (a, PI / 4.0 * (b / a))
+    } else {
+        (b, PI / 2.0 - PI / 4.0 * (a / b))
+    };
+    (r * phi.cos(), r * phi.sin())
+}
+
+/// A direction of the hemisphere around +z with density cos θ / π (Malley's method: project
+/// a uniform point of the disk up to the hemisphere).
+pub fn cosine_hemisphere(u: (f32, f32)) -> Vec3 {
+    let (x, y) = uniform_disk(u);
+    Vec3::new(x, y, (1.0 - x * x - y * y).max(0.0).sqrt())
+}
+
+/// Density of `cosine_hemisphere` for a direction with cos θ = `cos_theta`.
+pub fn cosine_hemisphere_pdf(cos_theta: f32) -> f32 {
+    cos_theta.max(0.0) / PI
+}
+
+/// A direction of the unit sphere with uniform density 1 / 4π.
+pub fn uniform_sphere(u: (f32, f32)) -> Vec3 {
+    let z = 1.0 - 2.0 * u.0;
+    let r = (1.0 - z * z).max(0.0).sqrt();
+    let phi = TAU * u.1;
+    Vec3::new(r * phi.cos(), r * phi.sin(), z)
+}
+
+pub const UNIFORM_SPHERE_PDF: f32 = 1.0 / (4.0 * PI);
+
+/// A direction of the cone around +z of half-angle θ_max (cos θ_max = `cos_max`), uniform in
+/// solid angle: density 1 / (2π (1 - cos θ_max)).
+pub fn uniform_cone(u: (f32, f32), cos_max: f32) -> Vec3 {
+    let cos = 1.0 - u.0 * (1.0 - cos_max);
+    let sin = (1.0 - cos * cos).max(0.0).sqrt();
+    let phi = TAU * u.1;
+    Vec3::new(sin * phi.cos(), sin * phi.sin(), cos)
+}
+
+pub fn uniform_cone_pdf(cos_max: f32) -> f32 {
+    1.0 / (TAU * (1.0 - cos_max))
+}
+
+/// Barycentrics (b1, b2) of a uniform point of a triangle: the square folded onto the
+/// triangle by the square root (pbrt-v4, section A.5.4).
+pub fn uniform_triangle(u: (f32, f32)) -> (f32, f32) {
+    let s = u.0.sqrt();
+    (1.0 - s, u.1 * s)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sampling::SampleRng;
+
+    #[test]
+    fn frame_is_orthonormal() {
+        for n in [Vec3::Z, -Vec3::Z, Vec3::X, Vec3::new(0.3, -0.4, 0.866).normalize()] {
+            let f = Frame::new(n);
+            assert!(f.s.dot(f.t).abs() < 1e-6 && f.s.dot(n).abs() < 1e-6 && f.t.dot(n).abs() < 1e-6);
+            assert!((f.s.cross(f.t) - n).length() < 1e-5, "right-handed");
+        }
+    }
+
+    /// Monte Carlo checks of the densities: E[cos θ] under cos/π is 2/3; the fraction of
+    /// uniform sphere directions with z > 0.5 is 1/4; cone directions stay in the cone.
+    #[test]
+    fn warps_have_their_densities() {
+        let mut rng = SampleRng::new(11, 0, 0, 0);
+        let n = 200_000;
+        let (mut cos_sum, mut upper) = (0.0f64, 0);
+        for _ in 0..n {
+            let u = (rng.next_f32(), rng.next_f32());
+            let d = cosine_hemisphere(u);
+            assert!((d.length() - 1.0).abs() < 1e-4 && d.z >= 0.0);
+            cos_sum += d.z as f64;
+            if uniform_sphere(u).z > 0.5 {
+                upper += 1;
+            }
+            assert!(uniform_cone(u, 0.9).z >= 0.9 - 1e-6);
+            let (b1, b2) = uniform_triangle(u);
+            assert!(b1 >= 0.0 && b2 >= 0.0 && b1 + b2 <= 1.0 + 1e-6);
+        }
+        assert!((cos_sum / n as f64 - 2.0 / 3.0).abs() < 0.003);
+        assert!((upper as f64 / n as f64 - 0.25).abs() < 0.003);
+    }
+}
