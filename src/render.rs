@@ -7,7 +7,7 @@
 use crate::camera::PinholeCamera;
 use crate::film::Image;
 use crate::integrators::{Integrator, PathIntegrator, PathSettings, RayCounts};
-use crate::sampling::{pixel_sample, SampleRng, SamplerKind};
+use crate::sampling::{Sampler, SamplerKind};
 use crate::scene::Scene;
 use glam::Vec3;
 use rayon::prelude::*;
@@ -145,20 +145,16 @@ fn pixel_mean(
     x: u32,
     y: u32,
     counts: &mut RayCounts,
-    radiance: impl Fn(&crate::geometry::Ray, &mut SampleRng, &mut RayCounts) -> Vec3,
+    radiance: impl Fn(&crate::geometry::Ray, &mut Sampler, &mut RayCounts) -> Vec3,
 ) -> (Vec3, Vec3) {
     let spp = scene.image.spp;
     let seed = scene.image.seed;
-    let pixel_key = {
-        let mut r = SampleRng::new(seed, x, y, u32::MAX);
-        ((r.next_u32() as u64) << 32) | r.next_u32() as u64
-    };
     let centre_only = spp == 1 && scene.image.sampler == SamplerKind::Stratified;
     let mut sum = Vec3::ZERO;
     let mut sum_sq = Vec3::ZERO;
     for s in 0..spp {
-        let mut rng = SampleRng::new(seed, x, y, s);
-        let u = pixel_sample(scene.image.sampler, s, spp, pixel_key, &mut rng);
+        let mut rng = Sampler::new(scene.image.sampler, seed, x, y, s, spp);
+        let u = rng.next_2d();
         // one stratified sample goes through the pixel centre, whatever the filter
         let (dx, dy) = if centre_only {
             u

@@ -4,6 +4,7 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use snell::film::OutputFile;
 use snell::integrators::Integrator;
+use snell::sampling::SamplerKind;
 use snell::render::{render, render_aov, tile_count, Aov};
 use snell::scene::{load_scene_with, MitsubaOptions};
 use std::path::PathBuf;
@@ -37,6 +38,10 @@ pub struct RenderArgs {
     /// The integrator's maximum depth (Mitsuba's max_depth for path; recursion depth for whitted).
     #[arg(long, allow_hyphen_values = true, value_parser = clap::value_parser!(i32).range(-1..))]
     max_depth: Option<i32>,
+    /// How samples are placed: stratified (padded jittered strata in every dimension) or
+    /// independent (overrides the scene's).
+    #[arg(long)]
+    sampler: Option<String>,
     /// Write a first-hit quantity instead of rendering: position, normal, distance, depth, albedo
     /// (one ray through each pixel centre; use an .exr output).
     #[arg(long)]
@@ -91,6 +96,13 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
     if let Some(h) = args.height {
         scene.image.height = h;
         scene.image.crop = None;
+    }
+    if let Some(name) = &args.sampler {
+        scene.image.sampler = match name.as_str() {
+            "stratified" => SamplerKind::Stratified,
+            "independent" => SamplerKind::Independent,
+            other => return Err(format!("unknown sampler `{other}` (expected stratified or independent)")),
+        };
     }
     if let Some(name) = &args.integrator {
         scene.integrator = Integrator::by_name(name, args.max_depth).ok_or_else(|| {

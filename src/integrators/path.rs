@@ -17,7 +17,7 @@
 use super::mis::power_heuristic;
 use super::{PathSettings, RayCounts};
 use crate::geometry::{spawn_ray, spawn_ray_to, Ray};
-use crate::sampling::SampleRng;
+use crate::sampling::Sampler;
 use crate::scene::Scene;
 use glam::Vec3;
 
@@ -33,7 +33,7 @@ impl PathIntegrator {
     }
 
     /// The radiance arriving along the camera ray `ray`.
-    pub fn radiance(&self, scene: &Scene, camera_ray: &Ray, rng: &mut SampleRng, counts: &mut RayCounts) -> Vec3 {
+    pub fn radiance(&self, scene: &Scene, camera_ray: &Ray, rng: &mut Sampler, counts: &mut RayCounts) -> Vec3 {
         let max_depth = u32::try_from(self.settings.max_depth).unwrap_or(u32::MAX);
         if max_depth == 0 {
             return Vec3::ZERO;
@@ -86,8 +86,8 @@ impl PathIntegrator {
 
             // next event estimation
             if !bsdf.is_delta() {
-                let u_choice = rng.next_f32();
-                let u = (rng.next_f32(), rng.next_f32());
+                let u_choice = rng.next_1d();
+                let u = rng.next_2d();
                 if let Some(ls) = emitters.sample(&scene.shapes, &scene.materials, hit.point, u_choice, u) {
                     let cos = ls.wi.dot(n);
                     let f = bsdf.eval(wo, ls.wi, n);
@@ -112,8 +112,8 @@ impl PathIntegrator {
             }
 
             // continue the path
-            let u = (rng.next_f32(), rng.next_f32());
-            let u_lobe = rng.next_f32();
+            let u = rng.next_2d();
+            let u_lobe = rng.next_1d();
             let Some(bs) = bsdf.sample(wo, n, front, u, u_lobe) else {
                 break;
             };
@@ -125,7 +125,7 @@ impl PathIntegrator {
             if depth >= self.settings.rr_depth {
                 // Russian roulette (Mitsuba: q = min(max(beta) eta^2, 0.95))
                 let q = (beta.max_element() * rr_factor).min(0.95);
-                if rng.next_f32() >= q {
+                if rng.next_1d() >= q {
                     break;
                 }
                 beta /= q;

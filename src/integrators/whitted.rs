@@ -17,7 +17,7 @@ use super::RayCounts;
 use crate::geometry::{spawn_ray, spawn_ray_to, Ray, SurfaceHit};
 use crate::lights::Emitter;
 use crate::materials::{Bsdf, Transmission};
-use crate::sampling::SampleRng;
+use crate::sampling::Sampler;
 use crate::optics::{fresnel_dielectric, reflect, refract_at_interface, Refraction};
 use crate::scene::Scene;
 use glam::Vec3;
@@ -45,7 +45,7 @@ impl WhittedIntegrator {
     ///
     /// `rng` supplies the points sampled on area lights (the lecture's scenes have none, and
     /// then the result does not depend on it).
-    pub fn compute_color(&self, scene: &Scene, ray: &Ray, rng: &mut SampleRng, counts: &mut RayCounts) -> Vec3 {
+    pub fn compute_color(&self, scene: &Scene, ray: &Ray, rng: &mut Sampler, counts: &mut RayCounts) -> Vec3 {
         let Some(hit) = scene.intersect(ray) else {
             return scene.background;
         };
@@ -97,7 +97,7 @@ impl WhittedIntegrator {
         wo: Vec3,
         n: Vec3,
         n_geo: Vec3,
-        rng: &mut SampleRng,
+        rng: &mut Sampler,
         counts: &mut RayCounts,
     ) -> Vec3 {
         let mut sum = Vec3::ZERO;
@@ -118,7 +118,7 @@ impl WhittedIntegrator {
             if matches!(e, Emitter::Point(_) | Emitter::Environment { .. }) {
                 continue;
             }
-            let (u_rest, u) = (rng.next_f32(), (rng.next_f32(), rng.next_f32()));
+            let (u_rest, u) = (rng.next_1d(), rng.next_2d());
             let Some(ls) = scene.emitters.sample_emitter(i, 1.0, &scene.shapes, &scene.materials, hit.point, u_rest, u) else {
                 continue;
             };
@@ -145,7 +145,7 @@ impl WhittedIntegrator {
         n: Vec3,
         n_geo: Vec3,
         depth: u32,
-        rng: &mut SampleRng,
+        rng: &mut Sampler,
         counts: &mut RayCounts,
     ) -> Vec3 {
         let wr = reflect(wo, n);
@@ -168,7 +168,7 @@ impl WhittedIntegrator {
         tr: Transmission,
         wo: Vec3,
         depth: u32,
-        rng: &mut SampleRng,
+        rng: &mut Sampler,
         counts: &mut RayCounts,
     ) -> Vec3 {
         let n_out = hit.shading_normal;

@@ -97,7 +97,7 @@ pub fn pixel_sample(
 }
 
 /// Jittered grid for square counts, Latin hypercube otherwise, with jitter (jx, jy).
-fn stratify(index: u32, spp: u32, pixel_key: u64, jx: f32, jy: f32) -> (f32, f32) {
+pub(crate) fn stratify(index: u32, spp: u32, pixel_key: u64, jx: f32, jy: f32) -> (f32, f32) {
     let n = (spp as f64).sqrt() as u32;
     if n * n == spp {
         let (cx, cy) = (index % n, index / n);
@@ -113,7 +113,7 @@ fn stratify(index: u32, spp: u32, pixel_key: u64, jx: f32, jy: f32) -> (f32, f32
 /// A pseudo-random permutation of 0..n evaluated at i, by cycle-walking a keyed bijection
 /// on the next power of two (A. Kensler, "Correlated Multi-Jittered Sampling", Pixar 2013,
 /// section 3: the idea of hashing within a power-of-two domain and rejecting values >= n).
-fn permute(i: u32, n: u32, key: u64) -> u32 {
+pub(crate) fn permute(i: u32, n: u32, key: u64) -> u32 {
     let mask = n.next_power_of_two() - 1;
     let k = key as u32 | 1;
     let mut x = i;
