@@ -50,7 +50,9 @@ pub fn render(scene: &Scene, on_tile: &(dyn Fn() + Sync)) -> Result<RenderOutput
         Integrator::Path(settings) => {
             let p = PathIntegrator::new(settings);
             render_tiles(scene, on_tile, |x, y, counts| {
-                pixel_mean(scene, &camera, x, y, counts, |ray, rng, counts| p.radiance(scene, ray, rng, counts))
+                pixel_mean(scene, &camera, x, y, counts, |ray, rng, counts| {
+                    p.radiance(scene, ray, rng, counts)
+                })
             })
         }
         Integrator::Direct { hide_emitters } => {
@@ -61,17 +63,27 @@ pub fn render(scene: &Scene, on_tile: &(dyn Fn() + Sync)) -> Result<RenderOutput
                 hide_emitters,
             });
             render_tiles(scene, on_tile, |x, y, counts| {
-                pixel_mean(scene, &camera, x, y, counts, |ray, rng, counts| p.radiance(scene, ray, rng, counts))
+                pixel_mean(scene, &camera, x, y, counts, |ray, rng, counts| {
+                    p.radiance(scene, ray, rng, counts)
+                })
             })
         }
     };
     let (image, variance) = pixels;
-    Ok(RenderOutput { image, variance, rays })
+    Ok(RenderOutput {
+        image,
+        variance,
+        rays,
+    })
 }
 
 /// Runs `pixel` for every pixel of the scene's window, tile by tile in parallel, and
 /// assembles the image in a fixed order.
-fn render_tiles<F, P>(scene: &Scene, on_tile: &(dyn Fn() + Sync), pixel: F) -> (P::Images, RayCounts)
+fn render_tiles<F, P>(
+    scene: &Scene,
+    on_tile: &(dyn Fn() + Sync),
+    pixel: F,
+) -> (P::Images, RayCounts)
 where
     F: Fn(u32, u32, &mut RayCounts) -> P + Sync,
     P: PixelValue,
@@ -157,7 +169,7 @@ fn pixel_mean(
         let u = rng.next_2d();
         // one stratified sample goes through the pixel centre, whatever the filter
         let (dx, dy) = if centre_only {
-            u
+            (0.5, 0.5)
         } else {
             scene.image.filter.place(u)
         };

@@ -4,8 +4,8 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use snell::film::OutputFile;
 use snell::integrators::Integrator;
-use snell::sampling::SamplerKind;
 use snell::render::{render, render_aov, tile_count, Aov};
+use snell::sampling::SamplerKind;
 use snell::scene::{load_scene_with, MitsubaOptions};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -101,7 +101,11 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
         scene.image.sampler = match name.as_str() {
             "stratified" => SamplerKind::Stratified,
             "independent" => SamplerKind::Independent,
-            other => return Err(format!("unknown sampler `{other}` (expected stratified or independent)")),
+            other => {
+                return Err(format!(
+                    "unknown sampler `{other}` (expected stratified or independent)"
+                ))
+            }
         };
     }
     if let Some(name) = &args.integrator {

@@ -33,7 +33,13 @@ impl PathIntegrator {
     }
 
     /// The radiance arriving along the camera ray `ray`.
-    pub fn radiance(&self, scene: &Scene, camera_ray: &Ray, rng: &mut Sampler, counts: &mut RayCounts) -> Vec3 {
+    pub fn radiance(
+        &self,
+        scene: &Scene,
+        camera_ray: &Ray,
+        rng: &mut Sampler,
+        counts: &mut RayCounts,
+    ) -> Vec3 {
         let max_depth = u32::try_from(self.settings.max_depth).unwrap_or(u32::MAX);
         if max_depth == 0 {
             return Vec3::ZERO;
@@ -66,7 +72,10 @@ impl PathIntegrator {
             let material = &scene.materials[hit.material as usize];
             let wo = -ray.dir.normalize();
             let front = hit.front_facing(ray.dir);
-            if material.emission != Vec3::ZERO && (front || material.emission_two_sided) && !hide(depth) {
+            if material.emission != Vec3::ZERO
+                && (front || material.emission_two_sided)
+                && !hide(depth)
+            {
                 let w = if prev_delta {
                     1.0
                 } else {
@@ -88,10 +97,16 @@ impl PathIntegrator {
             if !bsdf.is_delta() {
                 let u_choice = rng.next_1d();
                 let u = rng.next_2d();
-                if let Some(ls) = emitters.sample(&scene.shapes, &scene.materials, hit.point, u_choice, u) {
+                if let Some(ls) =
+                    emitters.sample(&scene.shapes, &scene.materials, hit.point, u_choice, u)
+                {
                     let cos = ls.wi.dot(n);
                     let f = bsdf.eval(wo, ls.wi, n);
-                    if cos > 0.0 && n_geo.dot(ls.wi) > 0.0 && f != Vec3::ZERO && ls.radiance != Vec3::ZERO {
+                    if cos > 0.0
+                        && n_geo.dot(ls.wi) > 0.0
+                        && f != Vec3::ZERO
+                        && ls.radiance != Vec3::ZERO
+                    {
                         let shadow = match ls.target {
                             Some(target) => spawn_ray_to(hit.point, n_geo, target),
                             None => spawn_ray(hit.point, n_geo, ls.wi, 0),

@@ -17,8 +17,8 @@ use super::RayCounts;
 use crate::geometry::{spawn_ray, spawn_ray_to, Ray, SurfaceHit};
 use crate::lights::Emitter;
 use crate::materials::{Bsdf, Transmission};
-use crate::sampling::Sampler;
 use crate::optics::{fresnel_dielectric, reflect, refract_at_interface, Refraction};
+use crate::sampling::Sampler;
 use crate::scene::Scene;
 use glam::Vec3;
 
@@ -45,7 +45,13 @@ impl WhittedIntegrator {
     ///
     /// `rng` supplies the points sampled on area lights (the lecture's scenes have none, and
     /// then the result does not depend on it).
-    pub fn compute_color(&self, scene: &Scene, ray: &Ray, rng: &mut Sampler, counts: &mut RayCounts) -> Vec3 {
+    pub fn compute_color(
+        &self,
+        scene: &Scene,
+        ray: &Ray,
+        rng: &mut Sampler,
+        counts: &mut RayCounts,
+    ) -> Vec3 {
         let Some(hit) = scene.intersect(ray) else {
             return scene.background;
         };
@@ -119,11 +125,23 @@ impl WhittedIntegrator {
                 continue;
             }
             let (u_rest, u) = (rng.next_1d(), rng.next_2d());
-            let Some(ls) = scene.emitters.sample_emitter(i, 1.0, &scene.shapes, &scene.materials, hit.point, u_rest, u) else {
+            let Some(ls) = scene.emitters.sample_emitter(
+                i,
+                1.0,
+                &scene.shapes,
+                &scene.materials,
+                hit.point,
+                u_rest,
+                u,
+            ) else {
                 continue;
             };
             let cos_theta = n.dot(ls.wi);
-            if cos_theta <= 0.0 || n_geo.dot(ls.wi) <= 0.0 || ls.radiance == Vec3::ZERO || ls.pdf <= 0.0 {
+            if cos_theta <= 0.0
+                || n_geo.dot(ls.wi) <= 0.0
+                || ls.radiance == Vec3::ZERO
+                || ls.pdf <= 0.0
+            {
                 continue;
             }
             let Some(target) = ls.target else { continue };
@@ -176,12 +194,21 @@ impl WhittedIntegrator {
         match refract_at_interface(wo, n_out, tr.ior) {
             Refraction::TotalInternalReflection { dir } => {
                 counts.secondary += 1;
-                self.compute_color(scene, &spawn_ray(hit.point, n_geo_out, dir, depth), rng, counts)
+                self.compute_color(
+                    scene,
+                    &spawn_ray(hit.point, n_geo_out, dir, depth),
+                    rng,
+                    counts,
+                )
             }
             Refraction::Transmitted { dir, eta } => {
                 counts.secondary += 1;
-                let l_t =
-                    self.compute_color(scene, &spawn_ray(hit.point, n_geo_out, dir, depth), rng, counts);
+                let l_t = self.compute_color(
+                    scene,
+                    &spawn_ray(hit.point, n_geo_out, dir, depth),
+                    rng,
+                    counts,
+                );
                 let transmitted = tr.tint * l_t * (eta * eta);
                 if !tr.fresnel {
                     return transmitted;
@@ -195,8 +222,12 @@ impl WhittedIntegrator {
                 let n_side = if wo.dot(n_out) >= 0.0 { n_out } else { -n_out };
                 counts.secondary += 1;
                 let wr = reflect(wo, n_side);
-                let l_r =
-                    self.compute_color(scene, &spawn_ray(hit.point, n_geo_out, wr, depth), rng, counts);
+                let l_r = self.compute_color(
+                    scene,
+                    &spawn_ray(hit.point, n_geo_out, wr, depth),
+                    rng,
+                    counts,
+                );
                 f * l_r + (1.0 - f) * transmitted
             }
         }

@@ -8,7 +8,9 @@
 use crate::geometry::{offset_ray_origin, PrimitiveId, Shapes, SurfaceHit};
 use crate::lights::PointLight;
 use crate::materials::Material;
-use crate::sampling::warp::{uniform_cone, uniform_cone_pdf, uniform_sphere, uniform_triangle, Frame, UNIFORM_SPHERE_PDF};
+use crate::sampling::warp::{
+    uniform_cone, uniform_cone_pdf, uniform_sphere, uniform_triangle, Frame, UNIFORM_SPHERE_PDF,
+};
 use glam::Vec3;
 
 /// One light source.
@@ -57,7 +59,12 @@ pub struct Emitters {
 
 impl Emitters {
     /// Collects the point lights, the shapes whose material emits, and the environment.
-    pub fn new(shapes: &Shapes, materials: &[Material], lights: &[PointLight], environment: Vec3) -> Self {
+    pub fn new(
+        shapes: &Shapes,
+        materials: &[Material],
+        lights: &[PointLight],
+        environment: Vec3,
+    ) -> Self {
         let mut e = Emitters::default();
         e.list.extend(lights.iter().map(|l| Emitter::Point(*l)));
         let emits = |m: u32| materials[m as usize].emission != Vec3::ZERO;
@@ -71,7 +78,11 @@ impl Emitters {
                     cdf.push(total);
                 }
                 slot = Some(e.list.len() as u32);
-                e.list.push(Emitter::Mesh { mesh: i as u32, cdf, area: total });
+                e.list.push(Emitter::Mesh {
+                    mesh: i as u32,
+                    cdf,
+                    area: total,
+                });
             }
             e.mesh_emitter.push(slot);
         }
@@ -91,7 +102,9 @@ impl Emitters {
         }
         if environment != Vec3::ZERO {
             e.environment = Some(e.list.len() as u32);
-            e.list.push(Emitter::Environment { radiance: environment });
+            e.list.push(Emitter::Environment {
+                radiance: environment,
+            });
         }
         e
     }
@@ -103,7 +116,9 @@ impl Emitters {
     /// The emitter a primitive belongs to, if it emits.
     pub fn of_primitive(&self, prim: PrimitiveId) -> Option<u32> {
         match prim {
-            PrimitiveId::Triangle { mesh, .. } => self.mesh_emitter.get(mesh as usize).copied().flatten(),
+            PrimitiveId::Triangle { mesh, .. } => {
+                self.mesh_emitter.get(mesh as usize).copied().flatten()
+            }
             PrimitiveId::Sphere(i) => self.sphere_emitter.get(i as usize).copied().flatten(),
             PrimitiveId::Disk(i) => self.disk_emitter.get(i as usize).copied().flatten(),
             PrimitiveId::Plane(_) => None,
@@ -155,25 +170,26 @@ impl Emitters {
         };
         // a point `q` with normal `n_light` on an area light, sampled with area density
         // `pdf_area`: to solid angle by distance^2 / |cos|
-        let from_area = |q: Vec3, n_light: Vec3, pdf_area: f32, material: u32| -> Option<EmitterSample> {
-            let d = q - p;
-            let dist2 = d.length_squared();
-            if dist2 == 0.0 {
-                return None;
-            }
-            let wi = d / dist2.sqrt();
-            let cos = n_light.dot(wi).abs();
-            if cos == 0.0 {
-                return None;
-            }
-            Some(EmitterSample {
-                wi,
-                target: Some(offset_ray_origin(q, n_light, -d)),
-                radiance: emitted(material, n_light, wi),
-                pdf: choice * pdf_area * dist2 / cos,
-                choice,
-            })
-        };
+        let from_area =
+            |q: Vec3, n_light: Vec3, pdf_area: f32, material: u32| -> Option<EmitterSample> {
+                let d = q - p;
+                let dist2 = d.length_squared();
+                if dist2 == 0.0 {
+                    return None;
+                }
+                let wi = d / dist2.sqrt();
+                let cos = n_light.dot(wi).abs();
+                if cos == 0.0 {
+                    return None;
+                }
+                Some(EmitterSample {
+                    wi,
+                    target: Some(offset_ray_origin(q, n_light, -d)),
+                    radiance: emitted(material, n_light, wi),
+                    pdf: choice * pdf_area * dist2 / cos,
+                    choice,
+                })
+            };
         match &self.list[index] {
             Emitter::Point(light) => {
                 let s = light.sample(p);
@@ -202,7 +218,12 @@ impl Emitters {
                 if d2 <= r * r * 1.0001 {
                     // inside (or on) the sphere: uniformly by area
                     let nq = uniform_sphere(u);
-                    return from_area(c + r * nq, nq, 1.0 / (4.0 * std::f32::consts::PI * r * r), s.material);
+                    return from_area(
+                        c + r * nq,
+                        nq,
+                        1.0 / (4.0 * std::f32::consts::PI * r * r),
+                        s.material,
+                    );
                 }
                 // the cone of directions the sphere subtends
                 let cos_max = (1.0 - r * r / d2).max(0.0).sqrt();
@@ -238,7 +259,9 @@ impl Emitters {
     /// The solid-angle density with which `sample` at `p` picks the point `hit` (found along
     /// the unit direction `wi`), the choice of its emitter included.
     pub fn pdf(&self, shapes: &Shapes, p: Vec3, wi: Vec3, hit: &SurfaceHit) -> f32 {
-        let Some(index) = self.of_primitive(hit.prim) else { return 0.0 };
+        let Some(index) = self.of_primitive(hit.prim) else {
+            return 0.0;
+        };
         let choice = 1.0 / self.list.len() as f32;
         let dist2 = (hit.point - p).length_squared();
         let cos = hit.geo_normal.dot(wi).abs();
@@ -247,7 +270,9 @@ impl Emitters {
         }
         match &self.list[index as usize] {
             Emitter::Mesh { area, .. } => choice * dist2 / (cos * area),
-            Emitter::Disk { index } => choice * dist2 / (cos * shapes.disks[*index as usize].shape.area()),
+            Emitter::Disk { index } => {
+                choice * dist2 / (cos * shapes.disks[*index as usize].shape.area())
+            }
             Emitter::Sphere { index } => {
                 let s = &shapes.spheres[*index as usize];
                 let (c, r) = (s.shape.center, s.shape.radius);

@@ -82,7 +82,14 @@ impl Bsdf {
     /// Samples ω_i for ω_o. `front` tells whether ω_o is on the outside (the side the
     /// surface's normal points to), which transparent materials need; `u` and `u_lobe` are
     /// uniform numbers. `None` when the sample carries no light.
-    pub fn sample(&self, wo: Vec3, n: Vec3, front: bool, u: (f32, f32), u_lobe: f32) -> Option<BsdfSample> {
+    pub fn sample(
+        &self,
+        wo: Vec3,
+        n: Vec3,
+        front: bool,
+        u: (f32, f32),
+        u_lobe: f32,
+    ) -> Option<BsdfSample> {
         let delta = |wi: Vec3, weight: Vec3, radiance_scale: f32| {
             Some(BsdfSample {
                 wi,
@@ -127,9 +134,11 @@ impl Bsdf {
                 })
             }
             Bsdf::Mirror { reflectance } => delta(reflect(wo, n), reflectance, 1.0),
-            Bsdf::Conductor { eta, k, specular } => {
-                delta(reflect(wo, n), specular * fresnel_conductor(wo.dot(n), eta, k), 1.0)
-            }
+            Bsdf::Conductor { eta, k, specular } => delta(
+                reflect(wo, n),
+                specular * fresnel_conductor(wo.dot(n), eta, k),
+                1.0,
+            ),
             Bsdf::Transparent(Transmission { ior, tint, fresnel }) => {
                 let (eta_i, eta_t) = if front { (1.0, ior) } else { (ior, 1.0) };
                 let eta = eta_i / eta_t;
@@ -155,7 +164,9 @@ mod tests {
 
     fn bsdfs() -> Vec<Bsdf> {
         vec![
-            Bsdf::Diffuse { reflectance: Vec3::splat(0.8) },
+            Bsdf::Diffuse {
+                reflectance: Vec3::splat(0.8),
+            },
             Bsdf::Phong {
                 diffuse: Vec3::splat(0.3),
                 specular: Vec3::splat(0.6),
@@ -199,14 +210,20 @@ mod tests {
 
     #[test]
     fn dielectric_picks_reflection_with_probability_f() {
-        let glass = Bsdf::Transparent(Transmission { ior: 1.5, tint: Vec3::ONE, fresnel: true });
+        let glass = Bsdf::Transparent(Transmission {
+            ior: 1.5,
+            tint: Vec3::ONE,
+            fresnel: true,
+        });
         let n = Vec3::Z;
         let wo = Vec3::new(45f32.to_radians().sin(), 0.0, 45f32.to_radians().cos());
         let mut reflected = 0;
         let count = 100_000;
         let mut rng = SampleRng::new(4, 0, 0, 0);
         for _ in 0..count {
-            let s = glass.sample(wo, n, true, (0.0, 0.0), rng.next_f32()).unwrap();
+            let s = glass
+                .sample(wo, n, true, (0.0, 0.0), rng.next_f32())
+                .unwrap();
             assert!(s.delta);
             if s.wi.z > 0.0 {
                 reflected += 1;
@@ -218,7 +235,10 @@ mod tests {
         }
         // F(45 degrees) = 0.0502399 (peer-tests.md); 5 standard errors
         let f = reflected as f64 / count as f64;
-        assert!((f - 0.0502399).abs() < 5.0 * (0.05 * 0.95 / count as f64).sqrt(), "{f}");
+        assert!(
+            (f - 0.0502399).abs() < 5.0 * (0.05 * 0.95 / count as f64).sqrt(),
+            "{f}"
+        );
         // from inside beyond the critical angle: always reflected
         let s = glass.sample(wo, n, false, (0.0, 0.0), 0.99).unwrap();
         assert!(s.wi.z > 0.0);

@@ -9,6 +9,6 @@ pub mod rng;
 pub mod sampler;
 pub mod warp;
 
-pub use pixel::{pixel_sample, pixel_sample_offset, PixelFilter, SamplerKind};
+pub use pixel::{stratify, PixelFilter, SamplerKind};
 pub use rng::SampleRng;
 pub use sampler::Sampler;

@@ -1,11 +1,10 @@
 //! Where inside its pixel each sample goes: stratified (jittered) sampling.
 
-use super::SampleRng;
-
 /// How the samples of one pixel are placed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SamplerKind {
-    /// Jittered grid or Latin hypercube (see [`pixel_sample_offset`]); 1 sample = the centre.
+    /// Jittered grid or Latin hypercube in every dimension (see [`stratify`] and
+    /// [`super::Sampler`]); 1 sample = the pixel centre.
     Stratified,
     /// Every sample uniform over the pixel, independently (Mitsuba's `independent`).
     Independent,
@@ -56,9 +55,8 @@ impl PixelFilter {
     }
 }
 
-/// The offset in [0, 1)^2 inside the pixel of sample `index` out of `spp`.
+/// The position in [0, 1)^2 of stratum `index` out of `spp`, jittered by (jx, jy).
 ///
-/// * 1 sample goes through the pixel centre (0.5, 0.5).
 /// * A square count n^2 splits the pixel into an n x n grid with one jittered sample per cell
 ///   (R. Cook, "Stochastic sampling in computer graphics", 1986).
 /// * Any other count uses Latin hypercube (N-rooks) sampling: sample i falls in column i and
@@ -67,37 +65,7 @@ impl PixelFilter {
 ///
 /// Averaging the samples with equal weights is the box filter, and it is unbiased because each
 /// sample is uniform over the pixel.
-pub fn pixel_sample_offset(
-    index: u32,
-    spp: u32,
-    pixel_key: u64,
-    rng: &mut SampleRng,
-) -> (f32, f32) {
-    if spp <= 1 {
-        return (0.5, 0.5);
-    }
-    let jx = rng.next_f32();
-    let jy = rng.next_f32();
-    stratify(index, spp, pixel_key, jx, jy)
-}
-
-/// The uniform numbers of sample `index` in [0, 1)^2 for `sampler` (then placed by the
-/// filter).
-pub fn pixel_sample(
-    sampler: SamplerKind,
-    index: u32,
-    spp: u32,
-    pixel_key: u64,
-    rng: &mut SampleRng,
-) -> (f32, f32) {
-    match sampler {
-        SamplerKind::Stratified => pixel_sample_offset(index, spp, pixel_key, rng),
-        SamplerKind::Independent => (rng.next_f32(), rng.next_f32()),
-    }
-}
-
-/// Jittered grid for square counts, Latin hypercube otherwise, with jitter (jx, jy).
-pub(crate) fn stratify(index: u32, spp: u32, pixel_key: u64, jx: f32, jy: f32) -> (f32, f32) {
+pub fn stratify(index: u32, spp: u32, pixel_key: u64, jx: f32, jy: f32) -> (f32, f32) {
     let n = (spp as f64).sqrt() as u32;
     if n * n == spp {
         let (cx, cy) = (index % n, index / n);
@@ -113,7 +81,7 @@ pub(crate) fn stratify(index: u32, spp: u32, pixel_key: u64, jx: f32, jy: f32) -
 /// A pseudo-random permutation of 0..n evaluated at i, by cycle-walking a keyed bijection
 /// on the next power of two (A. Kensler, "Correlated Multi-Jittered Sampling", Pixar 2013,
 /// section 3: the idea of hashing within a power-of-two domain and rejecting values >= n).
-pub(crate) fn permute(i: u32, n: u32, key: u64) -> u32 {
+pub fn permute(i: u32, n: u32, key: u64) -> u32 {
     let mask = n.next_power_of_two() - 1;
     let k = key as u32 | 1;
     let mut x = i;
@@ -135,6 +103,7 @@ pub(crate) fn permute(i: u32, n: u32, key: u64) -> u32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::sampling::SampleRng;
 
     /// The filters place samples with their own distribution: mean at the centre, and the
     /// variance per axis r^2 / 6 for the tent, σ^2 for the Gaussian (truncation at 4σ aside).
@@ -165,18 +134,12 @@ mod tests {
     }
 
     #[test]
-    fn one_sample_is_the_centre() {
-        let mut rng = SampleRng::new(0, 0, 0, 0);
-        assert_eq!(pixel_sample_offset(0, 1, 0, &mut rng), (0.5, 0.5));
-    }
-
-    #[test]
     fn square_counts_fill_every_cell_once() {
         let spp = 16;
         let mut cells = [0; 16];
         for i in 0..spp {
             let mut rng = SampleRng::new(3, 1, 2, i);
-            let (x, y) = pixel_sample_offset(i, spp, 99, &mut rng);
+            let (x, y) = stratify(i, spp, 99, rng.next_f32(), rng.next_f32());
             cells[(y * 4.0) as usize * 4 + (x * 4.0) as usize] += 1;
         }
         assert_eq!(cells, [1; 16]);
@@ -189,7 +152,7 @@ mod tests {
             let mut cols = vec![0; spp as usize];
             for i in 0..spp {
                 let mut rng = SampleRng::new(3, 1, 2, i);
-                let (x, y) = pixel_sample_offset(i, spp, 0x1234_5678_9abc, &mut rng);
+                let (x, y) = stratify(i, spp, 0x1234_5678_9abc, rng.next_f32(), rng.next_f32());
                 cols[(x * spp as f32) as usize] += 1;
                 rows[(y * spp as f32) as usize] += 1;
             }

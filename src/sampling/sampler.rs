@@ -12,6 +12,7 @@
 //! depend on thread counts or tile order.
 
 use super::pixel::{permute, stratify};
+
 use super::{SampleRng, SamplerKind};
 
 /// The sample stream of one sample of one pixel.
@@ -111,9 +112,17 @@ mod tests {
                 }
             }
             for d in 0..4 {
-                assert!(singles[d].iter().all(|&c| c == 1), "{spp} dim {d}: {:?}", singles[d]);
+                assert!(
+                    singles[d].iter().all(|&c| c == 1),
+                    "{spp} dim {d}: {:?}",
+                    singles[d]
+                );
                 if spp == 12 {
-                    assert!(pairs[d].iter().all(|&c| c == 1), "{spp} pair {d}: {:?}", pairs[d]);
+                    assert!(
+                        pairs[d].iter().all(|&c| c == 1),
+                        "{spp} pair {d}: {:?}",
+                        pairs[d]
+                    );
                 }
             }
         }

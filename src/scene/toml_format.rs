@@ -9,9 +9,10 @@
 use super::{Diagnostic, ImageSettings, Scene, SceneError};
 use crate::camera::{CameraFrame, FovAxis};
 use crate::geometry::{Plane, Shapes, Sphere, Triangle, TriangleMesh, WithMaterial};
-use crate::integrators::{Integrator, WhittedIntegrator};
+use crate::integrators::{Integrator, PathSettings, WhittedIntegrator};
 use crate::lights::PointLight;
 use crate::materials::{Bsdf, Material, Transmission};
+use crate::sampling::{PixelFilter, SamplerKind};
 use glam::Vec3;
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -53,6 +54,8 @@ struct ImageFile {
     height: Option<S<u32>>,
     spp: Option<S<u32>>,
     seed: Option<u64>,
+    sampler: Option<S<String>>,
+    filter: Option<S<String>>,
 }
 
 #[derive(Deserialize)]
@@ -60,8 +63,10 @@ struct ImageFile {
 struct IntegratorFile {
     #[serde(rename = "type")]
     kind: S<String>,
-    max_depth: Option<S<u32>>,
+    max_depth: Option<S<i64>>,
     ambient: Option<S<[f32; 3]>>,
+    rr_depth: Option<S<u32>>,
+    hide_emitters: Option<bool>,
 }
 
 /// Every material parameter; which ones a type takes is checked by `Checker::material`.
@@ -77,6 +82,7 @@ struct MaterialFile {
     mirror: Option<S<[f32; 3]>>,
     ior: Option<S<f32>>,
     tint: Option<S<[f32; 3]>>,
+    emission: Option<S<[f32; 3]>>,
 }
 
 /// Every shape parameter; which ones a type takes is checked by `Checker::shape`.
@@ -297,7 +303,11 @@ impl Checker<'_> {
         let mut names = BTreeMap::new();
         for (name, m) in &file.materials {
             names.insert(name.get_ref().clone(), materials.len() as u32);
-            materials.push(Material::two_sided(self.material(m.get_ref())?));
+            let mut material = Material::two_sided(self.material(m.get_ref())?);
+            if let Some(e) = &m.get_ref().emission {
+                material.emission = self.non_negative3(e, "emission")?;
+            }
+            materials.push(material);
         }
 
         let mut shapes = Shapes::default();
@@ -334,6 +344,32 @@ impl Checker<'_> {
         }
         if let Some(seed) = f.seed {
             image.seed = seed;
+        }
+        if let Some(s) = &f.sampler {
+            image.sampler = match s.get_ref().as_str() {
+                "stratified" => SamplerKind::Stratified,
+                "independent" => SamplerKind::Independent,
+                other => return Err(self.error(
+                    s.span(),
+                    format!(
+                        "unknown sampler `{other}` (expected \"stratified\" or \"independent\")"
+                    ),
+                )),
+            };
+        }
+        if let Some(fl) = &f.filter {
+            image.filter =
+                match fl.get_ref().as_str() {
+                    "box" => PixelFilter::Box,
+                    "tent" => PixelFilter::Tent { radius: 1.0 },
+                    "gaussian" => PixelFilter::Gaussian { stddev: 0.5 },
+                    other => return Err(self.error(
+                        fl.span(),
+                        format!(
+                            "unknown filter `{other}` (expected \"box\", \"tent\" or \"gaussian\")"
+                        ),
+                    )),
+                };
         }
         Ok(image)
     }
@@ -383,20 +419,64 @@ impl Checker<'_> {
 
     fn integrator(&self, i: &S<IntegratorFile>) -> Result2<Integrator> {
         let f = i.get_ref();
-        match f.kind.get_ref().as_str() {
+        let kind = f.kind.get_ref().as_str();
+        let only = |allowed: &[&str]| -> Result2<()> {
+            let given = [
+                ("max_depth", f.max_depth.as_ref().map(|v| v.span())),
+                ("ambient", f.ambient.as_ref().map(|v| v.span())),
+                ("rr_depth", f.rr_depth.as_ref().map(|v| v.span())),
+            ];
+            self.only(&f.kind, &given, allowed)?;
+            if f.hide_emitters.is_some() && !allowed.contains(&"hide_emitters") {
+                return Err(self.error(
+                    f.kind.span(),
+                    format!("`hide_emitters` is not a parameter of a {kind} integrator"),
+                ));
+            }
+            Ok(())
+        };
+        let depth = |min: i64| -> Result2<Option<i64>> {
+            match &f.max_depth {
+                Some(d) if *d.get_ref() < min => {
+                    Err(self.error(d.span(), format!("max_depth must be at least {min}")))
+                }
+                Some(d) => Ok(Some(*d.get_ref())),
+                None => Ok(None),
+            }
+        };
+        match kind {
             "whitted" => {
+                only(&["max_depth", "ambient"])?;
                 let mut w = WhittedIntegrator::default();
-                if let Some(d) = &f.max_depth {
-                    w.max_depth = *d.get_ref();
+                if let Some(d) = depth(0)? {
+                    w.max_depth = d.min(u32::MAX as i64) as u32;
                 }
                 if let Some(a) = &f.ambient {
                     w.ambient = self.non_negative3(a, "ambient")?;
                 }
                 Ok(Integrator::Whitted(w))
             }
+            "path" => {
+                only(&["max_depth", "rr_depth", "hide_emitters"])?;
+                let mut p = PathSettings::default();
+                if let Some(d) = depth(-1)? {
+                    p.max_depth = d.min(i32::MAX as i64) as i32;
+                }
+                if let Some(r) = &f.rr_depth {
+                    p.rr_depth = *r.get_ref();
+                }
+                p.hide_emitters = f.hide_emitters.unwrap_or(false);
+                Ok(Integrator::Path(p))
+            }
+            "direct" => {
+                only(&["hide_emitters"])?;
+                Ok(Integrator::Direct {
+                    hide_emitters: f.hide_emitters.unwrap_or(false),
+                })
+            }
             other => Err(self.error(
                 f.kind.span(),
-                format!("unknown integrator `{other}` (expected: whitted)"),
+                format!("unknown integrator `{other}` (expected one of: whitted, path, direct)"),
             )),
         }
     }
