@@ -179,6 +179,7 @@ impl WhittedIntegrator {
     /// divided by η^2 is what is conserved along a ray crossing an interface (Veach's thesis,
     /// section 5.2; Mitsuba's dielectric does the same). On a path that enters and leaves a
     /// solid object the two factors cancel.
+    #[allow(clippy::too_many_arguments)]
     fn transmit(
         &self,
         scene: &Scene,
