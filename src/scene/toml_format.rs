@@ -349,27 +349,30 @@ impl Checker<'_> {
             image.sampler = match s.get_ref().as_str() {
                 "stratified" => SamplerKind::Stratified,
                 "independent" => SamplerKind::Independent,
-                other => return Err(self.error(
-                    s.span(),
-                    format!(
+                other => {
+                    return Err(self.error(
+                        s.span(),
+                        format!(
                         "unknown sampler `{other}` (expected \"stratified\" or \"independent\")"
                     ),
-                )),
+                    ))
+                }
             };
         }
         if let Some(fl) = &f.filter {
-            image.filter =
-                match fl.get_ref().as_str() {
-                    "box" => PixelFilter::Box,
-                    "tent" => PixelFilter::Tent { radius: 1.0 },
-                    "gaussian" => PixelFilter::Gaussian { stddev: 0.5 },
-                    other => return Err(self.error(
+            image.filter = match fl.get_ref().as_str() {
+                "box" => PixelFilter::Box,
+                "tent" => PixelFilter::Tent { radius: 1.0 },
+                "gaussian" => PixelFilter::Gaussian { stddev: 0.5 },
+                other => {
+                    return Err(self.error(
                         fl.span(),
                         format!(
                             "unknown filter `{other}` (expected \"box\", \"tent\" or \"gaussian\")"
                         ),
-                    )),
-                };
+                    ))
+                }
+            };
         }
         Ok(image)
     }

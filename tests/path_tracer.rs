@@ -1,0 +1,324 @@
+//! The path tracer against Mitsuba 3 and against analytic scenes (issue #5, items 4, 6, 7).
+//! Release mode, seeded; each scene takes a few seconds.
+
+use snell::film::{compare, read_exr, Image};
+use snell::render::{render, RenderOutput};
+use snell::sampling::SamplerKind;
+use snell::scene::{load_scene, parse_scene, Scene};
+use snell::Vec3;
+use std::path::{Path, PathBuf};
+
+fn shared(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/scenes/mitsuba")
+        .join(rel)
+}
+
+fn run(s: &Scene) -> RenderOutput {
+    render(s, &|| {}).unwrap()
+}
+
+/// Mitsuba 3.9.1's own relative MSE at 64 spp against these references (issue #5).
+const MITSUBA_RELMSE_64SPP: [(&str, f64); 4] = [
+    ("cbox", 0.0044),
+    ("whitted", 0.0011),
+    ("furnace", 0.00021),
+    ("point_light", 0.000067),
+];
+
+/// The largest deviation of a 16 x 16 tile's mean from the reference's, in standard errors of
+/// the difference (ours from the per-pixel variances, the reference's scaled by its 4096 spp).
+fn worst_tile_z(
+    ours: &Image,
+    variance: &Image,
+    reference: &Image,
+    ref_spp: f32,
+    spp: f32,
+) -> (f64, u32, u32) {
+    let mut worst = (0.0, 0, 0);
+    for ty in 0..ours.height / 16 {
+        for tx in 0..ours.width / 16 {
+            let (mut a, mut r, mut v) = (glam::DVec3::ZERO, glam::DVec3::ZERO, glam::DVec3::ZERO);
+            for y in ty * 16..ty * 16 + 16 {
+                for x in tx * 16..tx * 16 + 16 {
+                    a += ours.get(x, y).as_dvec3();
+                    r += reference.get(x, y).as_dvec3();
+                    v += variance.get(x, y).as_dvec3();
+                }
+            }
+            let n = 256.0;
+            let var = v / (n * n) * (1.0 + (spp / ref_spp) as f64);
+            let z = ((a - r) / n).abs() / var.max(glam::DVec3::splat(1e-12)).powf(0.5);
+            if z.max_element() > worst.0 {
+                worst = (z.max_element(), tx, ty);
+            }
+        }
+    }
+    worst
+}
+
+#[test]
+fn agrees_with_mitsuba_on_every_reference_scene() {
+    for (name, mitsuba_relmse) in MITSUBA_RELMSE_64SPP {
+        let mut s = load_scene(&shared(&format!("{name}.xml"))).unwrap();
+        assert_eq!(s.image.spp, 64);
+        s.image.sampler = SamplerKind::Stratified;
+        let out = run(&s);
+        let reference = read_exr(&shared(&format!("refs/{name}.exr"))).unwrap();
+        let c = compare(&out.image, &reference, 16);
+        let (z, tx, ty) = worst_tile_z(&out.image, &out.variance, &reference, 4096.0, 64.0);
+        eprintln!(
+            "{name}: relative MSE {:.3e} (Mitsuba {mitsuba_relmse:e}), mean deviation {:.3}%, worst tile ({tx}, {ty}) at {z:.2} standard errors, {} samples dropped",
+            c.relative_mse,
+            100.0 * c.mean_deviation,
+            out.rays.dropped
+        );
+        assert_eq!(out.rays.dropped, 0, "{name}: NaN or infinite samples");
+        assert!(
+            c.mean_deviation < 0.01,
+            "{name}: channel means {:?} vs {:?}",
+            c.mean,
+            c.reference_mean
+        );
+        assert!(
+            z < 5.0,
+            "{name}: tile ({tx}, {ty}) is {z:.2} standard errors off"
+        );
+        assert!(
+            c.relative_mse <= mitsuba_relmse,
+            "{name}: relative MSE {} > Mitsuba's {mitsuba_relmse}",
+            c.relative_mse
+        );
+    }
+}
+
+/// The independent sampler (what the XML files name) is unbiased too: channel means within 1%.
+#[test]
+fn independent_sampler_agrees_in_the_mean() {
+    for name in ["cbox", "whitted"] {
+        let mut s = load_scene(&shared(&format!("{name}.xml"))).unwrap();
+        s.image.sampler = SamplerKind::Independent;
+        let out = run(&s);
+        let reference = read_exr(&shared(&format!("refs/{name}.exr"))).unwrap();
+        let c = compare(&out.image, &reference, 16);
+        assert!(
+            c.mean_deviation < 0.01,
+            "{name}: {:?} vs {:?}",
+            c.mean,
+            c.reference_mean
+        );
+    }
+}
+
+/// Mitsuba 3's `test_integrators.py` (peer-tests.md): with max_depth 1, the pixel that sees the
+/// Cornell box light reads its radiance [18.387, 13.9873, 6.75357].
+#[test]
+fn cbox_light_pixel_at_depth_one() {
+    let mut s = load_scene(&shared("cbox.xml")).unwrap();
+    s.integrator = s.integrator.with_max_depth(1);
+    s.image.spp = 4;
+    let img = run(&s).image;
+    // the light spans rows 32 to 41 of the image around the centre column
+    let light = img.get(128, 36);
+    assert!(
+        (light - Vec3::new(18.387, 13.9873, 6.75357))
+            .abs()
+            .max_element()
+            < 1e-3,
+        "{light:?}"
+    );
+    // nothing else is lit at depth 1
+    assert_eq!(img.get(128, 200), Vec3::ZERO);
+}
+
+fn analytic(toml: &str) -> Image {
+    run(&parse_scene(Path::new("analytic.toml"), toml).unwrap_or_else(|e| panic!("{e}"))).image
+}
+
+fn assert_all(img: &Image, expected: f32, tolerance: f32, what: &str) {
+    let mean = img.mean();
+    for c in mean.to_array() {
+        assert!(
+            (c - expected).abs() <= tolerance,
+            "{what}: mean {mean:?}, expected {expected} +- {tolerance}"
+        );
+    }
+}
+
+const INSIDE_SPHERE: &str = r#"
+[camera]
+eye = [0, 0, 0]
+look_at = [0, 0, 1]
+fov = 60
+[image]
+width = 10
+height = 10
+spp = 256
+[integrator]
+type = "path"
+max_depth = 8
+"#;
+
+/// pbrt-v4 `integrators_test.cpp` (peer-tests.md): the camera at the centre of a unit sphere
+/// of albedo 0.5, depth 8, 10 x 10 pixels, 256 spp: 1 +- 0.025 for a point light of π, four of
+/// π/4, or the sphere itself emitting 0.5.
+#[test]
+fn pbrt_camera_inside_a_diffuse_sphere() {
+    let sphere = "[materials.half]\ntype = \"diffuse\"\nreflectance = [0.5, 0.5, 0.5]\n[[shapes]]\ntype = \"sphere\"\ncenter = [0, 0, 0]\nradius = 1\nmaterial = \"half\"\n";
+    let light = |i: f32| {
+        format!("[[lights]]\ntype = \"point\"\nposition = [0, 0, 0]\nintensity = [{i}, {i}, {i}]\n")
+    };
+    let pi = std::f32::consts::PI;
+    assert_all(
+        &analytic(&format!("{INSIDE_SPHERE}{sphere}{}", light(pi))),
+        1.0,
+        0.025,
+        "one point light",
+    );
+    assert_all(
+        &analytic(&format!(
+            "{INSIDE_SPHERE}{sphere}{}",
+            light(pi / 4.0).repeat(4)
+        )),
+        1.0,
+        0.025,
+        "four point lights",
+    );
+    let emitting = sphere.replace(
+        "reflectance = [0.5, 0.5, 0.5]\n",
+        "reflectance = [0.5, 0.5, 0.5]\nemission = [0.5, 0.5, 0.5]\n",
+    );
+    assert_all(
+        &analytic(&format!("{INSIDE_SPHERE}{emitting}")),
+        1.0,
+        0.025,
+        "emitting sphere",
+    );
+}
+
+/// Nori's furnace (peer-tests.md): the camera inside a closed cube that emits L = 1 and has
+/// albedo a: the path tracer gives 1 / (1 - a), the Whitted integrator (the emission counted
+/// as a light once) 1 + a.
+#[test]
+fn nori_furnace_cube() {
+    for (a, path_expected, whitted_expected) in [(0.5f32, 2.0f32, 1.5f32), (0.8, 5.0, 1.8)] {
+        let scene = |integrator: &str| {
+            format!(
+                r#"
+[camera]
+eye = [0, 0, 0]
+look_at = [0, 0, 1]
+fov = 60
+[image]
+width = 8
+height = 8
+spp = 64
+[integrator]
+{integrator}
+[materials.wall]
+type = "diffuse"
+reflectance = [{a}, {a}, {a}]
+emission = [1, 1, 1]
+[[shapes]]
+type = "box"
+min = [-1, -1, -1]
+max = [1, 1, 1]
+material = "wall"
+"#
+            )
+        };
+        let path = analytic(&scene("type = \"path\"\nmax_depth = -1"));
+        assert_all(
+            &path,
+            path_expected,
+            0.02 * path_expected,
+            &format!("path, albedo {a}"),
+        );
+        let whitted = analytic(&scene("type = \"whitted\""));
+        assert_all(
+            &whitted,
+            whitted_expected,
+            0.01 * whitted_expected,
+            &format!("whitted, albedo {a}"),
+        );
+    }
+}
+
+/// pbrt-v4's triangle light over a floor (peer-tests.md): (albedo / π) E = 0.0898394 for the
+/// closed-form irradiance E of the triangle at the origin.
+#[test]
+fn pbrt_triangle_light_over_a_floor() {
+    let img = analytic(
+        r#"
+[camera]
+eye = [0, 0.01, 0]
+look_at = [0, 0, 0]
+up = [0, 0, 1]
+fov = 1e-4
+[image]
+width = 1
+height = 1
+spp = 16384
+[integrator]
+type = "path"
+max_depth = 8
+[materials.floor]
+type = "diffuse"
+reflectance = [0.5, 0.5, 0.5]
+[materials.light]
+type = "diffuse"
+reflectance = [0, 0, 0]
+emission = [1, 1, 1]
+[[shapes]]
+type = "quad"
+corner = [-10, 0, -10]
+edge1 = [0, 0, 20]
+edge2 = [20, 0, 0]
+material = "floor"
+[[shapes]]
+type = "triangle"
+vertices = [[-0.443432, 0.596366, 0.495985], [-0.320397, 0.0677699, -0.229359], [0.0341197, 0.11415, -0.343049]]
+material = "light"
+"#,
+    );
+    let v = img.get(0, 0).x;
+    assert!((v - 0.0898394).abs() < 0.0898394 * 0.005, "{v}");
+}
+
+/// A lone convex diffuse sphere of albedo a in a constant environment of radiance 1 reads a
+/// everywhere on it, and the background reads 1 (peer-tests.md).
+#[test]
+fn lone_sphere_in_a_constant_environment() {
+    let img = analytic(
+        r#"
+background = [1, 1, 1]
+[camera]
+eye = [0, 0, 4]
+look_at = [0, 0, 0]
+fov = 40
+[image]
+width = 16
+height = 16
+spp = 1024
+[integrator]
+type = "path"
+[materials.grey]
+type = "diffuse"
+reflectance = [0.7, 0.7, 0.7]
+[[shapes]]
+type = "sphere"
+center = [0, 0, 0]
+radius = 1
+material = "grey"
+"#,
+    );
+    // the centre 4 x 4 pixels see the sphere, the corners the environment
+    for (x, y) in [(7, 7), (8, 8), (7, 8), (8, 7)] {
+        assert!(
+            (img.get(x, y).x - 0.7).abs() < 0.01,
+            "({x}, {y}): {:?}",
+            img.get(x, y)
+        );
+    }
+    assert_eq!(img.get(0, 0), Vec3::ONE);
+}
