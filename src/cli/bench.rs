@@ -17,6 +17,8 @@ pub struct BenchArgs {
 enum BenchCommand {
     /// Trace a ray file against a mesh: build time, memory, Mrays/s (closest and any hit).
     Rays(RaysArgs),
+    /// Render scenes and measure samples per second, beside Mitsuba 3 if asked.
+    Render(super::bench_render::RenderBenchArgs),
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -58,6 +60,7 @@ struct RaysArgs {
 pub fn run(args: BenchArgs) -> Result<(), String> {
     match args.command {
         BenchCommand::Rays(a) => run_rays(a),
+        BenchCommand::Render(a) => super::bench_render::run(a),
     }
 }
 

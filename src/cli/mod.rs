@@ -1,6 +1,7 @@
 //! The command line: `snell render`, `snell compare`, `snell bench`.
 
 mod bench;
+mod bench_render;
 mod compare;
 mod render;
 
