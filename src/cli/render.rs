@@ -52,6 +52,10 @@ pub struct RenderArgs {
     /// Mitsuba scenes: unsupported parameters and elements are warnings, not errors.
     #[arg(long)]
     lenient: bool,
+    /// Print statistics: samples and rays per second (camera, bounce, shadow), dropped
+    /// samples, and the time spent loading, building and rendering.
+    #[arg(long)]
+    stats: bool,
     /// No progress bar and no summary.
     #[arg(short, long)]
     quiet: bool,
@@ -152,6 +156,22 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
     let seconds = start.elapsed().as_secs_f64();
     bar.finish_and_clear();
     output.commit(&out.image).map_err(|e| e.to_string())?;
+    if out.rays.dropped > 0 || !args.quiet {
+        eprintln!("{} samples were NaN or infinite and dropped", out.rays.dropped);
+    }
+    if args.stats {
+        let [_, _, w, h] = scene.image.window();
+        let samples = w as f64 * h as f64 * scene.image.spp as f64;
+        let r = &out.rays;
+        eprintln!("loading     {:>10.3} s (of which building the BVH {:.3} s)", load_seconds, scene.build_seconds);
+        eprintln!("rendering   {:>10.3} s on {} threads", seconds, pool.current_num_threads());
+        eprintln!("samples     {:>10.3} M/s ({} in all)", samples / seconds / 1e6, samples);
+        eprintln!("rays        {:>10.3} M/s ({} in all)", r.total() as f64 / seconds / 1e6, r.total());
+        eprintln!("  camera    {:>10.3} M/s", r.camera as f64 / seconds / 1e6);
+        eprintln!("  bounce    {:>10.3} M/s (reflected, refracted, sampled)", r.secondary as f64 / seconds / 1e6);
+        eprintln!("  shadow    {:>10.3} M/s", r.shadow as f64 / seconds / 1e6);
+        eprintln!("dropped     {:>10} samples (NaN or infinite)", r.dropped);
+    }
     if !args.quiet {
         let rays = out.rays.total() as f64;
         let [_, _, w, h] = scene.image.window();
