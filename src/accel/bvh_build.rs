@@ -135,9 +135,9 @@ pub fn build(shapes: &Shapes) -> Bvh {
         .meshes
         .par_iter()
         .enumerate()
-        .flat_map_iter(|(mi, m)| {
+        .flat_map(|(mi, m)| {
             let base = tri_offsets[mi];
-            (0..m.len()).filter_map(move |i| {
+            (0..m.len()).into_par_iter().filter_map(move |i| {
                 let t = m.triangle(i);
                 if t.is_degenerate() || !(t.a.is_finite() && t.b.is_finite() && t.c.is_finite()) {
                     return None;
@@ -294,16 +294,28 @@ impl Binner {
 }
 
 fn bin_prims(prims: &[Prim], binner: &Binner) -> Bins {
+    // two sets of bins for alternate primitives: neighbours often fall in the same bin, and
+    // one set would make each update wait for the previous one's store
     let fill = |ch: &[Prim]| {
-        let mut bins = Bins::new();
-        for p in ch {
+        let mut bins = [Bins::new(), Bins::new()];
+        let add = |bins: &mut Bins, p: &Prim| {
             let b = binner.bin(p);
             for (axis, &bi) in b.iter().enumerate() {
                 bins.bounds[axis][bi].grow(p.lo, p.hi);
                 bins.count[axis][bi] += 1;
             }
+        };
+        let mut pairs = ch.chunks_exact(2);
+        for pair in &mut pairs {
+            let (b0, b1) = bins.split_at_mut(1);
+            add(&mut b0[0], &pair[0]);
+            add(&mut b1[0], &pair[1]);
         }
-        bins
+        for p in pairs.remainder() {
+            add(&mut bins[0], p);
+        }
+        let [a, b] = bins;
+        a.merge(&b)
     };
     if prims.len() >= PARALLEL_BINNING {
         prims
@@ -554,8 +566,10 @@ fn prim_leaf(start: usize, len: usize) -> NodeRef {
     LEAF_BIT | start as u32 | ((len - 1) as u32) << 27
 }
 
-/// Replaces the temporary leaves by blocks of the primitives' data, in depth-first order
-/// (so that neighbouring leaves are near in memory).
+/// Replaces the temporary leaves by blocks of the primitives' data, in parallel. The leaves
+/// tile the primitive array (the build partitions it recursively), so ordering them by their
+/// first primitive lays the blocks out in the order of the tree: neighbouring leaves are
+/// near in memory.
 fn make_blocks(
     shapes: &Shapes,
     prims: &[Prim],
@@ -565,72 +579,96 @@ fn make_blocks(
 ) -> (Vec<WideNode>, Vec<Block>, NodeRef) {
     let mut nodes = nodes;
     let n_tri = *tri_offsets.last().unwrap_or(&0);
-    let mut blocks = Vec::with_capacity(prims.len() / 3 + 1);
-    let emit = |r: NodeRef, blocks: &mut Vec<Block>| -> NodeRef {
+    let range = |r: NodeRef| {
         let start = (r & FIRST_MASK) as usize;
         let len = ((r >> 27) & 15) as usize + 1;
-        let ps = &prims[start..start + len];
-        let first = blocks.len();
-        let mut b = Block::EMPTY;
-        let mut lane = 0;
-        for id in ps.iter().map(Prim::id).filter(|&id| id < n_tri) {
-            if lane == LANES {
-                blocks.push(b);
-                b = Block::EMPTY;
-                lane = 0;
-            }
-            let mesh = tri_offsets.partition_point(|&o| o <= id) - 1;
-            let t = shapes.meshes[mesh].triangle((id - tri_offsets[mesh]) as usize);
-            for (vi, p) in [t.a, t.b, t.c].into_iter().enumerate() {
-                for axis in 0..3 {
-                    b.v[vi][axis][lane] = p[axis];
-                }
-            }
-            b.ids[lane] = id;
-            lane += 1;
-        }
-        if lane > 0 {
-            blocks.push(b);
-        }
-        let tri_blocks = blocks.len() - first;
-        let mut b = Block::EMPTY;
-        let mut lane = 0;
-        for id in ps.iter().map(Prim::id).filter(|&id| id >= n_tri) {
-            if lane == LANES {
-                blocks.push(b);
-                b = Block::EMPTY;
-                lane = 0;
-            }
-            let s = shapes.spheres[(id - n_tri) as usize].shape;
-            for axis in 0..3 {
-                b.v[0][axis][lane] = s.center[axis];
-            }
-            b.v[1][0][lane] = s.radius;
-            b.ids[lane] = id;
-            lane += 1;
-        }
-        if lane > 0 {
-            blocks.push(b);
-        }
-        leaf_ref(first, tri_blocks, blocks.len() - first - tri_blocks)
+        &prims[start..start + len]
     };
-    if root & LEAF_BIT != 0 {
-        let r = emit(root, &mut blocks);
-        return (nodes, blocks, r);
+    let is_leaf = |c: NodeRef| c != EMPTY && c & LEAF_BIT != 0;
+    let mut leaves: Vec<NodeRef> = if is_leaf(root) {
+        vec![root]
+    } else {
+        nodes
+            .par_iter()
+            .flat_map_iter(|n| n.child.into_iter().filter(|&c| is_leaf(c)))
+            .collect()
+    };
+    leaves.par_sort_unstable_by_key(|&r| r & FIRST_MASK);
+    // blocks of triangles and of spheres of each leaf
+    let counts: Vec<(usize, usize)> = leaves
+        .par_iter()
+        .map(|&r| {
+            let ps = range(r);
+            let nt = ps.iter().filter(|p| p.id() < n_tri).count();
+            (nt.div_ceil(LANES), (ps.len() - nt).div_ceil(LANES))
+        })
+        .collect();
+    let mut firsts = Vec::with_capacity(leaves.len());
+    let mut total = 0;
+    for &(t, sp) in &counts {
+        firsts.push(total);
+        total += t + sp;
     }
-    let mut stack = vec![root as usize];
-    while let Some(n) = stack.pop() {
-        for k in 0..WIDTH {
-            let c = nodes[n].child[k];
-            if c == EMPTY {
-                continue;
+    let leaf_blocks = |r: NodeRef| {
+        let ps = range(r);
+        let mut out = [Block::EMPTY; 4];
+        let mut k = 0;
+        for kind_tri in [true, false] {
+            let mut lane = 0;
+            for id in ps
+                .iter()
+                .map(Prim::id)
+                .filter(|&id| (id < n_tri) == kind_tri)
+            {
+                if lane == LANES {
+                    k += 1;
+                    lane = 0;
+                }
+                let b = &mut out[k];
+                if kind_tri {
+                    let mesh = tri_offsets.partition_point(|&o| o <= id) - 1;
+                    let t = shapes.meshes[mesh].triangle((id - tri_offsets[mesh]) as usize);
+                    for (vi, p) in [t.a, t.b, t.c].into_iter().enumerate() {
+                        for axis in 0..3 {
+                            b.v[vi][axis][lane] = p[axis];
+                        }
+                    }
+                } else {
+                    let s = shapes.spheres[(id - n_tri) as usize].shape;
+                    for axis in 0..3 {
+                        b.v[0][axis][lane] = s.center[axis];
+                    }
+                    b.v[1][0][lane] = s.radius;
+                }
+                b.ids[lane] = id;
+                lane += 1;
             }
-            if c & LEAF_BIT != 0 {
-                nodes[n].child[k] = emit(c, &mut blocks);
-            } else {
-                stack.push(c as usize);
+            if lane > 0 {
+                k += 1;
             }
         }
+        out.into_iter().take(k)
+    };
+    let blocks: Vec<Block> = leaves
+        .par_iter()
+        .flat_map_iter(|&r| leaf_blocks(r))
+        .collect();
+    debug_assert_eq!(blocks.len(), total);
+    let new_ref = |r: NodeRef| {
+        let i = leaves
+            .binary_search_by_key(&(r & FIRST_MASK), |&l| l & FIRST_MASK)
+            .expect("every leaf was collected");
+        leaf_ref(firsts[i], counts[i].0, counts[i].1)
+    };
+    if is_leaf(root) {
+        return (nodes, blocks, new_ref(root));
     }
+    nodes.par_iter_mut().for_each(|n| {
+        for c in n.child.iter_mut() {
+            if is_leaf(*c) {
+                *c = new_ref(*c);
+            }
+        }
+    });
     (nodes, blocks, root)
 }

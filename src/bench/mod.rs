@@ -4,8 +4,9 @@
 //!
 //! Timing: wall clock (`std::time::Instant`) per pass, median of `passes` passes after one
 //! warm-up pass. CPU time: the process's user + system time from `/proc/self/stat` (fields
-//! 14 and 15, in USER_HZ = 100 ticks a second as Linux always reports there) over the same
-//! passes; where that is not available, wall time x threads. Mrays per CPU-second is robust
+//! 14 and 15, in USER_HZ = 100 ticks a second as Linux always reports there) summed over the
+//! timed passes, and Mrays per CPU-second = all rays of those passes / that time; where
+//! `/proc` is not available, wall time x threads. Mrays per CPU-second is robust
 //! to other load on the machine, wall Mrays/s is not.
 
 pub mod rays;
@@ -51,6 +52,7 @@ pub struct Report {
     /// Disagreements with the reference hits (`None` without a reference).
     pub mismatches: Option<usize>,
     pub build_ms: f64,
+    pub build_ms_min: f64,
     pub bvh_bytes_per_triangle: f64,
     pub mesh_bytes_per_triangle: f64,
 }
@@ -63,7 +65,7 @@ impl Report {
                 "{{\"rays\":\"{}\",\"order\":\"{}\",\"query\":\"{}\",\"threads\":{},\"nrays\":{},",
                 "\"mrays_per_s\":{:.4},\"mrays_per_s_min\":{:.4},\"mrays_per_s_max\":{:.4},",
                 "\"mrays_per_cpu_s\":{:.4},\"hit_fraction\":{:.6},\"mismatches\":{},",
-                "\"build_ms\":{:.3},\"bvh_bytes_per_triangle\":{:.2},\"mesh_bytes_per_triangle\":{:.2}}}"
+                "\"build_ms\":{:.3},\"build_ms_min\":{:.3},\"bvh_bytes_per_triangle\":{:.2},\"mesh_bytes_per_triangle\":{:.2}}}"
             ),
             self.rays_name.replace(['"', '\\'], "_"),
             self.order,
@@ -78,6 +80,7 @@ impl Report {
             self.mismatches
                 .map_or("null".to_string(), |m| m.to_string()),
             self.build_ms,
+            self.build_ms_min,
             self.bvh_bytes_per_triangle,
             self.mesh_bytes_per_triangle,
         )
@@ -86,7 +89,7 @@ impl Report {
     /// One human-readable line.
     pub fn to_text(&self) -> String {
         format!(
-            "{:<12} {:<6} {:<7} threads {:>2}: {:>8.3} Mrays/s (min {:.3} max {:.3}), {:>7.3} Mrays/CPU-s, hits {:.4}, mismatches {}, build {:.1} ms, BVH {:.1} B/tri ({:.1} with mesh)",
+            "{:<12} {:<6} {:<7} threads {:>2}: {:>8.3} Mrays/s (min {:.3} max {:.3}), {:>7.3} Mrays/CPU-s, hits {:.4}, mismatches {}, build {:.1} ms (min {:.1}), BVH {:.1} B/tri ({:.1} with mesh)",
             self.rays_name,
             self.order,
             self.query.name(),
@@ -98,6 +101,7 @@ impl Report {
             self.hit_fraction,
             self.mismatches.map_or("-".to_string(), |m| m.to_string()),
             self.build_ms,
+            self.build_ms_min,
             self.bvh_bytes_per_triangle,
             self.mesh_bytes_per_triangle,
         )
@@ -133,16 +137,18 @@ pub struct Setup<'a> {
     pub passes: usize,
 }
 
-/// Build time (median ms) and the structure built on the current rayon pool.
-pub fn time_builds(shapes: &Shapes, builds: usize) -> (f64, Accel) {
+/// Build time (median and minimum ms) and the structure built on the current rayon pool.
+pub fn time_builds(shapes: &Shapes, builds: usize) -> (f64, f64, Accel) {
     let mut times = Vec::with_capacity(builds);
     let mut accel = Accel::build(shapes);
     for _ in 0..builds {
+        drop(accel);
         let start = Instant::now();
         accel = Accel::build(shapes);
         times.push(start.elapsed().as_secs_f64() * 1e3);
     }
-    (median(&mut times), accel)
+    let min = times.iter().cloned().fold(f64::INFINITY, f64::min);
+    (median(&mut times), min, accel)
 }
 
 /// Traces the rays in the order `order` (indices into `setup.rays`), both queries, on a pool of
@@ -157,7 +163,7 @@ pub fn run(
         .num_threads(threads)
         .build()
         .map_err(|e| e.to_string())?;
-    let (build_ms, accel) = pool.install(|| time_builds(setup.shapes, setup.builds));
+    let (build_ms, build_ms_min, accel) = pool.install(|| time_builds(setup.shapes, setup.builds));
     let n_tri: usize = setup.shapes.meshes.iter().map(|m| m.len()).sum();
     let (bvh_bytes, bvh_triangles) = match &accel {
         Accel::Bvh(b) => (b.bytes(), b.triangles.max(1)),
@@ -179,7 +185,8 @@ pub fn run(
         let mut closest: Vec<RefHit> = vec![None; n];
         let mut any = vec![false; n];
         let mut walls = Vec::new();
-        let mut cpus = Vec::new();
+        let mut cpu_total = 0.0;
+        let mut wall_total = 0.0;
         for pass in 0..=setup.passes {
             let cpu0 = process_cpu_seconds();
             let start = Instant::now();
@@ -213,12 +220,14 @@ pub fn run(
             });
             let wall = start.elapsed().as_secs_f64();
             let cpu = match (cpu0, process_cpu_seconds()) {
-                (Some(a), Some(b)) if b > a => b - a,
-                _ => wall * threads as f64,
+                (Some(a), Some(b)) => Some(b - a),
+                _ => None,
             };
             if pass > 0 {
                 walls.push(n as f64 / wall / 1e6);
-                cpus.push(n as f64 / cpu / 1e6);
+                // without /proc: wall time x threads (an upper bound of the CPU time)
+                cpu_total += cpu.unwrap_or(wall * threads as f64);
+                wall_total += wall;
             }
         }
         let hits = match query {
@@ -245,10 +254,19 @@ pub fn run(
             mrays_per_s: median(&mut walls),
             mrays_per_s_min: min,
             mrays_per_s_max: max,
-            mrays_per_cpu_s: median(&mut cpus),
+            // over all timed passes together: /proc counts CPU time in 10 ms ticks
+            // (under 5 ticks is too coarse: then wall x threads)
+            mrays_per_cpu_s: (setup.passes * n) as f64
+                / if cpu_total >= 0.05 {
+                    cpu_total
+                } else {
+                    wall_total * threads as f64
+                }
+                / 1e6,
             hit_fraction: hits as f64 / n.max(1) as f64,
             mismatches,
             build_ms,
+            build_ms_min,
             bvh_bytes_per_triangle: bvh_bytes as f64 / bvh_triangles as f64,
             mesh_bytes_per_triangle: (bvh_bytes + mesh_bytes) as f64 / bvh_triangles as f64,
         });
