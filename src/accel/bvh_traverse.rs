@@ -205,6 +205,37 @@ impl BoxRay {
     }
 }
 
+/// Asks the memory system for the node or leaf blocks that `r` names, so that the misses of
+/// all the children a ray enters overlap (a traversal is a chain of dependent loads, and
+/// incoherent rays miss the cache at nearly every step). Embree prefetches the same way.
+#[inline(always)]
+fn prefetch(bvh: &Bvh, r: NodeRef) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+        let (p, bytes) = if r & LEAF_BIT == 0 {
+            (
+                bvh.nodes.as_ptr().wrapping_add(r as usize) as *const i8,
+                std::mem::size_of::<WideNode>(),
+            )
+        } else {
+            let (first, nt, ns) = leaf_parts(r);
+            (
+                bvh.blocks.as_ptr().wrapping_add(first) as *const i8,
+                (nt + ns) * std::mem::size_of::<Block>(),
+            )
+        };
+        let mut off = 0;
+        while off < bytes {
+            // SAFETY: a prefetch is only a hint; it never faults, whatever the address.
+            unsafe { _mm_prefetch::<_MM_HINT_T0>(p.wrapping_add(off)) };
+            off += 64;
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = (bvh, r);
+}
+
 /// The watertight test of four triangles: per lane the distance, the barycentrics and
 /// whether it is a hit in (t_min, t_max].
 #[inline(always)]
@@ -371,6 +402,7 @@ fn intersect_impl<const AVX: bool>(bvh: &Bvh, ray: &Ray) -> Option<BvhHit> {
                 while m != 0 {
                     let i = m.trailing_zeros() as usize;
                     m &= m - 1;
+                    prefetch(bvh, node.child[i]);
                     let e = (node.child[i], t_near[i]);
                     let mut j = sp;
                     while j > base && stack.get(j - 1).1 < e.1 {
@@ -421,6 +453,7 @@ fn occluded_impl<const AVX: bool>(bvh: &Bvh, ray: &Ray) -> bool {
                 while m != 0 {
                     let i = m.trailing_zeros() as usize;
                     m &= m - 1;
+                    prefetch(bvh, node.child[i]);
                     if t_near[i] < t_near[best_i] {
                         stack.set(sp, node.child[best_i]);
                         best_i = i;
