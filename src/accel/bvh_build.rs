@@ -23,8 +23,10 @@ use rayon::prelude::*;
 
 /// Bins per axis (fewer for small ranges: at most one per primitive).
 const BINS: usize = 16;
-/// At most this many primitives in a leaf: one block.
-const MAX_LEAF: usize = LANES;
+/// At most this many primitives in a leaf (two blocks).
+const MAX_LEAF: usize = 2 * LANES;
+/// Cost of visiting a node relative to testing a block of primitives (SAH).
+const TRAVERSAL_COST: f32 = 1.0;
 /// Ranges at least this large are built in parallel with their siblings.
 const PARALLEL_BUILD: usize = 4096;
 /// Ranges at least this large are binned in parallel.
@@ -443,16 +445,26 @@ fn median_split(prims: &mut [Prim], start: usize, r: &Range) -> (Range, Range) {
 /// because the range is too large for a leaf.
 fn split_range(prims: &mut [Prim], r: &Range, depth: usize) -> Option<(Range, Range)> {
     // a leaf of one block costs one block test; any split costs more (a node visit and
-    // two blocks), so every range of at most one block is a leaf and every larger one splits
-    if r.len <= MAX_LEAF {
+    // two blocks), so every range of at most one block is a leaf
+    if r.len <= LANES {
         return None;
     }
     if depth >= MEDIAN_DEPTH {
-        return Some(median_split(prims, r.start, r));
+        return (r.len > MAX_LEAF).then(|| median_split(prims, r.start, r));
     }
     match find_split(prims, r) {
-        Some((split, binner)) => Some(partition(prims, r.start, &split, &binner)),
-        None => Some(median_split(prims, r.start, r)),
+        Some((split, binner)) => {
+            let area = r.bounds.half_area();
+            if r.len <= MAX_LEAF
+                && area > 0.0
+                && blocks(r.len) <= TRAVERSAL_COST + split.cost / area
+            {
+                return None;
+            }
+            Some(partition(prims, r.start, &split, &binner))
+        }
+        None if r.len > MAX_LEAF => Some(median_split(prims, r.start, r)),
+        None => None,
     }
 }
 
