@@ -239,10 +239,7 @@ fn prefetch(bvh: &Bvh, r: NodeRef) {
 /// The watertight test of four triangles: per lane the distance, the barycentrics and
 /// whether it is a hit in (t_min, t_max].
 #[inline(always)]
-fn triangles4(
-    b: &Block,
-    wr: &WatertightRay,
-) -> ([bool; LANES], [f32; LANES], [f32; LANES], [f32; LANES]) {
+fn triangles4(b: &Block, wr: &WatertightRay) -> Lanes {
     let (kx, ky, kz) = (wr.kx, wr.ky, wr.kz);
     let (ox, oy, oz) = (wr.origin[kx], wr.origin[ky], wr.origin[kz]);
     let mut px = [[0.0f32; LANES]; 3];
@@ -284,25 +281,36 @@ fn triangles4(
     }
     let mut ok = [false; LANES];
     let mut t = [0.0f32; LANES];
-    let mut u = [0.0f32; LANES];
-    let mut v = [0.0f32; LANES];
+    let mut det = [0.0f32; LANES];
     for l in 0..LANES {
         let neg = (eu[l] < 0.0) | (ev[l] < 0.0) | (ew[l] < 0.0);
         let pos = (eu[l] > 0.0) | (ev[l] > 0.0) | (ew[l] > 0.0);
-        let det = eu[l] + ev[l] + ew[l];
-        let tt = wr.sz * (eu[l] * pz[0][l] + ev[l] * pz[1][l] + ew[l] * pz[2][l]) / det;
-        let inv = 1.0 / det;
-        let max_x = px[0][l].abs().max(px[1][l].abs()).max(px[2][l].abs());
-        let max_y = py[0][l].abs().max(py[1][l].abs()).max(py[2][l].abs());
-        let dt = wr.t_error(
-            eu[l], ev[l], ew[l], max_x, max_y, pz[0][l], pz[1][l], pz[2][l],
-        );
-        ok[l] = !(neg & pos) & (det != 0.0) & (tt > wr.t_min) & (tt <= wr.t_max) & (tt > dt);
-        t[l] = tt;
-        u[l] = ev[l] * inv;
-        v[l] = ew[l] * inv;
+        det[l] = eu[l] + ev[l] + ew[l];
+        t[l] = wr.sz * (eu[l] * pz[0][l] + ev[l] * pz[1][l] + ew[l] * pz[2][l]) / det[l];
+        ok[l] = !(neg & pos) & (det[l] != 0.0) & (t[l] > wr.t_min) & (t[l] <= wr.t_max);
     }
-    (ok, t, u, v)
+    // the error bound of t only where there is a hit at all (most block tests find none)
+    if ok.iter().any(|&o| o) {
+        for l in 0..LANES {
+            let max_x = px[0][l].abs().max(px[1][l].abs()).max(px[2][l].abs());
+            let max_y = py[0][l].abs().max(py[1][l].abs()).max(py[2][l].abs());
+            let dt = wr.t_error(
+                eu[l], ev[l], ew[l], max_x, max_y, pz[0][l], pz[1][l], pz[2][l],
+            );
+            ok[l] &= t[l] > dt;
+        }
+    }
+    Lanes { ok, t, ev, ew, det }
+}
+
+/// Per lane of a triangle block: hit or not, the distance, and what the barycentrics are
+/// made of (u = V / det, v = W / det, computed only for the hit that is kept).
+struct Lanes {
+    ok: [bool; LANES],
+    t: [f32; LANES],
+    ev: [f32; LANES],
+    ew: [f32; LANES],
+    det: [f32; LANES],
 }
 
 /// The closest sphere of a sphere block in the ray's current interval.
@@ -338,14 +346,15 @@ fn leaf_closest(
 ) {
     let (first, nt, ns) = leaf_parts(r);
     for b in &bvh.blocks[first..first + nt] {
-        let (ok, t, u, v) = triangles4(b, wr);
+        let h = triangles4(b, wr);
         for l in 0..LANES {
-            if ok[l] && t[l] <= wr.t_max {
-                wr.t_max = t[l];
+            if h.ok[l] && h.t[l] <= wr.t_max {
+                wr.t_max = h.t[l];
+                let inv = 1.0 / h.det[l];
                 *best = Some(BvhHit {
-                    t: t[l],
-                    u: u[l],
-                    v: v[l],
+                    t: h.t[l],
+                    u: h.ev[l] * inv,
+                    v: h.ew[l] * inv,
                     id: b.ids[l],
                 });
             }
@@ -368,8 +377,7 @@ fn leaf_closest(
 fn leaf_any(bvh: &Bvh, r: NodeRef, ray: &Ray, wr: &WatertightRay) -> bool {
     let (first, nt, ns) = leaf_parts(r);
     for b in &bvh.blocks[first..first + nt] {
-        let (ok, _, _, _) = triangles4(b, wr);
-        if ok.iter().any(|&o| o) {
+        if triangles4(b, wr).ok.iter().any(|&o| o) {
             return true;
         }
     }
