@@ -280,18 +280,29 @@ impl Binner {
         }
     }
 
+    /// The bin of `p` on each axis. [`Binner::bin_axis`] computes the same, bit for bit: the
+    /// children's boxes are taken from the bins, so the partition must agree with them.
     #[inline(always)]
     fn bin(&self, p: &Prim) -> [usize; 3] {
-        let b = ((p.c2() - self.origin) * self.scale)
-            .max(Vec4::ZERO)
-            .min(Vec4::splat((self.bins - 1) as f32));
-        [b.x as usize, b.y as usize, b.z as usize]
+        let b = (p.c2() - self.origin) * self.scale;
+        [self.clamp(b.x), self.clamp(b.y), self.clamp(b.z)]
     }
 
     #[inline(always)]
     fn bin_axis(&self, p: &Prim, axis: usize) -> usize {
-        let b = (p.c2()[axis] - self.origin[axis]) * self.scale[axis];
-        (b.max(0.0) as usize).min(self.bins - 1)
+        self.clamp((p.c2()[axis] - self.origin[axis]) * self.scale[axis])
+    }
+
+    /// Truncates a bin coordinate to a bin index in 0..bins. Build boxes are finite, so
+    /// `x` is never NaN; the comparisons keep it in range before the conversion.
+    #[inline(always)]
+    fn clamp(&self, x: f32) -> usize {
+        let top = (self.bins - 1) as f32;
+        let x = if x > 0.0 { x } else { 0.0 };
+        let x = if x < top { x } else { top };
+        // SAFETY: 0 <= x <= bins - 1 < 2^31 and x is not NaN (a NaN fails `x > 0.0` and
+        // becomes 0), so the truncation is representable.
+        unsafe { x.to_int_unchecked::<i32>() as usize }
     }
 }
 
@@ -452,6 +463,9 @@ fn split_range(prims: &mut [Prim], r: &Range, depth: usize) -> Option<(Range, Ra
     if depth >= MEDIAN_DEPTH {
         return (r.len > MAX_LEAF).then(|| median_split(prims, r.start, r));
     }
+    if r.len <= SMALL {
+        return small_split(prims, r);
+    }
     match find_split(prims, r) {
         Some((split, binner)) => {
             let area = r.bounds.half_area();
@@ -466,6 +480,92 @@ fn split_range(prims: &mut [Prim], r: &Range, depth: usize) -> Option<(Range, Ra
         None if r.len > MAX_LEAF => Some(median_split(prims, r.start, r)),
         None => None,
     }
+}
+
+/// Ranges this small are split by a full SAH sweep over the sorted centroids instead of
+/// bins: exact, and cheaper than clearing and sweeping 3 x `BINS` bins.
+const SMALL: usize = 32;
+
+/// The best SAH split of a small range over every position in the centroid order of each
+/// axis (the sweep of MacDonald and Booth without binning), or `None` where a leaf is
+/// cheaper. Reorders `prims` into the chosen order.
+fn small_split(prims: &mut [Prim], r: &Range) -> Option<(Range, Range)> {
+    let n = prims.len();
+    debug_assert!(n <= SMALL && n > LANES);
+    let mut best_cost = f32::INFINITY;
+    let mut best_order = [0u8; SMALL];
+    let mut best_k = 0;
+    let mut best_boxes = (Box4::EMPTY, Box4::EMPTY);
+    for axis in 0..3 {
+        let mut order = [0u8; SMALL];
+        for (i, o) in order[..n].iter_mut().enumerate() {
+            *o = i as u8;
+        }
+        let key = |i: u8| prims[i as usize].c2()[axis];
+        // insertion sort: n is small
+        for i in 1..n {
+            let x = order[i];
+            let mut j = i;
+            while j > 0 && key(order[j - 1]) > key(x) {
+                order[j] = order[j - 1];
+                j -= 1;
+            }
+            order[j] = x;
+        }
+        let mut right = [Box4::EMPTY; SMALL];
+        let mut acc = Box4::EMPTY;
+        for k in (1..n).rev() {
+            let p = &prims[order[k] as usize];
+            acc.grow(p.lo, p.hi);
+            right[k] = acc;
+        }
+        let mut left = Box4::EMPTY;
+        for k in 1..n {
+            let p = &prims[order[k - 1] as usize];
+            left.grow(p.lo, p.hi);
+            let cost = left.half_area() * blocks(k) + right[k].half_area() * blocks(n - k);
+            if cost < best_cost {
+                best_cost = cost;
+                best_order = order;
+                best_k = k;
+                best_boxes = (left, right[k]);
+            }
+        }
+    }
+    let area = r.bounds.half_area();
+    if best_k == 0 {
+        return None;
+    }
+    if n <= MAX_LEAF && area > 0.0 && blocks(n) <= TRAVERSAL_COST + best_cost / area {
+        return None;
+    }
+    let mut tmp = [prims[0]; SMALL];
+    for (t, &o) in tmp[..n].iter_mut().zip(&best_order[..n]) {
+        *t = prims[o as usize];
+    }
+    prims.copy_from_slice(&tmp[..n]);
+    let cb = |ps: &[Prim]| {
+        ps.iter().fold(Box4::EMPTY, |mut b, p| {
+            let c = p.c2();
+            b.grow(c, c);
+            b
+        })
+    };
+    let (l, rr) = prims.split_at(best_k);
+    Some((
+        Range {
+            start: r.start,
+            len: best_k,
+            bounds: best_boxes.0,
+            cbounds: cb(l),
+        },
+        Range {
+            start: r.start + best_k,
+            len: n - best_k,
+            bounds: best_boxes.1,
+            cbounds: cb(rr),
+        },
+    ))
 }
 
 /// Builds the subtree over `prims` (the range `r`, whose `start` is the global offset of
@@ -661,11 +761,23 @@ fn make_blocks(
         }
         out.into_iter().take(k)
     };
-    let blocks: Vec<Block> = leaves
-        .par_iter()
-        .flat_map_iter(|&r| leaf_blocks(r))
-        .collect();
-    debug_assert_eq!(blocks.len(), total);
+    // each leaf fills its own slice of the final array (no intermediate copies)
+    let mut blocks = vec![Block::EMPTY; total];
+    let mut slices: Vec<&mut [Block]> = Vec::with_capacity(leaves.len());
+    let mut rest = blocks.as_mut_slice();
+    for &(t, sp) in &counts {
+        let (head, tail) = rest.split_at_mut(t + sp);
+        slices.push(head);
+        rest = tail;
+    }
+    slices
+        .into_par_iter()
+        .zip(leaves.par_iter())
+        .for_each(|(out, &r)| {
+            for (o, b) in out.iter_mut().zip(leaf_blocks(r)) {
+                *o = b;
+            }
+        });
     let new_ref = |r: NodeRef| {
         let i = leaves
             .binary_search_by_key(&(r & FIRST_MASK), |&l| l & FIRST_MASK)
