@@ -298,3 +298,50 @@ fn closed_box_at_1e6_is_hit_from_inside() {
         assert!(accel.occluded(&shapes, &ray));
     }
 }
+
+/// Triangles at geometrically shrinking scales (each half the size and distance of the one
+/// before) are the worst case for SAH depth; the build switches to median splits deep down so
+/// the tree, and with it the traversal stack, stays within `MAX_DEPTH`.
+#[test]
+fn pathological_scales_keep_the_depth_bounded() {
+    // scales 2^-24 .. 2^34: as wide as f32 normals (|n|^2 ~ size^4) stay finite and non-zero
+    let tris: Vec<[Vec3; 3]> = (0..3000)
+        .map(|i| {
+            let s = 2f32.powi(i % 59 - 24) * (1.0 + (i / 59) as f32 * 1e-3);
+            let o = Vec3::splat(s);
+            [o, o + s * 0.1 * Vec3::X, o + s * 0.1 * Vec3::Y]
+        })
+        .collect();
+    let shapes = Shapes {
+        meshes: vec![soup(&tris, 0)],
+        ..Shapes::default()
+    };
+    let accel = Accel::build(&shapes);
+    match &accel {
+        Accel::Bvh(b) => assert!(
+            b.depth() <= snell::accel::bvh_build::MAX_DEPTH,
+            "depth {}",
+            b.depth()
+        ),
+        Accel::Linear => panic!("expected a BVH"),
+    }
+    let mut rng = Rng::new(5);
+    let lin = Accel::build_linear(&shapes);
+    let mut hits = 0;
+    for _ in 0..2000 {
+        let s = 2f32.powi((rng.f() * 59.0) as i32 - 24);
+        let o = Vec3::new(
+            s * (1.0 + 0.1 * rng.f()),
+            s * (1.0 + 0.1 * rng.f()),
+            3.0 * s,
+        );
+        let ray = Ray::new(o, -Vec3::Z + 0.05 * rng.dir());
+        let (a, b) = (accel.intersect(&shapes, &ray), lin.intersect(&shapes, &ray));
+        same(a, b, &ray).unwrap();
+        hits += a.is_some() as usize;
+    }
+    assert!(
+        hits > 100,
+        "the rays should find the triangles: {hits} hits"
+    );
+}
