@@ -23,8 +23,10 @@ use rayon::prelude::*;
 
 /// Bins per axis (fewer for small ranges: at most one per primitive).
 const BINS: usize = 16;
-/// At most this many primitives in a leaf: one block.
-const MAX_LEAF: usize = LANES;
+/// At most this many primitives in a leaf (two blocks).
+const MAX_LEAF: usize = 2 * LANES;
+/// Cost of visiting a node relative to testing a block of primitives (SAH).
+const TRAVERSAL_COST: f32 = 1.0;
 /// Ranges at least this large are built in parallel with their siblings.
 const PARALLEL_BUILD: usize = 4096;
 /// Ranges at least this large are binned in parallel.
@@ -135,9 +137,9 @@ pub fn build(shapes: &Shapes) -> Bvh {
         .meshes
         .par_iter()
         .enumerate()
-        .flat_map_iter(|(mi, m)| {
+        .flat_map(|(mi, m)| {
             let base = tri_offsets[mi];
-            (0..m.len()).filter_map(move |i| {
+            (0..m.len()).into_par_iter().filter_map(move |i| {
                 let t = m.triangle(i);
                 if t.is_degenerate() || !(t.a.is_finite() && t.b.is_finite() && t.c.is_finite()) {
                     return None;
@@ -278,32 +280,55 @@ impl Binner {
         }
     }
 
+    /// The bin of `p` on each axis. [`Binner::bin_axis`] computes the same, bit for bit: the
+    /// children's boxes are taken from the bins, so the partition must agree with them.
     #[inline(always)]
     fn bin(&self, p: &Prim) -> [usize; 3] {
-        let b = ((p.c2() - self.origin) * self.scale)
-            .max(Vec4::ZERO)
-            .min(Vec4::splat((self.bins - 1) as f32));
-        [b.x as usize, b.y as usize, b.z as usize]
+        let b = (p.c2() - self.origin) * self.scale;
+        [self.clamp(b.x), self.clamp(b.y), self.clamp(b.z)]
     }
 
     #[inline(always)]
     fn bin_axis(&self, p: &Prim, axis: usize) -> usize {
-        let b = (p.c2()[axis] - self.origin[axis]) * self.scale[axis];
-        (b.max(0.0) as usize).min(self.bins - 1)
+        self.clamp((p.c2()[axis] - self.origin[axis]) * self.scale[axis])
+    }
+
+    /// Truncates a bin coordinate to a bin index in 0..bins. Build boxes are finite, so
+    /// `x` is never NaN; the comparisons keep it in range before the conversion.
+    #[inline(always)]
+    fn clamp(&self, x: f32) -> usize {
+        let top = (self.bins - 1) as f32;
+        let x = if x > 0.0 { x } else { 0.0 };
+        let x = if x < top { x } else { top };
+        // SAFETY: 0 <= x <= bins - 1 < 2^31 and x is not NaN (a NaN fails `x > 0.0` and
+        // becomes 0), so the truncation is representable.
+        unsafe { x.to_int_unchecked::<i32>() as usize }
     }
 }
 
 fn bin_prims(prims: &[Prim], binner: &Binner) -> Bins {
+    // two sets of bins for alternate primitives: neighbours often fall in the same bin, and
+    // one set would make each update wait for the previous one's store
     let fill = |ch: &[Prim]| {
-        let mut bins = Bins::new();
-        for p in ch {
+        let mut bins = [Bins::new(), Bins::new()];
+        let add = |bins: &mut Bins, p: &Prim| {
             let b = binner.bin(p);
             for (axis, &bi) in b.iter().enumerate() {
                 bins.bounds[axis][bi].grow(p.lo, p.hi);
                 bins.count[axis][bi] += 1;
             }
+        };
+        let mut pairs = ch.chunks_exact(2);
+        for pair in &mut pairs {
+            let (b0, b1) = bins.split_at_mut(1);
+            add(&mut b0[0], &pair[0]);
+            add(&mut b1[0], &pair[1]);
         }
-        bins
+        for p in pairs.remainder() {
+            add(&mut bins[0], p);
+        }
+        let [a, b] = bins;
+        a.merge(&b)
     };
     if prims.len() >= PARALLEL_BINNING {
         prims
@@ -431,17 +456,116 @@ fn median_split(prims: &mut [Prim], start: usize, r: &Range) -> (Range, Range) {
 /// because the range is too large for a leaf.
 fn split_range(prims: &mut [Prim], r: &Range, depth: usize) -> Option<(Range, Range)> {
     // a leaf of one block costs one block test; any split costs more (a node visit and
-    // two blocks), so every range of at most one block is a leaf and every larger one splits
-    if r.len <= MAX_LEAF {
+    // two blocks), so every range of at most one block is a leaf
+    if r.len <= LANES {
         return None;
     }
     if depth >= MEDIAN_DEPTH {
-        return Some(median_split(prims, r.start, r));
+        return (r.len > MAX_LEAF).then(|| median_split(prims, r.start, r));
+    }
+    if r.len <= SMALL {
+        return small_split(prims, r);
     }
     match find_split(prims, r) {
-        Some((split, binner)) => Some(partition(prims, r.start, &split, &binner)),
-        None => Some(median_split(prims, r.start, r)),
+        Some((split, binner)) => {
+            let area = r.bounds.half_area();
+            if r.len <= MAX_LEAF
+                && area > 0.0
+                && blocks(r.len) <= TRAVERSAL_COST + split.cost / area
+            {
+                return None;
+            }
+            Some(partition(prims, r.start, &split, &binner))
+        }
+        None if r.len > MAX_LEAF => Some(median_split(prims, r.start, r)),
+        None => None,
     }
+}
+
+/// Ranges this small are split by a full SAH sweep over the sorted centroids instead of
+/// bins: exact, and cheaper than clearing and sweeping 3 x `BINS` bins.
+const SMALL: usize = 32;
+
+/// The best SAH split of a small range over every position in the centroid order of each
+/// axis (the sweep of MacDonald and Booth without binning), or `None` where a leaf is
+/// cheaper. Reorders `prims` into the chosen order.
+fn small_split(prims: &mut [Prim], r: &Range) -> Option<(Range, Range)> {
+    let n = prims.len();
+    debug_assert!(n <= SMALL && n > LANES);
+    let mut best_cost = f32::INFINITY;
+    let mut best_order = [0u8; SMALL];
+    let mut best_k = 0;
+    let mut best_boxes = (Box4::EMPTY, Box4::EMPTY);
+    for axis in 0..3 {
+        let mut order = [0u8; SMALL];
+        for (i, o) in order[..n].iter_mut().enumerate() {
+            *o = i as u8;
+        }
+        let key = |i: u8| prims[i as usize].c2()[axis];
+        // insertion sort: n is small
+        for i in 1..n {
+            let x = order[i];
+            let mut j = i;
+            while j > 0 && key(order[j - 1]) > key(x) {
+                order[j] = order[j - 1];
+                j -= 1;
+            }
+            order[j] = x;
+        }
+        let mut right = [Box4::EMPTY; SMALL];
+        let mut acc = Box4::EMPTY;
+        for k in (1..n).rev() {
+            let p = &prims[order[k] as usize];
+            acc.grow(p.lo, p.hi);
+            right[k] = acc;
+        }
+        let mut left = Box4::EMPTY;
+        for k in 1..n {
+            let p = &prims[order[k - 1] as usize];
+            left.grow(p.lo, p.hi);
+            let cost = left.half_area() * blocks(k) + right[k].half_area() * blocks(n - k);
+            if cost < best_cost {
+                best_cost = cost;
+                best_order = order;
+                best_k = k;
+                best_boxes = (left, right[k]);
+            }
+        }
+    }
+    let area = r.bounds.half_area();
+    if best_k == 0 {
+        return None;
+    }
+    if n <= MAX_LEAF && area > 0.0 && blocks(n) <= TRAVERSAL_COST + best_cost / area {
+        return None;
+    }
+    let mut tmp = [prims[0]; SMALL];
+    for (t, &o) in tmp[..n].iter_mut().zip(&best_order[..n]) {
+        *t = prims[o as usize];
+    }
+    prims.copy_from_slice(&tmp[..n]);
+    let cb = |ps: &[Prim]| {
+        ps.iter().fold(Box4::EMPTY, |mut b, p| {
+            let c = p.c2();
+            b.grow(c, c);
+            b
+        })
+    };
+    let (l, rr) = prims.split_at(best_k);
+    Some((
+        Range {
+            start: r.start,
+            len: best_k,
+            bounds: best_boxes.0,
+            cbounds: cb(l),
+        },
+        Range {
+            start: r.start + best_k,
+            len: n - best_k,
+            bounds: best_boxes.1,
+            cbounds: cb(rr),
+        },
+    ))
 }
 
 /// Builds the subtree over `prims` (the range `r`, whose `start` is the global offset of
@@ -554,8 +678,10 @@ fn prim_leaf(start: usize, len: usize) -> NodeRef {
     LEAF_BIT | start as u32 | ((len - 1) as u32) << 27
 }
 
-/// Replaces the temporary leaves by blocks of the primitives' data, in depth-first order
-/// (so that neighbouring leaves are near in memory).
+/// Replaces the temporary leaves by blocks of the primitives' data, in parallel. The leaves
+/// tile the primitive array (the build partitions it recursively), so ordering them by their
+/// first primitive lays the blocks out in the order of the tree: neighbouring leaves are
+/// near in memory.
 fn make_blocks(
     shapes: &Shapes,
     prims: &[Prim],
@@ -565,72 +691,108 @@ fn make_blocks(
 ) -> (Vec<WideNode>, Vec<Block>, NodeRef) {
     let mut nodes = nodes;
     let n_tri = *tri_offsets.last().unwrap_or(&0);
-    let mut blocks = Vec::with_capacity(prims.len() / 3 + 1);
-    let emit = |r: NodeRef, blocks: &mut Vec<Block>| -> NodeRef {
+    let range = |r: NodeRef| {
         let start = (r & FIRST_MASK) as usize;
         let len = ((r >> 27) & 15) as usize + 1;
-        let ps = &prims[start..start + len];
-        let first = blocks.len();
-        let mut b = Block::EMPTY;
-        let mut lane = 0;
-        for id in ps.iter().map(Prim::id).filter(|&id| id < n_tri) {
-            if lane == LANES {
-                blocks.push(b);
-                b = Block::EMPTY;
-                lane = 0;
-            }
-            let mesh = tri_offsets.partition_point(|&o| o <= id) - 1;
-            let t = shapes.meshes[mesh].triangle((id - tri_offsets[mesh]) as usize);
-            for (vi, p) in [t.a, t.b, t.c].into_iter().enumerate() {
-                for axis in 0..3 {
-                    b.v[vi][axis][lane] = p[axis];
-                }
-            }
-            b.ids[lane] = id;
-            lane += 1;
-        }
-        if lane > 0 {
-            blocks.push(b);
-        }
-        let tri_blocks = blocks.len() - first;
-        let mut b = Block::EMPTY;
-        let mut lane = 0;
-        for id in ps.iter().map(Prim::id).filter(|&id| id >= n_tri) {
-            if lane == LANES {
-                blocks.push(b);
-                b = Block::EMPTY;
-                lane = 0;
-            }
-            let s = shapes.spheres[(id - n_tri) as usize].shape;
-            for axis in 0..3 {
-                b.v[0][axis][lane] = s.center[axis];
-            }
-            b.v[1][0][lane] = s.radius;
-            b.ids[lane] = id;
-            lane += 1;
-        }
-        if lane > 0 {
-            blocks.push(b);
-        }
-        leaf_ref(first, tri_blocks, blocks.len() - first - tri_blocks)
+        &prims[start..start + len]
     };
-    if root & LEAF_BIT != 0 {
-        let r = emit(root, &mut blocks);
-        return (nodes, blocks, r);
+    let is_leaf = |c: NodeRef| c != EMPTY && c & LEAF_BIT != 0;
+    let mut leaves: Vec<NodeRef> = if is_leaf(root) {
+        vec![root]
+    } else {
+        nodes
+            .par_iter()
+            .flat_map_iter(|n| n.child.into_iter().filter(|&c| is_leaf(c)))
+            .collect()
+    };
+    leaves.par_sort_unstable_by_key(|&r| r & FIRST_MASK);
+    // blocks of triangles and of spheres of each leaf
+    let counts: Vec<(usize, usize)> = leaves
+        .par_iter()
+        .map(|&r| {
+            let ps = range(r);
+            let nt = ps.iter().filter(|p| p.id() < n_tri).count();
+            (nt.div_ceil(LANES), (ps.len() - nt).div_ceil(LANES))
+        })
+        .collect();
+    let mut firsts = Vec::with_capacity(leaves.len());
+    let mut total = 0;
+    for &(t, sp) in &counts {
+        firsts.push(total);
+        total += t + sp;
     }
-    let mut stack = vec![root as usize];
-    while let Some(n) = stack.pop() {
-        for k in 0..WIDTH {
-            let c = nodes[n].child[k];
-            if c == EMPTY {
-                continue;
+    let leaf_blocks = |r: NodeRef| {
+        let ps = range(r);
+        let mut out = [Block::EMPTY; 4];
+        let mut k = 0;
+        for kind_tri in [true, false] {
+            let mut lane = 0;
+            for id in ps
+                .iter()
+                .map(Prim::id)
+                .filter(|&id| (id < n_tri) == kind_tri)
+            {
+                if lane == LANES {
+                    k += 1;
+                    lane = 0;
+                }
+                let b = &mut out[k];
+                if kind_tri {
+                    let mesh = tri_offsets.partition_point(|&o| o <= id) - 1;
+                    let t = shapes.meshes[mesh].triangle((id - tri_offsets[mesh]) as usize);
+                    for (vi, p) in [t.a, t.b, t.c].into_iter().enumerate() {
+                        for axis in 0..3 {
+                            b.v[vi][axis][lane] = p[axis];
+                        }
+                    }
+                } else {
+                    let s = shapes.spheres[(id - n_tri) as usize].shape;
+                    for axis in 0..3 {
+                        b.v[0][axis][lane] = s.center[axis];
+                    }
+                    b.v[1][0][lane] = s.radius;
+                }
+                b.ids[lane] = id;
+                lane += 1;
             }
-            if c & LEAF_BIT != 0 {
-                nodes[n].child[k] = emit(c, &mut blocks);
-            } else {
-                stack.push(c as usize);
+            if lane > 0 {
+                k += 1;
             }
         }
+        out.into_iter().take(k)
+    };
+    // each leaf fills its own slice of the final array (no intermediate copies)
+    let mut blocks = vec![Block::EMPTY; total];
+    let mut slices: Vec<&mut [Block]> = Vec::with_capacity(leaves.len());
+    let mut rest = blocks.as_mut_slice();
+    for &(t, sp) in &counts {
+        let (head, tail) = rest.split_at_mut(t + sp);
+        slices.push(head);
+        rest = tail;
     }
+    slices
+        .into_par_iter()
+        .zip(leaves.par_iter())
+        .for_each(|(out, &r)| {
+            for (o, b) in out.iter_mut().zip(leaf_blocks(r)) {
+                *o = b;
+            }
+        });
+    let new_ref = |r: NodeRef| {
+        let i = leaves
+            .binary_search_by_key(&(r & FIRST_MASK), |&l| l & FIRST_MASK)
+            .expect("every leaf was collected");
+        leaf_ref(firsts[i], counts[i].0, counts[i].1)
+    };
+    if is_leaf(root) {
+        return (nodes, blocks, new_ref(root));
+    }
+    nodes.par_iter_mut().for_each(|n| {
+        for c in n.child.iter_mut() {
+            if is_leaf(*c) {
+                *c = new_ref(*c);
+            }
+        }
+    });
     (nodes, blocks, root)
 }
