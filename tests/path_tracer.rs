@@ -322,3 +322,30 @@ material = "grey"
     }
     assert_eq!(img.get(0, 0), Vec3::ONE);
 }
+
+/// The path tracer's image does not depend on the number of threads (issue #5, item 3).
+#[test]
+fn path_tracer_is_bit_identical_on_one_and_two_threads() {
+    let mut s = load_scene(&shared("cbox.xml")).unwrap();
+    s.image.width = 40;
+    s.image.height = 40;
+    s.image.spp = 8;
+    for sampler in [SamplerKind::Stratified, SamplerKind::Independent] {
+        s.image.sampler = sampler;
+        let with = |threads| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| run(&s).image)
+        };
+        let (one, two) = (with(1), with(2));
+        let bits = |img: &Image| -> Vec<u32> {
+            img.pixels
+                .iter()
+                .flat_map(|p| p.to_array().map(f32::to_bits))
+                .collect()
+        };
+        assert_eq!(bits(&one), bits(&two), "{sampler:?}");
+    }
+}

@@ -66,9 +66,13 @@ pub fn run(args: RenderBenchArgs) -> Result<(), String> {
     let out_dir = std::env::temp_dir().join(format!("snell-bench-render-{}", std::process::id()));
     std::fs::create_dir_all(&out_dir).map_err(|e| e.to_string())?;
     for path in &scenes {
-        let name = path.file_stem().map_or("scene".into(), |s| s.to_string_lossy().into_owned());
+        let name = path
+            .file_stem()
+            .map_or("scene".into(), |s| s.to_string_lossy().into_owned());
         let load_start = Instant::now();
-        let mut scene = pool.install(|| load_scene(path)).map_err(|e| e.to_string())?;
+        let mut scene = pool
+            .install(|| load_scene(path))
+            .map_err(|e| e.to_string())?;
         let load_s = load_start.elapsed().as_secs_f64();
         scene.image.spp = args.spp;
         scene.image.sampler = sampler;
@@ -79,7 +83,9 @@ pub fn run(args: RenderBenchArgs) -> Result<(), String> {
         let mut times = Vec::new();
         for i in 0..=args.repeats {
             let start = Instant::now();
-            let out = pool.install(|| render(&scene, &|| {})).map_err(|e| e.to_string())?;
+            let out = pool
+                .install(|| render(&scene, &|| {}))
+                .map_err(|e| e.to_string())?;
             if i > 0 {
                 times.push(start.elapsed().as_secs_f64());
             }
@@ -88,16 +94,27 @@ pub fn run(args: RenderBenchArgs) -> Result<(), String> {
         }
         let render_s = median(times);
         // the reference: Mitsuba's, or a high-sample Snell render made now
-        let reference_path = path.parent().unwrap_or(Path::new(".")).join("refs").join(format!("{name}.exr"));
+        let reference_path = path
+            .parent()
+            .unwrap_or(Path::new("."))
+            .join("refs")
+            .join(format!("{name}.exr"));
         let reference = if reference_path.exists() {
             read_exr(&reference_path)?
         } else {
             let mut high = scene.clone();
             high.image.spp = args.reference_spp;
             high.image.seed = scene.image.seed + 1;
-            eprintln!("{name}: no refs/{name}.exr, rendering a {} spp Snell reference", args.reference_spp);
-            let r = pool.install(|| render(&high, &|| {})).map_err(|e| e.to_string())?.image;
-            write_image(&r, &out_dir.join(format!("{name}_reference.exr"))).map_err(|e| e.to_string())?;
+            eprintln!(
+                "{name}: no refs/{name}.exr, rendering a {} spp Snell reference",
+                args.reference_spp
+            );
+            let r = pool
+                .install(|| render(&high, &|| {}))
+                .map_err(|e| e.to_string())?
+                .image;
+            write_image(&r, &out_dir.join(format!("{name}_reference.exr")))
+                .map_err(|e| e.to_string())?;
             r
         };
         let relmse = compare(&image, &reference, 16).relative_mse;
@@ -129,7 +146,11 @@ pub fn run(args: RenderBenchArgs) -> Result<(), String> {
                 .output()
                 .map_err(|e| format!("cannot run {}: {e}", script.display()))?;
             if !out.status.success() {
-                return Err(format!("Mitsuba failed on {}:\n{}", path.display(), String::from_utf8_lossy(&out.stderr)));
+                return Err(format!(
+                    "Mitsuba failed on {}:\n{}",
+                    path.display(),
+                    String::from_utf8_lossy(&out.stderr)
+                ));
             }
             let line = String::from_utf8_lossy(&out.stdout);
             let seconds: f64 = line

@@ -157,18 +157,39 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
     bar.finish_and_clear();
     output.commit(&out.image).map_err(|e| e.to_string())?;
     if out.rays.dropped > 0 || !args.quiet {
-        eprintln!("{} samples were NaN or infinite and dropped", out.rays.dropped);
+        eprintln!(
+            "{} samples were NaN or infinite and dropped",
+            out.rays.dropped
+        );
     }
     if args.stats {
         let [_, _, w, h] = scene.image.window();
         let samples = w as f64 * h as f64 * scene.image.spp as f64;
         let r = &out.rays;
-        eprintln!("loading     {:>10.3} s (of which building the BVH {:.3} s)", load_seconds, scene.build_seconds);
-        eprintln!("rendering   {:>10.3} s on {} threads", seconds, pool.current_num_threads());
-        eprintln!("samples     {:>10.3} M/s ({} in all)", samples / seconds / 1e6, samples);
-        eprintln!("rays        {:>10.3} M/s ({} in all)", r.total() as f64 / seconds / 1e6, r.total());
+        eprintln!(
+            "loading     {:>10.3} s (of which building the BVH {:.3} s)",
+            load_seconds, scene.build_seconds
+        );
+        eprintln!(
+            "rendering   {:>10.3} s on {} threads",
+            seconds,
+            pool.current_num_threads()
+        );
+        eprintln!(
+            "samples     {:>10.3} M/s ({} in all)",
+            samples / seconds / 1e6,
+            samples
+        );
+        eprintln!(
+            "rays        {:>10.3} M/s ({} in all)",
+            r.total() as f64 / seconds / 1e6,
+            r.total()
+        );
         eprintln!("  camera    {:>10.3} M/s", r.camera as f64 / seconds / 1e6);
-        eprintln!("  bounce    {:>10.3} M/s (reflected, refracted, sampled)", r.secondary as f64 / seconds / 1e6);
+        eprintln!(
+            "  bounce    {:>10.3} M/s (reflected, refracted, sampled)",
+            r.secondary as f64 / seconds / 1e6
+        );
         eprintln!("  shadow    {:>10.3} M/s", r.shadow as f64 / seconds / 1e6);
         eprintln!("dropped     {:>10} samples (NaN or infinite)", r.dropped);
     }
