@@ -145,21 +145,33 @@ fn first_hit_images_equal_mitsubas() {
 /// 1024 spp reference at 64 spp: relative MSE below 1e-4 and every channel mean within 0.5%.
 #[test]
 fn direct_lighting_matches_mitsuba() {
-    let mut s = scene("point_light");
-    s.integrator = Integrator::Whitted(WhittedIntegrator::default());
-    assert_eq!(s.image.spp, 64);
-    let ours = render(&s, &|| {}).unwrap().image;
-    let reference = read_exr(&shared("refs/point_light.exr")).unwrap();
-    let c = compare(&ours, &reference, 16);
-    eprintln!(
-        "point_light: relative MSE {:e}, mean deviation {:e}",
-        c.relative_mse, c.mean_deviation
-    );
-    assert!(c.relative_mse < 1e-4, "relative MSE {}", c.relative_mse);
-    assert!(
-        c.mean_deviation < 0.005,
-        "channel means {:?} vs {:?}",
-        c.mean,
-        c.reference_mean
-    );
+    for integrator in [
+        Integrator::Whitted(WhittedIntegrator::default()),
+        Integrator::Direct {
+            hide_emitters: false,
+        },
+    ] {
+        let mut s = scene("point_light");
+        s.integrator = integrator;
+        assert_eq!(s.image.spp, 64);
+        let ours = render(&s, &|| {}).unwrap().image;
+        let reference = read_exr(&shared("refs/point_light.exr")).unwrap();
+        let c = compare(&ours, &reference, 16);
+        let name = integrator.name();
+        eprintln!(
+            "point_light, {name}: relative MSE {:e}, mean deviation {:e}",
+            c.relative_mse, c.mean_deviation
+        );
+        assert!(
+            c.relative_mse < 1e-4,
+            "{name}: relative MSE {}",
+            c.relative_mse
+        );
+        assert!(
+            c.mean_deviation < 0.005,
+            "{name}: channel means {:?} vs {:?}",
+            c.mean,
+            c.reference_mean
+        );
+    }
 }
