@@ -156,9 +156,9 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
     let seconds = start.elapsed().as_secs_f64();
     bar.finish_and_clear();
     output.commit(&out.image).map_err(|e| e.to_string())?;
-    if out.rays.dropped > 0 || !args.quiet {
+    if args.quiet && out.rays.dropped > 0 {
         eprintln!(
-            "{} samples were NaN or infinite and dropped",
+            "warning: {} samples were NaN or infinite and dropped",
             out.rays.dropped
         );
     }
@@ -197,7 +197,7 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
         let rays = out.rays.total() as f64;
         let [_, _, w, h] = scene.image.window();
         eprintln!(
-            "{}: {}x{} at {} spp ({}) in {:.2} s (+{:.2} s loading), {:.2} M rays ({:.2} M camera, {:.2} M reflected/refracted, {:.2} M shadow), {:.2} M rays/s on {} threads",
+            "{}: {}x{} at {} spp ({}) in {:.2} s (+{:.2} s loading), {:.2} M rays ({:.2} M camera, {:.2} M reflected/refracted, {:.2} M shadow), {:.2} M rays/s on {} threads, {} samples dropped (NaN or infinite)",
             args.output.display(),
             w,
             h,
@@ -211,6 +211,7 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
             out.rays.shadow as f64 / 1e6,
             rays / seconds / 1e6,
             pool.current_num_threads(),
+            out.rays.dropped,
         );
     }
     Ok(())
