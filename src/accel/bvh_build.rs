@@ -497,20 +497,23 @@ fn small_split(prims: &mut [Prim], r: &Range) -> Option<(Range, Range)> {
     let mut best_k = 0;
     let mut best_boxes = (Box4::EMPTY, Box4::EMPTY);
     for axis in 0..3 {
-        let mut order = [0u8; SMALL];
-        for (i, o) in order[..n].iter_mut().enumerate() {
-            *o = i as u8;
+        // (key, index) pairs sorted by insertion: n is small, and the keys sit together
+        let mut keyed = [(0.0f32, 0u8); SMALL];
+        for (i, k) in keyed[..n].iter_mut().enumerate() {
+            *k = (prims[i].c2()[axis], i as u8);
         }
-        let key = |i: u8| prims[i as usize].c2()[axis];
-        // insertion sort: n is small
         for i in 1..n {
-            let x = order[i];
+            let x = keyed[i];
             let mut j = i;
-            while j > 0 && key(order[j - 1]) > key(x) {
-                order[j] = order[j - 1];
+            while j > 0 && keyed[j - 1].0 > x.0 {
+                keyed[j] = keyed[j - 1];
                 j -= 1;
             }
-            order[j] = x;
+            keyed[j] = x;
+        }
+        let mut order = [0u8; SMALL];
+        for (o, k) in order[..n].iter_mut().zip(&keyed[..n]) {
+            *o = k.1;
         }
         let mut right = [Box4::EMPTY; SMALL];
         let mut acc = Box4::EMPTY;
