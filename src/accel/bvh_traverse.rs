@@ -390,7 +390,10 @@ fn leaf_any(bvh: &Bvh, r: NodeRef, ray: &Ray, wr: &WatertightRay) -> bool {
 #[inline(always)]
 fn intersect_impl<const AVX: bool>(bvh: &Bvh, ray: &Ray) -> Option<BvhHit> {
     let br = BoxRay::new(ray);
-    let mut wr = WatertightRay::new(ray);
+    // the triangle test's per-ray constants only once a leaf is reached (most coherent
+    // rays never get there)
+    let mut wr: Option<WatertightRay> = None;
+    let mut t_max = ray.t_max;
     let mut best = None;
     let mut stack = Stack::<(NodeRef, f32)>::new();
     let mut sp = 0usize;
@@ -398,7 +401,7 @@ fn intersect_impl<const AVX: bool>(bvh: &Bvh, ray: &Ray) -> Option<BvhHit> {
     loop {
         if cur & LEAF_BIT == 0 {
             let node = &bvh.nodes[cur as usize];
-            let (mask, t_near) = br.hit_with::<AVX>(node, wr.t_max);
+            let (mask, t_near) = br.hit_with::<AVX>(node, t_max);
             if mask != 0 {
                 if mask & (mask - 1) == 0 {
                     cur = node.child[mask.trailing_zeros() as usize];
@@ -425,7 +428,10 @@ fn intersect_impl<const AVX: bool>(bvh: &Bvh, ray: &Ray) -> Option<BvhHit> {
                 continue;
             }
         } else {
-            leaf_closest(bvh, cur, ray, &mut wr, &mut best);
+            let wr = wr.get_or_insert_with(|| WatertightRay::new(ray));
+            wr.t_max = t_max;
+            leaf_closest(bvh, cur, ray, wr, &mut best);
+            t_max = wr.t_max;
         }
         loop {
             if sp == 0 {
@@ -433,7 +439,7 @@ fn intersect_impl<const AVX: bool>(bvh: &Bvh, ray: &Ray) -> Option<BvhHit> {
             }
             sp -= 1;
             let (r, d) = stack.get(sp);
-            if d <= wr.t_max {
+            if d <= t_max {
                 cur = r;
                 break;
             }
@@ -446,14 +452,14 @@ fn intersect_impl<const AVX: bool>(bvh: &Bvh, ray: &Ray) -> Option<BvhHit> {
 #[inline(always)]
 fn occluded_impl<const AVX: bool>(bvh: &Bvh, ray: &Ray) -> bool {
     let br = BoxRay::new(ray);
-    let wr = WatertightRay::new(ray);
+    let mut wr: Option<WatertightRay> = None;
     let mut stack = Stack::<NodeRef>::new();
     let mut sp = 0usize;
     let mut cur = bvh.root;
     loop {
         if cur & LEAF_BIT == 0 {
             let node = &bvh.nodes[cur as usize];
-            let (mask, t_near) = br.hit_with::<AVX>(node, wr.t_max);
+            let (mask, t_near) = br.hit_with::<AVX>(node, ray.t_max);
             if mask != 0 {
                 // in the node's order, not nearest first: measured faster for shadow and
                 // any-hit queries (incoherent rays from a surface: +20%), since the nearest
@@ -470,7 +476,12 @@ fn occluded_impl<const AVX: bool>(bvh: &Bvh, ray: &Ray) -> bool {
                 cur = node.child[mask.trailing_zeros() as usize];
                 continue;
             }
-        } else if leaf_any(bvh, cur, ray, &wr) {
+        } else if leaf_any(
+            bvh,
+            cur,
+            ray,
+            wr.get_or_insert_with(|| WatertightRay::new(ray)),
+        ) {
             return true;
         }
         if sp == 0 {
