@@ -7,12 +7,19 @@
 //!   `BINS` equal bins per axis, and the split is chosen among the bin borders by the
 //!   surface-area heuristic (MacDonald and Booth 1990), cost = A_L N_L + A_R N_R, with N
 //!   counted in blocks of `LANES` primitives since a leaf is tested a block at a time.
-//! * Wide nodes: instead of building a binary tree and collapsing it, every node splits its
-//!   largest child again (Wald et al., "Embree", 2014, section 4.3) until it has `WIDTH`
-//!   children or none is worth splitting.
+//!   Ranges of at most `SMALL` primitives are split by the exact sweep over their sorted
+//!   centroids instead. A range of one block is always a leaf; up to `MAX_LEAF` (two
+//!   blocks) it is a leaf where SAH says so.
+//! * Wide nodes: instead of building a binary tree and collapsing it afterwards, every node
+//!   splits its largest child again until it has `WIDTH` children or none is worth
+//!   splitting, as Embree's wide builders do (Wald et al., "Embree: A Kernel Framework for
+//!   Efficient CPU Ray Tracing", 2014). The result is the same as collapsing the binary SAH
+//!   tree top-down by always opening the child of largest area.
 //! * Parallelism: the children of a node with many primitives are built in parallel
-//!   (`rayon::join`-style over disjoint slices), and the binning of large ranges is
-//!   parallel too.
+//!   (a rayon parallel iterator over disjoint slices of the primitive array), and the
+//!   binning of large ranges and the leaf blocks are parallel too.
+//! * Depth: below `MEDIAN_DEPTH` splits are at the object median, which bounds the depth,
+//!   and so the fixed traversal stack, on any input.
 
 use super::bvh::{
     leaf_ref, Block, Bvh, NodeRef, WideNode, EMPTY, FIRST_MASK, LANES, LEAF_BIT, WIDTH,
