@@ -30,11 +30,11 @@ use glam::Vec3;
 pub struct WatertightRay {
     pub origin: Vec3,
     /// Axes of the ray frame: `kz` is the largest direction component; `kx`, `ky` are swapped
-    /// where d[kz] < 0 so the winding (the sign of the edge functions) is kept.
+    /// where `d[kz] < 0` so the winding (the sign of the edge functions) is kept.
     pub kx: usize,
     pub ky: usize,
     pub kz: usize,
-    /// Shear: sx = d[kx] / d[kz], sy = d[ky] / d[kz], sz = 1 / d[kz].
+    /// Shear: `sx = d[kx] / d[kz]`, `sy = d[ky] / d[kz]`, `sz = 1 / d[kz]`.
     pub sx: f32,
     pub sy: f32,
     pub sz: f32,
