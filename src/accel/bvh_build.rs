@@ -401,41 +401,37 @@ fn find_split(prims: &[Prim], r: &Range) -> Option<(Split, Binner)> {
     best.map(|s| (s, binner))
 }
 
-/// Partitions `prims` by the split (Hoare's scheme: swap only misplaced pairs), computing the
-/// centroid boxes of both sides on the way; the boxes come from the bins.
+/// Partitions `prims` by the split without branching on the side (Lomuto's scheme with an
+/// unconditional swap: [0, k) is left, [k, i) right, and swapping a right element with
+/// itself or another right one keeps that), since the side of consecutive primitives is
+/// unpredictable; then the centroid boxes of both sides. The boxes come from the bins.
 fn partition(prims: &mut [Prim], start: usize, split: &Split, binner: &Binner) -> (Range, Range) {
-    let mut cl = Box4::EMPTY;
-    let mut cr = Box4::EMPTY;
-    let left_of = |p: &Prim| binner.bin_axis(p, split.axis) < split.bin;
-    let (mut i, mut j) = (0usize, prims.len());
-    loop {
-        while i < j && left_of(&prims[i]) {
-            let c = prims[i].c2();
-            cl.grow(c, c);
-            i += 1;
-        }
-        while i < j && !left_of(&prims[j - 1]) {
-            let c = prims[j - 1].c2();
-            cr.grow(c, c);
-            j -= 1;
-        }
-        if i >= j {
-            break;
-        }
-        prims.swap(i, j - 1);
+    let mut k = 0;
+    for i in 0..prims.len() {
+        let left = binner.bin_axis(&prims[i], split.axis) < split.bin;
+        prims.swap(i, k);
+        k += left as usize;
     }
+    let cb = |ps: &[Prim]| {
+        ps.iter().fold(Box4::EMPTY, |mut b, p| {
+            let c = p.c2();
+            b.grow(c, c);
+            b
+        })
+    };
+    let (l, r) = prims.split_at(k);
     (
         Range {
             start,
-            len: i,
+            len: k,
             bounds: split.left,
-            cbounds: cl,
+            cbounds: cb(l),
         },
         Range {
-            start: start + i,
-            len: prims.len() - i,
+            start: start + k,
+            len: r.len(),
             bounds: split.right,
-            cbounds: cr,
+            cbounds: cb(r),
         },
     )
 }
