@@ -7,12 +7,19 @@
 //!   `BINS` equal bins per axis, and the split is chosen among the bin borders by the
 //!   surface-area heuristic (MacDonald and Booth 1990), cost = A_L N_L + A_R N_R, with N
 //!   counted in blocks of `LANES` primitives since a leaf is tested a block at a time.
-//! * Wide nodes: instead of building a binary tree and collapsing it, every node splits its
-//!   largest child again (Wald et al., "Embree", 2014, section 4.3) until it has `WIDTH`
-//!   children or none is worth splitting.
+//!   Ranges of at most `SMALL` primitives are split by the exact sweep over their sorted
+//!   centroids instead. A range of one block is always a leaf; up to `MAX_LEAF` (two
+//!   blocks) it is a leaf where SAH says so.
+//! * Wide nodes: instead of building a binary tree and collapsing it afterwards, every node
+//!   splits its largest child again until it has `WIDTH` children or none is worth
+//!   splitting, as Embree's wide builders do (Wald et al., "Embree: A Kernel Framework for
+//!   Efficient CPU Ray Tracing", 2014). The result is the same as collapsing the binary SAH
+//!   tree top-down by always opening the child of largest area.
 //! * Parallelism: the children of a node with many primitives are built in parallel
-//!   (`rayon::join`-style over disjoint slices), and the binning of large ranges is
-//!   parallel too.
+//!   (a rayon parallel iterator over disjoint slices of the primitive array), and the
+//!   binning of large ranges and the leaf blocks are parallel too.
+//! * Depth: below `MEDIAN_DEPTH` splits are at the object median, which bounds the depth,
+//!   and so the fixed traversal stack, on any input.
 
 use super::bvh::{
     leaf_ref, Block, Bvh, NodeRef, WideNode, EMPTY, FIRST_MASK, LANES, LEAF_BIT, WIDTH,
@@ -394,41 +401,37 @@ fn find_split(prims: &[Prim], r: &Range) -> Option<(Split, Binner)> {
     best.map(|s| (s, binner))
 }
 
-/// Partitions `prims` by the split (Hoare's scheme: swap only misplaced pairs), computing the
-/// centroid boxes of both sides on the way; the boxes come from the bins.
+/// Partitions `prims` by the split without branching on the side (Lomuto's scheme with an
+/// unconditional swap: [0, k) is left, [k, i) right, and swapping a right element with
+/// itself or another right one keeps that), since the side of consecutive primitives is
+/// unpredictable; then the centroid boxes of both sides. The boxes come from the bins.
 fn partition(prims: &mut [Prim], start: usize, split: &Split, binner: &Binner) -> (Range, Range) {
-    let mut cl = Box4::EMPTY;
-    let mut cr = Box4::EMPTY;
-    let left_of = |p: &Prim| binner.bin_axis(p, split.axis) < split.bin;
-    let (mut i, mut j) = (0usize, prims.len());
-    loop {
-        while i < j && left_of(&prims[i]) {
-            let c = prims[i].c2();
-            cl.grow(c, c);
-            i += 1;
-        }
-        while i < j && !left_of(&prims[j - 1]) {
-            let c = prims[j - 1].c2();
-            cr.grow(c, c);
-            j -= 1;
-        }
-        if i >= j {
-            break;
-        }
-        prims.swap(i, j - 1);
+    let mut k = 0;
+    for i in 0..prims.len() {
+        let left = binner.bin_axis(&prims[i], split.axis) < split.bin;
+        prims.swap(i, k);
+        k += left as usize;
     }
+    let cb = |ps: &[Prim]| {
+        ps.iter().fold(Box4::EMPTY, |mut b, p| {
+            let c = p.c2();
+            b.grow(c, c);
+            b
+        })
+    };
+    let (l, r) = prims.split_at(k);
     (
         Range {
             start,
-            len: i,
+            len: k,
             bounds: split.left,
-            cbounds: cl,
+            cbounds: cb(l),
         },
         Range {
-            start: start + i,
-            len: prims.len() - i,
+            start: start + k,
+            len: r.len(),
             bounds: split.right,
-            cbounds: cr,
+            cbounds: cb(r),
         },
     )
 }
@@ -497,20 +500,23 @@ fn small_split(prims: &mut [Prim], r: &Range) -> Option<(Range, Range)> {
     let mut best_k = 0;
     let mut best_boxes = (Box4::EMPTY, Box4::EMPTY);
     for axis in 0..3 {
-        let mut order = [0u8; SMALL];
-        for (i, o) in order[..n].iter_mut().enumerate() {
-            *o = i as u8;
+        // (key, index) pairs sorted by insertion: n is small, and the keys sit together
+        let mut keyed = [(0.0f32, 0u8); SMALL];
+        for (i, k) in keyed[..n].iter_mut().enumerate() {
+            *k = (prims[i].c2()[axis], i as u8);
         }
-        let key = |i: u8| prims[i as usize].c2()[axis];
-        // insertion sort: n is small
         for i in 1..n {
-            let x = order[i];
+            let x = keyed[i];
             let mut j = i;
-            while j > 0 && key(order[j - 1]) > key(x) {
-                order[j] = order[j - 1];
+            while j > 0 && keyed[j - 1].0 > x.0 {
+                keyed[j] = keyed[j - 1];
                 j -= 1;
             }
-            order[j] = x;
+            keyed[j] = x;
+        }
+        let mut order = [0u8; SMALL];
+        for (o, k) in order[..n].iter_mut().zip(&keyed[..n]) {
+            *o = k.1;
         }
         let mut right = [Box4::EMPTY; SMALL];
         let mut acc = Box4::EMPTY;
