@@ -1,6 +1,9 @@
 //! The path tracer against Mitsuba 3 and against analytic scenes (issue #5, items 4, 6, 7).
 //! Release mode, seeded; each scene takes a few seconds.
 
+mod common;
+
+use common::{bits, render_on_threads};
 use snell::film::{compare, read_exr, Image};
 use snell::render::{render, RenderOutput};
 use snell::sampling::SamplerKind;
@@ -332,20 +335,10 @@ fn path_tracer_is_bit_identical_on_one_and_two_threads() {
     s.image.spp = 8;
     for sampler in [SamplerKind::Stratified, SamplerKind::Independent] {
         s.image.sampler = sampler;
-        let with = |threads| {
-            rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .unwrap()
-                .install(|| run(&s).image)
-        };
-        let (one, two) = (with(1), with(2));
-        let bits = |img: &Image| -> Vec<u32> {
-            img.pixels
-                .iter()
-                .flat_map(|p| p.to_array().map(f32::to_bits))
-                .collect()
-        };
-        assert_eq!(bits(&one), bits(&two), "{sampler:?}");
+        assert_eq!(
+            bits(&render_on_threads(&s, 1)),
+            bits(&render_on_threads(&s, 2)),
+            "{sampler:?}"
+        );
     }
 }

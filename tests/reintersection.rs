@@ -1,40 +1,10 @@
 //! Secondary rays never hit the surface they leave (issue #2, item 5), for spheres, planes and
 //! triangles: the re-intersection checks of pbrt-v4's `shapes_test.cpp` (peer-tests.md).
 
+mod common;
+
+use common::Rng;
 use snell::geometry::{spawn_ray, spawn_ray_to, Plane, Ray, Sphere, Triangle};
-use snell::sampling::SampleRng;
-use snell::Vec3;
-
-struct Rng(SampleRng);
-
-impl Rng {
-    fn new(seed: u64) -> Self {
-        Rng(SampleRng::new(seed, 0, 0, 0))
-    }
-    fn uniform(&mut self) -> f32 {
-        self.0.next_f32()
-    }
-    fn range(&mut self, a: f32, b: f32) -> f32 {
-        a + (b - a) * self.uniform()
-    }
-    /// 10^U(lo, hi)
-    fn log_uniform(&mut self, lo: f32, hi: f32) -> f32 {
-        10f32.powf(self.range(lo, hi))
-    }
-    fn unit_vector(&mut self) -> Vec3 {
-        let z = self.range(-1.0, 1.0);
-        let phi = self.range(0.0, std::f32::consts::TAU);
-        let s = (1.0 - z * z).max(0.0).sqrt();
-        Vec3::new(s * phi.cos(), s * phi.sin(), z)
-    }
-    fn point(&mut self, scale: f32) -> Vec3 {
-        Vec3::new(
-            self.range(-1.0, 1.0),
-            self.range(-1.0, 1.0),
-            self.range(-1.0, 1.0),
-        ) * scale
-    }
-}
 
 /// 1000 random triangles with coordinates of magnitude 10^U(-8, 8); from a hit point, 1000 rays
 /// in random directions and 1000 rays to random points (t_max = 1) never hit the triangle.
@@ -44,13 +14,13 @@ fn triangles_are_never_reintersected() {
     let mut tested = 0;
     for _ in 0..1000 {
         let scale = rng.log_uniform(-8.0, 8.0);
-        let tri = Triangle::new(rng.point(scale), rng.point(scale), rng.point(scale));
+        let tri = Triangle::new(rng.in_cube(scale), rng.in_cube(scale), rng.in_cube(scale));
         if tri.is_degenerate() {
             continue;
         }
         // a ray from a random point towards a random point of the triangle finds the hit point
         let (u, v) = {
-            let (a, b) = (rng.uniform(), rng.uniform());
+            let (a, b) = (rng.f(), rng.f());
             if a + b > 1.0 {
                 (1.0 - a, 1.0 - b)
             } else {
@@ -58,20 +28,20 @@ fn triangles_are_never_reintersected() {
             }
         };
         let target = tri.point_at(u, v);
-        let from = target + rng.unit_vector() * scale * 2.0;
+        let from = target + rng.dir() * scale * 2.0;
         let Some(hit) = tri.intersect(&Ray::new(from, target - from)) else {
             continue; // grazing: nothing to re-intersect
         };
         let p = tri.point_at(hit.u, hit.v);
         let n = tri.normal().normalize();
         for _ in 0..1000 {
-            let dir = rng.unit_vector();
+            let dir = rng.dir();
             let r = spawn_ray(p, n, dir, 0);
             assert!(
                 tri.intersect(&r).is_none(),
                 "re-hit: {tri:?} from {p:?} along {dir:?}"
             );
-            let to = spawn_ray_to(p, n, rng.point(scale * 4.0));
+            let to = spawn_ray_to(p, n, rng.in_cube(scale * 4.0));
             assert!(
                 tri.intersect(&to).is_none(),
                 "re-hit towards a point: {tri:?} from {p:?}"
@@ -90,15 +60,15 @@ fn spheres_are_never_reintersected_leaving_outwards() {
     for _ in 0..1000 {
         let radius = rng.log_uniform(-4.0, 4.0);
         let offset = rng.log_uniform(-4.0, 4.0);
-        let center = rng.point(offset);
+        let center = rng.in_cube(offset);
         let s = Sphere::new(center, radius);
-        let aim = center + radius * rng.unit_vector();
-        let from = center + (aim - center) * 3.0 + rng.unit_vector() * radius;
+        let aim = center + radius * rng.dir();
+        let from = center + (aim - center) * 3.0 + rng.dir() * radius;
         let ray = Ray::new(from, aim - from);
         let Some(t) = s.intersect(&ray) else { continue };
         let (p, n) = s.hit_point_and_normal(&ray, t);
         for _ in 0..200 {
-            let mut dir = rng.unit_vector();
+            let mut dir = rng.dir();
             if dir.dot(n) < 0.0 {
                 dir = -dir;
             }
@@ -119,15 +89,15 @@ fn planes_are_never_reintersected() {
     let mut rng = Rng::new(4);
     for _ in 0..1000 {
         let offset = rng.log_uniform(-4.0, 4.0);
-        let plane = Plane::new(rng.point(offset), rng.unit_vector());
-        let from = plane.point + rng.unit_vector() * rng.log_uniform(-2.0, 3.0);
-        let ray = Ray::new(from, plane.point + rng.point(1.0) - from);
+        let plane = Plane::new(rng.in_cube(offset), rng.dir());
+        let from = plane.point + rng.dir() * rng.log_uniform(-2.0, 3.0);
+        let ray = Ray::new(from, plane.point + rng.in_cube(1.0) - from);
         let Some(t) = plane.intersect(&ray) else {
             continue;
         };
         let p = plane.hit_point(&ray, t);
         for _ in 0..200 {
-            let dir = rng.unit_vector();
+            let dir = rng.dir();
             let r = spawn_ray(p, plane.normal, dir, 0);
             assert_eq!(
                 plane.intersect(&r),

@@ -1,6 +1,9 @@
 //! Small renders checked against values computed by hand from the formulas (issue #2).
 
+mod common;
+
 use approx::assert_relative_eq;
+use common::{bits, render_on_threads};
 use snell::render::render;
 use snell::scene::{parse_scene, Scene};
 use snell::Vec3;
@@ -271,21 +274,9 @@ fn same_image_on_one_and_two_threads() {
     s.image.width = 48;
     s.image.height = 36;
     s.image.spp = 5;
-    let with = |s: &Scene, threads| {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap()
-            .install(|| render_image(s))
-    };
-    let one = with(&s, 1);
-    let two = with(&s, 2);
-    assert!(one
-        .pixels
-        .iter()
-        .zip(&two.pixels)
-        .all(|(a, b)| a.to_array().map(f32::to_bits) == b.to_array().map(f32::to_bits)));
+    let two = render_on_threads(&s, 2);
+    assert_eq!(bits(&render_on_threads(&s, 1)), bits(&two));
     // and the seed matters
     s.image.seed += 1;
-    assert_ne!(with(&s, 2).pixels, two.pixels);
+    assert_ne!(bits(&render_on_threads(&s, 2)), bits(&two));
 }

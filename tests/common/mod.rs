@@ -1,4 +1,4 @@
-//! Helpers shared by the acceleration tests: a seeded generator and random directions.
+//! Helpers shared by the tests: a seeded generator, random directions and points.
 #![allow(dead_code)]
 
 use snell::geometry::TriangleMesh;
@@ -31,6 +31,20 @@ impl Rng {
         Vec3::new(s * phi.cos(), s * phi.sin(), z)
     }
 
+    /// 10^U(lo, hi).
+    pub fn log_uniform(&mut self, lo: f32, hi: f32) -> f32 {
+        10f32.powf(self.range(lo, hi))
+    }
+
+    /// A uniform point of the cube [-scale, scale]^3.
+    pub fn in_cube(&mut self, scale: f32) -> Vec3 {
+        Vec3::new(
+            self.range(-1.0, 1.0),
+            self.range(-1.0, 1.0),
+            self.range(-1.0, 1.0),
+        ) * scale
+    }
+
     /// A uniform point in the ball of radius `r`.
     pub fn in_ball(&mut self, r: f32) -> Vec3 {
         loop {
@@ -56,4 +70,22 @@ pub fn soup(tris: &[[Vec3; 3]], material: u32) -> TriangleMesh {
         normals: Vec::new(),
         material,
     }
+}
+
+/// `scene` rendered on a pool of `threads` threads.
+pub fn render_on_threads(scene: &snell::scene::Scene, threads: usize) -> snell::film::Image {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+        .install(|| snell::render::render(scene, &|| {}).unwrap().image)
+}
+
+/// The bit patterns of every channel of every pixel, to compare images exactly.
+pub fn bits(image: &snell::film::Image) -> Vec<u32> {
+    image
+        .pixels
+        .iter()
+        .flat_map(|p| p.to_array().map(f32::to_bits))
+        .collect()
 }
