@@ -24,13 +24,6 @@ pub struct RenderOutput {
     pub rays: RayCounts,
 }
 
-/// Why a scene cannot be rendered.
-#[derive(Debug, thiserror::Error)]
-pub enum RenderError {
-    #[error("the {0} integrator is not available")]
-    UnsupportedIntegrator(&'static str),
-}
-
 /// The number of tiles of a render, for progress bars.
 pub fn tile_count(scene: &Scene) -> u64 {
     let [_, _, w, h] = scene.image.window();
@@ -39,7 +32,7 @@ pub fn tile_count(scene: &Scene) -> u64 {
 
 /// Renders `scene` on the current rayon thread pool, calling `on_tile` after each finished
 /// tile (from any thread).
-pub fn render(scene: &Scene, on_tile: &(dyn Fn() + Sync)) -> Result<RenderOutput, RenderError> {
+pub fn render(scene: &Scene, on_tile: &(dyn Fn() + Sync)) -> RenderOutput {
     let camera = scene.pinhole_camera();
     let (pixels, rays) = match scene.integrator {
         Integrator::Whitted(w) => render_tiles(scene, on_tile, |x, y, counts| {
@@ -70,11 +63,11 @@ pub fn render(scene: &Scene, on_tile: &(dyn Fn() + Sync)) -> Result<RenderOutput
         }
     };
     let (image, variance) = pixels;
-    Ok(RenderOutput {
+    RenderOutput {
         image,
         variance,
         rays,
-    })
+    }
 }
 
 /// Runs `pixel` for every pixel of the scene's window, tile by tile in parallel, and

@@ -154,7 +154,7 @@ fn direct_lighting_matches_mitsuba() {
         let mut s = scene("point_light");
         s.integrator = integrator;
         assert_eq!(s.image.spp, 64);
-        let ours = render(&s, &|| {}).unwrap().image;
+        let ours = render(&s, &|| {}).image;
         let reference = read_exr(&shared("refs/point_light.exr")).unwrap();
         let c = compare(&ours, &reference, 16);
         let name = integrator.name();

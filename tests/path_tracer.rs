@@ -18,7 +18,7 @@ fn shared(rel: &str) -> PathBuf {
 }
 
 fn run(s: &Scene) -> RenderOutput {
-    render(s, &|| {}).unwrap()
+    render(s, &|| {})
 }
 
 /// Mitsuba 3.9.1's own relative MSE at 64 spp against these references (issue #5).

@@ -15,7 +15,7 @@ fn scene(toml: &str) -> Scene {
 }
 
 fn render_image(s: &Scene) -> snell::film::Image {
-    render(s, &|| {}).unwrap().image
+    render(s, &|| {}).image
 }
 
 /// A camera 5 above the origin looking straight down: with 1 spp and an odd image size the

@@ -83,9 +83,7 @@ pub fn run(args: RenderBenchArgs) -> Result<(), String> {
         let mut times = Vec::new();
         for i in 0..=args.repeats {
             let start = Instant::now();
-            let out = pool
-                .install(|| render(&scene, &|| {}))
-                .map_err(|e| e.to_string())?;
+            let out = pool.install(|| render(&scene, &|| {}));
             if i > 0 {
                 times.push(start.elapsed().as_secs_f64());
             }
@@ -109,10 +107,7 @@ pub fn run(args: RenderBenchArgs) -> Result<(), String> {
                 "{name}: no refs/{name}.exr, rendering a {} spp Snell reference",
                 args.reference_spp
             );
-            let r = pool
-                .install(|| render(&high, &|| {}))
-                .map_err(|e| e.to_string())?
-                .image;
+            let r = pool.install(|| render(&high, &|| {})).image;
             write_image(&r, &out_dir.join(format!("{name}_reference.exr")))
                 .map_err(|e| e.to_string())?;
             r

@@ -150,9 +150,7 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
         bar
     };
     let start = Instant::now();
-    let out = pool
-        .install(|| render(&scene, &|| bar.inc(1)))
-        .map_err(|e| e.to_string())?;
+    let out = pool.install(|| render(&scene, &|| bar.inc(1)));
     let seconds = start.elapsed().as_secs_f64();
     bar.finish_and_clear();
     output.commit(&out.image).map_err(|e| e.to_string())?;

@@ -78,7 +78,7 @@ pub fn render_on_threads(scene: &snell::scene::Scene, threads: usize) -> snell::
         .num_threads(threads)
         .build()
         .unwrap()
-        .install(|| snell::render::render(scene, &|| {}).unwrap().image)
+        .install(|| snell::render::render(scene, &|| {}).image)
 }
 
 /// The bit patterns of every channel of every pixel, to compare images exactly.
