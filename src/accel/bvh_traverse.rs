@@ -17,7 +17,7 @@ use super::bvh::{
     leaf_parts, Block, Bvh, BvhHit, NodeRef, WideNode, INVALID, LANES, LEAF_BIT, WIDTH,
 };
 use super::bvh_build::MAX_DEPTH;
-use super::watertight::{edges_f64, WatertightRay};
+use super::watertight::{edges_f64, gamma, WatertightRay};
 use crate::geometry::{Ray, Shapes, Sphere};
 use glam::Vec3;
 
@@ -237,9 +237,12 @@ fn prefetch(bvh: &Bvh, r: NodeRef) {
 }
 
 /// The watertight test of four triangles: per lane the distance, the barycentrics and
-/// whether it is a hit in (t_min, t_max].
+/// whether it is a hit in (t_min, t_max]. The portable version, one lane after the other
+/// (LLVM vectorises little of it: the axis permutation is per ray); x86_64 uses
+/// [`triangles4_sse`], which computes the same, bit for bit.
 #[inline(always)]
-fn triangles4(b: &Block, wr: &WatertightRay) -> Lanes {
+#[cfg_attr(target_arch = "x86_64", allow(dead_code))]
+fn triangles4_portable(b: &Block, wr: &WatertightRay) -> Lanes {
     let (kx, ky, kz) = (wr.kx, wr.ky, wr.kz);
     let (ox, oy, oz) = (wr.origin[kx], wr.origin[ky], wr.origin[kz]);
     let mut px = [[0.0f32; LANES]; 3];
@@ -300,13 +303,207 @@ fn triangles4(b: &Block, wr: &WatertightRay) -> Lanes {
             ok[l] &= t[l] > dt;
         }
     }
-    Lanes { ok, t, ev, ew, det }
+    let mut mask = 0u32;
+    for (l, &o) in ok.iter().enumerate() {
+        mask |= (o as u32) << l;
+    }
+    Lanes {
+        mask,
+        t,
+        ev,
+        ew,
+        det,
+    }
 }
 
-/// Per lane of a triangle block: hit or not, the distance, and what the barycentrics are
-/// made of (u = V / det, v = W / det, computed only for the hit that is kept).
+/// [`triangles4_portable`] with SSE intrinsics (baseline on x86_64; VEX-encoded inside the
+/// AVX2 copies of the traversal): each of the nine vertex coordinate rows of the block is one
+/// aligned load, and every step one instruction for the four lanes. The operations and their
+/// order are exactly those of the portable version (no FMA: the edge functions must round the
+/// same way in the two triangles sharing an edge, which keeps the test watertight), so both
+/// give the same bits.
+///
+/// Profiles of the portable version showed scalar loads and shuffles, since LLVM cannot
+/// vectorise across the per-ray axis permutation.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn triangles4_sse(b: &Block, wr: &WatertightRay) -> Lanes {
+    use std::arch::x86_64::*;
+    const _: () = assert!(LANES == 4, "the SSE triangle test is for blocks of four");
+    // SAFETY: SSE and SSE2 are part of x86_64; every row `b.v[vertex][axis]` is four f32 at a
+    // 16-byte aligned address (Block is align(16), rows are 16 bytes at multiples of 16), and
+    // the stores go to local arrays of four f32.
+    unsafe {
+        let (kx, ky, kz) = (wr.kx, wr.ky, wr.kz);
+        let ox = _mm_set1_ps(wr.origin[kx]);
+        let oy = _mm_set1_ps(wr.origin[ky]);
+        let oz = _mm_set1_ps(wr.origin[kz]);
+        let sx = _mm_set1_ps(wr.sx);
+        let sy = _mm_set1_ps(wr.sy);
+        let vert = |vi: usize| {
+            let v = &b.v[vi];
+            let z = _mm_sub_ps(_mm_load_ps(v[kz].as_ptr()), oz);
+            let x = _mm_sub_ps(
+                _mm_sub_ps(_mm_load_ps(v[kx].as_ptr()), ox),
+                _mm_mul_ps(sx, z),
+            );
+            let y = _mm_sub_ps(
+                _mm_sub_ps(_mm_load_ps(v[ky].as_ptr()), oy),
+                _mm_mul_ps(sy, z),
+            );
+            (x, y, z)
+        };
+        let (ax, ay, az) = vert(0);
+        let (bx, by, bz) = vert(1);
+        let (cx, cy, cz) = vert(2);
+        let mut eu = _mm_sub_ps(_mm_mul_ps(cx, by), _mm_mul_ps(cy, bx));
+        let mut ev = _mm_sub_ps(_mm_mul_ps(ax, cy), _mm_mul_ps(ay, cx));
+        let mut ew = _mm_sub_ps(_mm_mul_ps(bx, ay), _mm_mul_ps(by, ax));
+        let zero = _mm_setzero_ps();
+        let zero_mask = _mm_movemask_ps(_mm_or_ps(
+            _mm_or_ps(_mm_cmpeq_ps(eu, zero), _mm_cmpeq_ps(ev, zero)),
+            _mm_cmpeq_ps(ew, zero),
+        ));
+        if zero_mask != 0 {
+            (eu, ev, ew) =
+                edges_f64_lanes(zero_mask as u32, (ax, ay), (bx, by), (cx, cy), (eu, ev, ew));
+        }
+        let neg = _mm_or_ps(
+            _mm_or_ps(_mm_cmplt_ps(eu, zero), _mm_cmplt_ps(ev, zero)),
+            _mm_cmplt_ps(ew, zero),
+        );
+        let pos = _mm_or_ps(
+            _mm_or_ps(_mm_cmpgt_ps(eu, zero), _mm_cmpgt_ps(ev, zero)),
+            _mm_cmpgt_ps(ew, zero),
+        );
+        let det = _mm_add_ps(_mm_add_ps(eu, ev), ew);
+        let sum = _mm_add_ps(
+            _mm_add_ps(_mm_mul_ps(eu, az), _mm_mul_ps(ev, bz)),
+            _mm_mul_ps(ew, cz),
+        );
+        let t = _mm_div_ps(_mm_mul_ps(_mm_set1_ps(wr.sz), sum), det);
+        // `cmpneq` is true for NaN, as `!=` is; NaN lanes then fail `t > t_min`
+        let ok = _mm_andnot_ps(
+            _mm_and_ps(neg, pos),
+            _mm_and_ps(
+                _mm_cmpneq_ps(det, zero),
+                _mm_and_ps(
+                    _mm_cmpgt_ps(t, _mm_set1_ps(wr.t_min)),
+                    _mm_cmple_ps(t, _mm_set1_ps(wr.t_max)),
+                ),
+            ),
+        );
+        let mut mask = _mm_movemask_ps(ok) as u32;
+        // the error bound of t only where there is a hit at all (most block tests find none)
+        if mask != 0 {
+            let abs = |x: __m128| _mm_andnot_ps(_mm_set1_ps(-0.0), x);
+            let max3 =
+                |a: __m128, b: __m128, c: __m128| _mm_max_ps(_mm_max_ps(abs(a), abs(b)), abs(c));
+            let max_x = max3(ax, bx, cx);
+            let max_y = max3(ay, by, cy);
+            let max_z = _mm_mul_ps(max3(az, bz, cz), _mm_set1_ps(wr.sz.abs()));
+            let g = |n: u32| _mm_set1_ps(gamma(n));
+            let delta_z = _mm_mul_ps(g(3), max_z);
+            let delta_x = _mm_mul_ps(g(5), _mm_add_ps(max_x, max_z));
+            let delta_y = _mm_mul_ps(g(5), _mm_add_ps(max_y, max_z));
+            let delta_e = _mm_mul_ps(
+                _mm_set1_ps(2.0),
+                _mm_add_ps(
+                    _mm_add_ps(
+                        _mm_mul_ps(_mm_mul_ps(g(2), max_x), max_y),
+                        _mm_mul_ps(delta_y, max_x),
+                    ),
+                    _mm_mul_ps(delta_x, max_y),
+                ),
+            );
+            let max_e = max3(eu, ev, ew);
+            let num = _mm_add_ps(
+                _mm_add_ps(
+                    _mm_mul_ps(_mm_mul_ps(g(3), max_e), max_z),
+                    _mm_mul_ps(delta_e, max_z),
+                ),
+                _mm_mul_ps(delta_z, max_e),
+            );
+            let dt = _mm_div_ps(_mm_mul_ps(_mm_set1_ps(3.0), num), abs(det));
+            mask &= _mm_movemask_ps(_mm_cmpgt_ps(t, dt)) as u32;
+        }
+        let mut out = Lanes {
+            mask,
+            t: [0.0; LANES],
+            ev: [0.0; LANES],
+            ew: [0.0; LANES],
+            det: [0.0; LANES],
+        };
+        _mm_storeu_ps(out.t.as_mut_ptr(), t);
+        _mm_storeu_ps(out.ev.as_mut_ptr(), ev);
+        _mm_storeu_ps(out.ew.as_mut_ptr(), ew);
+        _mm_storeu_ps(out.det.as_mut_ptr(), det);
+        out
+    }
+}
+
+/// The edge functions of the lanes in `zero` recomputed in f64 ([`edges_f64`]), the others
+/// kept: the rare path of [`triangles4_sse`], out of line.
+#[cfg(target_arch = "x86_64")]
+#[cold]
+#[inline(never)]
+fn edges_f64_lanes(
+    zero: u32,
+    a: (std::arch::x86_64::__m128, std::arch::x86_64::__m128),
+    b: (std::arch::x86_64::__m128, std::arch::x86_64::__m128),
+    c: (std::arch::x86_64::__m128, std::arch::x86_64::__m128),
+    e: (
+        std::arch::x86_64::__m128,
+        std::arch::x86_64::__m128,
+        std::arch::x86_64::__m128,
+    ),
+) -> (
+    std::arch::x86_64::__m128,
+    std::arch::x86_64::__m128,
+    std::arch::x86_64::__m128,
+) {
+    use std::arch::x86_64::*;
+    let arr = |x: __m128| {
+        let mut o = [0.0f32; 4];
+        // SAFETY: an unaligned store of four f32 into a local array of four.
+        unsafe { _mm_storeu_ps(o.as_mut_ptr(), x) };
+        o
+    };
+    let (ax, ay, bx, by, cx, cy) = (arr(a.0), arr(a.1), arr(b.0), arr(b.1), arr(c.0), arr(c.1));
+    let (mut eu, mut ev, mut ew) = (arr(e.0), arr(e.1), arr(e.2));
+    for l in 0..4 {
+        if zero & (1 << l) != 0 {
+            [eu[l], ev[l], ew[l]] = edges_f64([ax[l], ay[l]], [bx[l], by[l]], [cx[l], cy[l]]);
+        }
+    }
+    // SAFETY: unaligned loads of four f32 from local arrays of four.
+    unsafe {
+        (
+            _mm_loadu_ps(eu.as_ptr()),
+            _mm_loadu_ps(ev.as_ptr()),
+            _mm_loadu_ps(ew.as_ptr()),
+        )
+    }
+}
+
+/// The watertight test of four triangles (see [`triangles4_portable`]).
+#[inline(always)]
+fn triangles4(b: &Block, wr: &WatertightRay) -> Lanes {
+    #[cfg(target_arch = "x86_64")]
+    {
+        triangles4_sse(b, wr)
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        triangles4_portable(b, wr)
+    }
+}
+
+/// Per lane of a triangle block: hit or not (bit `l` of `mask`), the distance, and what the
+/// barycentrics are made of (u = V / det, v = W / det, computed only for the hit that is
+/// kept).
 struct Lanes {
-    ok: [bool; LANES],
+    mask: u32,
     t: [f32; LANES],
     ev: [f32; LANES],
     ew: [f32; LANES],
@@ -347,8 +544,11 @@ fn leaf_closest(
     let (first, nt, ns) = leaf_parts(r);
     for b in &bvh.blocks[first..first + nt] {
         let h = triangles4(b, wr);
-        for l in 0..LANES {
-            if h.ok[l] && h.t[l] <= wr.t_max {
+        let mut m = h.mask;
+        while m != 0 {
+            let l = m.trailing_zeros() as usize;
+            m &= m - 1;
+            if h.t[l] <= wr.t_max {
                 wr.t_max = h.t[l];
                 let inv = 1.0 / h.det[l];
                 *best = Some(BvhHit {
@@ -377,7 +577,7 @@ fn leaf_closest(
 fn leaf_any(bvh: &Bvh, r: NodeRef, ray: &Ray, wr: &WatertightRay) -> bool {
     let (first, nt, ns) = leaf_parts(r);
     for b in &bvh.blocks[first..first + nt] {
-        if triangles4(b, wr).ok.iter().any(|&o| o) {
+        if triangles4(b, wr).mask != 0 {
             return true;
         }
     }
@@ -530,4 +730,72 @@ pub fn occluded(bvh: &Bvh, _shapes: &Shapes, ray: &Ray) -> bool {
         return unsafe { occluded_avx2(bvh, ray) };
     }
     occluded_impl::<false>(bvh, ray)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A small xorshift generator: the test needs no statistics, only varied inputs.
+    fn next(state: &mut u64) -> f32 {
+        *state ^= *state << 13;
+        *state ^= *state >> 7;
+        *state ^= *state << 17;
+        (*state >> 40) as f32 / (1u64 << 24) as f32
+    }
+
+    /// The vectorised triangle test gives the same bits as the portable one: random blocks
+    /// (some lanes empty, some on a grid so that rays through vertices and edges take the
+    /// f64 path) against random rays.
+    #[test]
+    fn simd_triangle_test_matches_portable() {
+        let mut s = 0x5e11_b10c_u64;
+        let mut hits = 0;
+        for case in 0..20_000 {
+            let mut b = Block::EMPTY;
+            let grid = case % 3 == 0;
+            for l in 0..LANES {
+                if case % 7 == 1 && l == 3 {
+                    continue;
+                }
+                for vi in 0..3 {
+                    for axis in 0..3 {
+                        let x = next(&mut s) * 4.0 - 2.0;
+                        b.v[vi][axis][l] = if grid { x.round() } else { x };
+                    }
+                }
+                b.ids[l] = l as u32;
+            }
+            let o = if grid {
+                Vec3::new(
+                    (next(&mut s) * 4.0 - 2.0).round(),
+                    (next(&mut s) * 4.0 - 2.0).round(),
+                    5.0,
+                )
+            } else {
+                Vec3::new(next(&mut s), next(&mut s), next(&mut s)) * 6.0 - 3.0
+            };
+            let d = if grid {
+                Vec3::new(0.0, 0.0, -1.0)
+            } else {
+                Vec3::new(next(&mut s), next(&mut s), next(&mut s)) * 2.0 - 1.0
+            };
+            let mut ray = Ray::new(o, d);
+            ray.t_max = if case % 5 == 0 { 2.0 } else { f32::INFINITY };
+            let wr = WatertightRay::new(&ray);
+            let p = triangles4_portable(&b, &wr);
+            let v = triangles4(&b, &wr);
+            assert_eq!(p.mask, v.mask, "case {case}");
+            hits += p.mask.count_ones();
+            for l in 0..LANES {
+                if p.mask & (1 << l) != 0 {
+                    assert_eq!(p.t[l].to_bits(), v.t[l].to_bits(), "case {case}");
+                    assert_eq!(p.ev[l].to_bits(), v.ev[l].to_bits(), "case {case}");
+                    assert_eq!(p.ew[l].to_bits(), v.ew[l].to_bits(), "case {case}");
+                    assert_eq!(p.det[l].to_bits(), v.det[l].to_bits(), "case {case}");
+                }
+            }
+        }
+        assert!(hits > 1000, "too few hits to compare: {hits}");
+    }
 }
