@@ -225,11 +225,16 @@ fn prefetch(bvh: &Bvh, r: NodeRef) {
                 (nt + ns) * std::mem::size_of::<Block>(),
             )
         };
-        let mut off = 0;
-        while off < bytes {
+        // every cache line the object touches: it need not start on a line (a 160-byte
+        // block does not fill whole lines), and stepping 64 bytes from its start would miss
+        // the last line of those that straddle one more
+        let first = p as usize & !63;
+        let end = p as usize + bytes;
+        let mut line = first;
+        while line < end {
             // SAFETY: a prefetch is only a hint; it never faults, whatever the address.
-            unsafe { _mm_prefetch::<_MM_HINT_T0>(p.wrapping_add(off)) };
-            off += 64;
+            unsafe { _mm_prefetch::<_MM_HINT_T0>(p.wrapping_add(line - p as usize)) };
+            line += 64;
         }
     }
     #[cfg(not(target_arch = "x86_64"))]
