@@ -486,8 +486,11 @@ fn split_range(prims: &mut [Prim], r: &Range, depth: usize) -> Option<(Range, Ra
 }
 
 /// Ranges this small are split by a full SAH sweep over the sorted centroids instead of
-/// bins: exact, and cheaper than clearing and sweeping 3 x `BINS` bins.
-const SMALL: usize = 32;
+/// bins: exact, and cheaper than clearing and sweeping 3 x `BINS` bins. Measured on the
+/// 200k-triangle dragon: 8 builds 13% faster than 32 (the insertion sorts of the sweep were
+/// a quarter of the build's split time) and traces as fast, since binning ranges of up to 32
+/// primitives into one bin per primitive finds nearly the same splits.
+const SMALL: usize = 8;
 
 /// The best SAH split of a small range over every position in the centroid order of each
 /// axis (the sweep of MacDonald and Booth without binning), or `None` where a leaf is
