@@ -491,6 +491,178 @@ fn edges_f64_lanes(
     }
 }
 
+/// The watertight test of the eight triangles of two blocks at once with AVX (lanes 0..4 the
+/// first block, 4..8 the second), for the leaves of two triangle blocks: the same operations
+/// as [`triangles4_sse`] on 256-bit registers, so the same bits per lane, at about the cost
+/// of one block. Each row is the two blocks' 16-byte rows joined (`vinsertf128`).
+///
+/// # Safety
+/// The CPU must have AVX. Not itself a `#[target_feature]` function so that it can be
+/// inlined (always) into the AVX2 copies of the traversal, whose features it uses.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+unsafe fn triangles8_avx(b0: &Block, b1: &Block, wr: &WatertightRay) -> Lanes<8> {
+    use std::arch::x86_64::*;
+    const _: () = assert!(LANES == 4, "the AVX triangle test joins two blocks of four");
+    let (kx, ky, kz) = (wr.kx, wr.ky, wr.kz);
+    // SAFETY (all loads): every row `b.v[vertex][axis]` is four f32 at a 16-byte aligned
+    // address (Block is align(16), rows are 16 bytes at multiples of 16).
+    // macros, not closures: a closure is a function of its own, compiled without AVX
+    // (passing 256-bit values through memory) where LLVM does not inline it
+    macro_rules! row {
+        ($vi:expr, $axis:expr) => {
+            _mm256_set_m128(
+                _mm_load_ps(b1.v[$vi][$axis].as_ptr()),
+                _mm_load_ps(b0.v[$vi][$axis].as_ptr()),
+            )
+        };
+    }
+    let ox = _mm256_set1_ps(wr.origin[kx]);
+    let oy = _mm256_set1_ps(wr.origin[ky]);
+    let oz = _mm256_set1_ps(wr.origin[kz]);
+    let sx = _mm256_set1_ps(wr.sx);
+    let sy = _mm256_set1_ps(wr.sy);
+    macro_rules! vert {
+        ($vi:expr) => {{
+            let z = _mm256_sub_ps(row!($vi, kz), oz);
+            let x = _mm256_sub_ps(_mm256_sub_ps(row!($vi, kx), ox), _mm256_mul_ps(sx, z));
+            let y = _mm256_sub_ps(_mm256_sub_ps(row!($vi, ky), oy), _mm256_mul_ps(sy, z));
+            (x, y, z)
+        }};
+    }
+    let (ax, ay, az) = vert!(0);
+    let (bx, by, bz) = vert!(1);
+    let (cx, cy, cz) = vert!(2);
+    let mut eu = _mm256_sub_ps(_mm256_mul_ps(cx, by), _mm256_mul_ps(cy, bx));
+    let mut ev = _mm256_sub_ps(_mm256_mul_ps(ax, cy), _mm256_mul_ps(ay, cx));
+    let mut ew = _mm256_sub_ps(_mm256_mul_ps(bx, ay), _mm256_mul_ps(by, ax));
+    let zero = _mm256_setzero_ps();
+    macro_rules! cmp0 {
+        ($op:ident, $x:expr) => {
+            _mm256_cmp_ps::<$op>($x, zero)
+        };
+    }
+    let zero_mask = _mm256_movemask_ps(_mm256_or_ps(
+        _mm256_or_ps(cmp0!(_CMP_EQ_OQ, eu), cmp0!(_CMP_EQ_OQ, ev)),
+        cmp0!(_CMP_EQ_OQ, ew),
+    ));
+    if zero_mask != 0 {
+        macro_rules! arr {
+            ($x:expr) => {{
+                let mut o = [0.0f32; 8];
+                _mm256_storeu_ps(o.as_mut_ptr(), $x);
+                o
+            }};
+        }
+        let (mut u, mut v, mut w) = (arr!(eu), arr!(ev), arr!(ew));
+        patch_edges(
+            zero_mask as u32,
+            [arr!(ax), arr!(ay), arr!(bx), arr!(by), arr!(cx), arr!(cy)],
+            [&mut u, &mut v, &mut w],
+        );
+        eu = _mm256_loadu_ps(u.as_ptr());
+        ev = _mm256_loadu_ps(v.as_ptr());
+        ew = _mm256_loadu_ps(w.as_ptr());
+    }
+    let neg = _mm256_or_ps(
+        _mm256_or_ps(cmp0!(_CMP_LT_OQ, eu), cmp0!(_CMP_LT_OQ, ev)),
+        cmp0!(_CMP_LT_OQ, ew),
+    );
+    let pos = _mm256_or_ps(
+        _mm256_or_ps(cmp0!(_CMP_GT_OQ, eu), cmp0!(_CMP_GT_OQ, ev)),
+        cmp0!(_CMP_GT_OQ, ew),
+    );
+    let det = _mm256_add_ps(_mm256_add_ps(eu, ev), ew);
+    let sum = _mm256_add_ps(
+        _mm256_add_ps(_mm256_mul_ps(eu, az), _mm256_mul_ps(ev, bz)),
+        _mm256_mul_ps(ew, cz),
+    );
+    let t = _mm256_div_ps(_mm256_mul_ps(_mm256_set1_ps(wr.sz), sum), det);
+    // NEQ_UQ is true for NaN, as `!=` is; NaN lanes then fail `t > t_min`
+    let ok = _mm256_andnot_ps(
+        _mm256_and_ps(neg, pos),
+        _mm256_and_ps(
+            _mm256_cmp_ps::<_CMP_NEQ_UQ>(det, zero),
+            _mm256_and_ps(
+                _mm256_cmp_ps::<_CMP_GT_OQ>(t, _mm256_set1_ps(wr.t_min)),
+                _mm256_cmp_ps::<_CMP_LE_OQ>(t, _mm256_set1_ps(wr.t_max)),
+            ),
+        ),
+    );
+    let mut mask = _mm256_movemask_ps(ok) as u32;
+    if mask != 0 {
+        let sign = _mm256_set1_ps(-0.0);
+        macro_rules! abs {
+            ($x:expr) => {
+                _mm256_andnot_ps(sign, $x)
+            };
+        }
+        macro_rules! max3 {
+            ($a:expr, $b:expr, $c:expr) => {
+                _mm256_max_ps(_mm256_max_ps(abs!($a), abs!($b)), abs!($c))
+            };
+        }
+        let max_x = max3!(ax, bx, cx);
+        let max_y = max3!(ay, by, cy);
+        let max_z = _mm256_mul_ps(max3!(az, bz, cz), _mm256_set1_ps(wr.sz.abs()));
+        let (g2, g3, g5) = (
+            _mm256_set1_ps(gamma(2)),
+            _mm256_set1_ps(gamma(3)),
+            _mm256_set1_ps(gamma(5)),
+        );
+        let delta_z = _mm256_mul_ps(g3, max_z);
+        let delta_x = _mm256_mul_ps(g5, _mm256_add_ps(max_x, max_z));
+        let delta_y = _mm256_mul_ps(g5, _mm256_add_ps(max_y, max_z));
+        let delta_e = _mm256_mul_ps(
+            _mm256_set1_ps(2.0),
+            _mm256_add_ps(
+                _mm256_add_ps(
+                    _mm256_mul_ps(_mm256_mul_ps(g2, max_x), max_y),
+                    _mm256_mul_ps(delta_y, max_x),
+                ),
+                _mm256_mul_ps(delta_x, max_y),
+            ),
+        );
+        let max_e = max3!(eu, ev, ew);
+        let num = _mm256_add_ps(
+            _mm256_add_ps(
+                _mm256_mul_ps(_mm256_mul_ps(g3, max_e), max_z),
+                _mm256_mul_ps(delta_e, max_z),
+            ),
+            _mm256_mul_ps(delta_z, max_e),
+        );
+        let dt = _mm256_div_ps(_mm256_mul_ps(_mm256_set1_ps(3.0), num), abs!(det));
+        mask &= _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_GT_OQ>(t, dt)) as u32;
+    }
+    let mut out = Lanes {
+        mask,
+        t: [0.0; 8],
+        ev: [0.0; 8],
+        ew: [0.0; 8],
+        det: [0.0; 8],
+    };
+    _mm256_storeu_ps(out.t.as_mut_ptr(), t);
+    _mm256_storeu_ps(out.ev.as_mut_ptr(), ev);
+    _mm256_storeu_ps(out.ew.as_mut_ptr(), ew);
+    _mm256_storeu_ps(out.det.as_mut_ptr(), det);
+    out
+}
+
+/// The edge functions (U, V, W) of the lanes in `zero` recomputed in f64 ([`edges_f64`]):
+/// the rare path of [`triangles8_avx`], out of line. `p` holds ax, ay, bx, by, cx, cy.
+#[cfg(target_arch = "x86_64")]
+#[cold]
+#[inline(never)]
+fn patch_edges(zero: u32, p: [[f32; 8]; 6], e: [&mut [f32; 8]; 3]) {
+    let [eu, ev, ew] = e;
+    for l in 0..8 {
+        if zero & (1 << l) != 0 {
+            [eu[l], ev[l], ew[l]] =
+                edges_f64([p[0][l], p[1][l]], [p[2][l], p[3][l]], [p[4][l], p[5][l]]);
+        }
+    }
+}
+
 /// The watertight test of four triangles (see [`triangles4_portable`]).
 #[inline(always)]
 fn triangles4(b: &Block, wr: &WatertightRay) -> Lanes {
@@ -507,12 +679,12 @@ fn triangles4(b: &Block, wr: &WatertightRay) -> Lanes {
 /// Per lane of a triangle block: hit or not (bit `l` of `mask`), the distance, and what the
 /// barycentrics are made of (u = V / det, v = W / det, computed only for the hit that is
 /// kept).
-struct Lanes {
+struct Lanes<const N: usize = LANES> {
     mask: u32,
-    t: [f32; LANES],
-    ev: [f32; LANES],
-    ew: [f32; LANES],
-    det: [f32; LANES],
+    t: [f32; N],
+    ev: [f32; N],
+    ew: [f32; N],
+    det: [f32; N],
 }
 
 /// The closest sphere of a sphere block in the ray's current interval.
@@ -537,9 +709,36 @@ fn spheres4(b: &Block, ray: &Ray, t_max: f32) -> Option<(f32, u32)> {
     best
 }
 
-/// Tests the leaf `r`, shortening `wr.t_max` and recording closer hits in `best`.
+/// Records the hits of `h` (lane `l` is lane `l % LANES` of block `blocks[l / LANES]`) that
+/// are closer than `wr.t_max`, in lane order, shortening `wr.t_max`.
 #[inline(always)]
-fn leaf_closest(
+fn closest_of<const N: usize>(
+    h: &Lanes<N>,
+    blocks: &[Block],
+    wr: &mut WatertightRay,
+    best: &mut Option<BvhHit>,
+) {
+    let mut m = h.mask;
+    while m != 0 {
+        let l = m.trailing_zeros() as usize;
+        m &= m - 1;
+        if h.t[l] <= wr.t_max {
+            wr.t_max = h.t[l];
+            let inv = 1.0 / h.det[l];
+            *best = Some(BvhHit {
+                t: h.t[l],
+                u: h.ev[l] * inv,
+                v: h.ew[l] * inv,
+                id: blocks[l / LANES].ids[l % LANES],
+            });
+        }
+    }
+}
+
+/// Tests the leaf `r`, shortening `wr.t_max` and recording closer hits in `best`. With
+/// `AVX`, a leaf of two triangle blocks is tested in one go ([`triangles8_avx`]).
+#[inline(always)]
+fn leaf_closest<const AVX: bool>(
     bvh: &Bvh,
     r: NodeRef,
     ray: &Ray,
@@ -547,22 +746,18 @@ fn leaf_closest(
     best: &mut Option<BvhHit>,
 ) {
     let (first, nt, ns) = leaf_parts(r);
-    for b in &bvh.blocks[first..first + nt] {
-        let h = triangles4(b, wr);
-        let mut m = h.mask;
-        while m != 0 {
-            let l = m.trailing_zeros() as usize;
-            m &= m - 1;
-            if h.t[l] <= wr.t_max {
-                wr.t_max = h.t[l];
-                let inv = 1.0 / h.det[l];
-                *best = Some(BvhHit {
-                    t: h.t[l],
-                    u: h.ev[l] * inv,
-                    v: h.ew[l] * inv,
-                    id: b.ids[l],
-                });
-            }
+    let tris = &bvh.blocks[first..first + nt];
+    #[cfg(target_arch = "x86_64")]
+    if AVX && nt == 2 {
+        // SAFETY: AVX is true only in the copies of the traversal compiled for, and
+        // selected on, CPUs with AVX2 (see `intersect`).
+        let h = unsafe { triangles8_avx(&tris[0], &tris[1], wr) };
+        closest_of(&h, tris, wr, best);
+    }
+    if !(AVX && nt == 2 && cfg!(target_arch = "x86_64")) {
+        for (k, b) in tris.iter().enumerate() {
+            let h = triangles4(b, wr);
+            closest_of(&h, &tris[k..], wr, best);
         }
     }
     for b in &bvh.blocks[first + nt..first + nt + ns] {
@@ -578,12 +773,23 @@ fn leaf_closest(
     }
 }
 
+/// Whether anything in the leaf `r` lies in the ray's interval.
 #[inline(always)]
-fn leaf_any(bvh: &Bvh, r: NodeRef, ray: &Ray, wr: &WatertightRay) -> bool {
+fn leaf_any<const AVX: bool>(bvh: &Bvh, r: NodeRef, ray: &Ray, wr: &WatertightRay) -> bool {
     let (first, nt, ns) = leaf_parts(r);
-    for b in &bvh.blocks[first..first + nt] {
-        if triangles4(b, wr).mask != 0 {
+    let tris = &bvh.blocks[first..first + nt];
+    #[cfg(target_arch = "x86_64")]
+    if AVX && nt == 2 {
+        // SAFETY: as in `leaf_closest`.
+        if unsafe { triangles8_avx(&tris[0], &tris[1], wr) }.mask != 0 {
             return true;
+        }
+    }
+    if !(AVX && nt == 2 && cfg!(target_arch = "x86_64")) {
+        for b in tris {
+            if triangles4(b, wr).mask != 0 {
+                return true;
+            }
         }
     }
     bvh.blocks[first + nt..first + nt + ns]
@@ -635,7 +841,7 @@ fn intersect_impl<const AVX: bool>(bvh: &Bvh, ray: &Ray) -> Option<BvhHit> {
         } else {
             let wr = wr.get_or_insert_with(|| WatertightRay::new(ray));
             wr.t_max = t_max;
-            leaf_closest(bvh, cur, ray, wr, &mut best);
+            leaf_closest::<AVX>(bvh, cur, ray, wr, &mut best);
             t_max = wr.t_max;
         }
         loop {
@@ -681,7 +887,7 @@ fn occluded_impl<const AVX: bool>(bvh: &Bvh, ray: &Ray) -> bool {
                 cur = node.child[mask.trailing_zeros() as usize];
                 continue;
             }
-        } else if leaf_any(
+        } else if leaf_any::<AVX>(
             bvh,
             cur,
             ray,
@@ -749,7 +955,8 @@ mod tests {
         (*state >> 40) as f32 / (1u64 << 24) as f32
     }
 
-    /// The vectorised triangle test gives the same bits as the portable one: random blocks
+    /// The vectorised triangle tests (SSE, and AVX on two blocks) give the same bits as the
+    /// portable one: random blocks
     /// (some lanes empty, some on a grid so that rays through vertices and edges take the
     /// f64 path) against random rays.
     #[test]
@@ -791,6 +998,24 @@ mod tests {
             let p = triangles4_portable(&b, &wr);
             let v = triangles4(&b, &wr);
             assert_eq!(p.mask, v.mask, "case {case}");
+            #[cfg(target_arch = "x86_64")]
+            if is_x86_feature_detected!("avx") {
+                // the block beside an empty one, in either place
+                let pairs = [(&b, &Block::EMPTY, 0), (&Block::EMPTY, &b, LANES)];
+                for (b0, b1, at) in pairs {
+                    // SAFETY: the CPU has AVX (checked above).
+                    let w = unsafe { triangles8_avx(b0, b1, &wr) };
+                    assert_eq!(p.mask << at, w.mask, "case {case}");
+                    for l in 0..LANES {
+                        if p.mask & (1 << l) != 0 {
+                            assert_eq!(p.t[l].to_bits(), w.t[l + at].to_bits(), "case {case}");
+                            assert_eq!(p.ev[l].to_bits(), w.ev[l + at].to_bits());
+                            assert_eq!(p.ew[l].to_bits(), w.ew[l + at].to_bits());
+                            assert_eq!(p.det[l].to_bits(), w.det[l + at].to_bits());
+                        }
+                    }
+                }
+            }
             hits += p.mask.count_ones();
             for l in 0..LANES {
                 if p.mask & (1 << l) != 0 {
