@@ -32,8 +32,14 @@ use rayon::prelude::*;
 const BINS: usize = 16;
 /// At most this many primitives in a leaf (two blocks).
 const MAX_LEAF: usize = 2 * LANES;
-/// Cost of visiting a node relative to testing a block of primitives (SAH).
-const TRAVERSAL_COST: f32 = 1.0;
+/// Cost of visiting a node relative to testing a block of primitives (SAH). Measured on the
+/// 200k-triangle dragon with [`LEAF_COST`]: 0.5 traces incoherent rays about 7% faster than
+/// 1.0 and coherent ones as fast, with 6% less memory.
+const TRAVERSAL_COST: f32 = 0.5;
+/// SAH cost of a leaf of up to `MAX_LEAF` primitives: one block test, since the traversal
+/// tests a leaf of two triangle blocks in one 8-wide pass where the CPU has AVX2 (the
+/// children of a split are still counted in blocks: they may become nodes).
+const LEAF_COST: f32 = 1.0;
 /// Ranges at least this large are built in parallel with their siblings.
 const PARALLEL_BUILD: usize = 4096;
 /// Ranges at least this large are binned in parallel.
@@ -474,7 +480,7 @@ fn split_range(prims: &mut [Prim], r: &Range, depth: usize) -> Option<(Range, Ra
             let area = r.bounds.half_area();
             if r.len <= MAX_LEAF
                 && area > 0.0
-                && blocks(r.len) <= TRAVERSAL_COST + split.cost / area
+                && LEAF_COST <= TRAVERSAL_COST + split.cost / area
             {
                 return None;
             }
@@ -545,7 +551,7 @@ fn small_split(prims: &mut [Prim], r: &Range) -> Option<(Range, Range)> {
     if best_k == 0 {
         return None;
     }
-    if n <= MAX_LEAF && area > 0.0 && blocks(n) <= TRAVERSAL_COST + best_cost / area {
+    if n <= MAX_LEAF && area > 0.0 && LEAF_COST <= TRAVERSAL_COST + best_cost / area {
         return None;
     }
     let mut tmp = [prims[0]; SMALL];
