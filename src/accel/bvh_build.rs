@@ -478,10 +478,7 @@ fn split_range(prims: &mut [Prim], r: &Range, depth: usize) -> Option<(Range, Ra
     match find_split(prims, r) {
         Some((split, binner)) => {
             let area = r.bounds.half_area();
-            if r.len <= MAX_LEAF
-                && area > 0.0
-                && LEAF_COST <= TRAVERSAL_COST + split.cost / area
-            {
+            if r.len <= MAX_LEAF && area > 0.0 && LEAF_COST <= TRAVERSAL_COST + split.cost / area {
                 return None;
             }
             Some(partition(prims, r.start, &split, &binner))
