@@ -9,7 +9,7 @@
 //! * leaves hold one or two blocks of four triangles with their vertices copied in SoA order
 //!   (`Block::v[vertex][axis][lane]`, 160 bytes with the ids), which is what the watertight
 //!   test reads, so a leaf test never touches the mesh's index buffer. On the 200k-triangle
-//!   dragon nodes and blocks take about 55 bytes a triangle (Embree: 70).
+//!   dragon nodes and blocks take about 53 bytes a triangle (Embree: 70).
 //!
 //! Infinite planes have no bounds: `Accel` tests them beside the tree.
 

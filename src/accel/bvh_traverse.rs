@@ -1,7 +1,9 @@
 //! Traversing the wide BVH with one ray: all `WIDTH` child boxes of a node are tested at once,
 //! the children hit are visited nearest first (the others wait on a fixed-size stack with
 //! their entry distance, and are skipped when a closer hit has been found meanwhile), and
-//! leaves are tested a block of four triangles at a time with the watertight test.
+//! leaves are tested a block of four triangles at a time with the watertight test (SSE
+//! intrinsics, and a leaf of two blocks in one AVX pass; both give the same bits as the
+//! portable version, which a unit test checks).
 //!
 //! The code is written over fixed-size arrays so that LLVM turns every per-child and
 //! per-lane loop into vector instructions: SSE2 everywhere on x86_64, and AVX2 + FMA where the
