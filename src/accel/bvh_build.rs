@@ -32,8 +32,14 @@ use rayon::prelude::*;
 const BINS: usize = 16;
 /// At most this many primitives in a leaf (two blocks).
 const MAX_LEAF: usize = 2 * LANES;
-/// Cost of visiting a node relative to testing a block of primitives (SAH).
-const TRAVERSAL_COST: f32 = 1.0;
+/// Cost of visiting a node relative to testing a block of primitives (SAH). Measured on the
+/// 200k-triangle dragon with [`LEAF_COST`]: 0.5 traces incoherent rays about 7% faster than
+/// 1.0 and coherent ones as fast, with 6% less memory.
+const TRAVERSAL_COST: f32 = 0.5;
+/// SAH cost of a leaf of up to `MAX_LEAF` primitives: one block test, since the traversal
+/// tests a leaf of two triangle blocks in one 8-wide pass where the CPU has AVX2 (the
+/// children of a split are still counted in blocks: they may become nodes).
+const LEAF_COST: f32 = 1.0;
 /// Ranges at least this large are built in parallel with their siblings.
 const PARALLEL_BUILD: usize = 4096;
 /// Ranges at least this large are binned in parallel.
@@ -472,10 +478,7 @@ fn split_range(prims: &mut [Prim], r: &Range, depth: usize) -> Option<(Range, Ra
     match find_split(prims, r) {
         Some((split, binner)) => {
             let area = r.bounds.half_area();
-            if r.len <= MAX_LEAF
-                && area > 0.0
-                && blocks(r.len) <= TRAVERSAL_COST + split.cost / area
-            {
+            if r.len <= MAX_LEAF && area > 0.0 && LEAF_COST <= TRAVERSAL_COST + split.cost / area {
                 return None;
             }
             Some(partition(prims, r.start, &split, &binner))
@@ -486,8 +489,11 @@ fn split_range(prims: &mut [Prim], r: &Range, depth: usize) -> Option<(Range, Ra
 }
 
 /// Ranges this small are split by a full SAH sweep over the sorted centroids instead of
-/// bins: exact, and cheaper than clearing and sweeping 3 x `BINS` bins.
-const SMALL: usize = 32;
+/// bins: exact, and cheaper than clearing and sweeping 3 x `BINS` bins. Measured on the
+/// 200k-triangle dragon: 8 builds 13% faster than 32 (the insertion sorts of the sweep were
+/// a quarter of the build's split time) and traces as fast, since binning ranges of up to 32
+/// primitives into one bin per primitive finds nearly the same splits.
+const SMALL: usize = 8;
 
 /// The best SAH split of a small range over every position in the centroid order of each
 /// axis (the sweep of MacDonald and Booth without binning), or `None` where a leaf is
@@ -542,7 +548,7 @@ fn small_split(prims: &mut [Prim], r: &Range) -> Option<(Range, Range)> {
     if best_k == 0 {
         return None;
     }
-    if n <= MAX_LEAF && area > 0.0 && blocks(n) <= TRAVERSAL_COST + best_cost / area {
+    if n <= MAX_LEAF && area > 0.0 && LEAF_COST <= TRAVERSAL_COST + best_cost / area {
         return None;
     }
     let mut tmp = [prims[0]; SMALL];

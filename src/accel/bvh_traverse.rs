@@ -1,7 +1,9 @@
 //! Traversing the wide BVH with one ray: all `WIDTH` child boxes of a node are tested at once,
 //! the children hit are visited nearest first (the others wait on a fixed-size stack with
 //! their entry distance, and are skipped when a closer hit has been found meanwhile), and
-//! leaves are tested a block of four triangles at a time with the watertight test.
+//! leaves are tested a block of four triangles at a time with the watertight test (SSE
+//! intrinsics, and a leaf of two blocks in one AVX pass; both give the same bits as the
+//! portable version, which a unit test checks).
 //!
 //! The code is written over fixed-size arrays so that LLVM turns every per-child and
 //! per-lane loop into vector instructions: SSE2 everywhere on x86_64, and AVX2 + FMA where the
@@ -17,7 +19,7 @@ use super::bvh::{
     leaf_parts, Block, Bvh, BvhHit, NodeRef, WideNode, INVALID, LANES, LEAF_BIT, WIDTH,
 };
 use super::bvh_build::MAX_DEPTH;
-use super::watertight::{edges_f64, WatertightRay};
+use super::watertight::{edges_f64, gamma, WatertightRay};
 use crate::geometry::{Ray, Shapes, Sphere};
 use glam::Vec3;
 
@@ -225,11 +227,16 @@ fn prefetch(bvh: &Bvh, r: NodeRef) {
                 (nt + ns) * std::mem::size_of::<Block>(),
             )
         };
-        let mut off = 0;
-        while off < bytes {
+        // every cache line the object touches: it need not start on a line (a 160-byte
+        // block does not fill whole lines), and stepping 64 bytes from its start would miss
+        // the last line of those that straddle one more
+        let first = p as usize & !63;
+        let end = p as usize + bytes;
+        let mut line = first;
+        while line < end {
             // SAFETY: a prefetch is only a hint; it never faults, whatever the address.
-            unsafe { _mm_prefetch::<_MM_HINT_T0>(p.wrapping_add(off)) };
-            off += 64;
+            unsafe { _mm_prefetch::<_MM_HINT_T0>(p.wrapping_add(line - p as usize)) };
+            line += 64;
         }
     }
     #[cfg(not(target_arch = "x86_64"))]
@@ -237,9 +244,12 @@ fn prefetch(bvh: &Bvh, r: NodeRef) {
 }
 
 /// The watertight test of four triangles: per lane the distance, the barycentrics and
-/// whether it is a hit in (t_min, t_max].
+/// whether it is a hit in (t_min, t_max]. The portable version, one lane after the other
+/// (LLVM vectorises little of it: the axis permutation is per ray); x86_64 uses
+/// [`triangles4_sse`], which computes the same, bit for bit.
 #[inline(always)]
-fn triangles4(b: &Block, wr: &WatertightRay) -> Lanes {
+#[cfg_attr(target_arch = "x86_64", allow(dead_code))]
+fn triangles4_portable(b: &Block, wr: &WatertightRay) -> Lanes {
     let (kx, ky, kz) = (wr.kx, wr.ky, wr.kz);
     let (ox, oy, oz) = (wr.origin[kx], wr.origin[ky], wr.origin[kz]);
     let mut px = [[0.0f32; LANES]; 3];
@@ -300,17 +310,383 @@ fn triangles4(b: &Block, wr: &WatertightRay) -> Lanes {
             ok[l] &= t[l] > dt;
         }
     }
-    Lanes { ok, t, ev, ew, det }
+    let mut mask = 0u32;
+    for (l, &o) in ok.iter().enumerate() {
+        mask |= (o as u32) << l;
+    }
+    Lanes {
+        mask,
+        t,
+        ev,
+        ew,
+        det,
+    }
 }
 
-/// Per lane of a triangle block: hit or not, the distance, and what the barycentrics are
-/// made of (u = V / det, v = W / det, computed only for the hit that is kept).
-struct Lanes {
-    ok: [bool; LANES],
-    t: [f32; LANES],
-    ev: [f32; LANES],
-    ew: [f32; LANES],
-    det: [f32; LANES],
+/// [`triangles4_portable`] with SSE intrinsics (baseline on x86_64; VEX-encoded inside the
+/// AVX2 copies of the traversal): each of the nine vertex coordinate rows of the block is one
+/// aligned load, and every step one instruction for the four lanes. The operations and their
+/// order are exactly those of the portable version (no FMA: the edge functions must round the
+/// same way in the two triangles sharing an edge, which keeps the test watertight), so both
+/// give the same bits.
+///
+/// Profiles of the portable version showed scalar loads and shuffles, since LLVM cannot
+/// vectorise across the per-ray axis permutation.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn triangles4_sse(b: &Block, wr: &WatertightRay) -> Lanes {
+    use std::arch::x86_64::*;
+    const _: () = assert!(LANES == 4, "the SSE triangle test is for blocks of four");
+    // SAFETY: SSE and SSE2 are part of x86_64; every row `b.v[vertex][axis]` is four f32 at a
+    // 16-byte aligned address (Block is align(16), rows are 16 bytes at multiples of 16), and
+    // the stores go to local arrays of four f32.
+    unsafe {
+        let (kx, ky, kz) = (wr.kx, wr.ky, wr.kz);
+        let ox = _mm_set1_ps(wr.origin[kx]);
+        let oy = _mm_set1_ps(wr.origin[ky]);
+        let oz = _mm_set1_ps(wr.origin[kz]);
+        let sx = _mm_set1_ps(wr.sx);
+        let sy = _mm_set1_ps(wr.sy);
+        let vert = |vi: usize| {
+            let v = &b.v[vi];
+            let z = _mm_sub_ps(_mm_load_ps(v[kz].as_ptr()), oz);
+            let x = _mm_sub_ps(
+                _mm_sub_ps(_mm_load_ps(v[kx].as_ptr()), ox),
+                _mm_mul_ps(sx, z),
+            );
+            let y = _mm_sub_ps(
+                _mm_sub_ps(_mm_load_ps(v[ky].as_ptr()), oy),
+                _mm_mul_ps(sy, z),
+            );
+            (x, y, z)
+        };
+        let (ax, ay, az) = vert(0);
+        let (bx, by, bz) = vert(1);
+        let (cx, cy, cz) = vert(2);
+        let mut eu = _mm_sub_ps(_mm_mul_ps(cx, by), _mm_mul_ps(cy, bx));
+        let mut ev = _mm_sub_ps(_mm_mul_ps(ax, cy), _mm_mul_ps(ay, cx));
+        let mut ew = _mm_sub_ps(_mm_mul_ps(bx, ay), _mm_mul_ps(by, ax));
+        let zero = _mm_setzero_ps();
+        let zero_mask = _mm_movemask_ps(_mm_or_ps(
+            _mm_or_ps(_mm_cmpeq_ps(eu, zero), _mm_cmpeq_ps(ev, zero)),
+            _mm_cmpeq_ps(ew, zero),
+        ));
+        if zero_mask != 0 {
+            (eu, ev, ew) =
+                edges_f64_lanes(zero_mask as u32, (ax, ay), (bx, by), (cx, cy), (eu, ev, ew));
+        }
+        let neg = _mm_or_ps(
+            _mm_or_ps(_mm_cmplt_ps(eu, zero), _mm_cmplt_ps(ev, zero)),
+            _mm_cmplt_ps(ew, zero),
+        );
+        let pos = _mm_or_ps(
+            _mm_or_ps(_mm_cmpgt_ps(eu, zero), _mm_cmpgt_ps(ev, zero)),
+            _mm_cmpgt_ps(ew, zero),
+        );
+        let det = _mm_add_ps(_mm_add_ps(eu, ev), ew);
+        let sum = _mm_add_ps(
+            _mm_add_ps(_mm_mul_ps(eu, az), _mm_mul_ps(ev, bz)),
+            _mm_mul_ps(ew, cz),
+        );
+        let t = _mm_div_ps(_mm_mul_ps(_mm_set1_ps(wr.sz), sum), det);
+        // `cmpneq` is true for NaN, as `!=` is; NaN lanes then fail `t > t_min`
+        let ok = _mm_andnot_ps(
+            _mm_and_ps(neg, pos),
+            _mm_and_ps(
+                _mm_cmpneq_ps(det, zero),
+                _mm_and_ps(
+                    _mm_cmpgt_ps(t, _mm_set1_ps(wr.t_min)),
+                    _mm_cmple_ps(t, _mm_set1_ps(wr.t_max)),
+                ),
+            ),
+        );
+        let mut mask = _mm_movemask_ps(ok) as u32;
+        // the error bound of t only where there is a hit at all (most block tests find none)
+        if mask != 0 {
+            let abs = |x: __m128| _mm_andnot_ps(_mm_set1_ps(-0.0), x);
+            let max3 =
+                |a: __m128, b: __m128, c: __m128| _mm_max_ps(_mm_max_ps(abs(a), abs(b)), abs(c));
+            let max_x = max3(ax, bx, cx);
+            let max_y = max3(ay, by, cy);
+            let max_z = _mm_mul_ps(max3(az, bz, cz), _mm_set1_ps(wr.sz.abs()));
+            let g = |n: u32| _mm_set1_ps(gamma(n));
+            let delta_z = _mm_mul_ps(g(3), max_z);
+            let delta_x = _mm_mul_ps(g(5), _mm_add_ps(max_x, max_z));
+            let delta_y = _mm_mul_ps(g(5), _mm_add_ps(max_y, max_z));
+            let delta_e = _mm_mul_ps(
+                _mm_set1_ps(2.0),
+                _mm_add_ps(
+                    _mm_add_ps(
+                        _mm_mul_ps(_mm_mul_ps(g(2), max_x), max_y),
+                        _mm_mul_ps(delta_y, max_x),
+                    ),
+                    _mm_mul_ps(delta_x, max_y),
+                ),
+            );
+            let max_e = max3(eu, ev, ew);
+            let num = _mm_add_ps(
+                _mm_add_ps(
+                    _mm_mul_ps(_mm_mul_ps(g(3), max_e), max_z),
+                    _mm_mul_ps(delta_e, max_z),
+                ),
+                _mm_mul_ps(delta_z, max_e),
+            );
+            let dt = _mm_div_ps(_mm_mul_ps(_mm_set1_ps(3.0), num), abs(det));
+            mask &= _mm_movemask_ps(_mm_cmpgt_ps(t, dt)) as u32;
+        }
+        let mut out = Lanes {
+            mask,
+            t: [0.0; LANES],
+            ev: [0.0; LANES],
+            ew: [0.0; LANES],
+            det: [0.0; LANES],
+        };
+        _mm_storeu_ps(out.t.as_mut_ptr(), t);
+        _mm_storeu_ps(out.ev.as_mut_ptr(), ev);
+        _mm_storeu_ps(out.ew.as_mut_ptr(), ew);
+        _mm_storeu_ps(out.det.as_mut_ptr(), det);
+        out
+    }
+}
+
+/// The edge functions of the lanes in `zero` recomputed in f64 ([`edges_f64`]), the others
+/// kept: the rare path of [`triangles4_sse`], out of line.
+#[cfg(target_arch = "x86_64")]
+#[cold]
+#[inline(never)]
+fn edges_f64_lanes(
+    zero: u32,
+    a: (std::arch::x86_64::__m128, std::arch::x86_64::__m128),
+    b: (std::arch::x86_64::__m128, std::arch::x86_64::__m128),
+    c: (std::arch::x86_64::__m128, std::arch::x86_64::__m128),
+    e: (
+        std::arch::x86_64::__m128,
+        std::arch::x86_64::__m128,
+        std::arch::x86_64::__m128,
+    ),
+) -> (
+    std::arch::x86_64::__m128,
+    std::arch::x86_64::__m128,
+    std::arch::x86_64::__m128,
+) {
+    use std::arch::x86_64::*;
+    let arr = |x: __m128| {
+        let mut o = [0.0f32; 4];
+        // SAFETY: an unaligned store of four f32 into a local array of four.
+        unsafe { _mm_storeu_ps(o.as_mut_ptr(), x) };
+        o
+    };
+    let (ax, ay, bx, by, cx, cy) = (arr(a.0), arr(a.1), arr(b.0), arr(b.1), arr(c.0), arr(c.1));
+    let (mut eu, mut ev, mut ew) = (arr(e.0), arr(e.1), arr(e.2));
+    for l in 0..4 {
+        if zero & (1 << l) != 0 {
+            [eu[l], ev[l], ew[l]] = edges_f64([ax[l], ay[l]], [bx[l], by[l]], [cx[l], cy[l]]);
+        }
+    }
+    // SAFETY: unaligned loads of four f32 from local arrays of four.
+    unsafe {
+        (
+            _mm_loadu_ps(eu.as_ptr()),
+            _mm_loadu_ps(ev.as_ptr()),
+            _mm_loadu_ps(ew.as_ptr()),
+        )
+    }
+}
+
+/// The watertight test of the eight triangles of two blocks at once with AVX (lanes 0..4 the
+/// first block, 4..8 the second), for the leaves of two triangle blocks: the same operations
+/// as [`triangles4_sse`] on 256-bit registers, so the same bits per lane, at about the cost
+/// of one block. Each row is the two blocks' 16-byte rows joined (`vinsertf128`).
+///
+/// # Safety
+/// The CPU must have AVX. Not itself a `#[target_feature]` function so that it can be
+/// inlined (always) into the AVX2 copies of the traversal, whose features it uses.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+unsafe fn triangles8_avx(b0: &Block, b1: &Block, wr: &WatertightRay) -> Lanes<8> {
+    use std::arch::x86_64::*;
+    const _: () = assert!(LANES == 4, "the AVX triangle test joins two blocks of four");
+    let (kx, ky, kz) = (wr.kx, wr.ky, wr.kz);
+    // SAFETY (all loads): every row `b.v[vertex][axis]` is four f32 at a 16-byte aligned
+    // address (Block is align(16), rows are 16 bytes at multiples of 16).
+    // macros, not closures: a closure is a function of its own, compiled without AVX
+    // (passing 256-bit values through memory) where LLVM does not inline it
+    macro_rules! row {
+        ($vi:expr, $axis:expr) => {
+            _mm256_set_m128(
+                _mm_load_ps(b1.v[$vi][$axis].as_ptr()),
+                _mm_load_ps(b0.v[$vi][$axis].as_ptr()),
+            )
+        };
+    }
+    let ox = _mm256_set1_ps(wr.origin[kx]);
+    let oy = _mm256_set1_ps(wr.origin[ky]);
+    let oz = _mm256_set1_ps(wr.origin[kz]);
+    let sx = _mm256_set1_ps(wr.sx);
+    let sy = _mm256_set1_ps(wr.sy);
+    macro_rules! vert {
+        ($vi:expr) => {{
+            let z = _mm256_sub_ps(row!($vi, kz), oz);
+            let x = _mm256_sub_ps(_mm256_sub_ps(row!($vi, kx), ox), _mm256_mul_ps(sx, z));
+            let y = _mm256_sub_ps(_mm256_sub_ps(row!($vi, ky), oy), _mm256_mul_ps(sy, z));
+            (x, y, z)
+        }};
+    }
+    let (ax, ay, az) = vert!(0);
+    let (bx, by, bz) = vert!(1);
+    let (cx, cy, cz) = vert!(2);
+    let mut eu = _mm256_sub_ps(_mm256_mul_ps(cx, by), _mm256_mul_ps(cy, bx));
+    let mut ev = _mm256_sub_ps(_mm256_mul_ps(ax, cy), _mm256_mul_ps(ay, cx));
+    let mut ew = _mm256_sub_ps(_mm256_mul_ps(bx, ay), _mm256_mul_ps(by, ax));
+    let zero = _mm256_setzero_ps();
+    macro_rules! cmp0 {
+        ($op:ident, $x:expr) => {
+            _mm256_cmp_ps::<$op>($x, zero)
+        };
+    }
+    let zero_mask = _mm256_movemask_ps(_mm256_or_ps(
+        _mm256_or_ps(cmp0!(_CMP_EQ_OQ, eu), cmp0!(_CMP_EQ_OQ, ev)),
+        cmp0!(_CMP_EQ_OQ, ew),
+    ));
+    if zero_mask != 0 {
+        macro_rules! arr {
+            ($x:expr) => {{
+                let mut o = [0.0f32; 8];
+                _mm256_storeu_ps(o.as_mut_ptr(), $x);
+                o
+            }};
+        }
+        let (mut u, mut v, mut w) = (arr!(eu), arr!(ev), arr!(ew));
+        patch_edges(
+            zero_mask as u32,
+            [arr!(ax), arr!(ay), arr!(bx), arr!(by), arr!(cx), arr!(cy)],
+            [&mut u, &mut v, &mut w],
+        );
+        eu = _mm256_loadu_ps(u.as_ptr());
+        ev = _mm256_loadu_ps(v.as_ptr());
+        ew = _mm256_loadu_ps(w.as_ptr());
+    }
+    let neg = _mm256_or_ps(
+        _mm256_or_ps(cmp0!(_CMP_LT_OQ, eu), cmp0!(_CMP_LT_OQ, ev)),
+        cmp0!(_CMP_LT_OQ, ew),
+    );
+    let pos = _mm256_or_ps(
+        _mm256_or_ps(cmp0!(_CMP_GT_OQ, eu), cmp0!(_CMP_GT_OQ, ev)),
+        cmp0!(_CMP_GT_OQ, ew),
+    );
+    let det = _mm256_add_ps(_mm256_add_ps(eu, ev), ew);
+    let sum = _mm256_add_ps(
+        _mm256_add_ps(_mm256_mul_ps(eu, az), _mm256_mul_ps(ev, bz)),
+        _mm256_mul_ps(ew, cz),
+    );
+    let t = _mm256_div_ps(_mm256_mul_ps(_mm256_set1_ps(wr.sz), sum), det);
+    // NEQ_UQ is true for NaN, as `!=` is; NaN lanes then fail `t > t_min`
+    let ok = _mm256_andnot_ps(
+        _mm256_and_ps(neg, pos),
+        _mm256_and_ps(
+            _mm256_cmp_ps::<_CMP_NEQ_UQ>(det, zero),
+            _mm256_and_ps(
+                _mm256_cmp_ps::<_CMP_GT_OQ>(t, _mm256_set1_ps(wr.t_min)),
+                _mm256_cmp_ps::<_CMP_LE_OQ>(t, _mm256_set1_ps(wr.t_max)),
+            ),
+        ),
+    );
+    let mut mask = _mm256_movemask_ps(ok) as u32;
+    if mask != 0 {
+        let sign = _mm256_set1_ps(-0.0);
+        macro_rules! abs {
+            ($x:expr) => {
+                _mm256_andnot_ps(sign, $x)
+            };
+        }
+        macro_rules! max3 {
+            ($a:expr, $b:expr, $c:expr) => {
+                _mm256_max_ps(_mm256_max_ps(abs!($a), abs!($b)), abs!($c))
+            };
+        }
+        let max_x = max3!(ax, bx, cx);
+        let max_y = max3!(ay, by, cy);
+        let max_z = _mm256_mul_ps(max3!(az, bz, cz), _mm256_set1_ps(wr.sz.abs()));
+        let (g2, g3, g5) = (
+            _mm256_set1_ps(gamma(2)),
+            _mm256_set1_ps(gamma(3)),
+            _mm256_set1_ps(gamma(5)),
+        );
+        let delta_z = _mm256_mul_ps(g3, max_z);
+        let delta_x = _mm256_mul_ps(g5, _mm256_add_ps(max_x, max_z));
+        let delta_y = _mm256_mul_ps(g5, _mm256_add_ps(max_y, max_z));
+        let delta_e = _mm256_mul_ps(
+            _mm256_set1_ps(2.0),
+            _mm256_add_ps(
+                _mm256_add_ps(
+                    _mm256_mul_ps(_mm256_mul_ps(g2, max_x), max_y),
+                    _mm256_mul_ps(delta_y, max_x),
+                ),
+                _mm256_mul_ps(delta_x, max_y),
+            ),
+        );
+        let max_e = max3!(eu, ev, ew);
+        let num = _mm256_add_ps(
+            _mm256_add_ps(
+                _mm256_mul_ps(_mm256_mul_ps(g3, max_e), max_z),
+                _mm256_mul_ps(delta_e, max_z),
+            ),
+            _mm256_mul_ps(delta_z, max_e),
+        );
+        let dt = _mm256_div_ps(_mm256_mul_ps(_mm256_set1_ps(3.0), num), abs!(det));
+        mask &= _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_GT_OQ>(t, dt)) as u32;
+    }
+    let mut out = Lanes {
+        mask,
+        t: [0.0; 8],
+        ev: [0.0; 8],
+        ew: [0.0; 8],
+        det: [0.0; 8],
+    };
+    _mm256_storeu_ps(out.t.as_mut_ptr(), t);
+    _mm256_storeu_ps(out.ev.as_mut_ptr(), ev);
+    _mm256_storeu_ps(out.ew.as_mut_ptr(), ew);
+    _mm256_storeu_ps(out.det.as_mut_ptr(), det);
+    out
+}
+
+/// The edge functions (U, V, W) of the lanes in `zero` recomputed in f64 ([`edges_f64`]):
+/// the rare path of [`triangles8_avx`], out of line. `p` holds ax, ay, bx, by, cx, cy.
+#[cfg(target_arch = "x86_64")]
+#[cold]
+#[inline(never)]
+fn patch_edges(zero: u32, p: [[f32; 8]; 6], e: [&mut [f32; 8]; 3]) {
+    let [eu, ev, ew] = e;
+    for l in 0..8 {
+        if zero & (1 << l) != 0 {
+            [eu[l], ev[l], ew[l]] =
+                edges_f64([p[0][l], p[1][l]], [p[2][l], p[3][l]], [p[4][l], p[5][l]]);
+        }
+    }
+}
+
+/// The watertight test of four triangles (see [`triangles4_portable`]).
+#[inline(always)]
+fn triangles4(b: &Block, wr: &WatertightRay) -> Lanes {
+    #[cfg(target_arch = "x86_64")]
+    {
+        triangles4_sse(b, wr)
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        triangles4_portable(b, wr)
+    }
+}
+
+/// Per lane of a triangle block: hit or not (bit `l` of `mask`), the distance, and what the
+/// barycentrics are made of (u = V / det, v = W / det, computed only for the hit that is
+/// kept).
+struct Lanes<const N: usize = LANES> {
+    mask: u32,
+    t: [f32; N],
+    ev: [f32; N],
+    ew: [f32; N],
+    det: [f32; N],
 }
 
 /// The closest sphere of a sphere block in the ray's current interval.
@@ -335,9 +711,36 @@ fn spheres4(b: &Block, ray: &Ray, t_max: f32) -> Option<(f32, u32)> {
     best
 }
 
-/// Tests the leaf `r`, shortening `wr.t_max` and recording closer hits in `best`.
+/// Records the hits of `h` (lane `l` is lane `l % LANES` of block `blocks[l / LANES]`) that
+/// are closer than `wr.t_max`, in lane order, shortening `wr.t_max`.
 #[inline(always)]
-fn leaf_closest(
+fn closest_of<const N: usize>(
+    h: &Lanes<N>,
+    blocks: &[Block],
+    wr: &mut WatertightRay,
+    best: &mut Option<BvhHit>,
+) {
+    let mut m = h.mask;
+    while m != 0 {
+        let l = m.trailing_zeros() as usize;
+        m &= m - 1;
+        if h.t[l] <= wr.t_max {
+            wr.t_max = h.t[l];
+            let inv = 1.0 / h.det[l];
+            *best = Some(BvhHit {
+                t: h.t[l],
+                u: h.ev[l] * inv,
+                v: h.ew[l] * inv,
+                id: blocks[l / LANES].ids[l % LANES],
+            });
+        }
+    }
+}
+
+/// Tests the leaf `r`, shortening `wr.t_max` and recording closer hits in `best`. With
+/// `AVX`, a leaf of two triangle blocks is tested in one go ([`triangles8_avx`]).
+#[inline(always)]
+fn leaf_closest<const AVX: bool>(
     bvh: &Bvh,
     r: NodeRef,
     ray: &Ray,
@@ -345,19 +748,18 @@ fn leaf_closest(
     best: &mut Option<BvhHit>,
 ) {
     let (first, nt, ns) = leaf_parts(r);
-    for b in &bvh.blocks[first..first + nt] {
-        let h = triangles4(b, wr);
-        for l in 0..LANES {
-            if h.ok[l] && h.t[l] <= wr.t_max {
-                wr.t_max = h.t[l];
-                let inv = 1.0 / h.det[l];
-                *best = Some(BvhHit {
-                    t: h.t[l],
-                    u: h.ev[l] * inv,
-                    v: h.ew[l] * inv,
-                    id: b.ids[l],
-                });
-            }
+    let tris = &bvh.blocks[first..first + nt];
+    #[cfg(target_arch = "x86_64")]
+    if AVX && nt == 2 {
+        // SAFETY: AVX is true only in the copies of the traversal compiled for, and
+        // selected on, CPUs with AVX2 (see `intersect`).
+        let h = unsafe { triangles8_avx(&tris[0], &tris[1], wr) };
+        closest_of(&h, tris, wr, best);
+    }
+    if !(AVX && nt == 2 && cfg!(target_arch = "x86_64")) {
+        for (k, b) in tris.iter().enumerate() {
+            let h = triangles4(b, wr);
+            closest_of(&h, &tris[k..], wr, best);
         }
     }
     for b in &bvh.blocks[first + nt..first + nt + ns] {
@@ -373,12 +775,23 @@ fn leaf_closest(
     }
 }
 
+/// Whether anything in the leaf `r` lies in the ray's interval.
 #[inline(always)]
-fn leaf_any(bvh: &Bvh, r: NodeRef, ray: &Ray, wr: &WatertightRay) -> bool {
+fn leaf_any<const AVX: bool>(bvh: &Bvh, r: NodeRef, ray: &Ray, wr: &WatertightRay) -> bool {
     let (first, nt, ns) = leaf_parts(r);
-    for b in &bvh.blocks[first..first + nt] {
-        if triangles4(b, wr).ok.iter().any(|&o| o) {
+    let tris = &bvh.blocks[first..first + nt];
+    #[cfg(target_arch = "x86_64")]
+    if AVX && nt == 2 {
+        // SAFETY: as in `leaf_closest`.
+        if unsafe { triangles8_avx(&tris[0], &tris[1], wr) }.mask != 0 {
             return true;
+        }
+    }
+    if !(AVX && nt == 2 && cfg!(target_arch = "x86_64")) {
+        for b in tris {
+            if triangles4(b, wr).mask != 0 {
+                return true;
+            }
         }
     }
     bvh.blocks[first + nt..first + nt + ns]
@@ -430,7 +843,7 @@ fn intersect_impl<const AVX: bool>(bvh: &Bvh, ray: &Ray) -> Option<BvhHit> {
         } else {
             let wr = wr.get_or_insert_with(|| WatertightRay::new(ray));
             wr.t_max = t_max;
-            leaf_closest(bvh, cur, ray, wr, &mut best);
+            leaf_closest::<AVX>(bvh, cur, ray, wr, &mut best);
             t_max = wr.t_max;
         }
         loop {
@@ -476,7 +889,7 @@ fn occluded_impl<const AVX: bool>(bvh: &Bvh, ray: &Ray) -> bool {
                 cur = node.child[mask.trailing_zeros() as usize];
                 continue;
             }
-        } else if leaf_any(
+        } else if leaf_any::<AVX>(
             bvh,
             cur,
             ray,
@@ -530,4 +943,91 @@ pub fn occluded(bvh: &Bvh, _shapes: &Shapes, ray: &Ray) -> bool {
         return unsafe { occluded_avx2(bvh, ray) };
     }
     occluded_impl::<false>(bvh, ray)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A small xorshift generator: the test needs no statistics, only varied inputs.
+    fn next(state: &mut u64) -> f32 {
+        *state ^= *state << 13;
+        *state ^= *state >> 7;
+        *state ^= *state << 17;
+        (*state >> 40) as f32 / (1u64 << 24) as f32
+    }
+
+    /// The vectorised triangle tests (SSE, and AVX on two blocks) give the same bits as the
+    /// portable one: random blocks
+    /// (some lanes empty, some on a grid so that rays through vertices and edges take the
+    /// f64 path) against random rays.
+    #[test]
+    fn simd_triangle_test_matches_portable() {
+        let mut s = 0x5e11_b10c_u64;
+        let mut hits = 0;
+        for case in 0..20_000 {
+            let mut b = Block::EMPTY;
+            let grid = case % 3 == 0;
+            for l in 0..LANES {
+                if case % 7 == 1 && l == 3 {
+                    continue;
+                }
+                for vi in 0..3 {
+                    for axis in 0..3 {
+                        let x = next(&mut s) * 4.0 - 2.0;
+                        b.v[vi][axis][l] = if grid { x.round() } else { x };
+                    }
+                }
+                b.ids[l] = l as u32;
+            }
+            let o = if grid {
+                Vec3::new(
+                    (next(&mut s) * 4.0 - 2.0).round(),
+                    (next(&mut s) * 4.0 - 2.0).round(),
+                    5.0,
+                )
+            } else {
+                Vec3::new(next(&mut s), next(&mut s), next(&mut s)) * 6.0 - 3.0
+            };
+            let d = if grid {
+                Vec3::new(0.0, 0.0, -1.0)
+            } else {
+                Vec3::new(next(&mut s), next(&mut s), next(&mut s)) * 2.0 - 1.0
+            };
+            let mut ray = Ray::new(o, d);
+            ray.t_max = if case % 5 == 0 { 2.0 } else { f32::INFINITY };
+            let wr = WatertightRay::new(&ray);
+            let p = triangles4_portable(&b, &wr);
+            let v = triangles4(&b, &wr);
+            assert_eq!(p.mask, v.mask, "case {case}");
+            #[cfg(target_arch = "x86_64")]
+            if is_x86_feature_detected!("avx") {
+                // the block beside an empty one, in either place
+                let pairs = [(&b, &Block::EMPTY, 0), (&Block::EMPTY, &b, LANES)];
+                for (b0, b1, at) in pairs {
+                    // SAFETY: the CPU has AVX (checked above).
+                    let w = unsafe { triangles8_avx(b0, b1, &wr) };
+                    assert_eq!(p.mask << at, w.mask, "case {case}");
+                    for l in 0..LANES {
+                        if p.mask & (1 << l) != 0 {
+                            assert_eq!(p.t[l].to_bits(), w.t[l + at].to_bits(), "case {case}");
+                            assert_eq!(p.ev[l].to_bits(), w.ev[l + at].to_bits());
+                            assert_eq!(p.ew[l].to_bits(), w.ew[l + at].to_bits());
+                            assert_eq!(p.det[l].to_bits(), w.det[l + at].to_bits());
+                        }
+                    }
+                }
+            }
+            hits += p.mask.count_ones();
+            for l in 0..LANES {
+                if p.mask & (1 << l) != 0 {
+                    assert_eq!(p.t[l].to_bits(), v.t[l].to_bits(), "case {case}");
+                    assert_eq!(p.ev[l].to_bits(), v.ev[l].to_bits(), "case {case}");
+                    assert_eq!(p.ew[l].to_bits(), v.ew[l].to_bits(), "case {case}");
+                    assert_eq!(p.det[l].to_bits(), v.det[l].to_bits(), "case {case}");
+                }
+            }
+        }
+        assert!(hits > 1000, "too few hits to compare: {hits}");
+    }
 }
