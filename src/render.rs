@@ -7,7 +7,7 @@
 use crate::camera::PinholeCamera;
 use crate::film::Image;
 use crate::integrators::{Integrator, PathIntegrator, PathSettings, RayCounts};
-use crate::sampling::{Sampler, SamplerKind};
+use crate::sampling::{PixelSampler, Sampler, SamplerKind};
 use crate::scene::Scene;
 use glam::Vec3;
 use rayon::prelude::*;
@@ -153,12 +153,12 @@ fn pixel_mean(
     radiance: impl Fn(&crate::geometry::Ray, &mut Sampler, &mut RayCounts) -> Vec3,
 ) -> (Vec3, Vec3) {
     let spp = scene.image.spp;
-    let seed = scene.image.seed;
+    let pixel = PixelSampler::new(scene.image.sampler, scene.image.seed, x, y, spp);
     let centre_only = spp == 1 && scene.image.sampler == SamplerKind::Stratified;
     let mut sum = Vec3::ZERO;
     let mut sum_sq = Vec3::ZERO;
     for s in 0..spp {
-        let mut rng = Sampler::new(scene.image.sampler, seed, x, y, s, spp);
+        let mut rng = pixel.sample(s);
         let u = rng.next_2d();
         // one stratified sample goes through the pixel centre, whatever the filter
         let (dx, dy) = if centre_only {

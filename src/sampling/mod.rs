@@ -11,4 +11,4 @@ pub mod warp;
 
 pub use pixel::{stratify, PixelFilter, SamplerKind};
 pub use rng::SampleRng;
-pub use sampler::Sampler;
+pub use sampler::{PixelSampler, Sampler};

@@ -34,21 +34,50 @@ fn mix(key: u64, dimension: u64) -> u64 {
     z ^ (z >> 31)
 }
 
+/// What the samples of one pixel share: the pixel, the seed, and the key of its permutations
+/// (computed once per pixel).
+#[derive(Clone, Copy, Debug)]
+pub struct PixelSampler {
+    kind: SamplerKind,
+    seed: u64,
+    x: u32,
+    y: u32,
+    spp: u32,
+    pixel_key: u64,
+}
+
+impl PixelSampler {
+    /// The `spp` samples of pixel (x, y) under `seed`.
+    pub fn new(kind: SamplerKind, seed: u64, x: u32, y: u32, spp: u32) -> Self {
+        let mut r = SampleRng::new(seed, x, y, u32::MAX);
+        let pixel_key = ((r.next_u32() as u64) << 32) | r.next_u32() as u64;
+        PixelSampler {
+            kind,
+            seed,
+            x,
+            y,
+            spp: spp.max(1),
+            pixel_key,
+        }
+    }
+
+    /// The stream of sample `index`.
+    pub fn sample(&self, index: u32) -> Sampler {
+        Sampler {
+            rng: SampleRng::new(self.seed, self.x, self.y, index),
+            kind: self.kind,
+            index,
+            spp: self.spp,
+            pixel_key: self.pixel_key,
+            dimension: 0,
+        }
+    }
+}
+
 impl Sampler {
     /// Sample `index` of `spp` of the pixel (x, y) under `seed`.
     pub fn new(kind: SamplerKind, seed: u64, x: u32, y: u32, index: u32, spp: u32) -> Self {
-        let pixel_key = {
-            let mut r = SampleRng::new(seed, x, y, u32::MAX);
-            ((r.next_u32() as u64) << 32) | r.next_u32() as u64
-        };
-        Sampler {
-            rng: SampleRng::new(seed, x, y, index),
-            kind,
-            index,
-            spp: spp.max(1),
-            pixel_key,
-            dimension: 0,
-        }
+        PixelSampler::new(kind, seed, x, y, spp).sample(index)
     }
 
     /// Where this sample's stratum is in dimension pair `dimension`.
