@@ -145,6 +145,7 @@ impl Bvh {
     }
 
     /// The scene's name of the tree's primitive `id`.
+    #[inline]
     pub fn primitive_id(&self, id: u32) -> PrimitiveId {
         let n_tri = *self.tri_offsets.last().unwrap_or(&0);
         if id >= n_tri {

@@ -16,6 +16,7 @@ pub struct TriangleMesh {
 }
 
 impl TriangleMesh {
+    #[inline]
     pub fn triangle(&self, i: usize) -> Triangle {
         let [a, b, c] = self.indices[i];
         Triangle::new(
@@ -40,6 +41,7 @@ impl TriangleMesh {
     /// The shading normal at barycentrics (u, v) of triangle `i`: interpolated vertex normals
     /// where the mesh has them, else `geo_normal`. It is turned to the side of `geo_normal`
     /// (vertex normals may disagree with the winding).
+    #[inline]
     pub fn shading_normal(&self, i: usize, u: f32, v: f32, geo_normal: Vec3) -> Vec3 {
         if self.normals.is_empty() {
             return geo_normal;

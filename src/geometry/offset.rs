@@ -24,6 +24,7 @@ const FLOAT_SCALE: f32 = 1.0 / 65536.0;
 const INT_SCALE: f32 = 256.0;
 
 /// Moves `p` off the surface with geometric normal `n_geo`, to the side that `dir` points to.
+#[inline]
 pub fn offset_ray_origin(p: Vec3, n_geo: Vec3, dir: Vec3) -> Vec3 {
     let n = if n_geo.dot(dir) < 0.0 { -n_geo } else { n_geo };
     let offset = |p: f32, n: f32| -> f32 {
@@ -42,6 +43,7 @@ pub fn offset_ray_origin(p: Vec3, n_geo: Vec3, dir: Vec3) -> Vec3 {
 
 /// A ray leaving the surface at `p` (geometric normal `n_geo`) in direction `dir`, one level
 /// deeper in the recursion than `depth`.
+#[inline]
 pub fn spawn_ray(p: Vec3, n_geo: Vec3, dir: Vec3, depth: u32) -> Ray {
     Ray {
         origin: offset_ray_origin(p, n_geo, dir),
@@ -54,6 +56,7 @@ pub fn spawn_ray(p: Vec3, n_geo: Vec3, dir: Vec3, depth: u32) -> Ray {
 
 /// A shadow ray from the surface at `p` towards the point `target` (a light): direction is the
 /// unnormalised vector to the target and the ray ends at t = 1 - 1e-4, just short of the light.
+#[inline]
 pub fn spawn_ray_to(p: Vec3, n_geo: Vec3, target: Vec3) -> Ray {
     let origin = offset_ray_origin(p, n_geo, target - p);
     Ray {

@@ -83,6 +83,7 @@ impl Shapes {
     }
 
     /// The local geometry at the closest hit `hit` of `ray`.
+    #[inline]
     pub fn surface(&self, ray: &Ray, hit: &PrimitiveHit) -> SurfaceHit {
         match hit.prim {
             PrimitiveId::Sphere(i) => {

@@ -61,6 +61,7 @@ impl Sphere {
 
     /// The hit point, re-projected onto the sphere so that rounding in t does not leave it
     /// inside (see `geometry::offset`), and the outward unit normal there.
+    #[inline]
     pub fn hit_point_and_normal(&self, ray: &Ray, t: f32) -> (Vec3, Vec3) {
         let from_center = ray.at(t) - self.center;
         let n = from_center.normalize();

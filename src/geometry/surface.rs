@@ -23,6 +23,7 @@ pub struct SurfaceHit {
 
 impl SurfaceHit {
     /// Whether the ray arrived at the front side (the side the geometric normal points to).
+    #[inline]
     pub fn front_facing(&self, ray_dir: Vec3) -> bool {
         ray_dir.dot(self.geo_normal) < 0.0
     }

@@ -114,6 +114,7 @@ impl Emitters {
     }
 
     /// The emitter a primitive belongs to, if it emits.
+    #[inline]
     pub fn of_primitive(&self, prim: PrimitiveId) -> Option<u32> {
         match prim {
             PrimitiveId::Triangle { mesh, .. } => {
@@ -288,6 +289,7 @@ impl Emitters {
     }
 
     /// The density of the environment's direction sampling, the choice included (0 without).
+    #[inline]
     pub fn environment_pdf(&self) -> f32 {
         match self.environment {
             Some(_) => UNIFORM_SPHERE_PDF / self.list.len() as f32,

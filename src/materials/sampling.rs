@@ -27,12 +27,14 @@ pub struct BsdfSample {
 }
 
 /// Luminance weights of linear sRGB (ITU-R BT.709).
+#[inline]
 fn luminance(c: Vec3) -> f32 {
     c.dot(Vec3::new(0.2126, 0.7152, 0.0722))
 }
 
 impl Bsdf {
     /// Whether every direction the BSDF scatters to is a single, delta direction.
+    #[inline]
     pub fn is_delta(&self) -> bool {
         !self.has_glossy()
     }
@@ -57,6 +59,7 @@ impl Bsdf {
     }
 
     /// The solid-angle density with which `sample` picks ω_i.
+    #[inline]
     pub fn pdf(&self, wo: Vec3, wi: Vec3, n: Vec3) -> f32 {
         let cos = wi.dot(n);
         if cos <= 0.0 || wo.dot(n) <= 0.0 {

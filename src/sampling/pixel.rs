@@ -65,6 +65,7 @@ impl PixelFilter {
 ///
 /// Averaging the samples with equal weights is the box filter, and it is unbiased because each
 /// sample is uniform over the pixel.
+#[inline]
 pub fn stratify(index: u32, spp: u32, pixel_key: u64, jx: f32, jy: f32) -> (f32, f32) {
     let n = (spp as f64).sqrt() as u32;
     if n * n == spp {
@@ -81,6 +82,7 @@ pub fn stratify(index: u32, spp: u32, pixel_key: u64, jx: f32, jy: f32) -> (f32,
 /// A pseudo-random permutation of 0..n evaluated at i, by cycle-walking a keyed bijection
 /// on the next power of two (A. Kensler, "Correlated Multi-Jittered Sampling", Pixar 2013,
 /// section 3: the idea of hashing within a power-of-two domain and rejecting values >= n).
+#[inline]
 pub fn permute(i: u32, n: u32, key: u64) -> u32 {
     let mask = n.next_power_of_two() - 1;
     let k = key as u32 | 1;

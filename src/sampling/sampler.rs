@@ -27,6 +27,7 @@ pub struct Sampler {
 }
 
 /// A 64-bit mix of a key and a dimension (SplitMix64's finaliser).
+#[inline]
 fn mix(key: u64, dimension: u64) -> u64 {
     let mut z = key ^ dimension.wrapping_mul(0x9e3779b97f4a7c15);
     z = (z ^ (z >> 30)).wrapping_mul(0xbf58476d1ce4e5b9);
@@ -81,6 +82,7 @@ impl Sampler {
     }
 
     /// Where this sample's stratum is in dimension pair `dimension`.
+    #[inline]
     fn stratum(&self, dimension: u64) -> (u32, u64) {
         let key = mix(self.pixel_key, dimension);
         // the first pair (the pixel position) keeps the identity order: sample i in stratum i
@@ -93,6 +95,7 @@ impl Sampler {
     }
 
     /// The next pair of numbers in [0, 1)^2.
+    #[inline]
     pub fn next_2d(&mut self) -> (f32, f32) {
         let d = self.dimension;
         self.dimension += 1;
@@ -107,6 +110,7 @@ impl Sampler {
     }
 
     /// The next number in [0, 1).
+    #[inline]
     pub fn next_1d(&mut self) -> f32 {
         let d = self.dimension;
         self.dimension += 1;

@@ -15,6 +15,7 @@ pub struct Frame {
 }
 
 impl Frame {
+    #[inline]
     pub fn new(n: Vec3) -> Self {
         let sign = 1.0f32.copysign(n.z);
         let a = -1.0 / (sign + n.z);
@@ -35,6 +36,7 @@ impl Frame {
 
 /// A point of the unit disk with uniform density, by the concentric map of P. Shirley and
 /// K. Chiu, "A Low Distortion Map Between Disk and Square", JGT 2(3), 1997.
+#[inline]
 pub fn uniform_disk(u: (f32, f32)) -> (f32, f32) {
     let (a, b) = (2.0 * u.0 - 1.0, 2.0 * u.1 - 1.0);
     if a == 0.0 && b == 0.0 {
@@ -50,17 +52,20 @@ pub fn uniform_disk(u: (f32, f32)) -> (f32, f32) {
 
 /// A direction of the hemisphere around +z with density cos θ / π (Malley's method: project
 /// a uniform point of the disk up to the hemisphere).
+#[inline]
 pub fn cosine_hemisphere(u: (f32, f32)) -> Vec3 {
     let (x, y) = uniform_disk(u);
     Vec3::new(x, y, (1.0 - x * x - y * y).max(0.0).sqrt())
 }
 
 /// Density of `cosine_hemisphere` for a direction with cos θ = `cos_theta`.
+#[inline]
 pub fn cosine_hemisphere_pdf(cos_theta: f32) -> f32 {
     cos_theta.max(0.0) / PI
 }
 
 /// A direction of the unit sphere with uniform density 1 / 4π.
+#[inline]
 pub fn uniform_sphere(u: (f32, f32)) -> Vec3 {
     let z = 1.0 - 2.0 * u.0;
     let r = (1.0 - z * z).max(0.0).sqrt();
@@ -72,6 +77,7 @@ pub const UNIFORM_SPHERE_PDF: f32 = 1.0 / (4.0 * PI);
 
 /// A direction of the cone around +z of half-angle θ_max (cos θ_max = `cos_max`), uniform in
 /// solid angle: density 1 / (2π (1 - cos θ_max)).
+#[inline]
 pub fn uniform_cone(u: (f32, f32), cos_max: f32) -> Vec3 {
     let cos = 1.0 - u.0 * (1.0 - cos_max);
     let sin = (1.0 - cos * cos).max(0.0).sqrt();
@@ -79,12 +85,14 @@ pub fn uniform_cone(u: (f32, f32), cos_max: f32) -> Vec3 {
     Vec3::new(sin * phi.cos(), sin * phi.sin(), cos)
 }
 
+#[inline]
 pub fn uniform_cone_pdf(cos_max: f32) -> f32 {
     1.0 / (TAU * (1.0 - cos_max))
 }
 
 /// Barycentrics (b1, b2) of a uniform point of a triangle: the square folded onto the
 /// triangle by the square root (pbrt-v4, section A.5.4).
+#[inline]
 pub fn uniform_triangle(u: (f32, f32)) -> (f32, f32) {
     let s = u.0.sqrt();
     (1.0 - s, u.1 * s)
