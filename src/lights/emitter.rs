@@ -13,6 +13,18 @@ use crate::sampling::warp::{
 };
 use glam::Vec3;
 
+/// The radiance that the area light of material `m` with normal `n_light` sends along `wi`
+/// (pointing from the receiver to the light): area lights emit from their front side only,
+/// unless the material says both.
+#[inline(always)]
+fn emitted(m: &Material, n_light: Vec3, wi: Vec3) -> Vec3 {
+    if n_light.dot(wi) < 0.0 || m.emission_two_sided {
+        m.emission
+    } else {
+        Vec3::ZERO
+    }
+}
+
 /// One light source.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Emitter {
@@ -160,47 +172,19 @@ impl Emitters {
         u_rest: f32,
         u: (f32, f32),
     ) -> Option<EmitterSample> {
-        let emitted = |material: u32, n_light: Vec3, wi: Vec3| -> Vec3 {
-            let m = &materials[material as usize];
-            // area lights emit from their front side only, unless the material says both
-            if n_light.dot(wi) < 0.0 || m.emission_two_sided {
-                m.emission
-            } else {
-                Vec3::ZERO
-            }
-        };
-        // a point `q` with normal `n_light` on an area light, sampled with area density
-        // `pdf_area`: to solid angle by distance^2 / |cos|
-        let from_area =
-            |q: Vec3, n_light: Vec3, pdf_area: f32, material: u32| -> Option<EmitterSample> {
-                let d = q - p;
-                let dist2 = d.length_squared();
-                if dist2 == 0.0 {
-                    return None;
-                }
-                let wi = d / dist2.sqrt();
-                let cos = n_light.dot(wi).abs();
-                if cos == 0.0 {
-                    return None;
-                }
-                Some(EmitterSample {
-                    wi,
-                    target: Some(offset_ray_origin(q, n_light, -d)),
-                    radiance: emitted(material, n_light, wi),
-                    pdf: choice * pdf_area * dist2 / cos,
-                    choice,
-                })
-            };
-        match &self.list[index] {
+        // area lights give a point `q` with normal `n_light`, sampled with area density
+        // `pdf_area`, and share the conversion below (one copy of it, not a closure called
+        // from three branches, which LLVM kept out of line)
+        let (q, n_light, pdf_area, material) = match &self.list[index] {
             Emitter::Point(light) => {
                 let s = light.sample(p);
-                Some(EmitterSample {
+                return Some(EmitterSample {
                     wi: s.wi,
                     target: Some(light.position),
                     radiance: s.irradiance,
                     pdf: 0.0,
                     choice,
-                })
+                });
             }
             Emitter::Mesh { mesh, cdf, area } => {
                 let m = &shapes.meshes[*mesh as usize];
@@ -209,7 +193,7 @@ impl Emitters {
                 let tri = m.triangle(t);
                 let (b1, b2) = uniform_triangle(u);
                 let q = tri.point_at(b1, b2);
-                from_area(q, tri.normal().normalize(), 1.0 / area, m.material)
+                (q, tri.normal().normalize(), 1.0 / area, m.material)
             }
             Emitter::Sphere { index } => {
                 let s = &shapes.spheres[*index as usize];
@@ -219,42 +203,64 @@ impl Emitters {
                 if d2 <= r * r * 1.0001 {
                     // inside (or on) the sphere: uniformly by area
                     let nq = uniform_sphere(u);
-                    return from_area(
+                    (
                         c + r * nq,
                         nq,
                         1.0 / (4.0 * std::f32::consts::PI * r * r),
                         s.material,
-                    );
+                    )
+                } else {
+                    // the cone of directions the sphere subtends
+                    let cos_max = (1.0 - r * r / d2).max(0.0).sqrt();
+                    let wi = Frame::new(to_center / d2.sqrt()).to_world(uniform_cone(u, cos_max));
+                    let ray = crate::geometry::Ray::new(p, wi);
+                    // the near intersection; at the cone's rim rounding may miss: take the
+                    // closest point
+                    let t = s.shape.intersect(&ray).unwrap_or_else(|| to_center.dot(wi));
+                    let (q, nq) = s.shape.hit_point_and_normal(&ray, t);
+                    return Some(EmitterSample {
+                        wi,
+                        target: Some(offset_ray_origin(q, nq, p - q)),
+                        radiance: emitted(&materials[s.material as usize], nq, wi),
+                        pdf: choice * uniform_cone_pdf(cos_max),
+                        choice,
+                    });
                 }
-                // the cone of directions the sphere subtends
-                let cos_max = (1.0 - r * r / d2).max(0.0).sqrt();
-                let wi = Frame::new(to_center / d2.sqrt()).to_world(uniform_cone(u, cos_max));
-                let ray = crate::geometry::Ray::new(p, wi);
-                // the near intersection; at the cone's rim rounding may miss: take the closest point
-                let t = s.shape.intersect(&ray).unwrap_or_else(|| to_center.dot(wi));
-                let (q, nq) = s.shape.hit_point_and_normal(&ray, t);
-                Some(EmitterSample {
-                    wi,
-                    target: Some(offset_ray_origin(q, nq, p - q)),
-                    radiance: emitted(s.material, nq, wi),
-                    pdf: choice * uniform_cone_pdf(cos_max),
-                    choice,
-                })
             }
             Emitter::Disk { index } => {
                 let d = &shapes.disks[*index as usize];
                 let (x, y) = crate::sampling::warp::uniform_disk(u);
                 let q = d.shape.center + x * d.shape.u + y * d.shape.v;
-                from_area(q, d.shape.normal, 1.0 / d.shape.area(), d.material)
+                (q, d.shape.normal, 1.0 / d.shape.area(), d.material)
             }
-            Emitter::Environment { radiance } => Some(EmitterSample {
-                wi: uniform_sphere(u),
-                target: None,
-                radiance: *radiance,
-                pdf: choice * UNIFORM_SPHERE_PDF,
-                choice,
-            }),
+            Emitter::Environment { radiance } => {
+                return Some(EmitterSample {
+                    wi: uniform_sphere(u),
+                    target: None,
+                    radiance: *radiance,
+                    pdf: choice * UNIFORM_SPHERE_PDF,
+                    choice,
+                })
+            }
+        };
+        // from area to solid angle density: distance^2 / |cos|
+        let d = q - p;
+        let dist2 = d.length_squared();
+        if dist2 == 0.0 {
+            return None;
         }
+        let wi = d / dist2.sqrt();
+        let cos = n_light.dot(wi).abs();
+        if cos == 0.0 {
+            return None;
+        }
+        Some(EmitterSample {
+            wi,
+            target: Some(offset_ray_origin(q, n_light, -d)),
+            radiance: emitted(&materials[material as usize], n_light, wi),
+            pdf: choice * pdf_area * dist2 / cos,
+            choice,
+        })
     }
 
     /// The solid-angle density with which `sample` at `p` picks the point `hit` (found along
