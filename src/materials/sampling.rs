@@ -58,7 +58,21 @@ impl Bsdf {
         }
     }
 
-    /// The solid-angle density with which `sample` picks ω_i.
+    /// The probability of choosing the mirror term of a Phong material: its share of the
+    /// total reflectance (0 without a mirror term).
+    #[inline]
+    fn phong_mirror_probability(diffuse: Vec3, specular: Vec3, mirror: Vec3) -> f32 {
+        let m = luminance(mirror);
+        let total = luminance(diffuse) + luminance(specular) + m;
+        if m <= 0.0 || total <= 0.0 {
+            0.0
+        } else {
+            m / total
+        }
+    }
+
+    /// The solid-angle density with which `sample` picks ω_i (the non-delta lobes only: a
+    /// Phong material's mirror term is a delta lobe chosen with its own probability).
     #[inline]
     pub fn pdf(&self, wo: Vec3, wi: Vec3, n: Vec3) -> f32 {
         let cos = wi.dot(n);
@@ -71,12 +85,14 @@ impl Bsdf {
                 diffuse,
                 specular,
                 exponent,
-                ..
+                mirror,
             } => {
+                let pm = Self::phong_mirror_probability(diffuse, specular, mirror);
                 let ps = Self::phong_lobe_probability(diffuse, specular);
                 let cos_alpha = reflect(wo, n).dot(wi).max(0.0);
-                (1.0 - ps) * cosine_hemisphere_pdf(cos)
-                    + ps * (exponent + 1.0) / TAU * cos_alpha.powf(exponent)
+                (1.0 - pm)
+                    * ((1.0 - ps) * cosine_hemisphere_pdf(cos)
+                        + ps * (exponent + 1.0) / TAU * cos_alpha.powf(exponent))
             }
             _ => 0.0,
         }
@@ -104,6 +120,21 @@ impl Bsdf {
         };
         match *self {
             Bsdf::Diffuse { .. } | Bsdf::Phong { .. } => {
+                let mut u_lobe = u_lobe;
+                if let Bsdf::Phong {
+                    diffuse,
+                    specular,
+                    mirror,
+                    ..
+                } = *self
+                {
+                    // the mirror term, chosen with probability pm: weight mirror / pm
+                    let pm = Self::phong_mirror_probability(diffuse, specular, mirror);
+                    if u_lobe < pm {
+                        return delta(reflect(wo, n), mirror / pm, 1.0);
+                    }
+                    u_lobe = (u_lobe - pm) / (1.0 - pm);
+                }
                 let wi = match *self {
                     Bsdf::Phong {
                         diffuse,
@@ -182,6 +213,12 @@ mod tests {
                 exponent: 3.0,
                 mirror: Vec3::ZERO,
             },
+            Bsdf::Phong {
+                diffuse: Vec3::splat(0.2),
+                specular: Vec3::splat(0.2),
+                exponent: 10.0,
+                mirror: Vec3::splat(0.5),
+            },
         ]
     }
 
@@ -200,8 +237,10 @@ mod tests {
                 for _ in 0..count {
                     let u = (rng.next_f32(), rng.next_f32());
                     if let Some(s) = bsdf.sample(wo, n, true, u, rng.next_f32()) {
-                        let expected = bsdf.eval(wo, s.wi, n) * s.wi.dot(n) / s.pdf;
-                        assert!((s.weight - expected).abs().max_element() < 1e-4);
+                        if !s.delta {
+                            let expected = bsdf.eval(wo, s.wi, n) * s.wi.dot(n) / s.pdf;
+                            assert!((s.weight - expected).abs().max_element() < 1e-4);
+                        }
                         sum += s.weight.x as f64;
                     }
                 }
@@ -209,6 +248,38 @@ mod tests {
                 assert!(mean < 1.01, "{bsdf:?}: albedo {mean}");
             }
         }
+    }
+
+    /// A Phong material's mirror term is sampled too: diffuse 0.3 plus a 0.5 mirror reflects
+    /// 0.8 of the light at normal incidence, and the mirror samples go along ω_r.
+    #[test]
+    fn phong_mirror_term_is_sampled() {
+        let bsdf = Bsdf::Phong {
+            diffuse: Vec3::splat(0.3),
+            specular: Vec3::ZERO,
+            exponent: 10.0,
+            mirror: Vec3::splat(0.5),
+        };
+        let n = Vec3::Z;
+        let mut rng = SampleRng::new(8, 0, 0, 0);
+        let (count, mut sum, mut mirrored) = (100_000, 0.0f64, 0);
+        for _ in 0..count {
+            let s = bsdf
+                .sample(n, n, true, (rng.next_f32(), rng.next_f32()), rng.next_f32())
+                .unwrap();
+            if s.delta {
+                assert_eq!(s.wi, n);
+                mirrored += 1;
+            }
+            sum += s.weight.x as f64;
+        }
+        assert!(
+            (sum / count as f64 - 0.8).abs() < 0.005,
+            "{}",
+            sum / count as f64
+        );
+        // chosen with probability 0.5 / 0.8
+        assert!((mirrored as f64 / count as f64 - 0.625).abs() < 0.01);
     }
 
     #[test]
