@@ -97,8 +97,42 @@ pub struct Bvh {
     pub triangles: usize,
     /// Triangles left out.
     pub skipped: usize,
-    /// Whether the traversal may use AVX2 (detected at build time).
-    pub(crate) avx2: bool,
+    /// The widest instruction set the traversal may use (detected at build time).
+    pub(crate) simd: Simd,
+}
+
+/// Which compiled copy of the traversal runs: the same code compiled for the baseline
+/// (SSE2 on x86_64), for AVX2 + FMA, or for AVX2 + FMA + AVX-512 (F, VL). The AVX-512 copy
+/// uses no AVX-512 intrinsics; the gain is LLVM's 32 vector registers (the 8-wide slab
+/// test's ray constants no longer spill) and compares straight into mask registers:
+/// about 2-3% on the benchmark rays.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Simd {
+    #[default]
+    Portable,
+    Avx2,
+    Avx512,
+}
+
+impl Simd {
+    /// The best the CPU has.
+    pub fn detect() -> Simd {
+        #[cfg(target_arch = "x86_64")]
+        {
+            let avx2 = is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma");
+            let avx512 =
+                is_x86_feature_detected!("avx512f") && is_x86_feature_detected!("avx512vl");
+            match (avx2, avx512) {
+                (true, true) => Simd::Avx512,
+                (true, false) => Simd::Avx2,
+                _ => Simd::Portable,
+            }
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            Simd::Portable
+        }
+    }
 }
 
 /// Leaf reference from its first block and its triangle and sphere block counts.

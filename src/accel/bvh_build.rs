@@ -22,7 +22,7 @@
 //!   and so the fixed traversal stack, on any input.
 
 use super::bvh::{
-    leaf_ref, Block, Bvh, NodeRef, WideNode, EMPTY, FIRST_MASK, LANES, LEAF_BIT, WIDTH,
+    leaf_ref, Block, Bvh, NodeRef, Simd, WideNode, EMPTY, FIRST_MASK, LANES, LEAF_BIT, WIDTH,
 };
 use crate::geometry::{Aabb, Shapes};
 use glam::{Vec3, Vec4};
@@ -174,7 +174,7 @@ pub fn build(shapes: &Shapes) -> Bvh {
         }
     }
 
-    let avx2 = detect_avx2();
+    let simd = Simd::detect();
     let skipped = n_tri as usize - triangles;
     if prims.is_empty() {
         return Bvh {
@@ -184,7 +184,7 @@ pub fn build(shapes: &Shapes) -> Bvh {
             tri_offsets,
             triangles,
             skipped,
-            avx2,
+            simd,
         };
     }
     let all = range_of(&prims, 0);
@@ -198,18 +198,7 @@ pub fn build(shapes: &Shapes) -> Bvh {
         tri_offsets,
         triangles,
         skipped,
-        avx2,
-    }
-}
-
-fn detect_avx2() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
+        simd,
     }
 }
 

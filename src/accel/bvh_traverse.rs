@@ -12,11 +12,11 @@
 //! dispatch). Other architectures get the same portable code.
 //!
 //! The slab test is robust in the sense of T. Ize, "Robust BVH Ray Traversal", JCGT 2(2),
-//! 2013: the exit distance is enlarged by 1 + 2 gamma(3) so that rounding never makes a ray
+//! 2013: the exit distance is enlarged (by 1 + 2 gamma(5), see `ROBUST`) so that rounding never makes a ray
 //! miss a box it touches, which the watertight triangle test needs to stay watertight.
 
 use super::bvh::{
-    leaf_parts, Block, Bvh, BvhHit, NodeRef, WideNode, INVALID, LANES, LEAF_BIT, WIDTH,
+    leaf_parts, Block, Bvh, BvhHit, NodeRef, Simd, WideNode, INVALID, LANES, LEAF_BIT, WIDTH,
 };
 use super::bvh_build::MAX_DEPTH;
 use super::watertight::{edges_f64, gamma, WatertightRay};
@@ -26,8 +26,13 @@ use glam::Vec3;
 /// Stack entries: at most WIDTH - 1 children wait per level.
 const STACK: usize = MAX_DEPTH * (WIDTH - 1) + 1;
 
-/// 1 + 2 gamma(3), gamma(n) = n u / (1 - n u), u = 2^-24 (Ize 2013; pbrt-v4 `Bounds3::IntersectP`).
-const ROBUST: f32 = 1.0 + 2.0 * (3.0 * f32::EPSILON * 0.5) / (1.0 - 3.0 * f32::EPSILON * 0.5);
+/// The far slabs' reciprocal is the near one times this, 1 + 2 gamma(5), gamma(n) = n u /
+/// (1 - n u), u = 2^-24. Ize (2013) and pbrt-v4 (`Bounds3::IntersectP`) multiply each far
+/// distance by 1 + 2 gamma(3) to cover the three roundings of (b - o) / d on either side;
+/// scaling 1/d instead adds a fourth rounding on the far side (fl(inv * R)), and
+/// (1 + 2 gamma(5)) (1 - gamma(4)) >= 1 + gamma(3) still covers it. It takes a multiply, and
+/// a step of the dependency chain, out of every node visit.
+const ROBUST: f32 = 1.0 + 2.0 * (5.0 * f32::EPSILON * 0.5) / (1.0 - 5.0 * f32::EPSILON * 0.5);
 
 /// The traversal stack: a fixed array on the call stack, not initialised (zeroing 4 KiB a
 /// ray costs more than a shallow traversal). Only slots below the stack pointer are read,
@@ -81,6 +86,8 @@ fn fmax(a: f32, b: f32) -> f32 {
 struct BoxRay {
     origin: Vec3,
     inv: Vec3,
+    /// `inv * ROBUST`, for the far slabs.
+    inv_far: Vec3,
     /// Plane index (into `WideNode::bounds`) of the near and far slab on each axis.
     near: [usize; 3],
     far: [usize; 3],
@@ -106,6 +113,7 @@ impl BoxRay {
         BoxRay {
             origin: ray.origin,
             inv,
+            inv_far: inv * ROBUST,
             near,
             far: [(near[0] + 3) % 6, (near[1] + 3) % 6, (near[2] + 3) % 6],
             t_min: ray.t_min,
@@ -142,22 +150,24 @@ impl BoxRay {
             _mm256_set1_ps(self.inv.y),
             _mm256_set1_ps(self.inv.z),
         );
+        let (jx, jy, jz) = (
+            _mm256_set1_ps(self.inv_far.x),
+            _mm256_set1_ps(self.inv_far.y),
+            _mm256_set1_ps(self.inv_far.z),
+        );
         let x0 = _mm256_mul_ps(_mm256_sub_ps(nx, ox), ix);
         let y0 = _mm256_mul_ps(_mm256_sub_ps(ny, oy), iy);
         let z0 = _mm256_mul_ps(_mm256_sub_ps(nz, oz), iz);
-        let x1 = _mm256_mul_ps(_mm256_sub_ps(fx, ox), ix);
-        let y1 = _mm256_mul_ps(_mm256_sub_ps(fy, oy), iy);
-        let z1 = _mm256_mul_ps(_mm256_sub_ps(fz, oz), iz);
+        let x1 = _mm256_mul_ps(_mm256_sub_ps(fx, ox), jx);
+        let y1 = _mm256_mul_ps(_mm256_sub_ps(fy, oy), jy);
+        let z1 = _mm256_mul_ps(_mm256_sub_ps(fz, oz), jz);
         let t0 = _mm256_max_ps(
             _mm256_max_ps(x0, y0),
             _mm256_max_ps(z0, _mm256_set1_ps(self.t_min)),
         );
         let t1 = _mm256_min_ps(
-            _mm256_mul_ps(
-                _mm256_min_ps(_mm256_min_ps(x1, y1), z1),
-                _mm256_set1_ps(ROBUST),
-            ),
-            _mm256_set1_ps(t_max),
+            _mm256_min_ps(x1, y1),
+            _mm256_min_ps(z1, _mm256_set1_ps(t_max)),
         );
         let mask = _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(t0, t1)) as u32;
         let mut t_near = [0.0f32; WIDTH];
@@ -184,18 +194,18 @@ impl BoxRay {
         let b = &node.bounds;
         let (nx, ny, nz) = (&b[self.near[0]], &b[self.near[1]], &b[self.near[2]]);
         let (fx, fy, fz) = (&b[self.far[0]], &b[self.far[1]], &b[self.far[2]]);
-        let (o, inv) = (self.origin, self.inv);
+        let (o, inv, inv_far) = (self.origin, self.inv, self.inv_far);
         let mut t_near = [0.0f32; WIDTH];
         let mut hit = [false; WIDTH];
         for i in 0..WIDTH {
             let x0 = (nx[i] - o.x) * inv.x;
             let y0 = (ny[i] - o.y) * inv.y;
             let z0 = (nz[i] - o.z) * inv.z;
-            let x1 = (fx[i] - o.x) * inv.x;
-            let y1 = (fy[i] - o.y) * inv.y;
-            let z1 = (fz[i] - o.z) * inv.z;
+            let x1 = (fx[i] - o.x) * inv_far.x;
+            let y1 = (fy[i] - o.y) * inv_far.y;
+            let z1 = (fz[i] - o.z) * inv_far.z;
             let t0 = fmax(fmax(x0, y0), fmax(z0, self.t_min));
-            let t1 = fmin(fmin(fmin(x1, y1), z1) * ROBUST, t_max);
+            let t1 = fmin(fmin(x1, y1), fmin(z1, t_max));
             t_near[i] = t0;
             hit[i] = t0 <= t1;
         }
@@ -290,24 +300,35 @@ fn triangles4_portable(b: &Block, wr: &WatertightRay) -> Lanes {
         }
     }
     let mut ok = [false; LANES];
-    let mut t = [0.0f32; LANES];
+    let mut t_s = [0.0f32; LANES];
+    let mut abs_det = [0.0f32; LANES];
     let mut det = [0.0f32; LANES];
     for l in 0..LANES {
         let neg = (eu[l] < 0.0) | (ev[l] < 0.0) | (ew[l] < 0.0);
         let pos = (eu[l] > 0.0) | (ev[l] > 0.0) | (ew[l] > 0.0);
         det[l] = eu[l] + ev[l] + ew[l];
-        t[l] = wr.sz * (eu[l] * pz[0][l] + ev[l] * pz[1][l] + ew[l] * pz[2][l]) / det[l];
-        ok[l] = !(neg & pos) & (det[l] != 0.0) & (t[l] > wr.t_min) & (t[l] <= wr.t_max);
+        // t |det|, and |det|: the sign of det moved over (see `WatertightRay::finish`)
+        let s = wr.sz * (eu[l] * pz[0][l] + ev[l] * pz[1][l] + ew[l] * pz[2][l]);
+        let neg_det = det[l] < 0.0;
+        t_s[l] = if neg_det { -s } else { s };
+        abs_det[l] = if neg_det { -det[l] } else { det[l] };
+        ok[l] = !(neg & pos)
+            & (det[l] != 0.0)
+            & (t_s[l] > wr.t_min * abs_det[l])
+            & (t_s[l] <= wr.t_max * abs_det[l]);
     }
-    // the error bound of t only where there is a hit at all (most block tests find none)
+    // the error bound and the distance only where there is a hit at all (most block tests
+    // find none)
+    let mut t = [0.0f32; LANES];
     if ok.iter().any(|&o| o) {
         for l in 0..LANES {
             let max_x = px[0][l].abs().max(px[1][l].abs()).max(px[2][l].abs());
             let max_y = py[0][l].abs().max(py[1][l].abs()).max(py[2][l].abs());
-            let dt = wr.t_error(
+            let dt = wr.t_error_scaled(
                 eu[l], ev[l], ew[l], max_x, max_y, pz[0][l], pz[1][l], pz[2][l],
             );
-            ok[l] &= t[l] > dt;
+            ok[l] &= t_s[l] > dt;
+            t[l] = t_s[l] / abs_det[l];
         }
     }
     let mut mask = 0u32;
@@ -388,20 +409,26 @@ fn triangles4_sse(b: &Block, wr: &WatertightRay) -> Lanes {
             _mm_add_ps(_mm_mul_ps(eu, az), _mm_mul_ps(ev, bz)),
             _mm_mul_ps(ew, cz),
         );
-        let t = _mm_div_ps(_mm_mul_ps(_mm_set1_ps(wr.sz), sum), det);
-        // `cmpneq` is true for NaN, as `!=` is; NaN lanes then fail `t > t_min`
+        // t |det| and |det|: the sign bit of det moved over to the scaled distance
+        let sign = _mm_set1_ps(-0.0);
+        let det_sign = _mm_and_ps(det, sign);
+        let abs_det = _mm_andnot_ps(sign, det);
+        let t_s = _mm_xor_ps(_mm_mul_ps(_mm_set1_ps(wr.sz), sum), det_sign);
+        // `cmpneq` is true for NaN, as `!=` is; NaN lanes then fail the range test
         let ok = _mm_andnot_ps(
             _mm_and_ps(neg, pos),
             _mm_and_ps(
                 _mm_cmpneq_ps(det, zero),
                 _mm_and_ps(
-                    _mm_cmpgt_ps(t, _mm_set1_ps(wr.t_min)),
-                    _mm_cmple_ps(t, _mm_set1_ps(wr.t_max)),
+                    _mm_cmpgt_ps(t_s, _mm_mul_ps(_mm_set1_ps(wr.t_min), abs_det)),
+                    _mm_cmple_ps(t_s, _mm_mul_ps(_mm_set1_ps(wr.t_max), abs_det)),
                 ),
             ),
         );
         let mut mask = _mm_movemask_ps(ok) as u32;
-        // the error bound of t only where there is a hit at all (most block tests find none)
+        let mut t = zero;
+        // the error bound and the distance only where there is a hit at all (most block
+        // tests find none)
         if mask != 0 {
             let abs = |x: __m128| _mm_andnot_ps(_mm_set1_ps(-0.0), x);
             let max3 =
@@ -431,8 +458,9 @@ fn triangles4_sse(b: &Block, wr: &WatertightRay) -> Lanes {
                 ),
                 _mm_mul_ps(delta_z, max_e),
             );
-            let dt = _mm_div_ps(_mm_mul_ps(_mm_set1_ps(3.0), num), abs(det));
-            mask &= _mm_movemask_ps(_mm_cmpgt_ps(t, dt)) as u32;
+            let dt = _mm_mul_ps(_mm_set1_ps(3.0), num);
+            mask &= _mm_movemask_ps(_mm_cmpgt_ps(t_s, dt)) as u32;
+            t = _mm_div_ps(t_s, abs_det);
         }
         let mut out = Lanes {
             mask,
@@ -579,21 +607,25 @@ unsafe fn triangles8_avx(b0: &Block, b1: &Block, wr: &WatertightRay) -> Lanes<8>
         _mm256_add_ps(_mm256_mul_ps(eu, az), _mm256_mul_ps(ev, bz)),
         _mm256_mul_ps(ew, cz),
     );
-    let t = _mm256_div_ps(_mm256_mul_ps(_mm256_set1_ps(wr.sz), sum), det);
-    // NEQ_UQ is true for NaN, as `!=` is; NaN lanes then fail `t > t_min`
+    // t |det| and |det| (see `triangles4_sse`)
+    let sign = _mm256_set1_ps(-0.0);
+    let det_sign = _mm256_and_ps(det, sign);
+    let abs_det = _mm256_andnot_ps(sign, det);
+    let t_s = _mm256_xor_ps(_mm256_mul_ps(_mm256_set1_ps(wr.sz), sum), det_sign);
+    // NEQ_UQ is true for NaN, as `!=` is; NaN lanes then fail the range test
     let ok = _mm256_andnot_ps(
         _mm256_and_ps(neg, pos),
         _mm256_and_ps(
             _mm256_cmp_ps::<_CMP_NEQ_UQ>(det, zero),
             _mm256_and_ps(
-                _mm256_cmp_ps::<_CMP_GT_OQ>(t, _mm256_set1_ps(wr.t_min)),
-                _mm256_cmp_ps::<_CMP_LE_OQ>(t, _mm256_set1_ps(wr.t_max)),
+                _mm256_cmp_ps::<_CMP_GT_OQ>(t_s, _mm256_mul_ps(_mm256_set1_ps(wr.t_min), abs_det)),
+                _mm256_cmp_ps::<_CMP_LE_OQ>(t_s, _mm256_mul_ps(_mm256_set1_ps(wr.t_max), abs_det)),
             ),
         ),
     );
     let mut mask = _mm256_movemask_ps(ok) as u32;
+    let mut t = zero;
     if mask != 0 {
-        let sign = _mm256_set1_ps(-0.0);
         macro_rules! abs {
             ($x:expr) => {
                 _mm256_andnot_ps(sign, $x)
@@ -633,8 +665,9 @@ unsafe fn triangles8_avx(b0: &Block, b1: &Block, wr: &WatertightRay) -> Lanes<8>
             ),
             _mm256_mul_ps(delta_z, max_e),
         );
-        let dt = _mm256_div_ps(_mm256_mul_ps(_mm256_set1_ps(3.0), num), abs!(det));
-        mask &= _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_GT_OQ>(t, dt)) as u32;
+        let dt = _mm256_mul_ps(_mm256_set1_ps(3.0), num);
+        mask &= _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_GT_OQ>(t_s, dt)) as u32;
+        t = _mm256_div_ps(t_s, abs_det);
     }
     let mut out = Lanes {
         mask,
@@ -905,17 +938,29 @@ fn occluded_impl<const AVX: bool>(bvh: &Bvh, ray: &Ray) -> bool {
     }
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn intersect_avx2(bvh: &Bvh, ray: &Ray) -> Option<BvhHit> {
-    intersect_impl::<true>(bvh, ray)
+/// A copy of the traversal compiled for a target feature set (see [`Simd`]).
+macro_rules! traversal_copy {
+    ($features:literal, $intersect:ident, $occluded:ident) => {
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $features)]
+        unsafe fn $intersect(bvh: &Bvh, ray: &Ray) -> Option<BvhHit> {
+            intersect_impl::<true>(bvh, ray)
+        }
+
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $features)]
+        unsafe fn $occluded(bvh: &Bvh, ray: &Ray) -> bool {
+            occluded_impl::<true>(bvh, ray)
+        }
+    };
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn occluded_avx2(bvh: &Bvh, ray: &Ray) -> bool {
-    occluded_impl::<true>(bvh, ray)
-}
+traversal_copy!("avx2,fma", intersect_avx2, occluded_avx2);
+traversal_copy!(
+    "avx2,fma,avx512f,avx512vl",
+    intersect_avx512,
+    occluded_avx512
+);
 
 /// The closest hit of `ray` among the tree's primitives.
 #[inline]
@@ -923,10 +968,12 @@ pub fn intersect(bvh: &Bvh, _shapes: &Shapes, ray: &Ray) -> Option<BvhHit> {
     if bvh.root == super::bvh::EMPTY {
         return None;
     }
+    // SAFETY: `simd` names only features the CPU has (`Simd::detect` when the tree is built).
     #[cfg(target_arch = "x86_64")]
-    if bvh.avx2 {
-        // SAFETY: `avx2` is set only where the CPU has AVX2 and FMA (bvh_build::detect_avx2).
-        return unsafe { intersect_avx2(bvh, ray) };
+    match bvh.simd {
+        Simd::Avx512 => return unsafe { intersect_avx512(bvh, ray) },
+        Simd::Avx2 => return unsafe { intersect_avx2(bvh, ray) },
+        Simd::Portable => {}
     }
     intersect_impl::<false>(bvh, ray)
 }
@@ -937,10 +984,12 @@ pub fn occluded(bvh: &Bvh, _shapes: &Shapes, ray: &Ray) -> bool {
     if bvh.root == super::bvh::EMPTY {
         return false;
     }
+    // SAFETY: as in `intersect`.
     #[cfg(target_arch = "x86_64")]
-    if bvh.avx2 {
-        // SAFETY: as in `intersect`.
-        return unsafe { occluded_avx2(bvh, ray) };
+    match bvh.simd {
+        Simd::Avx512 => return unsafe { occluded_avx512(bvh, ray) },
+        Simd::Avx2 => return unsafe { occluded_avx2(bvh, ray) },
+        Simd::Portable => {}
     }
     occluded_impl::<false>(bvh, ray)
 }
@@ -1029,5 +1078,67 @@ mod tests {
             }
         }
         assert!(hits > 1000, "too few hits to compare: {hits}");
+    }
+
+    /// The three compiled copies of the traversal (portable, AVX2, AVX-512) give the same
+    /// bits for closest hits and the same answers for any-hit queries, on a random soup of
+    /// triangles and spheres, for every copy this CPU can run.
+    #[test]
+    fn every_simd_copy_gives_the_same_hits() {
+        use crate::geometry::{TriangleMesh, WithMaterial};
+        let mut s = 0x0dd_ba11_u64;
+        let p = |s: &mut u64| Vec3::new(next(s), next(s), next(s)) * 2.0 - 1.0;
+        let mut positions = Vec::new();
+        for _ in 0..3000 {
+            let a = p(&mut s);
+            positions.push(a);
+            positions.push(a + p(&mut s) * 0.1);
+            positions.push(a + p(&mut s) * 0.1);
+        }
+        let mut shapes = Shapes {
+            meshes: vec![TriangleMesh {
+                indices: (0..3000u32)
+                    .map(|i| [3 * i, 3 * i + 1, 3 * i + 2])
+                    .collect(),
+                positions,
+                normals: Vec::new(),
+                material: 0,
+            }],
+            ..Default::default()
+        };
+        for _ in 0..20 {
+            let sphere = Sphere::new(p(&mut s), 0.05);
+            shapes.spheres.push(WithMaterial {
+                shape: sphere,
+                material: 0,
+            });
+        }
+        let mut bvh = Bvh::build(&shapes);
+        let best = bvh.simd;
+        let levels: Vec<Simd> = [Simd::Portable, Simd::Avx2, Simd::Avx512]
+            .into_iter()
+            .filter(|&l| l as u8 <= best as u8)
+            .collect();
+        let mut hits = 0;
+        for case in 0..5000 {
+            let mut ray = Ray::new(p(&mut s) * 1.5, p(&mut s));
+            if case % 3 == 0 {
+                ray.t_max = 0.5;
+            }
+            let mut answers = Vec::new();
+            for &level in &levels {
+                bvh.simd = level;
+                let h = intersect(&bvh, &shapes, &ray)
+                    .map(|h| (h.t.to_bits(), h.u.to_bits(), h.v.to_bits(), h.id));
+                answers.push((h, occluded(&bvh, &shapes, &ray)));
+            }
+            hits += answers[0].0.is_some() as usize;
+            assert!(
+                answers.iter().all(|a| *a == answers[0]),
+                "case {case}: {answers:?}"
+            );
+            assert_eq!(answers[0].0.is_some(), answers[0].1, "case {case}");
+        }
+        assert!(hits > 500, "too few hits to compare: {hits}");
     }
 }

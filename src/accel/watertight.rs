@@ -10,6 +10,12 @@
 //! triangles: it is on one side or the other (or on the edge, which counts for both). Where
 //! an edge function rounds to exactly 0 it is recomputed in f64, as the paper recommends.
 //!
+//! No division decides a hit: with t = t_s / det (t_s = sz (U z_a + V z_b + W z_c)), the
+//! range test t_min < t <= t_max is made on t_s sign(det) against t_min |det| and
+//! t_max |det|, and the error bound below likewise on the scaled side, as pbrt-v4 does
+//! (section 6.8.4). So the any-hit query divides never, and the closest-hit query once per
+//! block with a hit, to get t itself.
+//!
 //! Distances are kept conservatively away from the ray origin: a hit with t within the
 //! bound of its own rounding error is rejected, so that a ray leaving a surface never finds
 //! that surface again at t ~ 0 however large the vertex coordinates are (M. Pharr, W. Jakob,
@@ -101,16 +107,18 @@ impl WatertightRay {
         }
         let max_x = ax.abs().max(bx.abs()).max(cx.abs());
         let max_y = ay.abs().max(by.abs()).max(cy.abs());
-        let h = self.finish(e_u, e_v, e_w, az, bz, cz)?;
-        let dt = self.t_error(e_u, e_v, e_w, max_x, max_y, az, bz, cz);
-        (h.t > dt).then_some(h)
+        let (h, t_s) = self.finish(e_u, e_v, e_w, az, bz, cz)?;
+        let dt = self.t_error_scaled(e_u, e_v, e_w, max_x, max_y, az, bz, cz);
+        (t_s > dt).then_some(h)
     }
 
-    /// The bound on the rounding error of t (pbrt-v4, section 6.8.7), from the edge functions,
-    /// the largest transformed |x| and |y| and the unscaled z of the vertices.
+    /// The bound on the rounding error of t (pbrt-v4, section 6.8.7), times |det|: from the
+    /// edge functions, the largest transformed |x| and |y| and the unscaled z of the
+    /// vertices. A hit needs t_s sign(det) above it (pbrt's `t <= deltaT` rejection without
+    /// its division).
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
-    pub fn t_error(
+    pub fn t_error_scaled(
         &self,
         e_u: f32,
         e_v: f32,
@@ -127,12 +135,12 @@ impl WatertightRay {
         let delta_y = gamma(5) * (max_y + max_z);
         let delta_e = 2.0 * (gamma(2) * max_x * max_y + delta_y * max_x + delta_x * max_y);
         let max_e = e_u.abs().max(e_v.abs()).max(e_w.abs());
-        let det = e_u + e_v + e_w;
-        3.0 * (gamma(3) * max_e * max_z + delta_e * max_z + delta_z * max_e) / det.abs()
+        3.0 * (gamma(3) * max_e * max_z + delta_e * max_z + delta_z * max_e)
     }
 
     /// The second half of the test from the three edge functions and the unscaled z of the
-    /// vertices: the sign test, the determinant and the distance.
+    /// vertices: the sign test, the determinant, the range test, and the hit with the scaled
+    /// distance t_s sign(det) = t |det| (for the error bound).
     #[inline(always)]
     pub fn finish(
         &self,
@@ -142,7 +150,7 @@ impl WatertightRay {
         az: f32,
         bz: f32,
         cz: f32,
-    ) -> Option<TriangleHit> {
+    ) -> Option<(TriangleHit, f32)> {
         let any_neg = e_u < 0.0 || e_v < 0.0 || e_w < 0.0;
         let any_pos = e_u > 0.0 || e_v > 0.0 || e_w > 0.0;
         if any_neg && any_pos {
@@ -152,17 +160,20 @@ impl WatertightRay {
         if det == 0.0 {
             return None;
         }
-        let t = self.sz * (e_u * az + e_v * bz + e_w * cz) / det;
-        // no culling: either sign of det
-        if !(t > self.t_min && t <= self.t_max) {
+        let t_s = self.sz * (e_u * az + e_v * bz + e_w * cz);
+        // no culling: either sign of det. Negation is exact, so this is t |det| as the SIMD
+        // versions get it by flipping the sign bit. NaN fails both comparisons.
+        let (t_s, abs_det) = if det < 0.0 { (-t_s, -det) } else { (t_s, det) };
+        if !(t_s > self.t_min * abs_det && t_s <= self.t_max * abs_det) {
             return None;
         }
         let inv = 1.0 / det;
-        Some(TriangleHit {
-            t,
+        let hit = TriangleHit {
+            t: t_s / abs_det,
             u: e_v * inv,
             v: e_w * inv,
-        })
+        };
+        Some((hit, t_s))
     }
 }
 
