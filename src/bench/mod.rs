@@ -14,7 +14,7 @@ pub mod rays;
 use crate::accel::Accel;
 use crate::geometry::{PrimitiveId, Ray, Shapes};
 use rayon::prelude::*;
-use rays::{closest_mismatch, RefHit};
+use rays::{classify, closest_mismatch, Mismatch, RefHit};
 use std::time::Instant;
 
 /// Rays a rayon task traces.
@@ -51,6 +51,9 @@ pub struct Report {
     pub hit_fraction: f64,
     /// Disagreements with the reference hits (`None` without a reference).
     pub mismatches: Option<usize>,
+    /// The mismatches by kind (see [`Mismatch`]): ties, reference wrong, near the origin,
+    /// unexplained.
+    pub mismatch_kinds: [usize; 4],
     pub build_ms: f64,
     pub build_ms_min: f64,
     pub bvh_bytes_per_triangle: f64,
@@ -65,6 +68,8 @@ impl Report {
                 "{{\"rays\":\"{}\",\"order\":\"{}\",\"query\":\"{}\",\"threads\":{},\"nrays\":{},",
                 "\"mrays_per_s\":{:.4},\"mrays_per_s_min\":{:.4},\"mrays_per_s_max\":{:.4},",
                 "\"mrays_per_cpu_s\":{:.4},\"hit_fraction\":{:.6},\"mismatches\":{},",
+                "\"mismatch_ties\":{},\"mismatch_reference_wrong\":{},\"mismatch_near_origin\":{},",
+                "\"mismatch_unexplained\":{},",
                 "\"build_ms\":{:.3},\"build_ms_min\":{:.3},\"bvh_bytes_per_triangle\":{:.2},\"mesh_bytes_per_triangle\":{:.2}}}"
             ),
             self.rays_name.replace(['"', '\\'], "_"),
@@ -79,6 +84,10 @@ impl Report {
             self.hit_fraction,
             self.mismatches
                 .map_or("null".to_string(), |m| m.to_string()),
+            self.mismatch_kinds[0],
+            self.mismatch_kinds[1],
+            self.mismatch_kinds[2],
+            self.mismatch_kinds[3],
             self.build_ms,
             self.build_ms_min,
             self.bvh_bytes_per_triangle,
@@ -99,7 +108,17 @@ impl Report {
             self.mrays_per_s_max,
             self.mrays_per_cpu_s,
             self.hit_fraction,
-            self.mismatches.map_or("-".to_string(), |m| m.to_string()),
+            match self.mismatches {
+                None => "-".to_string(),
+                Some(0) => "0".to_string(),
+                Some(m) => {
+                    let [tie, wrong, origin, other] = self.mismatch_kinds;
+                    format!(
+                        "{m} (in f64: {tie} ties, {wrong} where the reference is wrong, \
+                         {origin} at the origin, {other} unexplained)"
+                    )
+                }
+            },
             self.build_ms,
             self.build_ms_min,
             self.bvh_bytes_per_triangle,
@@ -135,6 +154,23 @@ pub struct Setup<'a> {
     pub reference: Option<&'a [RefHit]>,
     pub builds: usize,
     pub passes: usize,
+}
+
+impl Setup<'_> {
+    /// The vertices of the file's primitive `face` (mesh 0), if there is one.
+    fn triangle_of_face(&self, face: u32) -> Option<[glam::Vec3; 3]> {
+        let mesh = self.shapes.meshes.first()?;
+        // mismatches are few: a search per one is cheap
+        let index = if self.source_face.is_empty() {
+            face as usize
+        } else {
+            self.source_face.iter().position(|&f| f == face)?
+        };
+        (index < mesh.len()).then(|| {
+            let t = mesh.triangle(index);
+            [t.a, t.b, t.c]
+        })
+    }
 }
 
 /// Build time (median and minimum ms) and the structure built on the current rayon pool.
@@ -181,8 +217,9 @@ pub fn run(
     };
     let n = ordered.len();
     let mut reports = Vec::new();
+    // the closest hits stay for classifying the any-hit query's mismatches
+    let mut closest: Vec<RefHit> = vec![None; n];
     for query in [Query::Closest, Query::Any] {
-        let mut closest: Vec<RefHit> = vec![None; n];
         let mut any = vec![false; n];
         let mut walls = Vec::new();
         let mut cpu_total = 0.0;
@@ -236,14 +273,31 @@ pub fn run(
             Query::Closest => closest.iter().filter(|h| h.is_some()).count(),
             Query::Any => any.iter().filter(|&&h| h).count(),
         };
+        let mut mismatch_kinds = [0usize; 4];
         let mismatches = setup.reference.map(|reference| {
             let refs = |i: usize| reference[order.map_or(i, |o| o[i] as usize)];
-            match query {
+            let wrong: Vec<usize> = match query {
                 Query::Closest => (0..n)
                     .filter(|&i| closest_mismatch(closest[i], refs(i)))
-                    .count(),
-                Query::Any => (0..n).filter(|&i| any[i] != refs(i).is_some()).count(),
+                    .collect(),
+                Query::Any => (0..n).filter(|&i| any[i] != refs(i).is_some()).collect(),
+            };
+            for &i in &wrong {
+                let ours = match query {
+                    Query::Closest => closest[i],
+                    Query::Any => closest[i].filter(|_| any[i]),
+                };
+                let kind = classify(&ordered[i], ours, refs(i), |face| {
+                    setup.triangle_of_face(face)
+                });
+                mismatch_kinds[match kind {
+                    Mismatch::Tie => 0,
+                    Mismatch::ReferenceWrong => 1,
+                    Mismatch::NearOrigin => 2,
+                    Mismatch::Unexplained => 3,
+                }] += 1;
             }
+            wrong.len()
         });
         let min = walls.iter().cloned().fold(f64::INFINITY, f64::min);
         let max = walls.iter().cloned().fold(0.0, f64::max);
@@ -267,6 +321,7 @@ pub fn run(
                 / 1e6,
             hit_fraction: hits as f64 / n.max(1) as f64,
             mismatches,
+            mismatch_kinds,
             build_ms,
             build_ms_min,
             bvh_bytes_per_triangle: bvh_bytes as f64 / bvh_triangles as f64,

@@ -118,7 +118,7 @@ fn run_rays(a: RaysArgs) -> Result<(), String> {
             reports.extend(bench::run(&setup, threads.max(1), Some(o), "morton")?);
         }
         for r in reports {
-            println!("{}", if a.json { r.to_json() } else { r.to_text() });
+            out!("{}", if a.json { r.to_json() } else { r.to_text() });
         }
     }
     Ok(())

@@ -117,7 +117,7 @@ pub fn run(args: RenderBenchArgs) -> Result<(), String> {
             Integrator::Path(p) => format!("path max_depth {}", p.max_depth),
             other => other.name().to_owned(),
         };
-        println!(
+        out!(
             "RENDER snell {name} {w}x{h} {} spp {integrator} threads {}: load+build {:.3} s (build {:.3} s), render {:.3} s, {:.3} M samples/s, {:.2} M rays/s, relative MSE {:.3e}",
             args.spp,
             args.threads,
@@ -155,7 +155,7 @@ pub fn run(args: RenderBenchArgs) -> Result<(), String> {
                 .and_then(|s| s.trim().parse().ok())
                 .ok_or_else(|| format!("unexpected output of {}: {line}", script.display()))?;
             let mi_relmse = compare(&read_exr(&exr)?, &reference, 16).relative_mse;
-            println!(
+            out!(
                 "RENDER mitsuba-{variant} {name} {w}x{h} {} spp threads {}: render {:.3} s, {:.3} M samples/s, relative MSE {:.3e}",
                 args.spp,
                 args.threads,
@@ -164,7 +164,7 @@ pub fn run(args: RenderBenchArgs) -> Result<(), String> {
                 mi_relmse
             );
             // at equal quality: time to reach the other's relative MSE (error ~ 1 / samples)
-            println!(
+            out!(
                 "RATIO {name}: samples/s snell/mitsuba {:.2}; time to equal relative MSE mitsuba/snell {:.2}",
                 seconds / render_s,
                 (seconds * mi_relmse) / (render_s * relmse)

@@ -41,21 +41,27 @@ pub fn run(args: CompareArgs) -> Result<bool, String> {
     }
     let c = compare(&a, &r, args.tile);
     let ratio = c.mean / c.reference_mean;
-    println!("relative MSE        {:.6e}", c.relative_mse);
-    println!(
+    out!("relative MSE        {:.6e}", c.relative_mse);
+    out!(
         "mean                {:.6} {:.6} {:.6}",
-        c.mean.x, c.mean.y, c.mean.z
+        c.mean.x,
+        c.mean.y,
+        c.mean.z
     );
-    println!(
+    out!(
         "reference mean      {:.6} {:.6} {:.6}",
-        c.reference_mean.x, c.reference_mean.y, c.reference_mean.z
+        c.reference_mean.x,
+        c.reference_mean.y,
+        c.reference_mean.z
     );
-    println!(
+    out!(
         "mean ratio          {:.5} {:.5} {:.5}",
-        ratio.x, ratio.y, ratio.z
+        ratio.x,
+        ratio.y,
+        ratio.z
     );
-    println!("mean deviation      {:.4}%", 100.0 * c.mean_deviation);
-    println!(
+    out!("mean deviation      {:.4}%", 100.0 * c.mean_deviation);
+    out!(
         "worst {}x{} tile    ({}, {}): {:.4}% off",
         args.tile,
         args.tile,
@@ -69,13 +75,13 @@ pub fn run(args: CompareArgs) -> Result<bool, String> {
     let mut pass = true;
     if let Some(max) = args.max_relmse {
         if c.relative_mse > max {
-            println!("FAIL: relative MSE {:.6e} > {max:e}", c.relative_mse);
+            out!("FAIL: relative MSE {:.6e} > {max:e}", c.relative_mse);
             pass = false;
         }
     }
     if let Some(max) = args.max_mean_deviation {
         if c.mean_deviation > max {
-            println!("FAIL: mean deviation {:.6} > {max}", c.mean_deviation);
+            out!("FAIL: mean deviation {:.6} > {max}", c.mean_deviation);
             pass = false;
         }
     }

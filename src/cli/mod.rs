@@ -1,5 +1,21 @@
 //! The command line: `snell render`, `snell compare`, `snell bench`.
 
+/// `println!` for the commands' results, which stops quietly where standard output has been
+/// closed (`snell bench rays ... | head -1`) instead of panicking as `println!` does, and
+/// returns any other write error from the enclosing function (which returns
+/// `Result<_, String>`).
+macro_rules! out {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        if let Err(e) = writeln!(std::io::stdout().lock(), $($arg)*) {
+            if e.kind() == std::io::ErrorKind::BrokenPipe {
+                std::process::exit(0);
+            }
+            return Err(format!("cannot write to standard output: {e}"));
+        }
+    }};
+}
+
 mod bench;
 mod bench_render;
 mod compare;
