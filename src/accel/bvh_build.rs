@@ -24,6 +24,7 @@
 use super::bvh::{
     leaf_ref, Block, Bvh, NodeRef, Simd, WideNode, EMPTY, FIRST_MASK, LANES, LEAF_BIT, WIDTH,
 };
+use super::memory;
 use crate::geometry::{Aabb, Shapes};
 use glam::{Vec3, Vec4};
 use rayon::prelude::*;
@@ -146,25 +147,22 @@ pub fn build(shapes: &Shapes) -> Bvh {
     tri_offsets.push(n);
     let n_tri = n;
 
-    let mut prims: Vec<Prim> = shapes
-        .meshes
-        .par_iter()
-        .enumerate()
-        .flat_map(|(mi, m)| {
-            let base = tri_offsets[mi];
-            (0..m.len()).into_par_iter().filter_map(move |i| {
-                let t = m.triangle(i);
-                if t.is_degenerate() || !(t.a.is_finite() && t.b.is_finite() && t.c.is_finite()) {
-                    return None;
-                }
-                Some(Prim::new(
-                    t.a.min(t.b).min(t.c),
-                    t.a.max(t.b).max(t.c),
-                    base + i as u32,
-                ))
-            })
+    // the build passes over this array again and again: huge pages for it too
+    let mut prims: Vec<Prim> = memory::vec_with_huge_pages(n as usize + shapes.spheres.len());
+    prims.par_extend(shapes.meshes.par_iter().enumerate().flat_map(|(mi, m)| {
+        let base = tri_offsets[mi];
+        (0..m.len()).into_par_iter().filter_map(move |i| {
+            let t = m.triangle(i);
+            if t.is_degenerate() || !(t.a.is_finite() && t.b.is_finite() && t.c.is_finite()) {
+                return None;
+            }
+            Some(Prim::new(
+                t.a.min(t.b).min(t.c),
+                t.a.max(t.b).max(t.c),
+                base + i as u32,
+            ))
         })
-        .collect();
+    }));
     let triangles = prims.len();
     for (i, s) in shapes.spheres.iter().enumerate() {
         let r = Vec3::splat(s.shape.radius.abs());
@@ -188,7 +186,9 @@ pub fn build(shapes: &Shapes) -> Bvh {
         };
     }
     let all = range_of(&prims, 0);
-    let mut nodes = Vec::with_capacity(prims.len() / 8 + 1);
+    // room for the most inner nodes that real trees have (about one per 8 primitives), so
+    // the array does not move out of its huge pages while it is filled
+    let mut nodes = memory::vec_with_huge_pages(prims.len() / 4 + 1);
     let root = build_range(&mut prims, all, 0, &mut nodes);
     let (nodes, blocks, root) = make_blocks(shapes, &prims, nodes, root, &tri_offsets);
     Bvh {
@@ -763,7 +763,8 @@ fn make_blocks(
         out.into_iter().take(k)
     };
     // each leaf fills its own slice of the final array (no intermediate copies)
-    let mut blocks = vec![Block::EMPTY; total];
+    let mut blocks = memory::vec_with_huge_pages(total);
+    blocks.resize(total, Block::EMPTY);
     let mut slices: Vec<&mut [Block]> = Vec::with_capacity(leaves.len());
     let mut rest = blocks.as_mut_slice();
     for &(t, sp) in &counts {

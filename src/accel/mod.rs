@@ -11,6 +11,7 @@ pub mod bvh;
 pub mod bvh_build;
 pub mod bvh_traverse;
 pub mod linear;
+pub mod memory;
 pub mod watertight;
 
 use crate::geometry::{PrimitiveHit, Ray, Shapes};

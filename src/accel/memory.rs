@@ -1,0 +1,56 @@
+//! Memory for the large arrays of the acceleration structure (inner nodes, leaf blocks),
+//! asked to be backed by 2 MiB pages where the operating system offers them.
+//!
+//! Incoherent rays visit nodes and leaves all over the tree, so on a large mesh nearly every
+//! visit misses not only the caches but the TLB as well (with 4 KiB pages, the 224 MB tree of
+//! the 4-million-triangle `sphere_4m` spans 55,000 pages; the TLB holds a couple of
+//! thousand). Linux backs a region with transparent huge pages where it is advised to
+//! (`madvise(MADV_HUGEPAGE)`, the default policy `madvise` of
+//! /sys/kernel/mm/transparent_hugepage/enabled), before its pages are first touched.
+//! Embree asks for huge pages the same way. Measured on `sphere_4m`, one thread: incoherent
+//! closest hits 0.62 -> 0.70 Mrays/s, any hits 0.77 -> 0.83; the 10 MB dragon is unchanged.
+//!
+//! Elsewhere (and where the kernel says no) this is an ordinary `Vec`.
+
+/// Arrays smaller than this are left alone (they do not span a huge page).
+const HUGE_PAGE: usize = 2 << 20;
+
+/// An empty `Vec` with room for `capacity` elements, whose memory the OS is asked to back
+/// with huge pages. Fill it without growing past `capacity` (growing moves it to memory
+/// that was not advised).
+pub fn vec_with_huge_pages<T>(capacity: usize) -> Vec<T> {
+    let v: Vec<T> = Vec::with_capacity(capacity);
+    let bytes = v.capacity() * std::mem::size_of::<T>();
+    #[cfg(target_os = "linux")]
+    if bytes >= HUGE_PAGE {
+        // the advice applies to whole pages: the 4 KiB pages inside the allocation
+        let start = (v.as_ptr() as usize).next_multiple_of(4096);
+        let end = (v.as_ptr() as usize + bytes) & !4095;
+        if end > start {
+            // SAFETY: the range lies inside the allocation just made, which nothing has
+            // touched; MADV_HUGEPAGE changes how the pages are backed, never their contents.
+            // A refusal (an older kernel, THP disabled) is harmless and ignored.
+            unsafe {
+                libc::madvise(start as *mut libc::c_void, end - start, libc::MADV_HUGEPAGE);
+            }
+        }
+    }
+    #[cfg(not(target_os = "linux"))]
+    let _ = (bytes, HUGE_PAGE);
+    v
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn behaves_as_a_vec() {
+        let mut v: Vec<u64> = vec_with_huge_pages(1 << 20);
+        assert!(v.capacity() >= 1 << 20);
+        v.extend(0..1u64 << 20);
+        assert_eq!(v.iter().sum::<u64>(), (1u64 << 20) * ((1 << 20) - 1) / 2);
+        let small: Vec<u8> = vec_with_huge_pages(10);
+        assert!(small.is_empty() && small.capacity() >= 10);
+    }
+}
