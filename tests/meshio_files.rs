@@ -320,3 +320,42 @@ fn obj_bad_cases() {
     .unwrap_err();
     assert!(matches!(e, MeshError::NanCoordinate { item: 1, .. }), "{e}");
 }
+
+/// Elements and properties the loader does not use are read past wherever they stand: a
+/// list property among the vertex's, an element between the vertices and the faces, a
+/// scalar after the face's index list (named `vertex_index` here), and an element at the end.
+#[test]
+fn ply_skips_what_it_does_not_use() {
+    let text = "ply
+format ascii 1.0
+element vertex 3
+property float x
+property list uchar float weights
+property float y
+property double z
+element material 2
+property list uchar uchar name
+property float shininess
+element face 1
+property list uchar uint vertex_index
+property uchar flags
+element edge 1
+property int vertex1
+property int vertex2
+end_header
+0 2 0.5 0.5 0 0
+1 0 0 0
+0 3 1 1 1 1 2
+3 97 98 99 10
+1 100 20
+3 2 1 0 255
+0 1
+";
+    let l = load_mesh(&write("skips.ply", text.as_bytes()), 0).unwrap();
+    let m = &l.meshes[0].mesh;
+    assert_eq!(
+        m.positions,
+        vec![Vec3::ZERO, Vec3::X, Vec3::new(0.0, 1.0, 2.0)]
+    );
+    assert_eq!(m.indices, vec![[2, 1, 0]]);
+}
