@@ -28,10 +28,11 @@ const STACK: usize = MAX_DEPTH * (WIDTH - 1) + 1;
 
 /// The far slabs' reciprocal is the near one times this, 1 + 2 gamma(5), gamma(n) = n u /
 /// (1 - n u), u = 2^-24. Ize (2013) and pbrt-v4 (`Bounds3::IntersectP`) multiply each far
-/// distance by 1 + 2 gamma(3) to cover the three roundings of (b - o) / d on either side;
-/// scaling 1/d instead adds a fourth rounding on the far side (fl(inv * R)), and
-/// (1 + 2 gamma(5)) (1 - gamma(4)) >= 1 + gamma(3) still covers it. It takes a multiply, and
-/// a step of the dependency chain, out of every node visit.
+/// distance by 1 + 2 gamma(3) to cover the three roundings of (b - o) / d on either side.
+/// Here a near distance has two relative roundings (fl(1/d) and the fused multiply-add, see
+/// [`BoxRay`]) and a far one three (also fl(inv R)), and (1 + 2 gamma(5)) (1 - gamma(3)) >=
+/// 1 + gamma(2) covers them. Scaling 1/d once per ray takes a multiply, and a step of the
+/// dependency chain, out of every node visit.
 const ROBUST: f32 = 1.0 + 2.0 * (5.0 * f32::EPSILON * 0.5) / (1.0 - 5.0 * f32::EPSILON * 0.5);
 
 /// The traversal stack: a fixed array on the call stack, not initialised (zeroing 4 KiB a
@@ -82,12 +83,26 @@ fn fmax(a: f32, b: f32) -> f32 {
 }
 
 /// The per-ray constants of the slab test.
+///
+/// A slab distance is one fused multiply-add, t = b inv - c with c = o inv, instead of
+/// (b - o) inv: one instruction and one step of the dependency chain less per plane (six
+/// a node). The price is the rounding of c = fl(o inv), an absolute error of up to
+/// u |o inv| that (b - o) inv does not have. It is covered per axis by moving c by 4u |c|
+/// towards the conservative side, smaller near distances and larger far ones, which
+/// widens every box by a few ulps of the ray origin's coordinates on that axis. (On an
+/// axis where the direction is ~0 and inv = 1e18, that is still a few ulps of the origin,
+/// not of t: a box face within them of the origin counts as containing it.) The relative
+/// roundings, fl(inv), fl(inv R) and the FMA's own, are those `ROBUST` covers.
 #[derive(Clone, Copy)]
 struct BoxRay {
-    origin: Vec3,
     inv: Vec3,
     /// `inv * ROBUST`, for the far slabs.
     inv_far: Vec3,
+    /// o inv, moved up by its rounding error bound: near distances b inv - c_near are never
+    /// above the exact ones.
+    c_near: Vec3,
+    /// o inv_far, moved down: far distances b inv_far - c_far are never below.
+    c_far: Vec3,
     /// Plane index (into `WideNode::bounds`) of the near and far slab on each axis.
     near: [usize; 3],
     far: [usize; 3],
@@ -110,21 +125,28 @@ impl BoxRay {
         let inv = d.recip();
         let n = |a: usize, neg: bool| if neg { a + 3 } else { a };
         let near = [n(0, inv.x < 0.0), n(1, inv.y < 0.0), n(2, inv.z < 0.0)];
+        let inv_far = inv * ROBUST;
+        // 4u = 2 f32::EPSILON; after the addition's own rounding at least 2.9u |c| remains,
+        // more than the u |c| (1 + u) the product may be off
+        let slack = |c: Vec3| c.abs() * (2.0 * f32::EPSILON);
+        let c = ray.origin * inv;
+        let cf = ray.origin * inv_far;
         BoxRay {
-            origin: ray.origin,
             inv,
-            inv_far: inv * ROBUST,
+            inv_far,
+            c_near: c + slack(c),
+            c_far: cf - slack(cf),
             near,
             far: [(near[0] + 3) % 6, (near[1] + 3) % 6, (near[2] + 3) % 6],
             t_min: ray.t_min,
         }
     }
 
-    /// [`BoxRay::hit`] with AVX intrinsics: the same arithmetic, and the mask straight from
+    /// [`BoxRay::hit`] with AVX and FMA intrinsics: the same arithmetic, and the mask straight from
     /// `vmovmskps` (LLVM builds it from the bools with a chain of packs).
     ///
     /// # Safety
-    /// The CPU must have AVX. Not itself a `#[target_feature]` function so that it can be
+    /// The CPU must have AVX and FMA. Not itself a `#[target_feature]` function so that it can be
     /// inlined (always) into the AVX2 copies of the traversal, whose features it uses.
     #[cfg(target_arch = "x86_64")]
     #[inline(always)]
@@ -140,27 +162,13 @@ impl BoxRay {
         let fx = _mm256_load_ps(b[self.far[0]].as_ptr());
         let fy = _mm256_load_ps(b[self.far[1]].as_ptr());
         let fz = _mm256_load_ps(b[self.far[2]].as_ptr());
-        let (ox, oy, oz) = (
-            _mm256_set1_ps(self.origin.x),
-            _mm256_set1_ps(self.origin.y),
-            _mm256_set1_ps(self.origin.z),
-        );
-        let (ix, iy, iz) = (
-            _mm256_set1_ps(self.inv.x),
-            _mm256_set1_ps(self.inv.y),
-            _mm256_set1_ps(self.inv.z),
-        );
-        let (jx, jy, jz) = (
-            _mm256_set1_ps(self.inv_far.x),
-            _mm256_set1_ps(self.inv_far.y),
-            _mm256_set1_ps(self.inv_far.z),
-        );
-        let x0 = _mm256_mul_ps(_mm256_sub_ps(nx, ox), ix);
-        let y0 = _mm256_mul_ps(_mm256_sub_ps(ny, oy), iy);
-        let z0 = _mm256_mul_ps(_mm256_sub_ps(nz, oz), iz);
-        let x1 = _mm256_mul_ps(_mm256_sub_ps(fx, ox), jx);
-        let y1 = _mm256_mul_ps(_mm256_sub_ps(fy, oy), jy);
-        let z1 = _mm256_mul_ps(_mm256_sub_ps(fz, oz), jz);
+        let s = _mm256_set1_ps;
+        let x0 = _mm256_fmsub_ps(nx, s(self.inv.x), s(self.c_near.x));
+        let y0 = _mm256_fmsub_ps(ny, s(self.inv.y), s(self.c_near.y));
+        let z0 = _mm256_fmsub_ps(nz, s(self.inv.z), s(self.c_near.z));
+        let x1 = _mm256_fmsub_ps(fx, s(self.inv_far.x), s(self.c_far.x));
+        let y1 = _mm256_fmsub_ps(fy, s(self.inv_far.y), s(self.c_far.y));
+        let z1 = _mm256_fmsub_ps(fz, s(self.inv_far.z), s(self.c_far.z));
         let t0 = _mm256_max_ps(
             _mm256_max_ps(x0, y0),
             _mm256_max_ps(z0, _mm256_set1_ps(self.t_min)),
@@ -194,16 +202,19 @@ impl BoxRay {
         let b = &node.bounds;
         let (nx, ny, nz) = (&b[self.near[0]], &b[self.near[1]], &b[self.near[2]]);
         let (fx, fy, fz) = (&b[self.far[0]], &b[self.far[1]], &b[self.far[2]]);
-        let (o, inv, inv_far) = (self.origin, self.inv, self.inv_far);
+        let (inv, inv_far, c, cf) = (self.inv, self.inv_far, self.c_near, self.c_far);
         let mut t_near = [0.0f32; WIDTH];
         let mut hit = [false; WIDTH];
         for i in 0..WIDTH {
-            let x0 = (nx[i] - o.x) * inv.x;
-            let y0 = (ny[i] - o.y) * inv.y;
-            let z0 = (nz[i] - o.z) * inv.z;
-            let x1 = (fx[i] - o.x) * inv_far.x;
-            let y1 = (fy[i] - o.y) * inv_far.y;
-            let z1 = (fz[i] - o.z) * inv_far.z;
+            // `mul_add` is the same fused operation as the AVX2 copies' `vfmsub` (one
+            // rounding), so every copy finds the same boxes; in hardware wherever there
+            // is FMA (every x86_64 CPU with AVX2 takes the AVX2 copy)
+            let x0 = nx[i].mul_add(inv.x, -c.x);
+            let y0 = ny[i].mul_add(inv.y, -c.y);
+            let z0 = nz[i].mul_add(inv.z, -c.z);
+            let x1 = fx[i].mul_add(inv_far.x, -cf.x);
+            let y1 = fy[i].mul_add(inv_far.y, -cf.y);
+            let z1 = fz[i].mul_add(inv_far.z, -cf.z);
             let t0 = fmax(fmax(x0, y0), fmax(z0, self.t_min));
             let t1 = fmin(fmin(x1, y1), fmin(z1, t_max));
             t_near[i] = t0;
