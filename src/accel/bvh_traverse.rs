@@ -231,33 +231,38 @@ impl BoxRay {
 /// Asks the memory system for the node or leaf blocks that `r` names, so that the misses of
 /// all the children a ray enters overlap (a traversal is a chain of dependent loads, and
 /// incoherent rays miss the cache at nearly every step). Embree prefetches the same way.
+///
+/// Without branches: the address is a select between the node and the leaf, and a fixed
+/// five lines from its start plus the line of its last byte are asked for (a node is 224
+/// bytes, a leaf one to three 160-byte blocks; for a one-block leaf the last lines are the
+/// next leaf's, which DFS order makes likely to be wanted soon anyway). A loop over the
+/// lines the object spans ended after a varying count, and mispredicted.
 #[inline(always)]
 fn prefetch(bvh: &Bvh, r: NodeRef) {
     #[cfg(target_arch = "x86_64")]
     {
         use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
-        let (p, bytes) = if r & LEAF_BIT == 0 {
-            (
-                bvh.nodes.as_ptr().wrapping_add(r as usize) as *const i8,
-                std::mem::size_of::<WideNode>(),
-            )
-        } else {
-            let (first, nt, ns) = leaf_parts(r);
+        let (first, nt, ns) = leaf_parts(r);
+        let leaf = r & LEAF_BIT != 0;
+        let (p, bytes) = if leaf {
             (
                 bvh.blocks.as_ptr().wrapping_add(first) as *const i8,
                 (nt + ns) * std::mem::size_of::<Block>(),
             )
+        } else {
+            (
+                bvh.nodes.as_ptr().wrapping_add(r as usize) as *const i8,
+                std::mem::size_of::<WideNode>(),
+            )
         };
-        // every cache line the object touches: it need not start on a line (a 160-byte
-        // block does not fill whole lines), and stepping 64 bytes from its start would miss
-        // the last line of those that straddle one more
-        let first = p as usize & !63;
-        let end = p as usize + bytes;
-        let mut line = first;
-        while line < end {
-            // SAFETY: a prefetch is only a hint; it never faults, whatever the address.
-            unsafe { _mm_prefetch::<_MM_HINT_T0>(p.wrapping_add(line - p as usize)) };
-            line += 64;
+        // SAFETY: a prefetch is only a hint; it never faults, whatever the address.
+        unsafe {
+            _mm_prefetch::<_MM_HINT_T0>(p);
+            _mm_prefetch::<_MM_HINT_T0>(p.wrapping_add(64));
+            _mm_prefetch::<_MM_HINT_T0>(p.wrapping_add(128));
+            _mm_prefetch::<_MM_HINT_T0>(p.wrapping_add(192));
+            _mm_prefetch::<_MM_HINT_T0>(p.wrapping_add(256));
+            _mm_prefetch::<_MM_HINT_T0>(p.wrapping_add(bytes.max(1) - 1));
         }
     }
     #[cfg(not(target_arch = "x86_64"))]
