@@ -217,6 +217,54 @@ fn single_triangle_names_its_mesh_and_index() {
         .is_none());
 }
 
+/// Degenerate and non-finite triangles between good ones, in two meshes: the good ones keep
+/// their mesh and index, the others are counted as skipped and never hit.
+#[test]
+fn skipped_triangles_among_good_ones_keep_every_index() {
+    let line = [Vec3::ZERO, Vec3::X, 2.0 * Vec3::X];
+    let nan = [Vec3::new(f32::NAN, 0.0, 0.0), Vec3::Y, Vec3::Z];
+    // a unit triangle in the plane z = k, its corner at (0, 0, k)
+    let at = |k: f32| {
+        [
+            Vec3::new(0.0, 0.0, k),
+            Vec3::new(1.0, 0.0, k),
+            Vec3::new(0.0, 1.0, k),
+        ]
+    };
+    let first = [at(1.0), line, at(2.0), nan, nan, at(3.0)];
+    let second = [line, at(4.0), at(5.0), line];
+    let shapes = Shapes {
+        meshes: vec![soup(&first, 0), soup(&second, 0)],
+        ..Shapes::default()
+    };
+    let accel = Accel::build(&shapes);
+    match &accel {
+        Accel::Bvh(b) => {
+            assert_eq!(b.triangles, 5);
+            assert_eq!(b.skipped, 5);
+        }
+        Accel::Linear => panic!("expected a BVH"),
+    }
+    // from below each plane, just under it: the hit is that plane's triangle
+    let expect = [
+        (1.0, 0, 0),
+        (2.0, 0, 2),
+        (3.0, 0, 5),
+        (4.0, 1, 1),
+        (5.0, 1, 2),
+    ];
+    for (k, mesh, index) in expect {
+        let ray = Ray::new(Vec3::new(0.25, 0.25, k - 0.5), Vec3::Z);
+        let h = accel.intersect(&shapes, &ray).expect("a hit");
+        assert_eq!(
+            h.prim,
+            PrimitiveId::Triangle { mesh, index },
+            "plane z = {k}"
+        );
+        assert!((h.t - 0.5).abs() < 1e-6);
+    }
+}
+
 #[test]
 fn only_degenerate_triangles_are_never_hit() {
     let line = [Vec3::ZERO, Vec3::X, 2.0 * Vec3::X];

@@ -43,6 +43,9 @@ const TRAVERSAL_COST: f32 = 0.5;
 const LEAF_COST: f32 = 1.0;
 /// Ranges at least this large are built in parallel with their siblings.
 const PARALLEL_BUILD: usize = 4096;
+/// The id that marks a triangle left out of the tree while the primitives are collected
+/// (real ids are below the number of primitives).
+const DROPPED: u32 = u32::MAX;
 /// Ranges at least this large are binned in parallel.
 const PARALLEL_BINNING: usize = 64 * 1024;
 /// From this depth on splits are at the median, so that the depth (and the traversal stack)
@@ -147,22 +150,37 @@ pub fn build(shapes: &Shapes) -> Bvh {
     tri_offsets.push(n);
     let n_tri = n;
 
-    // the build passes over this array again and again: huge pages for it too
+    // the build passes over this array again and again: huge pages for it too. Each mesh's
+    // triangles are written straight into place in parallel (an indexed iterator), the
+    // degenerate and non-finite ones marked and removed afterwards, which costs a pass only
+    // where there are any (a filtering iterator collects through a list of pieces, and the
+    // copying took a quarter of this step on the dragon)
     let mut prims: Vec<Prim> = memory::vec_with_huge_pages(n as usize + shapes.spheres.len());
-    prims.par_extend(shapes.meshes.par_iter().enumerate().flat_map(|(mi, m)| {
+    for (mi, m) in shapes.meshes.iter().enumerate() {
         let base = tri_offsets[mi];
-        (0..m.len()).into_par_iter().filter_map(move |i| {
+        let from = prims.len();
+        prims.par_extend((0..m.len()).into_par_iter().map(|i| {
             let t = m.triangle(i);
             if t.is_degenerate() || !(t.a.is_finite() && t.b.is_finite() && t.c.is_finite()) {
-                return None;
+                return Prim::new(Vec3::ZERO, Vec3::ZERO, DROPPED);
             }
-            Some(Prim::new(
+            Prim::new(
                 t.a.min(t.b).min(t.c),
                 t.a.max(t.b).max(t.c),
                 base + i as u32,
-            ))
-        })
-    }));
+            )
+        }));
+        if prims[from..].par_iter().any(|p| p.id() == DROPPED) {
+            let mut k = from;
+            for i in from..prims.len() {
+                if prims[i].id() != DROPPED {
+                    prims[k] = prims[i];
+                    k += 1;
+                }
+            }
+            prims.truncate(k);
+        }
+    }
     let triangles = prims.len();
     for (i, s) in shapes.spheres.iter().enumerate() {
         let r = Vec3::splat(s.shape.radius.abs());
