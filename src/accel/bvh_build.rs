@@ -697,10 +697,11 @@ fn prim_leaf(start: usize, len: usize) -> NodeRef {
     LEAF_BIT | start as u32 | ((len - 1) as u32) << 27
 }
 
-/// Replaces the temporary leaves by blocks of the primitives' data, in parallel. The leaves
-/// tile the primitive array (the build partitions it recursively), so ordering them by their
-/// first primitive lays the blocks out in the order of the tree: neighbouring leaves are
-/// near in memory.
+/// Replaces the temporary leaves by blocks of the primitives' data, in parallel. The blocks
+/// are laid out node by node (the nodes are in depth-first order), each node's leaves
+/// together in child order, so that the leaves a ray meets in one node, which the
+/// traversal prefetches together, are side by side. Each node's block range comes from a
+/// prefix sum of the block counts, with no sorting or searching of the leaves.
 fn make_blocks(
     shapes: &Shapes,
     prims: &[Prim],
@@ -716,30 +717,12 @@ fn make_blocks(
         &prims[start..start + len]
     };
     let is_leaf = |c: NodeRef| c != EMPTY && c & LEAF_BIT != 0;
-    let mut leaves: Vec<NodeRef> = if is_leaf(root) {
-        vec![root]
-    } else {
-        nodes
-            .par_iter()
-            .flat_map_iter(|n| n.child.into_iter().filter(|&c| is_leaf(c)))
-            .collect()
+    // (triangle blocks, sphere blocks) of a temporary leaf
+    let count = |r: NodeRef| {
+        let ps = range(r);
+        let nt = ps.iter().filter(|p| p.id() < n_tri).count();
+        (nt.div_ceil(LANES), (ps.len() - nt).div_ceil(LANES))
     };
-    leaves.par_sort_unstable_by_key(|&r| r & FIRST_MASK);
-    // blocks of triangles and of spheres of each leaf
-    let counts: Vec<(usize, usize)> = leaves
-        .par_iter()
-        .map(|&r| {
-            let ps = range(r);
-            let nt = ps.iter().filter(|p| p.id() < n_tri).count();
-            (nt.div_ceil(LANES), (ps.len() - nt).div_ceil(LANES))
-        })
-        .collect();
-    let mut firsts = Vec::with_capacity(leaves.len());
-    let mut total = 0;
-    for &(t, sp) in &counts {
-        firsts.push(total);
-        total += t + sp;
-    }
     let leaf_blocks = |r: NodeRef| {
         let ps = range(r);
         let mut out = [Block::EMPTY; 4];
@@ -780,39 +763,54 @@ fn make_blocks(
         }
         out.into_iter().take(k)
     };
-    // each leaf fills its own slice of the final array (no intermediate copies)
+    if is_leaf(root) {
+        let (t, sp) = count(root);
+        let blocks: Vec<Block> = leaf_blocks(root).collect();
+        return (nodes, blocks, leaf_ref(0, t, sp));
+    }
+    // blocks of each node's leaves, and where they start
+    let per_node: Vec<usize> = nodes
+        .par_iter()
+        .map(|n| {
+            n.child
+                .iter()
+                .filter(|&&c| is_leaf(c))
+                .map(|&c| {
+                    let (t, sp) = count(c);
+                    t + sp
+                })
+                .sum()
+        })
+        .collect();
+    let total: usize = per_node.iter().sum();
+    // each node fills its own slice of the final array (no intermediate copies)
     let mut blocks = memory::vec_with_huge_pages(total);
     blocks.resize(total, Block::EMPTY);
-    let mut slices: Vec<&mut [Block]> = Vec::with_capacity(leaves.len());
+    let mut slices: Vec<(&mut [Block], usize)> = Vec::with_capacity(nodes.len());
     let mut rest = blocks.as_mut_slice();
-    for &(t, sp) in &counts {
-        let (head, tail) = rest.split_at_mut(t + sp);
-        slices.push(head);
+    let mut first = 0;
+    for &k in &per_node {
+        let (head, tail) = rest.split_at_mut(k);
+        slices.push((head, first));
         rest = tail;
+        first += k;
     }
-    slices
-        .into_par_iter()
-        .zip(leaves.par_iter())
-        .for_each(|(out, &r)| {
-            for (o, b) in out.iter_mut().zip(leaf_blocks(r)) {
-                *o = b;
+    nodes
+        .par_iter_mut()
+        .zip(slices.into_par_iter())
+        .for_each(|(n, (out, first))| {
+            let mut at = 0;
+            for c in n.child.iter_mut() {
+                if !is_leaf(*c) {
+                    continue;
+                }
+                let (t, sp) = count(*c);
+                for (o, b) in out[at..at + t + sp].iter_mut().zip(leaf_blocks(*c)) {
+                    *o = b;
+                }
+                *c = leaf_ref(first + at, t, sp);
+                at += t + sp;
             }
         });
-    let new_ref = |r: NodeRef| {
-        let i = leaves
-            .binary_search_by_key(&(r & FIRST_MASK), |&l| l & FIRST_MASK)
-            .expect("every leaf was collected");
-        leaf_ref(firsts[i], counts[i].0, counts[i].1)
-    };
-    if is_leaf(root) {
-        return (nodes, blocks, new_ref(root));
-    }
-    nodes.par_iter_mut().for_each(|n| {
-        for c in n.child.iter_mut() {
-            if is_leaf(*c) {
-                *c = new_ref(*c);
-            }
-        }
-    });
     (nodes, blocks, root)
 }
