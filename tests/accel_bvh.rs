@@ -217,6 +217,16 @@ fn single_triangle_names_its_mesh_and_index() {
         .is_none());
 }
 
+/// The BVH of `shapes`, checked to hold `triangles` triangles and to have left out `skipped`.
+fn build_counting(shapes: &Shapes, triangles: usize, skipped: usize) -> Accel {
+    let accel = Accel::build(shapes);
+    match &accel {
+        Accel::Bvh(b) => assert_eq!((b.triangles, b.skipped), (triangles, skipped)),
+        Accel::Linear => panic!("expected a BVH"),
+    }
+    accel
+}
+
 /// Degenerate and non-finite triangles between good ones, in two meshes: the good ones keep
 /// their mesh and index, the others are counted as skipped and never hit.
 #[test]
@@ -237,14 +247,7 @@ fn skipped_triangles_among_good_ones_keep_every_index() {
         meshes: vec![soup(&first, 0), soup(&second, 0)],
         ..Shapes::default()
     };
-    let accel = Accel::build(&shapes);
-    match &accel {
-        Accel::Bvh(b) => {
-            assert_eq!(b.triangles, 5);
-            assert_eq!(b.skipped, 5);
-        }
-        Accel::Linear => panic!("expected a BVH"),
-    }
+    let accel = build_counting(&shapes, 5, 5);
     // from below each plane, just under it: the hit is that plane's triangle
     let expect = [
         (1.0, 0, 0),
@@ -273,14 +276,7 @@ fn only_degenerate_triangles_are_never_hit() {
         meshes: vec![soup(&[line, point, line], 0)],
         ..Shapes::default()
     };
-    let accel = Accel::build(&shapes);
-    match &accel {
-        Accel::Bvh(b) => {
-            assert_eq!(b.triangles, 0);
-            assert_eq!(b.skipped, 3);
-        }
-        Accel::Linear => panic!("expected a BVH"),
-    }
+    let accel = build_counting(&shapes, 0, 3);
     for r in [
         Ray::new(Vec3::new(0.5, 0.0, 1.0), -Vec3::Z),
         Ray::new(Vec3::new(1.0, 1.0, 0.0), Vec3::Z),

@@ -2,7 +2,7 @@
 //! the unit square z = 0 as two triangles, rays straight down onto it and beside it.
 
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
 const SNELL: &str = env!("CARGO_BIN_EXE_snell");
@@ -48,6 +48,20 @@ fn files(d: &std::path::Path) -> (PathBuf, PathBuf, PathBuf) {
     (mesh, path, hits)
 }
 
+/// `snell bench rays --mesh M --rays R [--hits H] EXTRA...`.
+fn bench(mesh: &Path, rays: &Path, hits: Option<&Path>, extra: &[&str]) -> Command {
+    let mut c = Command::new(SNELL);
+    c.args(["bench", "rays", "--mesh"])
+        .arg(mesh)
+        .arg("--rays")
+        .arg(rays);
+    if let Some(h) = hits {
+        c.arg("--hits").arg(h);
+    }
+    c.args(extra);
+    c
+}
+
 fn field<'a>(line: &'a str, key: &str) -> &'a str {
     let at = line
         .find(&format!("\"{key}\":"))
@@ -60,24 +74,16 @@ fn field<'a>(line: &'a str, key: &str) -> &'a str {
 fn json_reports_both_queries_per_thread_count() {
     let d = dir("json");
     let (mesh, rays, hits) = files(&d);
-    let out = Command::new(SNELL)
-        .args(["bench", "rays", "--mesh"])
-        .arg(&mesh)
-        .arg("--rays")
-        .arg(&rays)
-        .arg("--hits")
-        .arg(&hits)
-        .args([
-            "--threads",
-            "1,2",
-            "--passes",
-            "1",
-            "--builds",
-            "1",
-            "--json",
-        ])
-        .output()
-        .unwrap();
+    let extra = [
+        "--threads",
+        "1,2",
+        "--passes",
+        "1",
+        "--builds",
+        "1",
+        "--json",
+    ];
+    let out = bench(&mesh, &rays, Some(&hits), &extra).output().unwrap();
     assert!(
         out.status.success(),
         "{}",
@@ -122,16 +128,8 @@ fn a_wrong_reference_counts_as_mismatches() {
         h.write_all(&2.0f32.to_le_bytes()).unwrap();
     }
     drop(h);
-    let out = Command::new(SNELL)
-        .args(["bench", "rays", "--mesh"])
-        .arg(&mesh)
-        .arg("--rays")
-        .arg(&rays)
-        .arg("--hits")
-        .arg(&hits)
-        .args(["--passes", "1", "--builds", "1", "--json"])
-        .output()
-        .unwrap();
+    let extra = ["--passes", "1", "--builds", "1", "--json"];
+    let out = bench(&mesh, &rays, Some(&hits), &extra).output().unwrap();
     assert!(out.status.success());
     let text = String::from_utf8(out.stdout).unwrap();
     for l in text.lines() {
@@ -147,12 +145,8 @@ fn a_wrong_reference_counts_as_mismatches() {
 fn a_closed_standard_output_ends_quietly() {
     let d = dir("pipe");
     let (mesh, rays, _) = files(&d);
-    let mut child = Command::new(SNELL)
-        .args(["bench", "rays", "--mesh"])
-        .arg(&mesh)
-        .arg("--rays")
-        .arg(&rays)
-        .args(["--threads", "1,2,1,2", "--passes", "1", "--builds", "1"])
+    let extra = ["--threads", "1,2,1,2", "--passes", "1", "--builds", "1"];
+    let mut child = bench(&mesh, &rays, None, &extra)
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
