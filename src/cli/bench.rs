@@ -65,7 +65,15 @@ pub fn run(args: BenchArgs) -> Result<(), String> {
 }
 
 fn run_rays(a: RaysArgs) -> Result<(), String> {
+    let start = std::time::Instant::now();
     let loaded = load_mesh(&a.mesh, 0).map_err(|e| e.to_string())?;
+    // on standard error, so that `--json` output stays one object a line
+    eprintln!(
+        "loaded {}: {} triangles in {:.2} s",
+        a.mesh.display(),
+        loaded.meshes.iter().map(|m| m.mesh.len()).sum::<usize>(),
+        start.elapsed().as_secs_f64()
+    );
     if loaded.degenerate > 0 {
         eprintln!(
             "warning: {}: {} degenerate triangles skipped",
