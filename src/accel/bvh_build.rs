@@ -46,6 +46,9 @@ const PARALLEL_BUILD: usize = 4096;
 /// The id that marks a triangle left out of the tree while the primitives are collected
 /// (real ids are below the number of primitives).
 const DROPPED: u32 = u32::MAX;
+/// Ranges at least this large are binned into two interleaved sets of bins (see
+/// `bin_prims`); below, clearing and merging the second set costs more than it saves.
+const TWO_SETS: usize = 64;
 /// Ranges at least this large are binned in parallel.
 const PARALLEL_BINNING: usize = 64 * 1024;
 /// From this depth on splits are at the median, so that the depth (and the traversal stack)
@@ -260,7 +263,7 @@ impl Bins {
         }
     }
 
-    fn merge(mut self, o: &Bins) -> Self {
+    fn merge_from(&mut self, o: &Bins) {
         for (sb, ob) in self.bounds.iter_mut().zip(&o.bounds) {
             for (s, o) in sb.iter_mut().zip(ob) {
                 *s = s.union(*o);
@@ -271,7 +274,6 @@ impl Bins {
                 *s += o;
             }
         }
-        self
     }
 }
 
@@ -326,37 +328,52 @@ impl Binner {
     }
 }
 
-fn bin_prims(prims: &[Prim], binner: &Binner) -> Bins {
-    // two sets of bins for alternate primitives: neighbours often fall in the same bin, and
-    // one set would make each update wait for the previous one's store
-    let fill = |ch: &[Prim]| {
-        let mut bins = [Bins::new(), Bins::new()];
-        let add = |bins: &mut Bins, p: &Prim| {
-            let b = binner.bin(p);
-            for (axis, &bi) in b.iter().enumerate() {
-                bins.bounds[axis][bi].grow(p.lo, p.hi);
-                bins.count[axis][bi] += 1;
+/// Bins `prims` into `out` (cleared), in place: a set of bins is 1.7 KB, and clearing a
+/// second set and moving sets in and out of functions for every split was most of the
+/// build's time in `memmove`.
+fn bin_prims(prims: &[Prim], binner: &Binner, out: &mut Bins) {
+    let add = |bins: &mut Bins, p: &Prim| {
+        let b = binner.bin(p);
+        for (axis, &bi) in b.iter().enumerate() {
+            bins.bounds[axis][bi].grow(p.lo, p.hi);
+            bins.count[axis][bi] += 1;
+        }
+    };
+    // two sets of bins for alternate primitives where there are many: neighbours often
+    // fall in the same bin, and one set would make each update wait for the previous one's
+    // store
+    let fill = |ch: &[Prim], out: &mut Bins| {
+        if ch.len() < TWO_SETS {
+            for p in ch {
+                add(out, p);
             }
-        };
+            return;
+        }
+        let mut second = Bins::new();
         let mut pairs = ch.chunks_exact(2);
         for pair in &mut pairs {
-            let (b0, b1) = bins.split_at_mut(1);
-            add(&mut b0[0], &pair[0]);
-            add(&mut b1[0], &pair[1]);
+            add(out, &pair[0]);
+            add(&mut second, &pair[1]);
         }
         for p in pairs.remainder() {
-            add(&mut bins[0], p);
+            add(out, p);
         }
-        let [a, b] = bins;
-        a.merge(&b)
+        out.merge_from(&second);
     };
     if prims.len() >= PARALLEL_BINNING {
-        prims
+        let parts: Vec<Bins> = prims
             .par_chunks(16 * 1024)
-            .map(fill)
-            .reduce(Bins::new, |a, b| a.merge(&b))
+            .map(|c| {
+                let mut b = Bins::new();
+                fill(c, &mut b);
+                b
+            })
+            .collect();
+        for part in &parts {
+            out.merge_from(part);
+        }
     } else {
-        fill(prims)
+        fill(prims, out);
     }
 }
 
@@ -374,7 +391,8 @@ struct Split {
 fn find_split(prims: &[Prim], r: &Range) -> Option<(Split, Binner)> {
     let binner = Binner::new(&r.cbounds, BINS.min(r.len));
     let nb = binner.bins;
-    let bins = bin_prims(prims, &binner);
+    let mut bins = Bins::new();
+    bin_prims(prims, &binner, &mut bins);
     let mut best: Option<Split> = None;
     for axis in 0..3 {
         if binner.scale[axis] == 0.0 {
@@ -723,9 +741,11 @@ fn make_blocks(
         let nt = ps.iter().filter(|p| p.id() < n_tri).count();
         (nt.div_ceil(LANES), (ps.len() - nt).div_ceil(LANES))
     };
-    let leaf_blocks = |r: NodeRef| {
+    // fills `out` (as many blocks as `count` says, already cleared to `Block::EMPTY`) with
+    // the leaf's primitives, in place (a leaf's blocks built in an array and moved out were
+    // a tenth of the build in `memmove`)
+    let leaf_blocks = |r: NodeRef, out: &mut [Block]| {
         let ps = range(r);
-        let mut out = [Block::EMPTY; 4];
         let mut k = 0;
         for kind_tri in [true, false] {
             let mut lane = 0;
@@ -761,11 +781,12 @@ fn make_blocks(
                 k += 1;
             }
         }
-        out.into_iter().take(k)
+        debug_assert_eq!(k, out.len());
     };
     if is_leaf(root) {
         let (t, sp) = count(root);
-        let blocks: Vec<Block> = leaf_blocks(root).collect();
+        let mut blocks = vec![Block::EMPTY; t + sp];
+        leaf_blocks(root, &mut blocks);
         return (nodes, blocks, leaf_ref(0, t, sp));
     }
     // blocks of each node's leaves, and where they start
@@ -805,9 +826,7 @@ fn make_blocks(
                     continue;
                 }
                 let (t, sp) = count(*c);
-                for (o, b) in out[at..at + t + sp].iter_mut().zip(leaf_blocks(*c)) {
-                    *o = b;
-                }
+                leaf_blocks(*c, &mut out[at..at + t + sp]);
                 *c = leaf_ref(first + at, t, sp);
                 at += t + sp;
             }
