@@ -58,6 +58,10 @@ pub struct Report {
     pub build_ms_min: f64,
     pub bvh_bytes_per_triangle: f64,
     pub mesh_bytes_per_triangle: f64,
+    /// The most memory the (first) build held at once, as resident bytes a triangle (the
+    /// process's peak resident size during it, less that before it; `None` where it cannot
+    /// be read). Pages are counted whole, huge pages too.
+    pub build_peak_bytes_per_triangle: Option<f64>,
 }
 
 impl Report {
@@ -70,7 +74,8 @@ impl Report {
                 "\"mrays_per_cpu_s\":{:.4},\"hit_fraction\":{:.6},\"mismatches\":{},",
                 "\"mismatch_ties\":{},\"mismatch_reference_wrong\":{},\"mismatch_near_origin\":{},",
                 "\"mismatch_unexplained\":{},",
-                "\"build_ms\":{:.3},\"build_ms_min\":{:.3},\"bvh_bytes_per_triangle\":{:.2},\"mesh_bytes_per_triangle\":{:.2}}}"
+                "\"build_ms\":{:.3},\"build_ms_min\":{:.3},\"bvh_bytes_per_triangle\":{:.2},\"mesh_bytes_per_triangle\":{:.2},",
+                "\"build_peak_bytes_per_triangle\":{}}}"
             ),
             self.rays_name.replace(['"', '\\'], "_"),
             self.order,
@@ -92,13 +97,15 @@ impl Report {
             self.build_ms_min,
             self.bvh_bytes_per_triangle,
             self.mesh_bytes_per_triangle,
+            self.build_peak_bytes_per_triangle
+                .map_or("null".to_string(), |b| format!("{b:.1}")),
         )
     }
 
     /// One human-readable line.
     pub fn to_text(&self) -> String {
         format!(
-            "{:<12} {:<6} {:<7} threads {:>2}: {:>8.3} Mrays/s (min {:.3} max {:.3}), {:>7.3} Mrays/CPU-s, hits {:.4}, mismatches {}, build {:.1} ms (min {:.1}), BVH {:.1} B/tri ({:.1} with mesh)",
+            "{:<12} {:<6} {:<7} threads {:>2}: {:>8.3} Mrays/s (min {:.3} max {:.3}), {:>7.3} Mrays/CPU-s, hits {:.4}, mismatches {}, build {:.1} ms (min {:.1}), BVH {:.1} B/tri ({:.1} with mesh, {} at the build's peak)",
             self.rays_name,
             self.order,
             self.query.name(),
@@ -123,6 +130,8 @@ impl Report {
             self.build_ms_min,
             self.bvh_bytes_per_triangle,
             self.mesh_bytes_per_triangle,
+            self.build_peak_bytes_per_triangle
+                .map_or("-".to_string(), |b| format!("{b:.0}")),
         )
     }
 }
@@ -174,9 +183,11 @@ impl Setup<'_> {
 }
 
 /// Build time (median and minimum ms) and the structure built on the current rayon pool.
-pub fn time_builds(shapes: &Shapes, builds: usize) -> (f64, f64, Accel) {
+pub fn time_builds(shapes: &Shapes, builds: usize) -> (f64, f64, Accel, Option<usize>) {
     let mut times = Vec::with_capacity(builds);
+    let before = rss_peak_reset();
     let mut accel = Accel::build(shapes);
+    let peak = before.and_then(|b| Some(rss_kib("VmHWM")?.saturating_sub(b) * 1024));
     for _ in 0..builds {
         drop(accel);
         let start = Instant::now();
@@ -184,7 +195,25 @@ pub fn time_builds(shapes: &Shapes, builds: usize) -> (f64, f64, Accel) {
         times.push(start.elapsed().as_secs_f64() * 1e3);
     }
     let min = times.iter().cloned().fold(f64::INFINITY, f64::min);
-    (median(&mut times), min, accel)
+    (median(&mut times), min, accel, peak)
+}
+
+/// A field of /proc/self/status in KiB (`VmRSS`, `VmHWM`), on Linux.
+fn rss_kib(field: &str) -> Option<usize> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with(field))?;
+    line.split_whitespace().nth(1)?.parse().ok()
+}
+
+/// Resets the process's peak resident size to its current one (writing 5 to
+/// /proc/self/clear_refs, Linux 4.0+) and returns that size in KiB, so that the peak after a
+/// build, less this, is what the build needed at its most: the measure Embree's runner
+/// reports as `PEAK_BYTES`. `None` where that is not possible.
+fn rss_peak_reset() -> Option<usize> {
+    std::fs::write("/proc/self/clear_refs", "5").ok()?;
+    let rss = rss_kib("VmRSS")?;
+    // the peak must have been reset to the current size, or the difference means nothing
+    (rss_kib("VmHWM")? <= rss + 64).then_some(rss)
 }
 
 /// Traces the rays in the order `order` (indices into `setup.rays`), both queries, on a pool of
@@ -199,7 +228,8 @@ pub fn run(
         .num_threads(threads)
         .build()
         .map_err(|e| e.to_string())?;
-    let (build_ms, build_ms_min, accel) = pool.install(|| time_builds(setup.shapes, setup.builds));
+    let (build_ms, build_ms_min, accel, build_peak) =
+        pool.install(|| time_builds(setup.shapes, setup.builds));
     let n_tri: usize = setup.shapes.meshes.iter().map(|m| m.len()).sum();
     let (bvh_bytes, bvh_triangles) = match &accel {
         Accel::Bvh(b) => (b.bytes(), b.triangles.max(1)),
@@ -326,6 +356,7 @@ pub fn run(
             build_ms_min,
             bvh_bytes_per_triangle: bvh_bytes as f64 / bvh_triangles as f64,
             mesh_bytes_per_triangle: (bvh_bytes + mesh_bytes) as f64 / bvh_triangles as f64,
+            build_peak_bytes_per_triangle: build_peak.map(|b| b as f64 / bvh_triangles as f64),
         });
     }
     Ok(reports)
