@@ -112,7 +112,8 @@ fn json_reports_both_queries_per_thread_count() {
         assert_eq!(field(l, "mismatches"), "0");
         assert!(field(l, "mrays_per_s").parse::<f64>().unwrap() > 0.0);
         assert!(field(l, "bvh_bytes_per_triangle").parse::<f64>().unwrap() > 0.0);
-        // where /proc lets the peak be measured (Linux), the build held at least its result
+        // where /proc lets the peak be measured (Linux) it is a size (a mesh this small may
+        // fit in pages the process already had: 0)
         let peak = field(l, "build_peak_bytes_per_triangle");
         if peak != "null" {
             assert!(peak.parse::<f64>().unwrap() >= 0.0, "{l}");
