@@ -12,8 +12,9 @@
 //! dispatch). Other architectures get the same portable code.
 //!
 //! The slab test is robust in the sense of T. Ize, "Robust BVH Ray Traversal", JCGT 2(2),
-//! 2013: the exit distance is enlarged (by 1 + 2 gamma(5), see `ROBUST`) so that rounding never makes a ray
-//! miss a box it touches, which the watertight triangle test needs to stay watertight.
+//! 2013: the exit distance is enlarged (by 1 + 2 gamma(5), see `ROBUST`, and the rounding of
+//! o / d covered as `BoxRay` says) so that rounding never makes a ray miss a box it touches,
+//! which the watertight triangle test needs to stay watertight.
 
 use super::bvh::{
     leaf_parts, Block, Bvh, BvhHit, NodeRef, Simd, WideNode, INVALID, LANES, LEAF_BIT, WIDTH,
@@ -142,12 +143,12 @@ impl BoxRay {
         }
     }
 
-    /// [`BoxRay::hit`] with AVX and FMA intrinsics: the same arithmetic, and the mask straight from
-    /// `vmovmskps` (LLVM builds it from the bools with a chain of packs).
+    /// [`BoxRay::hit`] with AVX and FMA intrinsics: the same arithmetic, and the mask straight
+    /// from `vmovmskps` (LLVM builds it from the bools with a chain of packs).
     ///
     /// # Safety
-    /// The CPU must have AVX and FMA. Not itself a `#[target_feature]` function so that it can be
-    /// inlined (always) into the AVX2 copies of the traversal, whose features it uses.
+    /// The CPU must have AVX and FMA. Not itself a `#[target_feature]` function so that it can
+    /// be inlined (always) into the AVX2 copies of the traversal, whose features it uses.
     #[cfg(target_arch = "x86_64")]
     #[inline(always)]
     unsafe fn hit_avx(&self, node: &WideNode, t_max: f32) -> (u32, [f32; WIDTH]) {
