@@ -390,3 +390,49 @@ fn pathological_scales_keep_the_depth_bounded() {
         "the rays should find the triangles: {hits} hits"
     );
 }
+
+/// Rays straight down onto the border of a unit square (two triangles at z = 0): their
+/// direction has zero x and y, and they run exactly along the planes of the flat leaf box's
+/// faces. The watertight test counts a point on an edge as a hit, so the tree must too: the
+/// slab test may not drop a box whose face the ray lies in (with d = 0 clamped to 1e-18, the
+/// distance to that face is 0 * 1e18, rounding-sensitive, and covered by the slab test's
+/// conservative widening).
+#[test]
+fn rays_along_the_faces_of_a_flat_box() {
+    let (a, b, c, d) = (Vec3::ZERO, Vec3::X, Vec3::new(1.0, 1.0, 0.0), Vec3::Y);
+    // and small triangles far off, so that the square sits in a leaf of its own below nodes
+    let mut tris = vec![[a, b, c], [a, c, d]];
+    for i in 0..64 {
+        let p = Vec3::new(10.0 + (i % 8) as f32, (i / 8) as f32, -3.0);
+        tris.push([p, p + 0.5 * Vec3::X, p + 0.5 * Vec3::Y]);
+    }
+    let shapes = Shapes {
+        meshes: vec![soup(&tris, 0)],
+        ..Shapes::default()
+    };
+    match &Accel::build(&shapes) {
+        Accel::Bvh(t) => assert!(t.depth() >= 1, "the test needs inner nodes"),
+        Accel::Linear => panic!("expected a BVH"),
+    }
+    let bvh = Accel::build(&shapes);
+    let linear = Accel::build_linear(&shapes);
+    let mut checked = 0;
+    for k in 0..=8 {
+        let s = k as f32 / 8.0;
+        for (x, y) in [(s, 0.0), (s, 1.0), (0.0, s), (1.0, s)] {
+            for dir in [-Vec3::Z, Vec3::new(0.0, 0.0, -2.0)] {
+                let ray = Ray::new(Vec3::new(x, y, 1.0), dir);
+                let l = linear.intersect(&shapes, &ray);
+                assert!(l.is_some(), "the watertight test hits ({x}, {y})");
+                let h = bvh.intersect(&shapes, &ray);
+                assert!(
+                    h.is_some(),
+                    "the tree misses ({x}, {y}), which the test hits"
+                );
+                assert!(bvh.occluded(&shapes, &ray));
+                checked += 1;
+            }
+        }
+    }
+    assert_eq!(checked, 72);
+}

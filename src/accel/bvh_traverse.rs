@@ -108,6 +108,11 @@ struct BoxRay {
     near: [usize; 3],
     far: [usize; 3],
     t_min: f32,
+    /// The axes on which the direction is (nearly) 0, where the ray keeps its coordinate:
+    /// see [`BoxRay::hit_parallel`].
+    parallel: [bool; 3],
+    any_parallel: bool,
+    origin: Vec3,
 }
 
 impl BoxRay {
@@ -140,6 +145,13 @@ impl BoxRay {
             near,
             far: [(near[0] + 3) % 6, (near[1] + 3) % 6, (near[2] + 3) % 6],
             t_min: ray.t_min,
+            parallel: [
+                ray.dir.x.abs() < 1e-18,
+                ray.dir.y.abs() < 1e-18,
+                ray.dir.z.abs() < 1e-18,
+            ],
+            any_parallel: ray.dir.abs().min_element() < 1e-18,
+            origin: ray.origin,
         }
     }
 
@@ -188,6 +200,9 @@ impl BoxRay {
     /// portable one.
     #[inline(always)]
     fn hit_with<const AVX: bool>(&self, node: &WideNode, t_max: f32) -> (u32, [f32; WIDTH]) {
+        if self.any_parallel {
+            return self.hit_parallel(node, t_max);
+        }
         #[cfg(target_arch = "x86_64")]
         if AVX {
             // SAFETY: AVX is true only in the copies of the traversal compiled for, and
@@ -195,6 +210,40 @@ impl BoxRay {
             return unsafe { self.hit_avx(node, t_max) };
         }
         self.hit(node, t_max)
+    }
+
+    /// [`BoxRay::hit`] for a ray parallel to one or two axes (a direction component of 0, as
+    /// an axis-aligned camera or shadow ray has): on such an axis the ray stays at its
+    /// origin's coordinate, so a box contains it on that axis exactly where min <= o <= max,
+    /// whatever t. The clamped direction (1e-18, with the sign of the 0) that the other
+    /// paths use for it would move the ray off a box face it lies in, and a ray through
+    /// the edge or vertex of a mesh on that face, which the watertight test hits, would lose
+    /// the box (`rays_along_the_faces_of_a_flat_box` in the tests). Other axes as in `hit`.
+    /// One predictable branch a node for all other rays.
+    #[inline(always)]
+    fn hit_parallel(&self, node: &WideNode, t_max: f32) -> (u32, [f32; WIDTH]) {
+        let b = &node.bounds;
+        let (inv, inv_far, c, cf) = (self.inv, self.inv_far, self.c_near, self.c_far);
+        let mut t_near = [0.0f32; WIDTH];
+        let mut mask = 0u32;
+        for i in 0..WIDTH {
+            let (mut t0, mut t1) = (self.t_min, t_max);
+            for a in 0..3 {
+                if self.parallel[a] {
+                    // false for the empty box (+inf, -inf) of an unused slot
+                    let o = self.origin[a];
+                    if !(b[a][i] <= o && o <= b[a + 3][i]) {
+                        t0 = f32::INFINITY;
+                    }
+                } else {
+                    t0 = fmax(t0, b[self.near[a]][i].mul_add(inv[a], -c[a]));
+                    t1 = fmin(t1, b[self.far[a]][i].mul_add(inv_far[a], -cf[a]));
+                }
+            }
+            t_near[i] = t0;
+            mask |= ((t0 <= t1) as u32) << i;
+        }
+        (mask, t_near)
     }
 
     /// Entry distances of the children and the mask of those entered before `t_max`.
