@@ -227,6 +227,45 @@ fn build_counting(shapes: &Shapes, triangles: usize, skipped: usize) -> Accel {
     accel
 }
 
+/// Hits name their mesh and triangle across meshes, empty meshes among them, with few meshes
+/// and with many (the tree looks the mesh up two ways).
+#[test]
+fn hits_name_their_mesh_among_empty_ones() {
+    for n_meshes in [5usize, 50] {
+        // mesh k: empty where k % 3 == 1, else k % 4 + 1 unit triangles in the planes z = k + j / 8
+        let mut meshes = Vec::new();
+        let mut expect = Vec::new();
+        for k in 0..n_meshes {
+            let count = if k % 3 == 1 { 0 } else { k % 4 + 1 };
+            let mut tris = Vec::new();
+            for j in 0..count {
+                let z = k as f32 + j as f32 / 8.0;
+                tris.push([
+                    Vec3::new(0.0, 0.0, z),
+                    Vec3::new(1.0, 0.0, z),
+                    Vec3::new(0.0, 1.0, z),
+                ]);
+                expect.push((z, k as u32, j as u32));
+            }
+            meshes.push(soup(&tris, 0));
+        }
+        let shapes = Shapes {
+            meshes,
+            ..Shapes::default()
+        };
+        let accel = Accel::build(&shapes);
+        for (z, mesh, index) in expect {
+            let ray = Ray::new(Vec3::new(0.25, 0.25, z - 0.01), Vec3::Z);
+            let h = accel.intersect(&shapes, &ray).expect("a hit");
+            assert_eq!(
+                h.prim,
+                PrimitiveId::Triangle { mesh, index },
+                "{n_meshes} meshes, z = {z}"
+            );
+        }
+    }
+}
+
 /// Degenerate and non-finite triangles between good ones, in two meshes: the good ones keep
 /// their mesh and index, the others are counted as skipped and never hit.
 #[test]

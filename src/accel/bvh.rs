@@ -185,7 +185,15 @@ impl Bvh {
         if id >= n_tri {
             return PrimitiveId::Sphere(id - n_tri);
         }
-        let mesh = self.tri_offsets.partition_point(|&o| o <= id) - 1;
+        // the last mesh starting at or below `id` (empty meshes share their successor's
+        // offset and are skipped so): with few meshes a branch-free count of the offsets,
+        // which LLVM vectorises, else a binary search; both give the partition point
+        let at_or_below = if self.tri_offsets.len() <= 32 {
+            self.tri_offsets.iter().filter(|&&o| o <= id).count()
+        } else {
+            self.tri_offsets.partition_point(|&o| o <= id)
+        };
+        let mesh = at_or_below - 1;
         PrimitiveId::Triangle {
             mesh: mesh as u32,
             index: id - self.tri_offsets[mesh],
