@@ -58,9 +58,11 @@ pub struct Report {
     pub build_ms_min: f64,
     pub bvh_bytes_per_triangle: f64,
     pub mesh_bytes_per_triangle: f64,
-    /// The most memory the (first) build held at once, as resident bytes a triangle (the
-    /// process's peak resident size during it, less that before it; `None` where it cannot
-    /// be read). Pages are counted whole, huge pages too.
+    /// The most memory the process's first build held at once (on the pool of the first
+    /// thread count), as resident bytes a triangle: the peak resident size during it, less
+    /// that before it; `None` where it cannot be read. Pages are counted whole, huge pages
+    /// too. Later builds reuse memory the allocator kept, which this cannot see, so every
+    /// report carries the first build's figure.
     pub build_peak_bytes_per_triangle: Option<f64>,
 }
 
@@ -185,9 +187,17 @@ impl Setup<'_> {
 /// Build time (median and minimum ms) and the structure built on the current rayon pool.
 pub fn time_builds(shapes: &Shapes, builds: usize) -> (f64, f64, Accel, Option<usize>) {
     let mut times = Vec::with_capacity(builds);
-    let before = rss_peak_reset();
+    // the peak is measured at the process's first build only: later builds reuse memory the
+    // allocator kept from earlier ones, which the resident size does not see again
+    static FIRST_PEAK: std::sync::OnceLock<Option<usize>> = std::sync::OnceLock::new();
+    let measuring = FIRST_PEAK.get().is_none();
+    let before = if measuring { rss_peak_reset() } else { None };
     let mut accel = Accel::build(shapes);
-    let peak = before.and_then(|b| Some(rss_kib("VmHWM")?.saturating_sub(b) * 1024));
+    if measuring {
+        let peak = before.and_then(|b| Some(rss_kib("VmHWM")?.saturating_sub(b) * 1024));
+        let _ = FIRST_PEAK.set(peak);
+    }
+    let peak = FIRST_PEAK.get().copied().flatten();
     for _ in 0..builds {
         drop(accel);
         let start = Instant::now();
