@@ -86,18 +86,24 @@ fn ln_gamma(x: f64) -> f64 {
 
 /// The p-value of the chi-square test of `bsdf`'s sampling for the outgoing direction `wo`.
 fn chi2_p_value(bsdf: &Bsdf, wo: Vec3, seed: u64) -> f64 {
+    chi2_p_value_against(bsdf, bsdf, wo, seed)
+}
+
+/// The p-value of the chi-square test of `sampled`'s sampling against `claimed`'s pdf.
+fn chi2_p_value_against(sampled: &Bsdf, claimed: &Bsdf, wo: Vec3, seed: u64) -> f64 {
     chi2(
         |rng| {
-            bsdf.sample(
-                wo,
-                Vec3::Z,
-                true,
-                (rng.next_f32(), rng.next_f32()),
-                rng.next_f32(),
-            )
-            .map(|s| s.wi)
+            sampled
+                .sample(
+                    wo,
+                    Vec3::Z,
+                    true,
+                    (rng.next_f32(), rng.next_f32()),
+                    rng.next_f32(),
+                )
+                .map(|s| s.wi)
         },
-        |wi| bsdf.pdf(wo, wi, Vec3::Z),
+        |wi| claimed.pdf(wo, wi, Vec3::Z),
         seed,
     )
 }
@@ -214,20 +220,6 @@ fn chi2_rejects_a_wrong_pdf() {
     };
     let (sampled, claimed) = (phong(20.0), phong(25.0));
     let wo = Vec3::new(0.6, 0.0, 0.8);
-    let p = chi2(
-        |rng| {
-            sampled
-                .sample(
-                    wo,
-                    Vec3::Z,
-                    true,
-                    (rng.next_f32(), rng.next_f32()),
-                    rng.next_f32(),
-                )
-                .map(|s| s.wi)
-        },
-        |wi| claimed.pdf(wo, wi, Vec3::Z),
-        7,
-    );
+    let p = chi2_p_value_against(&sampled, &claimed, wo, 7);
     assert!(p < 1e-6, "p = {p}");
 }
