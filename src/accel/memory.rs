@@ -21,36 +21,52 @@ const HUGE_PAGE: usize = 2 << 20;
 pub fn vec_with_huge_pages<T>(capacity: usize) -> Vec<T> {
     let v: Vec<T> = Vec::with_capacity(capacity);
     let bytes = v.capacity() * std::mem::size_of::<T>();
+    // a refusal (an older kernel, THP not built in) is harmless: ordinary pages then
+    let _accepted = advise_huge_pages(v.as_ptr() as usize, bytes);
+    v
+}
+
+/// Advises the whole 4 KiB pages inside `[address, address + bytes)`, memory just allocated
+/// and not yet touched, to be backed by huge pages; whether the kernel took the advice
+/// (false for ranges smaller than a huge page, and off Linux).
+fn advise_huge_pages(address: usize, bytes: usize) -> bool {
     #[cfg(target_os = "linux")]
     if bytes >= HUGE_PAGE {
-        // the advice applies to whole pages: the 4 KiB pages inside the allocation
-        let start = (v.as_ptr() as usize).next_multiple_of(4096);
-        let end = (v.as_ptr() as usize + bytes) & !4095;
-        if end > start {
-            // SAFETY: the range lies inside the allocation just made, which nothing has
-            // touched; MADV_HUGEPAGE changes how the pages are backed, never their contents.
-            // A refusal (an older kernel, THP disabled) is harmless and ignored.
-            unsafe {
-                libc::madvise(start as *mut libc::c_void, end - start, libc::MADV_HUGEPAGE);
-            }
-        }
+        let start = address.next_multiple_of(4096);
+        let end = (address + bytes) & !4095;
+        // SAFETY: the range lies inside an allocation of the caller's, whole pages only;
+        // MADV_HUGEPAGE changes how pages are backed, never their contents.
+        return end > start
+            && unsafe {
+                libc::madvise(start as *mut libc::c_void, end - start, libc::MADV_HUGEPAGE)
+            } == 0;
     }
-    #[cfg(not(target_os = "linux"))]
-    let _ = (bytes, HUGE_PAGE);
-    v
+    let _ = (address, bytes, HUGE_PAGE);
+    false
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    /// The advice is given on whole pages inside the allocation, so a kernel with
+    /// transparent huge pages takes it (madvise answers EINVAL for a start that is not on a
+    /// page); and the memory behaves as any `Vec`'s.
     #[test]
-    fn behaves_as_a_vec() {
+    fn huge_page_advice_is_taken() {
         let mut v: Vec<u64> = vec_with_huge_pages(1 << 20);
         assert!(v.capacity() >= 1 << 20);
         v.extend(0..1u64 << 20);
         assert_eq!(v.iter().sum::<u64>(), (1u64 << 20) * ((1 << 20) - 1) / 2);
         let small: Vec<u8> = vec_with_huge_pages(10);
         assert!(small.is_empty() && small.capacity() >= 10);
+        // an unaligned start, as malloc hands out, and a range too small to advise
+        let w: Vec<u8> = Vec::with_capacity(4 << 20);
+        let base = w.as_ptr() as usize;
+        let thp = std::path::Path::new("/sys/kernel/mm/transparent_hugepage/enabled").exists();
+        if cfg!(target_os = "linux") && thp {
+            assert!(advise_huge_pages(base + 16, (4 << 20) - 16));
+        }
+        assert!(!advise_huge_pages(base, 4096));
     }
 }
