@@ -227,6 +227,12 @@ fn build_counting(shapes: &Shapes, triangles: usize, skipped: usize) -> Accel {
     accel
 }
 
+/// The hit of the ray straight up through (0.25, 0.25) from `below` under the plane z = `z`.
+fn hit_from_below(accel: &Accel, shapes: &Shapes, z: f32, below: f32) -> PrimitiveHit {
+    let ray = Ray::new(Vec3::new(0.25, 0.25, z - below), Vec3::Z);
+    accel.intersect(shapes, &ray).expect("a hit")
+}
+
 /// Hits name their mesh and triangle across meshes, empty meshes among them, with few meshes
 /// and with many (the tree looks the mesh up two ways).
 #[test]
@@ -255,13 +261,9 @@ fn hits_name_their_mesh_among_empty_ones() {
         };
         let accel = Accel::build(&shapes);
         for (z, mesh, index) in expect {
-            let ray = Ray::new(Vec3::new(0.25, 0.25, z - 0.01), Vec3::Z);
-            let h = accel.intersect(&shapes, &ray).expect("a hit");
-            assert_eq!(
-                h.prim,
-                PrimitiveId::Triangle { mesh, index },
-                "{n_meshes} meshes, z = {z}"
-            );
+            let h = hit_from_below(&accel, &shapes, z, 0.01);
+            let what = format!("{n_meshes} meshes, z = {z}");
+            assert_eq!(h.prim, PrimitiveId::Triangle { mesh, index }, "{what}");
         }
     }
 }
@@ -296,8 +298,7 @@ fn skipped_triangles_among_good_ones_keep_every_index() {
         (5.0, 1, 2),
     ];
     for (k, mesh, index) in expect {
-        let ray = Ray::new(Vec3::new(0.25, 0.25, k - 0.5), Vec3::Z);
-        let h = accel.intersect(&shapes, &ray).expect("a hit");
+        let h = hit_from_below(&accel, &shapes, k, 0.5);
         assert_eq!(
             h.prim,
             PrimitiveId::Triangle { mesh, index },
