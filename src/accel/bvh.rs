@@ -22,10 +22,33 @@ pub const WIDTH: usize = 8;
 /// Primitives per block of a leaf (one SSE register per vertex coordinate).
 pub const LANES: usize = 4;
 
-/// A child reference: an inner node index, or (top bit set) a leaf.
+/// A child reference: an inner node (see [`node_ref`]), or (top bit set) a leaf.
 ///
 /// Leaf bits: 0..27 first block, 27..29 triangle blocks, 29..31 sphere blocks.
 pub type NodeRef = u32;
+/// An inner node's reference is its byte offset in [`Bvh::nodes`] divided by this, so that
+/// the traversal finds the node at `nodes + 8 r`, an x86 address with a scaled index that
+/// the load computes itself, rather than multiplying an index by the node's 224 bytes: the
+/// multiply's three cycles were on the chain of dependent steps from one node to the next
+/// (Embree's references are pointers for the same reason). Measured on the dragon: 3-6%
+/// more rays a second. Up to 2^31 / 28, 76 million nodes.
+pub const NODE_REF_SCALE: usize = 8;
+const _: () = assert!(std::mem::size_of::<WideNode>() % NODE_REF_SCALE == 0);
+
+/// The reference of inner node `index`.
+#[inline]
+pub fn node_ref(index: usize) -> NodeRef {
+    let r = index * (std::mem::size_of::<WideNode>() / NODE_REF_SCALE);
+    assert!(r < LEAF_BIT as usize, "too many BVH nodes");
+    r as NodeRef
+}
+
+/// The index in [`Bvh::nodes`] of the inner node `r`.
+#[inline]
+pub fn node_index(r: NodeRef) -> usize {
+    debug_assert!(r & LEAF_BIT == 0);
+    r as usize / (std::mem::size_of::<WideNode>() / NODE_REF_SCALE)
+}
 pub const LEAF_BIT: u32 = 1 << 31;
 pub const EMPTY: NodeRef = u32::MAX;
 pub const FIRST_MASK: u32 = (1 << 27) - 1;
@@ -86,10 +109,12 @@ pub struct BvhHit {
 /// The wide BVH over a scene's triangles and spheres.
 #[derive(Clone, Debug, Default)]
 pub struct Bvh {
-    pub nodes: Vec<WideNode>,
-    pub blocks: Vec<Block>,
+    /// Crate-private, with `blocks` and `root`: the traversal follows the references of a
+    /// tree its builder made without checking them (see `bvh_traverse::node`).
+    pub(crate) nodes: Vec<WideNode>,
+    pub(crate) blocks: Vec<Block>,
     /// The root: an inner node, a leaf, or [`EMPTY`] for a tree without primitives.
-    pub root: NodeRef,
+    pub(crate) root: NodeRef,
     /// Primitive ids: triangle `index` of mesh `m` is `tri_offsets[m] + index`; sphere `i`
     /// is `tri_offsets.last() + i`.
     pub tri_offsets: Vec<u32>,
@@ -214,7 +239,7 @@ impl Bvh {
             if r == EMPTY || r & LEAF_BIT != 0 {
                 return 0;
             }
-            1 + b.nodes[r as usize]
+            1 + b.nodes[node_index(r)]
                 .child
                 .iter()
                 .map(|&c| go(b, c))

@@ -22,7 +22,8 @@
 //!   and so the fixed traversal stack, on any input.
 
 use super::bvh::{
-    leaf_ref, Block, Bvh, NodeRef, Simd, WideNode, EMPTY, FIRST_MASK, LANES, LEAF_BIT, WIDTH,
+    leaf_ref, node_ref, Block, Bvh, NodeRef, Simd, WideNode, EMPTY, FIRST_MASK, LANES, LEAF_BIT,
+    WIDTH,
 };
 use super::memory;
 use crate::geometry::{Aabb, Shapes};
@@ -715,7 +716,8 @@ fn prim_leaf(start: usize, len: usize) -> NodeRef {
     LEAF_BIT | start as u32 | ((len - 1) as u32) << 27
 }
 
-/// Replaces the temporary leaves by blocks of the primitives' data, in parallel. The blocks
+/// Replaces the temporary leaves by blocks of the primitives' data, in parallel, and the
+/// inner nodes' indices by their references ([`node_ref`]). The blocks
 /// are laid out node by node (the nodes are in depth-first order), each node's leaves
 /// together in child order, so that the leaves a ray meets in one node, which the
 /// traversal prefetches together, are side by side. Each node's block range comes from a
@@ -823,6 +825,9 @@ fn make_blocks(
             let mut at = 0;
             for c in n.child.iter_mut() {
                 if !is_leaf(*c) {
+                    if *c != EMPTY {
+                        *c = node_ref(*c as usize);
+                    }
                     continue;
                 }
                 let (t, sp) = count(*c);
@@ -831,5 +836,5 @@ fn make_blocks(
                 at += t + sp;
             }
         });
-    (nodes, blocks, root)
+    (nodes, blocks, node_ref(root as usize))
 }

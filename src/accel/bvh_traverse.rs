@@ -17,7 +17,8 @@
 //! which the watertight triangle test needs to stay watertight.
 
 use super::bvh::{
-    leaf_parts, Block, Bvh, BvhHit, NodeRef, Simd, WideNode, INVALID, LANES, LEAF_BIT, WIDTH,
+    leaf_parts, node_index, Block, Bvh, BvhHit, NodeRef, Simd, WideNode, INVALID, LANES, LEAF_BIT,
+    NODE_REF_SCALE, WIDTH,
 };
 use super::bvh_build::MAX_DEPTH;
 use super::watertight::{edges_f64, gamma, WatertightRay};
@@ -278,6 +279,21 @@ impl BoxRay {
     }
 }
 
+/// The inner node `r`, at byte `NODE_REF_SCALE r` of the nodes (see
+/// [`super::bvh::NODE_REF_SCALE`]), without a bounds check.
+#[inline(always)]
+fn node(bvh: &Bvh, r: NodeRef) -> &WideNode {
+    debug_assert!(node_index(r) < bvh.nodes.len());
+    // SAFETY: every inner reference in a tree is `node_ref` of one of its nodes: the builder
+    // makes no other, and the fields are private to the crate, which changes them nowhere
+    // else. So the address is a node's, in bounds and aligned.
+    unsafe {
+        &*(bvh.nodes.as_ptr() as *const u8)
+            .add(r as usize * NODE_REF_SCALE)
+            .cast::<WideNode>()
+    }
+}
+
 /// Asks the memory system for the node or leaf blocks that `r` names, so that the misses of
 /// all the children a ray enters overlap (a traversal is a chain of dependent loads, and
 /// incoherent rays miss the cache at nearly every step). Embree prefetches the same way.
@@ -301,7 +317,7 @@ fn prefetch(bvh: &Bvh, r: NodeRef) {
             )
         } else {
             (
-                bvh.nodes.as_ptr().wrapping_add(r as usize) as *const i8,
+                (bvh.nodes.as_ptr() as *const i8).wrapping_add(r as usize * NODE_REF_SCALE),
                 std::mem::size_of::<WideNode>(),
             )
         };
@@ -912,7 +928,7 @@ fn intersect_impl<const AVX: bool>(bvh: &Bvh, ray: &Ray) -> Option<BvhHit> {
     let mut cur = bvh.root;
     loop {
         if cur & LEAF_BIT == 0 {
-            let node = &bvh.nodes[cur as usize];
+            let node = node(bvh, cur);
             let (mask, t_near) = br.hit_with::<AVX>(node, t_max);
             if mask != 0 {
                 if mask & (mask - 1) == 0 {
@@ -970,7 +986,7 @@ fn occluded_impl<const AVX: bool>(bvh: &Bvh, ray: &Ray) -> bool {
     let mut cur = bvh.root;
     loop {
         if cur & LEAF_BIT == 0 {
-            let node = &bvh.nodes[cur as usize];
+            let node = node(bvh, cur);
             let (mask, t_near) = br.hit_with::<AVX>(node, ray.t_max);
             if mask != 0 {
                 // in the node's order, not nearest first: measured faster for shadow and

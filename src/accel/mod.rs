@@ -9,6 +9,7 @@
 
 pub mod bvh;
 pub mod bvh_build;
+pub mod bvh_stats;
 pub mod bvh_traverse;
 pub mod linear;
 pub mod memory;

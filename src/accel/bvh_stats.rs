@@ -1,0 +1,194 @@
+//! Statistics of a built tree in the terms Embree prints with `verbose=2` (its
+//! `BVHNStatistics`), so that the two trees can be compared directly: the number of inner
+//! nodes and how full they are, the leaves and their sizes in blocks, and the tree's SAH cost.
+//!
+//! SAH cost as Embree normalises it: every inner node costs its box's surface area relative
+//! to the root's (one traversal step), every leaf its relative area times its number of
+//! blocks (one block test each). It is the expected number of node visits plus block tests
+//! of a ray that crosses the root's box, under the surface-area heuristic's assumptions.
+
+use super::bvh::{leaf_parts, node_index, Bvh, NodeRef, EMPTY, LEAF_BIT, WIDTH};
+use crate::geometry::Aabb;
+use glam::Vec3;
+
+/// What [`Bvh::statistics`] reports.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TreeStats {
+    pub inner_nodes: usize,
+    /// Used child slots over all slots of the inner nodes (Embree's "filled").
+    pub inner_fill: f64,
+    pub leaves: usize,
+    /// Leaves with 1, 2 and 3 blocks.
+    pub leaf_blocks: [usize; 3],
+    /// Primitives over the lanes of all leaf blocks.
+    pub leaf_fill: f64,
+    /// SAH cost of the inner nodes and of the leaves (see the module's header).
+    pub sah_nodes: f64,
+    pub sah_leaves: f64,
+}
+
+impl TreeStats {
+    pub fn sah(&self) -> f64 {
+        self.sah_nodes + self.sah_leaves
+    }
+}
+
+fn area(b: &Aabb) -> f64 {
+    let e = (b.max - b.min).max(Vec3::ZERO).as_dvec3();
+    e.x * e.y + e.y * e.z + e.z * e.x
+}
+
+impl Bvh {
+    /// The tree's statistics (see [`TreeStats`]); all zero for an empty tree.
+    pub fn statistics(&self) -> TreeStats {
+        let mut s = TreeStats::default();
+        if self.root == EMPTY {
+            return s;
+        }
+        let root_box = self.node_box(self.root);
+        let root_area = area(&root_box);
+        let rel = |b: &Aabb| {
+            if root_area > 0.0 {
+                area(b) / root_area
+            } else {
+                1.0
+            }
+        };
+        let mut used_slots = 0usize;
+        let mut prims = 0usize;
+        let mut stack: Vec<(NodeRef, Aabb)> = vec![(self.root, root_box)];
+        while let Some((r, b)) = stack.pop() {
+            if r & LEAF_BIT != 0 {
+                let (first, nt, ns) = leaf_parts(r);
+                let blocks = nt + ns;
+                s.leaves += 1;
+                s.leaf_blocks[blocks.clamp(1, 3) - 1] += 1;
+                s.sah_leaves += rel(&b) * blocks as f64;
+                prims += self.blocks[first..first + blocks]
+                    .iter()
+                    .flat_map(|bl| bl.ids)
+                    .filter(|&id| id != super::bvh::INVALID)
+                    .count();
+                continue;
+            }
+            s.inner_nodes += 1;
+            s.sah_nodes += rel(&b);
+            let node = &self.nodes[node_index(r)];
+            for (i, &c) in node.child.iter().enumerate() {
+                if c == EMPTY {
+                    continue;
+                }
+                used_slots += 1;
+                let bounds = &node.bounds;
+                let child_box = Aabb {
+                    min: Vec3::new(bounds[0][i], bounds[1][i], bounds[2][i]),
+                    max: Vec3::new(bounds[3][i], bounds[4][i], bounds[5][i]),
+                };
+                stack.push((c, child_box));
+            }
+        }
+        s.inner_fill = used_slots as f64 / (s.inner_nodes * WIDTH).max(1) as f64;
+        let lanes: usize = s
+            .leaf_blocks
+            .iter()
+            .enumerate()
+            .map(|(k, &n)| (k + 1) * n * super::bvh::LANES)
+            .sum();
+        s.leaf_fill = prims as f64 / lanes.max(1) as f64;
+        s
+    }
+
+    /// The box of the node or leaf `r` (of the root: the union of its children's boxes; of a
+    /// leaf root: the union of its primitives' vertices).
+    fn node_box(&self, r: NodeRef) -> Aabb {
+        let mut b = Aabb::EMPTY;
+        if r & LEAF_BIT == 0 {
+            let node = &self.nodes[node_index(r)];
+            for i in 0..WIDTH {
+                if node.child[i] != EMPTY {
+                    let n = &node.bounds;
+                    b = b.union(Aabb {
+                        min: Vec3::new(n[0][i], n[1][i], n[2][i]),
+                        max: Vec3::new(n[3][i], n[4][i], n[5][i]),
+                    });
+                }
+            }
+            return b;
+        }
+        let (first, nt, _) = leaf_parts(r);
+        for block in &self.blocks[first..first + nt] {
+            for l in 0..super::bvh::LANES {
+                if block.ids[l] == super::bvh::INVALID {
+                    continue;
+                }
+                for v in &block.v {
+                    let p = Vec3::new(v[0][l], v[1][l], v[2][l]);
+                    b = b.union(Aabb { min: p, max: p });
+                }
+            }
+        }
+        b
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{Shapes, TriangleMesh};
+
+    /// Triangles as a mesh of unshared vertices, each given by its corners' (x, y) at z = 0.
+    fn flat_mesh(tris: &[[(f32, f32); 3]]) -> Shapes {
+        let positions: Vec<Vec3> = tris
+            .iter()
+            .flatten()
+            .map(|&(x, y)| Vec3::new(x, y, 0.0))
+            .collect();
+        Shapes {
+            meshes: vec![TriangleMesh {
+                indices: (0..tris.len() as u32)
+                    .map(|i| [3 * i, 3 * i + 1, 3 * i + 2])
+                    .collect(),
+                positions,
+                normals: Vec::new(),
+                material: 0,
+            }],
+            ..Shapes::default()
+        }
+    }
+
+    /// Four triangles covering the unit square shifted by `dx` along x.
+    fn square(dx: f32) -> Vec<[(f32, f32); 3]> {
+        let lower = [(dx, 0.0), (dx + 1.0, 0.0), (dx, 1.0)];
+        let upper = [(dx + 1.0, 1.0), (dx, 1.0), (dx + 1.0, 0.0)];
+        vec![lower, upper, lower, upper]
+    }
+
+    #[test]
+    fn a_lone_leaf_costs_one_block_test() {
+        let s = Bvh::build(&flat_mesh(&square(0.0)[..1])).statistics();
+        assert_eq!((s.inner_nodes, s.leaves, s.leaf_blocks), (0, 1, [1, 0, 0]));
+        assert_eq!((s.sah_nodes, s.sah_leaves, s.leaf_fill), (0.0, 1.0, 0.25));
+    }
+
+    /// Two unit squares of four triangles, 9 apart: a root (relative area 1) with two full
+    /// one-block leaves of half area 1 each in a root box of half area 10 x 1 = 10, so
+    /// SAH = 1 + 2 (1 / 10).
+    #[test]
+    fn two_far_squares_are_a_root_and_two_leaves() {
+        let mut tris = square(0.0);
+        tris.extend(square(9.0));
+        let s = Bvh::build(&flat_mesh(&tris)).statistics();
+        assert_eq!((s.inner_nodes, s.leaves, s.leaf_blocks), (1, 2, [2, 0, 0]));
+        assert_eq!((s.inner_fill, s.leaf_fill), (2.0 / 8.0, 1.0));
+        assert_eq!(s.sah_nodes, 1.0);
+        assert!((s.sah_leaves - 0.2).abs() < 1e-12, "{}", s.sah_leaves);
+    }
+
+    #[test]
+    fn an_empty_tree_has_no_statistics() {
+        assert_eq!(
+            Bvh::build(&Shapes::default()).statistics(),
+            TreeStats::default()
+        );
+    }
+}
