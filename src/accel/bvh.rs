@@ -33,7 +33,7 @@ pub type NodeRef = u32;
 /// (Embree's references are pointers for the same reason). Measured on the dragon: 3-6%
 /// more rays a second. Up to 2^31 / 28, 76 million nodes.
 pub const NODE_REF_SCALE: usize = 8;
-const _: () = assert!(std::mem::size_of::<WideNode>() % NODE_REF_SCALE == 0);
+const _: () = assert!(std::mem::size_of::<WideNode>().is_multiple_of(NODE_REF_SCALE));
 
 /// The reference of inner node `index`.
 #[inline]
