@@ -23,7 +23,7 @@ use super::bvh::{
 use super::bvh_build::MAX_DEPTH;
 use super::watertight::{edges_f64, gamma, WatertightRay};
 use crate::geometry::{Ray, Shapes, Sphere};
-use glam::Vec3;
+use glam::{Vec3, Vec3A};
 
 /// Stack entries: at most WIDTH - 1 children wait per level.
 const STACK: usize = MAX_DEPTH * (WIDTH - 1) + 1;
@@ -97,14 +97,14 @@ fn fmax(a: f32, b: f32) -> f32 {
 /// roundings, fl(inv), fl(inv R) and the FMA's own, are those `ROBUST` covers.
 #[derive(Clone, Copy)]
 struct BoxRay {
-    inv: Vec3,
+    inv: Vec3A,
     /// `inv * ROBUST`, for the far slabs.
-    inv_far: Vec3,
+    inv_far: Vec3A,
     /// o inv, moved up by its rounding error bound: near distances b inv - c_near are never
     /// above the exact ones.
-    c_near: Vec3,
+    c_near: Vec3A,
     /// o inv_far, moved down: far distances b inv_far - c_far are never below.
-    c_far: Vec3,
+    c_far: Vec3A,
     /// Plane index (into `WideNode::bounds`) of the near and far slab on each axis.
     near: [usize; 3],
     far: [usize; 3],
@@ -113,46 +113,42 @@ struct BoxRay {
     /// see [`BoxRay::hit_parallel`].
     parallel: [bool; 3],
     any_parallel: bool,
-    origin: Vec3,
+    origin: Vec3A,
 }
 
 impl BoxRay {
+    /// In 4-wide vectors (`Vec3A`): for coherent rays, most of which leave the tree after a
+    /// node or two, this setup is a large part of a ray's cost.
     #[inline(always)]
     fn new(ray: &Ray) -> Self {
         // a zero component would give 0 * inf = NaN at a slab through the origin; a tiny one
         // gives the same boxes (as Embree does)
-        let clamp = |d: f32| {
-            if d.abs() < 1e-18 {
-                1e-18f32.copysign(d)
-            } else {
-                d
-            }
-        };
-        let d = Vec3::new(clamp(ray.dir.x), clamp(ray.dir.y), clamp(ray.dir.z));
+        let tiny = Vec3A::splat(1e-18);
+        let dir = Vec3A::from(ray.dir);
+        let small = dir.abs().cmplt(tiny);
+        let d = Vec3A::select(small, tiny.copysign(dir), dir);
         let inv = d.recip();
-        let n = |a: usize, neg: bool| if neg { a + 3 } else { a };
-        let near = [n(0, inv.x < 0.0), n(1, inv.y < 0.0), n(2, inv.z < 0.0)];
+        let negative = inv.is_negative_bitmask() as usize;
+        let near = [0, 1, 2].map(|a| a + 3 * ((negative >> a) & 1));
         let inv_far = inv * ROBUST;
         // 4u = 2 f32::EPSILON; after the addition's own rounding at least 2.9u |c| remains,
         // more than the u |c| (1 + u) the product may be off
-        let slack = |c: Vec3| c.abs() * (2.0 * f32::EPSILON);
-        let c = ray.origin * inv;
-        let cf = ray.origin * inv_far;
+        let slack = |c: Vec3A| c.abs() * (2.0 * f32::EPSILON);
+        let origin = Vec3A::from(ray.origin);
+        let c = origin * inv;
+        let cf = origin * inv_far;
+        let parallel = small.bitmask() as usize;
         BoxRay {
             inv,
             inv_far,
             c_near: c + slack(c),
             c_far: cf - slack(cf),
             near,
-            far: [(near[0] + 3) % 6, (near[1] + 3) % 6, (near[2] + 3) % 6],
+            far: near.map(|p| (p + 3) % 6),
             t_min: ray.t_min,
-            parallel: [
-                ray.dir.x.abs() < 1e-18,
-                ray.dir.y.abs() < 1e-18,
-                ray.dir.z.abs() < 1e-18,
-            ],
-            any_parallel: ray.dir.abs().min_element() < 1e-18,
-            origin: ray.origin,
+            parallel: [0, 1, 2].map(|a| (parallel >> a) & 1 != 0),
+            any_parallel: parallel != 0,
+            origin,
         }
     }
 
