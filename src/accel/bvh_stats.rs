@@ -33,6 +33,27 @@ impl TreeStats {
     }
 }
 
+impl std::fmt::Display for TreeStats {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let share = |n: usize| 100.0 * n as f64 / self.leaves.max(1) as f64;
+        write!(
+            f,
+            "SAH {:.3} (nodes {:.3}, leaves {:.3}), {} inner nodes {:.1}% filled, {} leaves \
+             {:.1}% filled, of 1/2/3 blocks {:.1}/{:.1}/{:.1}%",
+            self.sah(),
+            self.sah_nodes,
+            self.sah_leaves,
+            self.inner_nodes,
+            100.0 * self.inner_fill,
+            self.leaves,
+            100.0 * self.leaf_fill,
+            share(self.leaf_blocks[0]),
+            share(self.leaf_blocks[1]),
+            share(self.leaf_blocks[2]),
+        )
+    }
+}
+
 fn area(b: &Aabb) -> f64 {
     let e = (b.max - b.min).max(Vec3::ZERO).as_dvec3();
     e.x * e.y + e.y * e.z + e.z * e.x

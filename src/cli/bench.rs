@@ -131,20 +131,9 @@ fn run_rays(a: RaysArgs) -> Result<(), String> {
     }
     // after the timed builds, whose first one measures the peak memory; on standard error
     // like the load time, in the terms of Embree's `verbose=2` to compare the trees
-    let s = snell::accel::bvh::Bvh::build(&shapes).statistics();
     eprintln!(
-        "tree: SAH {:.3} (nodes {:.3}, leaves {:.3}), {} inner nodes {:.1}% filled, {} leaves \
-         {:.1}% filled, of 1/2/3 blocks {:.1}/{:.1}/{:.1}%",
-        s.sah(),
-        s.sah_nodes,
-        s.sah_leaves,
-        s.inner_nodes,
-        100.0 * s.inner_fill,
-        s.leaves,
-        100.0 * s.leaf_fill,
-        100.0 * s.leaf_blocks[0] as f64 / s.leaves.max(1) as f64,
-        100.0 * s.leaf_blocks[1] as f64 / s.leaves.max(1) as f64,
-        100.0 * s.leaf_blocks[2] as f64 / s.leaves.max(1) as f64,
+        "tree: {}",
+        snell::accel::bvh::Bvh::build(&shapes).statistics()
     );
     Ok(())
 }

@@ -168,6 +168,9 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
             "loading     {:>10.3} s (of which building the BVH {:.3} s)",
             load_seconds, scene.build_seconds
         );
+        if let snell::accel::Accel::Bvh(bvh) = scene.accel() {
+            eprintln!("BVH         {}", bvh.statistics());
+        }
         eprintln!(
             "rendering   {:>10.3} s on {} threads",
             seconds,

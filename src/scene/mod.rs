@@ -142,6 +142,11 @@ impl Scene {
         Some(self.shapes.surface(ray, &hit))
     }
 
+    /// The acceleration structure the scene's rays are traced through.
+    pub fn accel(&self) -> &Accel {
+        &self.accel
+    }
+
     /// Whether anything lies on `ray` within its interval.
     #[inline]
     pub fn occluded(&self, ray: &Ray) -> bool {
