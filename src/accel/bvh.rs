@@ -66,6 +66,15 @@ pub struct WideNode {
 }
 
 impl WideNode {
+    /// The box of child slot `i`.
+    pub fn child_box(&self, i: usize) -> crate::geometry::Aabb {
+        let b = &self.bounds;
+        crate::geometry::Aabb {
+            min: glam::Vec3::new(b[0][i], b[1][i], b[2][i]),
+            max: glam::Vec3::new(b[3][i], b[4][i], b[5][i]),
+        }
+    }
+
     pub const EMPTY: WideNode = WideNode {
         bounds: [
             [f32::INFINITY; WIDTH],

@@ -54,6 +54,7 @@ impl std::fmt::Display for TreeStats {
     }
 }
 
+/// Half the surface area, in f64 (`Aabb::area` is f32; these sum over many nodes).
 fn area(b: &Aabb) -> f64 {
     let e = (b.max - b.min).max(Vec3::ZERO).as_dvec3();
     e.x * e.y + e.y * e.z + e.z * e.x
@@ -100,12 +101,7 @@ impl Bvh {
                     continue;
                 }
                 used_slots += 1;
-                let bounds = &node.bounds;
-                let child_box = Aabb {
-                    min: Vec3::new(bounds[0][i], bounds[1][i], bounds[2][i]),
-                    max: Vec3::new(bounds[3][i], bounds[4][i], bounds[5][i]),
-                };
-                stack.push((c, child_box));
+                stack.push((c, node.child_box(i)));
             }
         }
         s.inner_fill = used_slots as f64 / (s.inner_nodes * WIDTH).max(1) as f64;
@@ -127,11 +123,7 @@ impl Bvh {
             let node = &self.nodes[node_index(r)];
             for i in 0..WIDTH {
                 if node.child[i] != EMPTY {
-                    let n = &node.bounds;
-                    b = b.union(Aabb {
-                        min: Vec3::new(n[0][i], n[1][i], n[2][i]),
-                        max: Vec3::new(n[3][i], n[4][i], n[5][i]),
-                    });
+                    b = b.union(node.child_box(i));
                 }
             }
             return b;
