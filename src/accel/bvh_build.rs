@@ -838,3 +838,120 @@ fn make_blocks(
         });
     (nodes, blocks, node_ref(root as usize))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::bvh::{leaf_parts, node_index, INVALID, NODE_REF_SCALE};
+    use super::*;
+    use crate::geometry::{Sphere, TriangleMesh, WithMaterial};
+
+    /// A deterministic scene of `n` small random triangles in two meshes and `n / 10` spheres.
+    fn random_shapes(n: usize) -> Shapes {
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 40) as f32 / (1u64 << 24) as f32
+        };
+        let mut mesh = |count: usize| {
+            let mut positions = Vec::new();
+            for _ in 0..count {
+                let c = Vec3::new(next(), next(), next()) * 10.0;
+                for _ in 0..3 {
+                    positions.push(c + Vec3::new(next(), next(), next()) * 0.3);
+                }
+            }
+            TriangleMesh {
+                indices: (0..count as u32)
+                    .map(|i| [3 * i, 3 * i + 1, 3 * i + 2])
+                    .collect(),
+                positions,
+                normals: Vec::new(),
+                material: 0,
+            }
+        };
+        let meshes = vec![mesh(n / 2), mesh(n - n / 2)];
+        let spheres = (0..n / 10)
+            .map(|_| WithMaterial {
+                shape: Sphere::new(Vec3::new(next(), next(), next()) * 10.0, 0.1 + next()),
+                material: 0,
+            })
+            .collect();
+        Shapes {
+            meshes,
+            spheres,
+            ..Shapes::default()
+        }
+    }
+
+    /// The traversal follows inner references without bounds checks (`bvh_traverse::node`):
+    /// every one must be `node_ref` of a node of the tree, each node reached once, every box
+    /// must hold what lies below it, and every primitive must sit in exactly one leaf lane.
+    #[test]
+    fn references_boxes_and_leaves_are_consistent() {
+        for n in [1usize, 7, 300, 20_000] {
+            let shapes = random_shapes(n);
+            let bvh = build(&shapes);
+            let n_tri = *bvh.tri_offsets.last().unwrap() as usize;
+            let mut seen_nodes = vec![false; bvh.nodes.len()];
+            let mut seen_prims = vec![0u32; n_tri + shapes.spheres.len()];
+            // (reference, the box its parent gives it)
+            let mut stack = vec![(bvh.root, None::<Aabb>)];
+            while let Some((r, parent_box)) = stack.pop() {
+                if r & LEAF_BIT == 0 {
+                    let bytes = r as usize * NODE_REF_SCALE;
+                    assert_eq!(bytes % std::mem::size_of::<WideNode>(), 0, "{r}");
+                    let i = node_index(r);
+                    assert!(i < bvh.nodes.len() && !seen_nodes[i], "node {i}");
+                    seen_nodes[i] = true;
+                    let node = &bvh.nodes[i];
+                    for k in 0..WIDTH {
+                        if node.child[k] == EMPTY {
+                            continue;
+                        }
+                        let b = node.child_box(k);
+                        if let Some(p) = parent_box {
+                            assert!(p.union(b) == p, "a child box outside its parent's");
+                        }
+                        stack.push((node.child[k], Some(b)));
+                    }
+                    continue;
+                }
+                let (first, nt, ns) = leaf_parts(r);
+                assert!(first + nt + ns <= bvh.blocks.len() && nt + ns > 0);
+                for (k, block) in bvh.blocks[first..first + nt + ns].iter().enumerate() {
+                    for lane in 0..LANES {
+                        let id = block.ids[lane];
+                        if id == INVALID {
+                            continue;
+                        }
+                        seen_prims[id as usize] += 1;
+                        let points: Vec<Vec3> = if k < nt {
+                            (0..3)
+                                .map(|v| {
+                                    let a = block.v[v];
+                                    Vec3::new(a[0][lane], a[1][lane], a[2][lane])
+                                })
+                                .collect()
+                        } else {
+                            let c = Vec3::new(
+                                block.v[0][0][lane],
+                                block.v[0][1][lane],
+                                block.v[0][2][lane],
+                            );
+                            let rad = Vec3::splat(block.v[1][0][lane]);
+                            vec![c - rad, c + rad]
+                        };
+                        if let Some(p) = parent_box {
+                            let b = Aabb::from_points(&points);
+                            assert!(p.union(b) == p, "a primitive outside its leaf's box");
+                        }
+                    }
+                }
+            }
+            assert!(seen_nodes.iter().all(|&s| s), "every node reached");
+            assert!(seen_prims.iter().all(|&c| c == 1), "every primitive once");
+        }
+    }
+}
