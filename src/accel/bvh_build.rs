@@ -862,14 +862,7 @@ mod tests {
                     positions.push(c + Vec3::new(next(), next(), next()) * 0.3);
                 }
             }
-            TriangleMesh {
-                indices: (0..count as u32)
-                    .map(|i| [3 * i, 3 * i + 1, 3 * i + 2])
-                    .collect(),
-                positions,
-                normals: Vec::new(),
-                material: 0,
-            }
+            TriangleMesh::soup(positions, 0)
         };
         let meshes = vec![mesh(n / 2), mesh(n - n / 2)];
         let spheres = (0..n / 10)

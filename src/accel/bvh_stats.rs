@@ -157,14 +157,7 @@ mod tests {
             .map(|&(x, y)| Vec3::new(x, y, 0.0))
             .collect();
         Shapes {
-            meshes: vec![TriangleMesh {
-                indices: (0..tris.len() as u32)
-                    .map(|i| [3 * i, 3 * i + 1, 3 * i + 2])
-                    .collect(),
-                positions,
-                normals: Vec::new(),
-                material: 0,
-            }],
+            meshes: vec![TriangleMesh::soup(positions, 0)],
             ..Shapes::default()
         }
     }

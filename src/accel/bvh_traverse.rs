@@ -1174,14 +1174,7 @@ mod tests {
             positions.push(a + p(&mut s) * 0.1);
         }
         let mut shapes = Shapes {
-            meshes: vec![TriangleMesh {
-                indices: (0..3000u32)
-                    .map(|i| [3 * i, 3 * i + 1, 3 * i + 2])
-                    .collect(),
-                positions,
-                normals: Vec::new(),
-                material: 0,
-            }],
+            meshes: vec![TriangleMesh::soup(positions, 0)],
             ..Default::default()
         };
         for _ in 0..20 {

@@ -77,6 +77,17 @@ impl TriangleMesh {
         self.normals = normals;
     }
 
+    /// Unshared vertices: every three consecutive positions are a triangle (a "soup").
+    pub fn soup(positions: Vec<Vec3>, material: u32) -> Self {
+        let n = (positions.len() / 3) as u32;
+        TriangleMesh {
+            positions,
+            indices: (0..n).map(|i| [3 * i, 3 * i + 1, 3 * i + 2]).collect(),
+            normals: Vec::new(),
+            material,
+        }
+    }
+
     /// A parallelogram with corners `corner`, `corner + e1`, `corner + e1 + e2`, `corner + e2`:
     /// two triangles whose front side is e1 x e2.
     pub fn quad(corner: Vec3, e1: Vec3, e2: Vec3, material: u32) -> Self {
@@ -141,6 +152,18 @@ mod tests {
                 "triangle {i} faces inwards"
             );
         }
+    }
+
+    #[test]
+    fn a_soup_takes_its_positions_three_at_a_time() {
+        let p: Vec<Vec3> = (0..6).map(|i| Vec3::splat(i as f32)).collect();
+        let m = TriangleMesh::soup(p, 7);
+        assert_eq!(m.indices, vec![[0, 1, 2], [3, 4, 5]]);
+        assert_eq!(
+            (m.triangle(1).a, m.triangle(1).c),
+            (Vec3::splat(3.0), Vec3::splat(5.0))
+        );
+        assert_eq!(m.material, 7);
     }
 
     #[test]

@@ -62,14 +62,7 @@ impl Rng {
 
 /// A single mesh from a list of triangles (unshared vertices).
 pub fn soup(tris: &[[Vec3; 3]], material: u32) -> TriangleMesh {
-    TriangleMesh {
-        positions: tris.iter().flatten().copied().collect(),
-        indices: (0..tris.len() as u32)
-            .map(|i| [3 * i, 3 * i + 1, 3 * i + 2])
-            .collect(),
-        normals: Vec::new(),
-        material,
-    }
+    TriangleMesh::soup(tris.iter().flatten().copied().collect(), material)
 }
 
 /// `scene` rendered on a pool of `threads` threads.
