@@ -24,7 +24,8 @@ pub struct RenderBenchArgs {
     /// Worker threads, for Snell and for Mitsuba.
     #[arg(long, default_value_t = 2)]
     threads: usize,
-    /// Timed renders per scene (the median is reported), after one untimed warm-up.
+    /// Timed renders per scene, for Snell and for Mitsuba (the median is reported), after one
+    /// untimed warm-up.
     #[arg(long, default_value_t = 3)]
     repeats: usize,
     /// Also render with Mitsuba 3 (pip install mitsuba==3.9.1) in this variant, e.g.
@@ -138,6 +139,7 @@ pub fn run(args: RenderBenchArgs) -> Result<(), String> {
                 .arg(args.threads.to_string())
                 .arg(&exr)
                 .arg(variant)
+                .arg(args.repeats.to_string())
                 .output()
                 .map_err(|e| format!("cannot run {}: {e}", script.display()))?;
             if !out.status.success() {
