@@ -115,8 +115,9 @@ pub struct BvhHit {
     pub id: u32,
 }
 
-/// The wide BVH over a scene's triangles and spheres.
-#[derive(Clone, Debug, Default)]
+/// The wide BVH over a scene's triangles and spheres. Made only by [`Bvh::build`] (or
+/// `Default`, the empty tree), since the traversal trusts its references.
+#[derive(Clone, Debug)]
 pub struct Bvh {
     /// Crate-private, with `blocks` and `root`: the traversal follows the references of a
     /// tree its builder made without checking them (see `bvh_traverse::node`).
@@ -133,6 +134,22 @@ pub struct Bvh {
     pub skipped: usize,
     /// The widest instruction set the traversal may use (detected at build time).
     pub(crate) simd: Simd,
+}
+
+impl Default for Bvh {
+    /// The tree without primitives (a derived default would make the root node 0 of no
+    /// nodes).
+    fn default() -> Self {
+        Bvh {
+            nodes: Vec::new(),
+            blocks: Vec::new(),
+            root: EMPTY,
+            tri_offsets: Vec::new(),
+            triangles: 0,
+            skipped: 0,
+            simd: Simd::default(),
+        }
+    }
 }
 
 /// Which compiled copy of the traversal runs: the same code compiled for the baseline

@@ -198,13 +198,10 @@ pub fn build(shapes: &Shapes) -> Bvh {
     let skipped = n_tri as usize - triangles;
     if prims.is_empty() {
         return Bvh {
-            nodes: Vec::new(),
-            blocks: Vec::new(),
-            root: EMPTY,
             tri_offsets,
-            triangles,
             skipped,
             simd,
+            ..Bvh::default()
         };
     }
     let all = range_of(&prims, 0);
@@ -717,10 +714,10 @@ fn prim_leaf(start: usize, len: usize) -> NodeRef {
 }
 
 /// Replaces the temporary leaves by blocks of the primitives' data, in parallel, and the
-/// inner nodes' indices by their references ([`node_ref`]). The blocks
-/// are laid out node by node (the nodes are in depth-first order), each node's leaves
-/// together in child order, so that the leaves a ray meets in one node, which the
-/// traversal prefetches together, are side by side. Each node's block range comes from a
+/// inner nodes' indices by their references ([`node_ref`]). The blocks are laid out node by
+/// node (the nodes are in depth-first order), each node's leaves together in child order, so
+/// that the leaves a ray meets in one node, which the traversal prefetches together, are side
+/// by side. Each node's block range comes from a
 /// prefix sum of the block counts, with no sorting or searching of the leaves.
 fn make_blocks(
     shapes: &Shapes,
@@ -876,6 +873,17 @@ mod tests {
             spheres,
             ..Shapes::default()
         }
+    }
+
+    /// The default tree is the empty one: no hits, and no node followed (a derived default
+    /// had root 0, a node that does not exist).
+    #[test]
+    fn the_default_tree_is_empty() {
+        let bvh = Bvh::default();
+        assert_eq!(bvh.root, EMPTY);
+        let ray = crate::geometry::Ray::new(Vec3::ZERO, Vec3::X);
+        assert!(bvh.intersect(&Shapes::default(), &ray).is_none());
+        assert!(!bvh.occluded(&Shapes::default(), &ray));
     }
 
     /// The traversal follows inner references without bounds checks (`bvh_traverse::node`):
