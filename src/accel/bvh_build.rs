@@ -9,8 +9,7 @@
 //!   counted in blocks of `LANES` primitives since a leaf is tested a block at a time.
 //!   Ranges of at most `SMALL` primitives are split by the exact sweep over their sorted
 //!   centroids instead. A range of one block is always a leaf; up to `MAX_LEAF` (two
-//!   blocks) it is a leaf where SAH says so, and split in two anyway where its node has a
-//!   free slot (`fill_free_slots`).
+//!   blocks) it is a leaf where SAH says so.
 //! * Wide nodes: instead of building a binary tree and collapsing it afterwards, every node
 //!   splits its largest child again until it has `WIDTH` children or none is worth
 //!   splitting, as Embree's wide builders do (Wald et al., "Embree: A Kernel Framework for
@@ -497,7 +496,7 @@ fn split_range(prims: &mut [Prim], r: &Range, depth: usize) -> Option<(Range, Ra
         return (r.len > MAX_LEAF).then(|| median_split(prims, r.start, r));
     }
     if r.len <= SMALL {
-        return small_split(prims, r, true);
+        return small_split(prims, r);
     }
     match find_split(prims, r) {
         Some((split, binner)) => {
@@ -520,9 +519,9 @@ fn split_range(prims: &mut [Prim], r: &Range, depth: usize) -> Option<(Range, Ra
 const SMALL: usize = 8;
 
 /// The best SAH split of a small range over every position in the centroid order of each
-/// axis (the sweep of MacDonald and Booth without binning), or, if `may_stay_leaf`, `None`
-/// where a leaf is cheaper. Reorders `prims` into the chosen order.
-fn small_split(prims: &mut [Prim], r: &Range, may_stay_leaf: bool) -> Option<(Range, Range)> {
+/// axis (the sweep of MacDonald and Booth without binning), or `None` where a leaf is
+/// cheaper. Reorders `prims` into the chosen order.
+fn small_split(prims: &mut [Prim], r: &Range) -> Option<(Range, Range)> {
     let n = prims.len();
     debug_assert!(n <= SMALL && n > LANES);
     let mut best_cost = f32::INFINITY;
@@ -572,11 +571,7 @@ fn small_split(prims: &mut [Prim], r: &Range, may_stay_leaf: bool) -> Option<(Ra
     if best_k == 0 {
         return None;
     }
-    if may_stay_leaf
-        && n <= MAX_LEAF
-        && area > 0.0
-        && LEAF_COST <= TRAVERSAL_COST + best_cost / area
-    {
+    if n <= MAX_LEAF && area > 0.0 && LEAF_COST <= TRAVERSAL_COST + best_cost / area {
         return None;
     }
     let mut tmp = [prims[0]; SMALL];
@@ -608,39 +603,6 @@ fn small_split(prims: &mut [Prim], r: &Range, may_stay_leaf: bool) -> Option<(Ra
     ))
 }
 
-/// A node that keeps free slots after opening has only leaves for children: its two-block
-/// leaves are split in two there, the largest first, while slots remain. A slot costs the
-/// traversal nothing (all slots' boxes are tested at once), a one-block leaf is tested only
-/// by the rays that enter its own, smaller box, and it is half the bytes to fetch. Not for a
-/// lone leaf: that would make a node of it. Measured: incoherent rays on sphere_4m 6-9%
-/// faster, the dragon unchanged within the noise. Node fill goes from 43% to 62% on
-/// sphere_4m (Embree's: 62%) and from 55% to 69% on the dragon (Embree's: 58%).
-fn fill_free_slots(prims: &mut [Prim], base: usize, children: &[Range], leaves: &mut Vec<Range>) {
-    const _: () = assert!(MAX_LEAF <= SMALL, "leaves are split by `small_split`");
-    while (2..WIDTH).contains(&(children.len() + leaves.len())) {
-        let Some((k, _)) = leaves
-            .iter()
-            .enumerate()
-            .filter(|(_, l)| l.len > LANES)
-            .max_by(|a, b| a.1.bounds.half_area().total_cmp(&b.1.bounds.half_area()))
-        else {
-            return;
-        };
-        let c = leaves.swap_remove(k);
-        let slice = &mut prims[c.start - base..c.start - base + c.len];
-        match small_split(slice, &c, false) {
-            Some((a, b)) => {
-                leaves.push(a);
-                leaves.push(b);
-            }
-            None => {
-                leaves.push(c);
-                return;
-            }
-        }
-    }
-}
-
 /// Builds the subtree over `prims` (the range `r`, whose `start` is the global offset of
 /// `prims[0]`), appending its inner nodes to `out`. Returns its reference; a leaf's
 /// reference holds, until `make_blocks`, its primitive range: start and length - 1 in bits
@@ -668,7 +630,6 @@ fn build_range(prims: &mut [Prim], r: Range, depth: usize, out: &mut Vec<WideNod
             None => leaves.push(c),
         }
     }
-    fill_free_slots(prims, base, &children, &mut leaves);
     if children.len() == 1 && leaves.is_empty() {
         // nothing was split: can only happen at the root with a leaf-sized range
         return prim_leaf(children[0].start, children[0].len);

@@ -190,19 +190,6 @@ mod tests {
         assert!((s.sah_leaves - 0.2).abs() < 1e-12, "{}", s.sah_leaves);
     }
 
-    /// Two 2 x 1 patches of eight triangles, far apart: by SAH each is one two-block leaf
-    /// (splitting it saves no area), and the root's free slots then take their halves
-    /// (`fill_free_slots`): four one-block leaves. A lone patch stays one leaf, not a node.
-    #[test]
-    fn free_slots_take_the_halves_of_two_block_leaves() {
-        let patch = |dx: f32| [square(dx), square(dx + 1.0)].concat();
-        let s = Bvh::build(&flat_mesh(&patch(0.0))).statistics();
-        assert_eq!((s.inner_nodes, s.leaves, s.leaf_blocks), (0, 1, [0, 1, 0]));
-        let s = Bvh::build(&flat_mesh(&[patch(0.0), patch(20.0)].concat())).statistics();
-        assert_eq!((s.inner_nodes, s.leaves, s.leaf_blocks), (1, 4, [4, 0, 0]));
-        assert_eq!(s.leaf_fill, 1.0);
-    }
-
     #[test]
     fn an_empty_tree_has_no_statistics() {
         assert_eq!(
