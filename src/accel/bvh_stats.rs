@@ -115,32 +115,16 @@ impl Bvh {
         s
     }
 
-    /// The box of the node or leaf `r` (of the root: the union of its children's boxes; of a
-    /// leaf root: the union of its primitives' vertices).
+    /// The box of the inner node `r`: the union of its children's. For a leaf root, whose SAH
+    /// cost is its blocks whatever its box, the empty box (every leaf is then weighed 1).
     fn node_box(&self, r: NodeRef) -> Aabb {
-        let mut b = Aabb::EMPTY;
-        if r & LEAF_BIT == 0 {
-            let node = &self.nodes[node_index(r)];
-            for i in 0..WIDTH {
-                if node.child[i] != EMPTY {
-                    b = b.union(node.child_box(i));
-                }
-            }
-            return b;
+        if r & LEAF_BIT != 0 {
+            return Aabb::EMPTY;
         }
-        let (first, nt, _) = leaf_parts(r);
-        for block in &self.blocks[first..first + nt] {
-            for l in 0..super::bvh::LANES {
-                if block.ids[l] == super::bvh::INVALID {
-                    continue;
-                }
-                for v in &block.v {
-                    let p = Vec3::new(v[0][l], v[1][l], v[2][l]);
-                    b = b.union(Aabb { min: p, max: p });
-                }
-            }
-        }
-        b
+        let node = &self.nodes[node_index(r)];
+        (0..WIDTH)
+            .filter(|&i| node.child[i] != EMPTY)
+            .fold(Aabb::EMPTY, |b, i| b.union(node.child_box(i)))
     }
 }
 
