@@ -8,6 +8,7 @@
 
 use super::{Bsdf, Transmission};
 use crate::optics::{fresnel_conductor, fresnel_dielectric, reflect, refract};
+use crate::sampling::sincos::sin_cos_turns;
 use crate::sampling::warp::{cosine_hemisphere, cosine_hemisphere_pdf, Frame};
 use glam::Vec3;
 use std::f32::consts::TAU;
@@ -145,10 +146,10 @@ impl Bsdf {
                         // cos^n α around the mirror direction of ω_o: cos α = u^(1/(n+1))
                         let cos_alpha = u.0.powf(1.0 / (exponent + 1.0));
                         let sin_alpha = (1.0 - cos_alpha * cos_alpha).max(0.0).sqrt();
-                        let phi = TAU * u.1;
+                        let (sin_phi, cos_phi) = sin_cos_turns(u.1);
                         Frame::new(reflect(wo, n)).to_world(Vec3::new(
-                            sin_alpha * phi.cos(),
-                            sin_alpha * phi.sin(),
+                            sin_alpha * cos_phi,
+                            sin_alpha * sin_phi,
                             cos_alpha,
                         ))
                     }

@@ -7,6 +7,7 @@
 pub mod pixel;
 pub mod rng;
 pub mod sampler;
+pub mod sincos;
 pub mod warp;
 
 pub use pixel::{stratify, PixelFilter, SamplerKind};

@@ -48,8 +48,8 @@ impl PixelFilter {
                 let r_max = 4.0 * stddev;
                 let mass = 1.0 - (-r_max * r_max / (2.0 * stddev * stddev)).exp();
                 let r = stddev * (-2.0 * (1.0 - u.0 * mass).ln()).sqrt();
-                let phi = std::f32::consts::TAU * u.1;
-                (0.5 + r * phi.cos(), 0.5 + r * phi.sin())
+                let (sin_phi, cos_phi) = super::sincos::sin_cos_turns(u.1);
+                (0.5 + r * cos_phi, 0.5 + r * sin_phi)
             }
         }
     }

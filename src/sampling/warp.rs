@@ -2,8 +2,9 @@
 //! directions over the hemisphere and the sphere, points on triangles and disks
 //! (pbrt-v4, chapter A.5 "Sampling Multidimensional Functions"; the formulas are textbook).
 
+use super::sincos::{sin_cos_quarter, sin_cos_turns};
 use glam::Vec3;
-use std::f32::consts::{PI, TAU};
+use std::f32::consts::{FRAC_PI_4, PI, TAU};
 
 /// An orthonormal frame around a unit normal, without branches on the normal's direction:
 /// T. Duff et al., "Building an Orthonormal Basis, Revisited", JCGT 6(1), 2017.
@@ -42,12 +43,15 @@ pub fn uniform_disk(u: (f32, f32)) -> (f32, f32) {
     if a == 0.0 && b == 0.0 {
         return (0.0, 0.0);
     }
-    let (r, phi) = if a.abs() > b.abs() {
-        (a, PI / 4.0 * (b / a))
+    // φ = π/4 (b / a), or π/2 - π/4 (a / b), whose cosine and sine are the sine and
+    // cosine of π/4 (a / b): both from an angle in [-π/4, π/4]
+    if a.abs() > b.abs() {
+        let (sin, cos) = sin_cos_quarter(FRAC_PI_4 * (b / a));
+        (a * cos, a * sin)
     } else {
-        (b, PI / 2.0 - PI / 4.0 * (a / b))
-    };
-    (r * phi.cos(), r * phi.sin())
+        let (sin, cos) = sin_cos_quarter(FRAC_PI_4 * (a / b));
+        (b * sin, b * cos)
+    }
 }
 
 /// A direction of the hemisphere around +z with density cos θ / π (Malley's method: project
@@ -69,8 +73,8 @@ pub fn cosine_hemisphere_pdf(cos_theta: f32) -> f32 {
 pub fn uniform_sphere(u: (f32, f32)) -> Vec3 {
     let z = 1.0 - 2.0 * u.0;
     let r = (1.0 - z * z).max(0.0).sqrt();
-    let phi = TAU * u.1;
-    Vec3::new(r * phi.cos(), r * phi.sin(), z)
+    let (sin_phi, cos_phi) = sin_cos_turns(u.1);
+    Vec3::new(r * cos_phi, r * sin_phi, z)
 }
 
 pub const UNIFORM_SPHERE_PDF: f32 = 1.0 / (4.0 * PI);
@@ -81,8 +85,8 @@ pub const UNIFORM_SPHERE_PDF: f32 = 1.0 / (4.0 * PI);
 pub fn uniform_cone(u: (f32, f32), cos_max: f32) -> Vec3 {
     let cos = 1.0 - u.0 * (1.0 - cos_max);
     let sin = (1.0 - cos * cos).max(0.0).sqrt();
-    let phi = TAU * u.1;
-    Vec3::new(sin * phi.cos(), sin * phi.sin(), cos)
+    let (sin_phi, cos_phi) = sin_cos_turns(u.1);
+    Vec3::new(sin * cos_phi, sin * sin_phi, cos)
 }
 
 #[inline]
