@@ -6,10 +6,10 @@
 //! "Embree: A Kernel Framework for Efficient CPU Ray Tracing", ACM TOG 33(4), 2014):
 //! * a node keeps its children's boxes as structure of arrays, `bounds[plane][child]`, so the
 //!   slab test of all children is a handful of vector instructions;
-//! * leaves hold one or two blocks of four triangles with their vertices copied in SoA order
+//! * leaves hold one to three blocks of four triangles with their vertices copied in SoA order
 //!   (`Block::v[vertex][axis][lane]`, 160 bytes with the ids), which is what the watertight
 //!   test reads, so a leaf test never touches the mesh's index buffer. On the 200k-triangle
-//!   dragon nodes and blocks take about 53 bytes a triangle (Embree: 70).
+//!   dragon nodes and blocks take about 49 bytes a triangle (Embree: 70).
 //!
 //! Infinite planes have no bounds: `Accel` tests them beside the tree.
 

@@ -2,7 +2,7 @@
 //! the children hit are visited nearest first (the others wait on a fixed-size stack with
 //! their entry distance, and are skipped when a closer hit has been found meanwhile), and
 //! leaves are tested a block of four triangles at a time with the watertight test (SSE
-//! intrinsics, and a leaf of two blocks in one AVX pass; both give the same bits as the
+//! intrinsics, and two blocks of a leaf in one AVX pass; both give the same bits as the
 //! portable version, which a unit test checks).
 //!
 //! The code is written over fixed-size arrays so that LLVM turns every per-child and
@@ -849,7 +849,9 @@ fn closest_of<const N: usize>(
 }
 
 /// Tests the leaf `r`, shortening `wr.t_max` and recording closer hits in `best`. With
-/// `AVX`, a leaf of two triangle blocks is tested in one go ([`triangles8_avx`]).
+/// `AVX`, the first two triangle blocks of a leaf are tested in one go ([`triangles8_avx`]),
+/// a third after them. (The three in one AVX-512 pass, with 512-bit registers, traced the
+/// dragon 5-7% slower than these two passes on 256- and 128-bit ones.)
 #[inline(always)]
 fn leaf_closest<const AVX: bool>(
     bvh: &Bvh,
@@ -861,13 +863,17 @@ fn leaf_closest<const AVX: bool>(
     let (first, nt, ns) = leaf_parts(r);
     let tris = &bvh.blocks[first..first + nt];
     #[cfg(target_arch = "x86_64")]
-    if AVX && nt == 2 {
+    if AVX && nt >= 2 {
         // SAFETY: AVX is true only in the copies of the traversal compiled for, and
         // selected on, CPUs with AVX2 (see `intersect`).
         let h = unsafe { triangles8_avx(&tris[0], &tris[1], wr) };
         closest_of(&h, tris, wr, best);
+        if nt == 3 {
+            let h = triangles4(&tris[2], wr);
+            closest_of(&h, &tris[2..], wr, best);
+        }
     }
-    if !(AVX && nt == 2 && cfg!(target_arch = "x86_64")) {
+    if !(AVX && nt >= 2 && cfg!(target_arch = "x86_64")) {
         for (k, b) in tris.iter().enumerate() {
             let h = triangles4(b, wr);
             closest_of(&h, &tris[k..], wr, best);
@@ -892,13 +898,16 @@ fn leaf_any<const AVX: bool>(bvh: &Bvh, r: NodeRef, ray: &Ray, wr: &WatertightRa
     let (first, nt, ns) = leaf_parts(r);
     let tris = &bvh.blocks[first..first + nt];
     #[cfg(target_arch = "x86_64")]
-    if AVX && nt == 2 {
+    if AVX && nt >= 2 {
         // SAFETY: as in `leaf_closest`.
         if unsafe { triangles8_avx(&tris[0], &tris[1], wr) }.mask != 0 {
             return true;
         }
+        if nt == 3 && triangles4(&tris[2], wr).mask != 0 {
+            return true;
+        }
     }
-    if !(AVX && nt == 2 && cfg!(target_arch = "x86_64")) {
+    if !(AVX && nt >= 2 && cfg!(target_arch = "x86_64")) {
         for b in tris {
             if triangles4(b, wr).mask != 0 {
                 return true;
