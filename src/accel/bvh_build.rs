@@ -9,7 +9,8 @@
 //!   counted in blocks of `LANES` primitives since a leaf is tested a block at a time.
 //!   Ranges of at most `SMALL` primitives are split by the exact sweep over their sorted
 //!   centroids instead. A range of one block is always a leaf; up to `MAX_LEAF` (three
-//!   blocks) it is a leaf where SAH says so.
+//!   blocks) it is a leaf where SAH says so, and a leaf of three blocks is split in two anyway
+//!   where its node has a free slot (`fill_free_slots`).
 //! * Wide nodes: instead of building a binary tree and collapsing it afterwards, every node
 //!   splits its largest child again until it has `WIDTH` children or none is worth
 //!   splitting, as Embree's wide builders do (Wald et al., "Embree: A Kernel Framework for
@@ -33,9 +34,9 @@ use rayon::prelude::*;
 /// Bins per axis (fewer for small ranges: at most one per primitive).
 const BINS: usize = 16;
 /// At most this many primitives in a leaf (three blocks). Measured on the 200k-triangle
-/// dragon against two blocks, 6 interleaved rounds: the same ray speeds within 1-2%, 37% fewer
-/// nodes, 8% less memory (48.8 bytes a triangle) and a 12% faster build; on sphere_4m
-/// closest hits of incoherent rays 5-8% faster.
+/// dragon against two blocks, with `fill_free_slots`, 6 interleaved rounds: incoherent rays
+/// 4-8% faster, coherent ones 1% faster, 37% fewer nodes (71.6% filled), 8% less memory (49.1
+/// bytes a triangle) and a faster build; on sphere_4m 3-10% faster.
 const MAX_LEAF: usize = 3 * LANES;
 /// Cost of visiting a node relative to testing a block of primitives (SAH). Measured on the
 /// 200k-triangle dragon with [`LEAF_COST`]: 0.5 traces incoherent rays about 7% faster than
@@ -488,6 +489,35 @@ fn median_split(prims: &mut [Prim], start: usize, r: &Range) -> (Range, Range) {
     (range_of(l, start), range_of(rr, start + mid))
 }
 
+/// A node that keeps free slots after opening has only leaves for children: its leaves of
+/// three blocks are split in two there (by SAH, the largest first) while slots remain. A slot
+/// costs the traversal nothing (all slots' boxes are tested at once), and SAH, which counts a
+/// leaf of up to `MAX_LEAF` primitives as one block test, keeps such leaves where their boxes
+/// overlap: in the Cornell box, three leaves of three blocks spanning the whole box traced its
+/// rays 4-8% slower than six of one or two blocks. Not for a lone leaf: that would make a
+/// node of it. (Splitting the two-block leaves too, into Embree's tree shape, traced the
+/// dragon 1-3% slower.)
+fn fill_free_slots(prims: &mut [Prim], base: usize, children: &[Range], leaves: &mut Vec<Range>) {
+    while (2..WIDTH).contains(&(children.len() + leaves.len())) {
+        let Some((k, _)) = leaves
+            .iter()
+            .enumerate()
+            .filter(|(_, l)| l.len > 2 * LANES)
+            .max_by(|a, b| a.1.bounds.half_area().total_cmp(&b.1.bounds.half_area()))
+        else {
+            return;
+        };
+        let c = leaves.swap_remove(k);
+        let slice = &mut prims[c.start - base..c.start - base + c.len];
+        let (a, b) = match find_split(slice, &c) {
+            Some((split, binner)) => partition(slice, c.start, &split, &binner),
+            None => median_split(slice, c.start, &c),
+        };
+        leaves.push(a);
+        leaves.push(b);
+    }
+}
+
 /// Splits `r` (relative slice `prims`) in two if that is worth it by SAH, or must be done
 /// because the range is too large for a leaf.
 fn split_range(prims: &mut [Prim], r: &Range, depth: usize) -> Option<(Range, Range)> {
@@ -634,6 +664,7 @@ fn build_range(prims: &mut [Prim], r: Range, depth: usize, out: &mut Vec<WideNod
             None => leaves.push(c),
         }
     }
+    fill_free_slots(prims, base, &children, &mut leaves);
     if children.len() == 1 && leaves.is_empty() {
         // nothing was split: can only happen at the root with a leaf-sized range
         return prim_leaf(children[0].start, children[0].len);
@@ -960,5 +991,42 @@ mod tests {
             assert!(seen_nodes.iter().all(|&s| s), "every node reached");
             assert!(seen_prims.iter().all(|&c| c == 1), "every primitive once");
         }
+    }
+
+    /// `fill_free_slots`: a node with a free slot has no leaf of more than two blocks'
+    /// worth of primitives, while full nodes do keep such leaves (so the test sees both).
+    #[test]
+    fn free_slots_hold_no_three_block_leaf() {
+        let prims_of = |bvh: &Bvh, r: NodeRef| {
+            let (first, nt, ns) = leaf_parts(r);
+            bvh.blocks[first..first + nt + ns]
+                .iter()
+                .flat_map(|b| b.ids)
+                .filter(|&id| id != INVALID)
+                .count()
+        };
+        let mut large_leaves = 0;
+        for n in [12usize, 40, 300, 20_000] {
+            let bvh = build(&random_shapes(n));
+            for node in &bvh.nodes {
+                let used: Vec<NodeRef> =
+                    node.child.iter().copied().filter(|&c| c != EMPTY).collect();
+                for &c in used.iter().filter(|&&c| c & LEAF_BIT != 0) {
+                    let count = prims_of(&bvh, c);
+                    if used.len() < WIDTH {
+                        assert!(
+                            count <= 2 * LANES,
+                            "n = {n}: a leaf of {count} beside a free slot"
+                        );
+                    } else if count > 2 * LANES {
+                        large_leaves += 1;
+                    }
+                }
+            }
+        }
+        assert!(
+            large_leaves > 0,
+            "no leaf of three blocks anywhere: the test saw nothing"
+        );
     }
 }
