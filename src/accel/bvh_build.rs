@@ -43,9 +43,10 @@ const MAX_LEAF: usize = 3 * LANES;
 /// 1.0 and coherent ones as fast, with 6% less memory.
 const TRAVERSAL_COST: f32 = 0.5;
 /// SAH cost of a leaf of up to `MAX_LEAF` primitives: one block test, since the traversal
-/// tests two triangle blocks in one 8-wide pass where the CPU has AVX2, and a third costs
-/// less than the node visit a split would add (the children of a split are still counted in
-/// blocks: they may become nodes).
+/// tests two triangle blocks in one 8-wide pass where the CPU has AVX2 and a third in one
+/// 4-wide pass after them; counting that third block as half a test more did not change
+/// the dragon's tree (the children of a split are still counted in blocks: they may become
+/// nodes).
 const LEAF_COST: f32 = 1.0;
 /// Ranges at least this large are built in parallel with their siblings.
 const PARALLEL_BUILD: usize = 4096;
