@@ -39,8 +39,10 @@ const BINS: usize = 16;
 /// bytes a triangle) and a faster build; on sphere_4m 3-10% faster.
 const MAX_LEAF: usize = 3 * LANES;
 /// Cost of visiting a node relative to testing a block of primitives (SAH). Measured on the
-/// 200k-triangle dragon with [`LEAF_COST`]: 0.5 traces incoherent rays about 7% faster than
-/// 1.0 and coherent ones as fast, with 6% less memory.
+/// 200k-triangle dragon with [`LEAF_COST`] and leaves of at most two blocks: 0.5 traced
+/// incoherent rays about 7% faster than 1.0 and coherent ones as fast, with 6% less memory.
+/// With three-block leaves the choice matters little: 0.25 and 1.0 gave the dragon nearly the
+/// same tree as 0.5 (SAH 17.74 and 17.75 against 17.75, before `fill_free_slots`).
 const TRAVERSAL_COST: f32 = 0.5;
 /// SAH cost of a leaf of up to `MAX_LEAF` primitives: one block test, since the traversal
 /// tests two triangle blocks in one 8-wide pass where the CPU has AVX2 and a third in one
