@@ -1,7 +1,7 @@
 //! Rendering: every pixel's samples, traced in parallel over tiles.
 //!
 //! Determinism: a pixel's value depends only on the scene and on (seed, pixel, sample index)
-//! through [`SampleRng`]; its samples are summed in index order by one thread. So the image is
+//! through [`crate::sampling::SampleRng`]; its samples are summed in index order by one thread. So the image is
 //! bit-identical whatever the number of threads or the order in which tiles finish.
 
 use crate::camera::PinholeCamera;

@@ -26,7 +26,7 @@ pub const LANES: usize = 4;
 ///
 /// Leaf bits: 0..27 first block, 27..29 triangle blocks, 29..31 sphere blocks.
 pub type NodeRef = u32;
-/// An inner node's reference is its byte offset in [`Bvh::nodes`] divided by this, so that
+/// An inner node's reference is its byte offset in `Bvh::nodes` divided by this, so that
 /// the traversal finds the node at `nodes + 8 r`, an x86 address with a scaled index that
 /// the load computes itself, rather than multiplying an index by the node's 224 bytes: the
 /// multiply's three cycles were on the chain of dependent steps from one node to the next
@@ -43,7 +43,7 @@ pub fn node_ref(index: usize) -> NodeRef {
     r as NodeRef
 }
 
-/// The index in [`Bvh::nodes`] of the inner node `r`.
+/// The index in `Bvh::nodes` of the inner node `r`.
 #[inline]
 pub fn node_index(r: NodeRef) -> usize {
     debug_assert!(r & LEAF_BIT == 0);

@@ -4,7 +4,7 @@
 //! The file is read by serde into plain structs that keep the position of every value
 //! (`toml::Spanned`), then checked and turned into a [`Scene`]. Every problem is reported at
 //! the value it is about: unknown keys, wrong types and missing fields by the TOML reader,
-//! invalid values (a radius <= 0, a NaN, an unknown material name, ...) by [`Checker`].
+//! invalid values (a radius <= 0, a NaN, an unknown material name, ...) by `Checker`.
 
 use super::{Diagnostic, ImageSettings, Scene, SceneError};
 use crate::camera::{CameraFrame, FovAxis};
