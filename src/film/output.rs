@@ -103,15 +103,31 @@ impl OutputFile {
                 .map_err(|e| encode_err(e.to_string()))?;
             }
             ImageFormat::Exr => {
-                exr::prelude::write_rgb_file(
-                    &self.temp,
-                    image.width as usize,
-                    image.height as usize,
-                    |x, y| {
-                        let p = image.get(x as u32, y as u32);
-                        (p.x, p.y, p.z)
-                    },
+                use exr::prelude::{
+                    Blocks, Compression, Encoding, Image as ExrImage, LineOrder, SpecificChannels,
+                    Vec2, WritableImage,
+                };
+                let channels = SpecificChannels::rgb(|Vec2(x, y)| {
+                    let p = image.get(x as u32, y as u32);
+                    (p.x, p.y, p.z)
+                });
+                // the crate's default encoding (RLE in 64x64 tiles), but with the tiles in
+                // increasing order, compressed by one thread: the default lets parallel
+                // workers write tiles as they finish, so the same pixels gave files that
+                // differed from run to run
+                let encoding = Encoding {
+                    compression: Compression::RLE,
+                    blocks: Blocks::Tiles(Vec2(64, 64)),
+                    line_order: LineOrder::Increasing,
+                };
+                ExrImage::from_encoded_channels(
+                    (image.width as usize, image.height as usize),
+                    encoding,
+                    channels,
                 )
+                .write()
+                .non_parallel()
+                .to_file(&self.temp)
                 .map_err(|e| encode_err(e.to_string()))?;
             }
         }
@@ -176,6 +192,31 @@ mod tests {
             .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
             .collect();
         assert!(leftovers.is_empty());
+    }
+
+    /// The same pixels give the same file, byte for byte (the EXR writer's parallel workers
+    /// once wrote the tiles of a large image in the order they finished).
+    #[test]
+    fn the_same_image_gives_the_same_file() {
+        let mut img = Image::new(700, 500);
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        for y in 0..500 {
+            for x in 0..700 {
+                state ^= state << 13;
+                state ^= state >> 7;
+                state ^= state << 17;
+                let v = (state >> 40) as f32 / (1u64 << 24) as f32;
+                img.set(x, y, Vec3::new(v, v * 0.5, 1.0 - v));
+            }
+        }
+        let files: Vec<Vec<u8>> = (0..4)
+            .map(|i| {
+                let path = dir().join(format!("same-{i}.exr"));
+                write_image(&img, &path).unwrap();
+                std::fs::read(&path).unwrap()
+            })
+            .collect();
+        assert!(files.iter().all(|f| f == &files[0]));
     }
 
     #[test]
