@@ -493,7 +493,7 @@ fn median_split(prims: &mut [Prim], start: usize, r: &Range) -> (Range, Range) {
 }
 
 /// A node that keeps free slots after opening has only leaves for children: its leaves of
-/// three blocks are split in two there (by SAH, the largest first) while slots remain. A slot
+/// more than two blocks' worth of primitives are split in two there (by SAH, the largest first) while slots remain. A slot
 /// costs the traversal nothing (all slots' boxes are tested at once), and SAH, which counts a
 /// leaf of up to `MAX_LEAF` primitives as one block test, keeps such leaves where their boxes
 /// overlap: in the Cornell box, three leaves of three blocks spanning the whole box traced its

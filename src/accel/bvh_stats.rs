@@ -18,7 +18,8 @@ pub struct TreeStats {
     /// Used child slots over all slots of the inner nodes (Embree's "filled").
     pub inner_fill: f64,
     pub leaves: usize,
-    /// Leaves with 1, 2 and 3 blocks.
+    /// Leaves with 1, 2, and 3 or more blocks (a leaf of triangles and spheres may have up to
+    /// six).
     pub leaf_blocks: [usize; 3],
     /// Primitives over the lanes of all leaf blocks.
     pub leaf_fill: f64,
@@ -39,7 +40,7 @@ impl std::fmt::Display for TreeStats {
         write!(
             f,
             "SAH {:.3} (nodes {:.3}, leaves {:.3}), {} inner nodes {:.1}% filled, {} leaves \
-             {:.1}% filled, of 1/2/3 blocks {:.1}/{:.1}/{:.1}%",
+             {:.1}% filled, of 1/2/3+ blocks {:.1}/{:.1}/{:.1}%",
             self.sah(),
             self.sah_nodes,
             self.sah_leaves,
@@ -78,6 +79,7 @@ impl Bvh {
         };
         let mut used_slots = 0usize;
         let mut prims = 0usize;
+        let mut lanes = 0usize;
         let mut stack: Vec<(NodeRef, Aabb)> = vec![(self.root, root_box)];
         while let Some((r, b)) = stack.pop() {
             if r & LEAF_BIT != 0 {
@@ -86,6 +88,7 @@ impl Bvh {
                 s.leaves += 1;
                 s.leaf_blocks[blocks.clamp(1, 3) - 1] += 1;
                 s.sah_leaves += rel(&b) * blocks as f64;
+                lanes += blocks * super::bvh::LANES;
                 prims += self.blocks[first..first + blocks]
                     .iter()
                     .flat_map(|bl| bl.ids)
@@ -105,12 +108,6 @@ impl Bvh {
             }
         }
         s.inner_fill = used_slots as f64 / (s.inner_nodes * WIDTH).max(1) as f64;
-        let lanes: usize = s
-            .leaf_blocks
-            .iter()
-            .enumerate()
-            .map(|(k, &n)| (k + 1) * n * super::bvh::LANES)
-            .sum();
         s.leaf_fill = prims as f64 / lanes.max(1) as f64;
         s
     }
@@ -172,6 +169,24 @@ mod tests {
         assert_eq!((s.inner_fill, s.leaf_fill), (2.0 / 8.0, 1.0));
         assert_eq!(s.sah_nodes, 1.0);
         assert!((s.sah_leaves - 0.2).abs() < 1e-12, "{}", s.sah_leaves);
+    }
+
+    /// One triangle and nine spheres at one place: a lone leaf of one triangle block and three
+    /// sphere blocks, ten primitives in sixteen lanes (more blocks than a leaf of triangles
+    /// alone can have).
+    #[test]
+    fn a_mixed_leaf_counts_all_its_blocks() {
+        use crate::geometry::{Sphere, WithMaterial};
+        let mut shapes = flat_mesh(&square(0.0)[..1]);
+        shapes.spheres = (0..9)
+            .map(|_| WithMaterial {
+                shape: Sphere::new(Vec3::new(0.3, 0.3, 0.0), 0.2),
+                material: 0,
+            })
+            .collect();
+        let s = Bvh::build(&shapes).statistics();
+        assert_eq!((s.inner_nodes, s.leaves, s.leaf_blocks), (0, 1, [0, 0, 1]));
+        assert_eq!((s.sah_leaves, s.leaf_fill), (4.0, 10.0 / 16.0));
     }
 
     #[test]
