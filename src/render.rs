@@ -4,8 +4,10 @@
 //! through [`crate::sampling::SampleRng`]; its samples are summed in index order by one thread. So the image is
 //! bit-identical whatever the number of threads or the order in which tiles finish.
 
+use crate::accel::PACKET;
 use crate::camera::PinholeCamera;
 use crate::film::Image;
+use crate::geometry::Ray;
 use crate::integrators::{Integrator, PathIntegrator, PathSettings, RayCounts};
 use crate::sampling::{PixelSampler, Sampler, SamplerKind};
 use crate::scene::Scene;
@@ -36,16 +38,34 @@ pub fn render(scene: &Scene, on_tile: &(dyn Fn() + Sync)) -> RenderOutput {
     let camera = scene.pinhole_camera();
     let (pixels, rays) = match scene.integrator {
         Integrator::Whitted(w) => render_tiles(scene, on_tile, |x, y, counts| {
-            pixel_mean(scene, &camera, x, y, counts, |ray, rng, counts| {
-                w.compute_color(scene, ray, rng, counts)
-            })
+            pixel_mean(
+                scene,
+                &camera,
+                x,
+                y,
+                counts,
+                |rays, rngs, active, counts| {
+                    std::array::from_fn(|l| {
+                        if active & (1 << l) != 0 {
+                            w.compute_color(scene, &rays[l], &mut rngs[l], counts)
+                        } else {
+                            Vec3::ZERO
+                        }
+                    })
+                },
+            )
         }),
         Integrator::Path(settings) => {
             let p = PathIntegrator::new(settings);
             render_tiles(scene, on_tile, |x, y, counts| {
-                pixel_mean(scene, &camera, x, y, counts, |ray, rng, counts| {
-                    p.radiance(scene, ray, rng, counts)
-                })
+                pixel_mean(
+                    scene,
+                    &camera,
+                    x,
+                    y,
+                    counts,
+                    |rays, rngs, active, counts| p.radiance8(scene, rays, rngs, active, counts),
+                )
             })
         }
         Integrator::Direct { hide_emitters } => {
@@ -56,9 +76,14 @@ pub fn render(scene: &Scene, on_tile: &(dyn Fn() + Sync)) -> RenderOutput {
                 hide_emitters,
             });
             render_tiles(scene, on_tile, |x, y, counts| {
-                pixel_mean(scene, &camera, x, y, counts, |ray, rng, counts| {
-                    p.radiance(scene, ray, rng, counts)
-                })
+                pixel_mean(
+                    scene,
+                    &camera,
+                    x,
+                    y,
+                    counts,
+                    |rays, rngs, active, counts| p.radiance8(scene, rays, rngs, active, counts),
+                )
             })
         }
     };
@@ -141,39 +166,47 @@ impl PixelValue for (Vec3, Vec3) {
 }
 
 /// The filtered mean of the pixel's samples and the variance of that mean: each sample's
-/// position comes from the sampler and the pixel filter, its radiance from `radiance` (with
-/// the sample's random numbers). A sample that is NaN or infinite is dropped (it counts as
-/// zero) and counted in `counts.dropped`.
+/// position comes from the sampler and the pixel filter, its radiance from `radiance`, which
+/// takes up to [`PACKET`] samples at once (the camera rays, the samples' random numbers, and
+/// the mask of the lanes in use). A sample that is NaN or infinite is dropped (it counts as
+/// zero) and counted in `counts.dropped`. The sums run in sample order, so the result does
+/// not depend on how the samples are grouped.
 fn pixel_mean(
     scene: &Scene,
     camera: &PinholeCamera,
     x: u32,
     y: u32,
     counts: &mut RayCounts,
-    radiance: impl Fn(&crate::geometry::Ray, &mut Sampler, &mut RayCounts) -> Vec3,
+    radiance: impl Fn(&[Ray; PACKET], &mut [Sampler; PACKET], u32, &mut RayCounts) -> [Vec3; PACKET],
 ) -> (Vec3, Vec3) {
     let spp = scene.image.spp;
     let pixel = PixelSampler::new(scene.image.sampler, scene.image.seed, x, y, spp);
     let centre_only = spp == 1 && scene.image.sampler == SamplerKind::Stratified;
     let mut sum = Vec3::ZERO;
     let mut sum_sq = Vec3::ZERO;
-    for s in 0..spp {
-        let mut rng = pixel.sample(s);
-        let u = rng.next_2d();
-        // one stratified sample goes through the pixel centre, whatever the filter
-        let (dx, dy) = if centre_only {
-            (0.5, 0.5)
-        } else {
-            scene.image.filter.place(u)
-        };
-        let ray = camera.ray(x as f32 + dx, y as f32 + dy);
-        counts.camera += 1;
-        let l = radiance(&ray, &mut rng, counts);
-        if l.is_finite() {
-            sum += l;
-            sum_sq += l * l;
-        } else {
-            counts.dropped += 1;
+    for first in (0..spp).step_by(PACKET) {
+        let n = (spp - first).min(PACKET as u32);
+        let mut rngs: [Sampler; PACKET] =
+            std::array::from_fn(|l| pixel.sample(first + (l as u32).min(n - 1)));
+        let rays: [Ray; PACKET] = std::array::from_fn(|l| {
+            let u = rngs[l].next_2d();
+            // one stratified sample goes through the pixel centre, whatever the filter
+            let (dx, dy) = if centre_only {
+                (0.5, 0.5)
+            } else {
+                scene.image.filter.place(u)
+            };
+            camera.ray(x as f32 + dx, y as f32 + dy)
+        });
+        counts.camera += n as u64;
+        let l = radiance(&rays, &mut rngs, (1 << n) - 1, counts);
+        for l in &l[..n as usize] {
+            if l.is_finite() {
+                sum += *l;
+                sum_sq += *l * *l;
+            } else {
+                counts.dropped += 1;
+            }
         }
     }
     let n = spp as f32;

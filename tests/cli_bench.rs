@@ -164,3 +164,36 @@ fn a_closed_standard_output_ends_quietly() {
     assert!(!err.contains("panicked"), "{err}");
     assert!(out.status.success(), "{:?}: {err}", out.status);
 }
+
+/// `--packets` adds the same queries traced eight rays at a time, reported beside the file
+/// order with the same answers.
+#[test]
+fn packets_are_reported_beside_the_file_order() {
+    let d = dir("packets");
+    let (mesh, rays, hits) = files(&d);
+    let extra = ["--passes", "1", "--builds", "1", "--packets", "--json"];
+    let out = bench(&mesh, &rays, Some(&hits), &extra).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    let seen: Vec<(&str, &str)> = text
+        .lines()
+        .map(|l| (field(l, "order"), field(l, "query")))
+        .collect();
+    assert_eq!(
+        seen,
+        [
+            ("file", "closest"),
+            ("file", "any"),
+            ("file+packets", "closest"),
+            ("file+packets", "any")
+        ]
+    );
+    for l in text.lines() {
+        assert_eq!(field(l, "hit_fraction").parse::<f64>().unwrap(), 0.5);
+        assert_eq!(field(l, "mismatches"), "0");
+    }
+}

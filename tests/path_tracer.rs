@@ -342,3 +342,55 @@ fn path_tracer_is_bit_identical_on_one_and_two_threads() {
         );
     }
 }
+
+/// The paths of a pixel's samples traced together, eight at a time with packets of rays
+/// (`PathIntegrator::radiance8`, what renders use), give each sample exactly the radiance
+/// that `PathIntegrator::radiance` gives it alone: the Cornell box and the dragon mesh under
+/// an area light, including partly filled packets.
+#[test]
+fn eight_paths_at_once_equal_one_path_at_a_time() {
+    use snell::accel::PACKET;
+    use snell::integrators::{Integrator, PathIntegrator, RayCounts};
+    use snell::sampling::PixelSampler;
+    let dragon = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/bench/dragon_area.xml");
+    let mut compared = 0;
+    for scene in [shared("cbox.xml"), dragon] {
+        let s = load_scene(&scene).unwrap();
+        let Integrator::Path(settings) = s.integrator else {
+            panic!("{}: not the path tracer", scene.display());
+        };
+        let p = PathIntegrator::new(settings);
+        let camera = s.pinhole_camera();
+        let spp = 13;
+        for (x, y) in [(128, 128), (40, 200), (200, 30), (130, 160), (10, 10)] {
+            let pixel = PixelSampler::new(s.image.sampler, s.image.seed, x, y, spp);
+            let ray = |rng: &mut snell::sampling::Sampler| {
+                let (dx, dy) = s.image.filter.place(rng.next_2d());
+                camera.ray(x as f32 + dx, y as f32 + dy)
+            };
+            let mut counts = RayCounts::default();
+            let alone: Vec<Vec3> = (0..spp)
+                .map(|i| {
+                    let mut rng = pixel.sample(i);
+                    let r = ray(&mut rng);
+                    p.radiance(&s, &r, &mut rng, &mut counts)
+                })
+                .collect();
+            for first in (0..spp).step_by(PACKET) {
+                let n = (spp - first).min(PACKET as u32);
+                let mut rngs: [_; PACKET] =
+                    std::array::from_fn(|l| pixel.sample(first + (l as u32).min(n - 1)));
+                let rays: [_; PACKET] = std::array::from_fn(|l| ray(&mut rngs[l]));
+                let together = p.radiance8(&s, &rays, &mut rngs, (1 << n) - 1, &mut counts);
+                for l in 0..n as usize {
+                    let a = alone[first as usize + l];
+                    let b = |v: Vec3| v.to_array().map(f32::to_bits);
+                    assert_eq!(b(together[l]), b(a), "{} pixel {x},{y}", scene.display());
+                    compared += (a != Vec3::ZERO) as usize;
+                }
+                assert!(together[n as usize..].iter().all(|&v| v == Vec3::ZERO));
+            }
+        }
+    }
+    assert!(compared > 60, "only {compared} lit samples compared");
+}

@@ -26,7 +26,7 @@ use crate::geometry::{Ray, Shapes, Sphere};
 use glam::{Vec3, Vec3A};
 
 /// Stack entries: at most WIDTH - 1 children wait per level.
-const STACK: usize = MAX_DEPTH * (WIDTH - 1) + 1;
+pub(super) const STACK: usize = MAX_DEPTH * (WIDTH - 1) + 1;
 
 /// The far slabs' reciprocal is the near one times this, 1 + 2 gamma(5), gamma(n) = n u /
 /// (1 - n u), u = 2^-24. Ize (2013) and pbrt-v4 (`Bounds3::IntersectP`) multiply each far
@@ -35,32 +35,33 @@ const STACK: usize = MAX_DEPTH * (WIDTH - 1) + 1;
 /// [`BoxRay`]) and a far one three (also fl(inv R)), and (1 + 2 gamma(5)) (1 - gamma(3)) >=
 /// 1 + gamma(2) covers them. Scaling 1/d once per ray takes a multiply, and a step of the
 /// dependency chain, out of every node visit.
-const ROBUST: f32 = 1.0 + 2.0 * (5.0 * f32::EPSILON * 0.5) / (1.0 - 5.0 * f32::EPSILON * 0.5);
+pub(super) const ROBUST: f32 =
+    1.0 + 2.0 * (5.0 * f32::EPSILON * 0.5) / (1.0 - 5.0 * f32::EPSILON * 0.5);
 
 /// The traversal stack: a fixed array on the call stack, not initialised (zeroing 4 KiB a
 /// ray costs more than a shallow traversal). Only slots below the stack pointer are read,
 /// and each was written before; the bound `STACK` holds by `MAX_DEPTH` (checked anyway).
-struct Stack<T: Copy> {
+pub(super) struct Stack<T: Copy> {
     slots: [std::mem::MaybeUninit<T>; STACK],
 }
 
 impl<T: Copy> Stack<T> {
     #[inline(always)]
-    fn new() -> Self {
+    pub(super) fn new() -> Self {
         Stack {
             slots: [const { std::mem::MaybeUninit::uninit() }; STACK],
         }
     }
 
     #[inline(always)]
-    fn set(&mut self, i: usize, v: T) {
+    pub(super) fn set(&mut self, i: usize, v: T) {
         self.slots[i] = std::mem::MaybeUninit::new(v);
     }
 
     /// # Panics
     /// Out of bounds. Reading a slot never written would be undefined: callers never do.
     #[inline(always)]
-    fn get(&self, i: usize) -> T {
+    pub(super) fn get(&self, i: usize) -> T {
         // SAFETY: the traversal reads only slots below its stack pointer, all written.
         unsafe { self.slots[i].assume_init() }
     }
@@ -96,23 +97,23 @@ fn fmax(a: f32, b: f32) -> f32 {
 /// not of t: a box face within them of the origin counts as containing it.) The relative
 /// roundings, fl(inv), fl(inv R) and the FMA's own, are those `ROBUST` covers.
 #[derive(Clone, Copy)]
-struct BoxRay {
-    inv: Vec3A,
+pub(super) struct BoxRay {
+    pub(super) inv: Vec3A,
     /// `inv * ROBUST`, for the far slabs.
-    inv_far: Vec3A,
+    pub(super) inv_far: Vec3A,
     /// o inv, moved up by its rounding error bound: near distances b inv - c_near are never
     /// above the exact ones.
-    c_near: Vec3A,
+    pub(super) c_near: Vec3A,
     /// o inv_far, moved down: far distances b inv_far - c_far are never below.
-    c_far: Vec3A,
+    pub(super) c_far: Vec3A,
     /// Plane index (into `WideNode::bounds`) of the near and far slab on each axis.
-    near: [usize; 3],
+    pub(super) near: [usize; 3],
     far: [usize; 3],
-    t_min: f32,
+    pub(super) t_min: f32,
     /// The axes on which the direction is (nearly) 0, where the ray keeps its coordinate:
     /// see [`BoxRay::hit_parallel`].
     parallel: [bool; 3],
-    any_parallel: bool,
+    pub(super) any_parallel: bool,
     origin: Vec3A,
 }
 
@@ -120,7 +121,7 @@ impl BoxRay {
     /// In 4-wide vectors (`Vec3A`): for coherent rays, most of which leave the tree after a
     /// node or two, this setup is a large part of a ray's cost.
     #[inline(always)]
-    fn new(ray: &Ray) -> Self {
+    pub(super) fn new(ray: &Ray) -> Self {
         // a zero component would give 0 * inf = NaN at a slab through the origin; a tiny one
         // gives the same boxes (as Embree does)
         let tiny = Vec3A::splat(1e-18);
@@ -278,7 +279,7 @@ impl BoxRay {
 /// The inner node `r`, at byte `NODE_REF_SCALE r` of the nodes (see
 /// [`super::bvh::NODE_REF_SCALE`]), without a bounds check.
 #[inline(always)]
-fn node(bvh: &Bvh, r: NodeRef) -> &WideNode {
+pub(super) fn node(bvh: &Bvh, r: NodeRef) -> &WideNode {
     debug_assert!(node_index(r) < bvh.nodes.len());
     // SAFETY: every inner reference in a tree is `node_ref` of one of its nodes: the builder
     // makes no other, and the fields are private to the crate, which changes them nowhere
@@ -300,7 +301,7 @@ fn node(bvh: &Bvh, r: NodeRef) -> &WideNode {
 /// next leaf's, which DFS order makes likely to be wanted soon anyway). A loop over the
 /// lines the object spans ended after a varying count, and mispredicted.
 #[inline(always)]
-fn prefetch(bvh: &Bvh, r: NodeRef) {
+pub(super) fn prefetch(bvh: &Bvh, r: NodeRef) {
     #[cfg(target_arch = "x86_64")]
     {
         use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
@@ -766,7 +767,7 @@ unsafe fn triangles8_avx(b0: &Block, b1: &Block, wr: &WatertightRay) -> Lanes<8>
 #[cfg(target_arch = "x86_64")]
 #[cold]
 #[inline(never)]
-fn patch_edges(zero: u32, p: [[f32; 8]; 6], e: [&mut [f32; 8]; 3]) {
+pub(super) fn patch_edges(zero: u32, p: [[f32; 8]; 6], e: [&mut [f32; 8]; 3]) {
     let [eu, ev, ew] = e;
     for l in 0..8 {
         if zero & (1 << l) != 0 {
@@ -802,7 +803,7 @@ struct Lanes<const N: usize = LANES> {
 
 /// The closest sphere of a sphere block in the ray's current interval.
 #[inline(never)]
-fn spheres4(b: &Block, ray: &Ray, t_max: f32) -> Option<(f32, u32)> {
+pub(super) fn spheres4(b: &Block, ray: &Ray, t_max: f32) -> Option<(f32, u32)> {
     let mut r = *ray;
     r.t_max = t_max;
     let mut best = None;
@@ -853,7 +854,7 @@ fn closest_of<const N: usize>(
 /// a third after them. (The three in one AVX-512 pass, with 512-bit registers, traced the
 /// dragon 5-7% slower than these two passes on 256- and 128-bit ones.)
 #[inline(always)]
-fn leaf_closest<const AVX: bool>(
+pub(super) fn leaf_closest<const AVX: bool>(
     bvh: &Bvh,
     r: NodeRef,
     ray: &Ray,
@@ -894,7 +895,12 @@ fn leaf_closest<const AVX: bool>(
 
 /// Whether anything in the leaf `r` lies in the ray's interval.
 #[inline(always)]
-fn leaf_any<const AVX: bool>(bvh: &Bvh, r: NodeRef, ray: &Ray, wr: &WatertightRay) -> bool {
+pub(super) fn leaf_any<const AVX: bool>(
+    bvh: &Bvh,
+    r: NodeRef,
+    ray: &Ray,
+    wr: &WatertightRay,
+) -> bool {
     let (first, nt, ns) = leaf_parts(r);
     let tris = &bvh.blocks[first..first + nt];
     #[cfg(target_arch = "x86_64")]
@@ -922,15 +928,28 @@ fn leaf_any<const AVX: bool>(bvh: &Bvh, r: NodeRef, ray: &Ray, wr: &WatertightRa
 /// The closest hit in the tree.
 #[inline(always)]
 fn intersect_impl<const AVX: bool>(bvh: &Bvh, ray: &Ray) -> Option<BvhHit> {
+    intersect_from::<AVX>(bvh, ray, bvh.root, None)
+}
+
+/// The closest hit in the subtree `start`, or `best` (a hit found before, at `ray.t_max`)
+/// if there is none closer: the packet traversal hands a subtree that few of its rays
+/// entered to this (`bvh_packet`).
+#[inline(always)]
+pub(super) fn intersect_from<const AVX: bool>(
+    bvh: &Bvh,
+    ray: &Ray,
+    start: NodeRef,
+    best: Option<BvhHit>,
+) -> Option<BvhHit> {
     let br = BoxRay::new(ray);
     // the triangle test's per-ray constants only once a leaf is reached (most coherent
     // rays never get there)
     let mut wr: Option<WatertightRay> = None;
     let mut t_max = ray.t_max;
-    let mut best = None;
+    let mut best = best;
     let mut stack = Stack::<(NodeRef, f32)>::new();
     let mut sp = 0usize;
-    let mut cur = bvh.root;
+    let mut cur = start;
     loop {
         if cur & LEAF_BIT == 0 {
             let node = node(bvh, cur);
@@ -984,11 +1003,17 @@ fn intersect_impl<const AVX: bool>(bvh: &Bvh, ray: &Ray) -> Option<BvhHit> {
 /// the first hit.
 #[inline(always)]
 fn occluded_impl<const AVX: bool>(bvh: &Bvh, ray: &Ray) -> bool {
+    occluded_from::<AVX>(bvh, ray, bvh.root)
+}
+
+/// Whether anything in the subtree `start` lies in the ray's interval.
+#[inline(always)]
+pub(super) fn occluded_from<const AVX: bool>(bvh: &Bvh, ray: &Ray, start: NodeRef) -> bool {
     let br = BoxRay::new(ray);
     let mut wr: Option<WatertightRay> = None;
     let mut stack = Stack::<NodeRef>::new();
     let mut sp = 0usize;
-    let mut cur = bvh.root;
+    let mut cur = start;
     loop {
         if cur & LEAF_BIT == 0 {
             let node = node(bvh, cur);
@@ -1052,6 +1077,12 @@ traversal_copy!(
 /// The closest hit of `ray` among the tree's primitives.
 #[inline]
 pub fn intersect(bvh: &Bvh, _shapes: &Shapes, ray: &Ray) -> Option<BvhHit> {
+    closest(bvh, ray)
+}
+
+/// [`intersect`] without the shapes (which the tree holds copies of).
+#[inline]
+pub(super) fn closest(bvh: &Bvh, ray: &Ray) -> Option<BvhHit> {
     if bvh.root == super::bvh::EMPTY {
         return None;
     }
@@ -1068,6 +1099,12 @@ pub fn intersect(bvh: &Bvh, _shapes: &Shapes, ray: &Ray) -> Option<BvhHit> {
 /// Whether any of the tree's primitives lies in the ray's interval.
 #[inline]
 pub fn occluded(bvh: &Bvh, _shapes: &Shapes, ray: &Ray) -> bool {
+    any(bvh, ray)
+}
+
+/// [`occluded`] without the shapes.
+#[inline]
+pub(super) fn any(bvh: &Bvh, ray: &Ray) -> bool {
     if bvh.root == super::bvh::EMPTY {
         return false;
     }

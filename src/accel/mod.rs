@@ -5,10 +5,12 @@
 //! * [`bvh`] is a wide bounding volume hierarchy over the triangles and spheres (built by
 //!   [`bvh_build`], traversed by [`bvh_traverse`]), with the watertight triangle test of
 //!   [`watertight`]. Infinite planes have no bounds, and disks are rare: both are tested
-//!   beside it (`Shapes::intersect_unbounded`).
+//!   beside it (`Shapes::intersect_unbounded`). [`bvh_packet`] traverses it with eight rays
+//!   at once, for rays that travel together (a pixel's samples).
 
 pub mod bvh;
 pub mod bvh_build;
+pub mod bvh_packet;
 pub mod bvh_stats;
 pub mod bvh_traverse;
 pub mod linear;
@@ -17,6 +19,7 @@ pub mod watertight;
 
 use crate::geometry::{PrimitiveHit, Ray, Shapes};
 use bvh::Bvh;
+pub use bvh_packet::PACKET;
 
 /// The structure a scene's rays are traced through.
 #[derive(Clone, Debug, Default)]
@@ -61,6 +64,69 @@ impl Accel {
         match self {
             Accel::Linear => linear::occluded(shapes, ray),
             Accel::Bvh(bvh) => shapes.occluded_unbounded(ray) || bvh.occluded(shapes, ray),
+        }
+    }
+
+    /// [`Accel::intersect`] for the rays of `rays` whose bit is set in `active` (the others
+    /// give `None`), traced as a packet through the BVH.
+    #[inline]
+    pub fn intersect8(
+        &self,
+        shapes: &Shapes,
+        rays: &[Ray; PACKET],
+        active: u32,
+    ) -> [Option<PrimitiveHit>; PACKET] {
+        let lanes = |f: &mut dyn FnMut(usize) -> Option<PrimitiveHit>| {
+            std::array::from_fn(|l| if active & (1 << l) != 0 { f(l) } else { None })
+        };
+        match self {
+            Accel::Linear => lanes(&mut |l| linear::intersect(shapes, &rays[l])),
+            Accel::Bvh(bvh) => {
+                let mut shortened = *rays;
+                let unbounded: [Option<PrimitiveHit>; PACKET] =
+                    if shapes.planes.is_empty() && shapes.disks.is_empty() {
+                        [None; PACKET]
+                    } else {
+                        lanes(&mut |l| shapes.intersect_unbounded(&mut shortened[l]))
+                    };
+                let tree = bvh_packet::intersect8(bvh, &shortened, active);
+                std::array::from_fn(|l| {
+                    tree[l]
+                        .map(|h| PrimitiveHit {
+                            t: h.t,
+                            u: h.u,
+                            v: h.v,
+                            prim: bvh.primitive_id(h.id),
+                        })
+                        .or(unbounded[l])
+                })
+            }
+        }
+    }
+
+    /// [`Accel::occluded`] for the rays of `rays` whose bit is set in `active`: the mask of
+    /// those blocked.
+    #[inline]
+    pub fn occluded8(&self, shapes: &Shapes, rays: &[Ray; PACKET], active: u32) -> u32 {
+        let mut blocked = 0u32;
+        let mut rest = active & 0xff;
+        if !matches!(self, Accel::Bvh(_)) || !shapes.planes.is_empty() || !shapes.disks.is_empty() {
+            for (l, ray) in rays.iter().enumerate() {
+                if rest & (1 << l) != 0 {
+                    let hit = match self {
+                        Accel::Linear => linear::occluded(shapes, ray),
+                        Accel::Bvh(_) => shapes.occluded_unbounded(ray),
+                    };
+                    if hit {
+                        blocked |= 1 << l;
+                    }
+                }
+            }
+            rest &= !blocked;
+        }
+        match self {
+            Accel::Linear => blocked,
+            Accel::Bvh(bvh) => blocked | bvh_packet::occluded8(bvh, rays, rest),
         }
     }
 }

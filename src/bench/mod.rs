@@ -11,8 +11,8 @@
 
 pub mod rays;
 
-use crate::accel::Accel;
-use crate::geometry::{PrimitiveId, Ray, Shapes};
+use crate::accel::{Accel, PACKET};
+use crate::geometry::{PrimitiveHit, PrimitiveId, Ray, Shapes};
 use rayon::prelude::*;
 use rays::{classify, closest_mismatch, Mismatch, RefHit};
 use std::time::Instant;
@@ -226,13 +226,22 @@ fn rss_peak_reset() -> Option<usize> {
     (rss_kib("VmHWM")? <= rss + 64).then_some(rss)
 }
 
+/// Up to eight rays as a packet and the mask of its lanes in use.
+fn packet_of(rays: &[Ray]) -> ([Ray; PACKET], u32) {
+    let mut packet = [rays[0]; PACKET];
+    packet[..rays.len()].copy_from_slice(rays);
+    (packet, (1u32 << rays.len()) - 1)
+}
+
 /// Traces the rays in the order `order` (indices into `setup.rays`), both queries, on a pool of
-/// `threads` threads.
+/// `threads` threads: one at a time, or eight consecutive rays at a time as a packet
+/// (`packets`, [`Accel::intersect8`]).
 pub fn run(
     setup: &Setup,
     threads: usize,
     order: Option<&[u32]>,
     order_name: &'static str,
+    packets: bool,
 ) -> Result<Vec<Report>, String> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
@@ -272,28 +281,49 @@ pub fn run(
                     .par_chunks_mut(CHUNK)
                     .zip(ordered.par_chunks(CHUNK))
                     .for_each(|(out, rays)| {
-                        for (o, r) in out.iter_mut().zip(rays) {
-                            *o = accel.intersect(setup.shapes, r).map(|h| {
-                                let id = match h.prim {
-                                    PrimitiveId::Triangle { index, .. } => setup
-                                        .source_face
-                                        .get(index as usize)
-                                        .copied()
-                                        .unwrap_or(index),
-                                    PrimitiveId::Sphere(i)
-                                    | PrimitiveId::Plane(i)
-                                    | PrimitiveId::Disk(i) => i,
-                                };
-                                (id, h.t)
-                            });
+                        let reference_hit = |h: PrimitiveHit| {
+                            let id = match h.prim {
+                                PrimitiveId::Triangle { index, .. } => setup
+                                    .source_face
+                                    .get(index as usize)
+                                    .copied()
+                                    .unwrap_or(index),
+                                PrimitiveId::Sphere(i)
+                                | PrimitiveId::Plane(i)
+                                | PrimitiveId::Disk(i) => i,
+                            };
+                            (id, h.t)
+                        };
+                        if packets {
+                            for (o, r) in out.chunks_mut(PACKET).zip(rays.chunks(PACKET)) {
+                                let (packet, active) = packet_of(r);
+                                let hits = accel.intersect8(setup.shapes, &packet, active);
+                                for (o, h) in o.iter_mut().zip(hits) {
+                                    *o = h.map(reference_hit);
+                                }
+                            }
+                        } else {
+                            for (o, r) in out.iter_mut().zip(rays) {
+                                *o = accel.intersect(setup.shapes, r).map(reference_hit);
+                            }
                         }
                     }),
                 Query::Any => any
                     .par_chunks_mut(CHUNK)
                     .zip(ordered.par_chunks(CHUNK))
                     .for_each(|(out, rays)| {
-                        for (o, r) in out.iter_mut().zip(rays) {
-                            *o = accel.occluded(setup.shapes, r);
+                        if packets {
+                            for (o, r) in out.chunks_mut(PACKET).zip(rays.chunks(PACKET)) {
+                                let (packet, active) = packet_of(r);
+                                let blocked = accel.occluded8(setup.shapes, &packet, active);
+                                for (l, o) in o.iter_mut().enumerate() {
+                                    *o = blocked & (1 << l) != 0;
+                                }
+                            }
+                        } else {
+                            for (o, r) in out.iter_mut().zip(rays) {
+                                *o = accel.occluded(setup.shapes, r);
+                            }
                         }
                     }),
             });

@@ -1,4 +1,4 @@
-//! `snell bench rays --mesh M.ply --rays R.rays [--hits H.hits] [--threads 1,2] [--json]`:
+//! `snell bench rays --mesh M.ply --rays R.rays [--hits H.hits] [--threads 1,2] [--packets] [--json]`:
 //! the ray-casting benchmark of `snell::bench` on the shared benchmark files.
 
 use clap::{Args, Subcommand, ValueEnum};
@@ -52,6 +52,10 @@ struct RaysArgs {
     /// Also trace the rays in this order.
     #[arg(long)]
     order: Option<Order>,
+    /// Also trace each order eight consecutive rays at a time, as packets (reported as
+    /// `file+packets`, `morton+packets`).
+    #[arg(long)]
+    packets: bool,
     /// One JSON object per line instead of text.
     #[arg(long)]
     json: bool,
@@ -121,9 +125,16 @@ fn run_rays(a: RaysArgs) -> Result<(), String> {
     };
     let morton = (a.order == Some(Order::Morton)).then(|| rays::morton_order(&ray_list));
     for &threads in &a.threads {
-        let mut reports = bench::run(&setup, threads.max(1), None, "file")?;
+        let t = threads.max(1);
+        let mut reports = bench::run(&setup, t, None, "file", false)?;
+        if a.packets {
+            reports.extend(bench::run(&setup, t, None, "file+packets", true)?);
+        }
         if let Some(o) = &morton {
-            reports.extend(bench::run(&setup, threads.max(1), Some(o), "morton")?);
+            reports.extend(bench::run(&setup, t, Some(o), "morton", false)?);
+            if a.packets {
+                reports.extend(bench::run(&setup, t, Some(o), "morton+packets", true)?);
+            }
         }
         for r in reports {
             out!("{}", if a.json { r.to_json() } else { r.to_text() });

@@ -13,10 +13,17 @@
 //! `max_depth` counts path segments, the camera ray included: emission at the end of segment k
 //! counts if k <= max_depth, and a vertex at the end of segment k sends a shadow ray or a new
 //! segment only if k + 1 <= max_depth. So 1 shows only emitters, 2 is direct lighting.
+//!
+//! The step at a vertex is `PathIntegrator::vertex`. [`PathIntegrator::radiance`] runs it
+//! for one path; [`PathIntegrator::radiance8`] for eight paths at once (the samples of one
+//! pixel), whose rays are traced as packets (`accel::bvh_packet`): each path gets exactly
+//! the numbers it gets alone, since its random numbers are its own and the packet's hits are
+//! the one-ray hits.
 
 use super::mis::power_heuristic;
 use super::{PathSettings, RayCounts};
-use crate::geometry::{spawn_ray, spawn_ray_to, Ray};
+use crate::accel::PACKET;
+use crate::geometry::{spawn_ray, spawn_ray_to, Ray, SurfaceHit};
 use crate::sampling::Sampler;
 use crate::scene::Scene;
 use glam::Vec3;
@@ -27,9 +34,50 @@ pub struct PathIntegrator {
     pub settings: PathSettings,
 }
 
+/// A path between two segments: the ray to trace next and what the path carries.
+#[derive(Clone, Copy, Debug)]
+struct PathState {
+    ray: Ray,
+    beta: Vec3,
+    radiance: Vec3,
+    /// The number of segments traced so far, this ray's included.
+    depth: u32,
+    /// How the current ray was sampled, for MIS of the emission it finds.
+    prev_delta: bool,
+    prev_pdf: f32,
+    prev_point: Vec3,
+    /// 1 / the radiance scaling (η_1/η_2)^2 held in beta, so Russian roulette sees energy.
+    rr_factor: f32,
+    /// False once the path has ended.
+    alive: bool,
+}
+
+impl PathState {
+    fn new(camera_ray: &Ray) -> Self {
+        PathState {
+            ray: *camera_ray,
+            beta: Vec3::ONE,
+            radiance: Vec3::ZERO,
+            depth: 1,
+            prev_delta: true,
+            prev_pdf: 0.0,
+            prev_point: camera_ray.origin,
+            rr_factor: 1.0,
+            alive: true,
+        }
+    }
+}
+
+/// Next event estimation's shadow ray and the radiance it adds if nothing blocks it.
+type ShadowTest = (Ray, Vec3);
+
 impl PathIntegrator {
     pub fn new(settings: PathSettings) -> Self {
         PathIntegrator { settings }
+    }
+
+    fn max_depth(&self) -> u32 {
+        u32::try_from(self.settings.max_depth).unwrap_or(u32::MAX)
     }
 
     /// The radiance arriving along the camera ray `ray`.
@@ -40,118 +88,180 @@ impl PathIntegrator {
         rng: &mut Sampler,
         counts: &mut RayCounts,
     ) -> Vec3 {
-        let max_depth = u32::try_from(self.settings.max_depth).unwrap_or(u32::MAX);
-        if max_depth == 0 {
+        if self.max_depth() == 0 {
             return Vec3::ZERO;
         }
-        let emitters = &scene.emitters;
-        let mut ray = *camera_ray;
-        let mut beta = Vec3::ONE;
-        let mut radiance = Vec3::ZERO;
-        // the number of segments traced so far, this ray's included
-        let mut depth = 1u32;
-        // how the current ray was sampled, for MIS of the emission it finds
-        let mut prev_delta = true;
-        let mut prev_pdf = 0.0f32;
-        let mut prev_point = ray.origin;
-        // 1 / the radiance scaling (η_1/η_2)^2 held in beta, so Russian roulette sees energy
-        let mut rr_factor = 1.0f32;
-        let hide = |depth: u32| self.settings.hide_emitters && depth == 1;
-        loop {
-            let Some(hit) = scene.intersect(&ray) else {
-                if scene.background != Vec3::ZERO && !hide(depth) {
-                    let w = if prev_delta {
-                        1.0
-                    } else {
-                        power_heuristic(prev_pdf, emitters.environment_pdf())
-                    };
-                    radiance += beta * scene.background * w;
+        let mut path = PathState::new(camera_ray);
+        while path.alive {
+            let hit = scene.intersect(&path.ray);
+            if let Some((shadow, light)) = self.vertex(scene, &mut path, hit, rng, counts) {
+                if !scene.occluded(&shadow) {
+                    path.radiance += light;
                 }
-                break;
-            };
-            let material = &scene.materials[hit.material as usize];
-            let wo = -ray.dir.normalize();
-            let front = hit.front_facing(ray.dir);
-            if material.emission != Vec3::ZERO
-                && (front || material.emission_two_sided)
-                && !hide(depth)
-            {
-                let w = if prev_delta {
+            }
+        }
+        path.radiance
+    }
+
+    /// The radiance along the camera rays of the lanes in `active` (the others give 0): the
+    /// paths advance together, a segment at a time, and each segment's rays and shadow rays
+    /// are traced as a packet.
+    pub fn radiance8(
+        &self,
+        scene: &Scene,
+        camera_rays: &[Ray; PACKET],
+        rngs: &mut [Sampler; PACKET],
+        active: u32,
+        counts: &mut RayCounts,
+    ) -> [Vec3; PACKET] {
+        let mut paths = camera_rays.map(|r| PathState::new(&r));
+        let mut alive = if self.max_depth() == 0 {
+            0
+        } else {
+            active & 0xff
+        };
+        let mut rays = *camera_rays;
+        let mut shadows = *camera_rays;
+        let mut light = [Vec3::ZERO; PACKET];
+        while alive != 0 {
+            let hits = scene.intersect8(&rays, alive);
+            let mut tested = 0u32;
+            for l in 0..PACKET {
+                if alive & (1 << l) == 0 {
+                    continue;
+                }
+                let path = &mut paths[l];
+                if let Some((s, c)) = self.vertex(scene, path, hits[l], &mut rngs[l], counts) {
+                    (shadows[l], light[l]) = (s, c);
+                    tested |= 1 << l;
+                }
+                if path.alive {
+                    rays[l] = path.ray;
+                } else {
+                    alive &= !(1 << l);
+                }
+            }
+            let blocked = scene.occluded8(&shadows, tested);
+            for l in 0..PACKET {
+                if tested & !blocked & (1 << l) != 0 {
+                    paths[l].radiance += light[l];
+                }
+            }
+        }
+        paths.map(|p| p.radiance)
+    }
+
+    /// The step at the end of the path's current segment, which found `hit`: the emission
+    /// there, the shadow ray of next event estimation (returned, with the light it brings,
+    /// for the caller to trace), and the next segment sampled from the BSDF (or the path
+    /// ended).
+    #[inline]
+    fn vertex(
+        &self,
+        scene: &Scene,
+        path: &mut PathState,
+        hit: Option<SurfaceHit>,
+        rng: &mut Sampler,
+        counts: &mut RayCounts,
+    ) -> Option<ShadowTest> {
+        let emitters = &scene.emitters;
+        let depth = path.depth;
+        let hide = self.settings.hide_emitters && depth == 1;
+        let Some(hit) = hit else {
+            if scene.background != Vec3::ZERO && !hide {
+                let w = if path.prev_delta {
                     1.0
                 } else {
-                    power_heuristic(prev_pdf, emitters.pdf(&scene.shapes, prev_point, -wo, &hit))
+                    power_heuristic(path.prev_pdf, emitters.environment_pdf())
                 };
-                radiance += beta * material.emission * w;
+                path.radiance += path.beta * scene.background * w;
             }
-            if depth >= max_depth || !material.scatters_on(front) {
-                break;
-            }
-            let (n, n_geo) = if front {
-                (hit.shading_normal, hit.geo_normal)
+            path.alive = false;
+            return None;
+        };
+        let ray = &path.ray;
+        let material = &scene.materials[hit.material as usize];
+        let wo = -ray.dir.normalize();
+        let front = hit.front_facing(ray.dir);
+        if material.emission != Vec3::ZERO && (front || material.emission_two_sided) && !hide {
+            let w = if path.prev_delta {
+                1.0
             } else {
-                (-hit.shading_normal, -hit.geo_normal)
+                let pdf = emitters.pdf(&scene.shapes, path.prev_point, -wo, &hit);
+                power_heuristic(path.prev_pdf, pdf)
             };
-            let bsdf = &material.bsdf;
-
-            // next event estimation
-            if !bsdf.is_delta() {
-                let u_choice = rng.next_1d();
-                let u = rng.next_2d();
-                if let Some(ls) =
-                    emitters.sample(&scene.shapes, &scene.materials, hit.point, u_choice, u)
-                {
-                    let cos = ls.wi.dot(n);
-                    let f = bsdf.eval(wo, ls.wi, n);
-                    if cos > 0.0
-                        && n_geo.dot(ls.wi) > 0.0
-                        && f != Vec3::ZERO
-                        && ls.radiance != Vec3::ZERO
-                    {
-                        let shadow = match ls.target {
-                            Some(target) => spawn_ray_to(hit.point, n_geo, target),
-                            None => spawn_ray(hit.point, n_geo, ls.wi, 0),
-                        };
-                        counts.shadow += 1;
-                        if !scene.occluded(&shadow) {
-                            let contribution = if ls.pdf == 0.0 {
-                                // a point light: delta, only this strategy reaches it
-                                f * cos * ls.radiance / ls.choice
-                            } else {
-                                let w = power_heuristic(ls.pdf, bsdf.pdf(wo, ls.wi, n));
-                                f * cos * ls.radiance * (w / ls.pdf)
-                            };
-                            radiance += beta * contribution;
-                        }
-                    }
-                }
-            }
-
-            // continue the path
-            let u = rng.next_2d();
-            let u_lobe = rng.next_1d();
-            let Some(bs) = bsdf.sample(wo, n, front, u, u_lobe) else {
-                break;
-            };
-            beta *= bs.weight;
-            rr_factor /= bs.radiance_scale;
-            if beta == Vec3::ZERO || !beta.is_finite() {
-                break;
-            }
-            if depth >= self.settings.rr_depth {
-                // Russian roulette (Mitsuba: q = min(max(beta) eta^2, 0.95))
-                let q = (beta.max_element() * rr_factor).min(0.95);
-                if rng.next_1d() >= q {
-                    break;
-                }
-                beta /= q;
-            }
-            prev_delta = bs.delta;
-            prev_pdf = bs.pdf;
-            prev_point = hit.point;
-            ray = spawn_ray(hit.point, hit.geo_normal, bs.wi, 0);
-            counts.secondary += 1;
-            depth += 1;
+            path.radiance += path.beta * material.emission * w;
         }
-        radiance
+        if depth >= self.max_depth() || !material.scatters_on(front) {
+            path.alive = false;
+            return None;
+        }
+        let (n, n_geo) = if front {
+            (hit.shading_normal, hit.geo_normal)
+        } else {
+            (-hit.shading_normal, -hit.geo_normal)
+        };
+        let bsdf = &material.bsdf;
+
+        // next event estimation
+        let mut shadow_test = None;
+        if !bsdf.is_delta() {
+            let u_choice = rng.next_1d();
+            let u = rng.next_2d();
+            if let Some(ls) =
+                emitters.sample(&scene.shapes, &scene.materials, hit.point, u_choice, u)
+            {
+                let cos = ls.wi.dot(n);
+                let f = bsdf.eval(wo, ls.wi, n);
+                if cos > 0.0
+                    && n_geo.dot(ls.wi) > 0.0
+                    && f != Vec3::ZERO
+                    && ls.radiance != Vec3::ZERO
+                {
+                    let shadow = match ls.target {
+                        Some(target) => spawn_ray_to(hit.point, n_geo, target),
+                        None => spawn_ray(hit.point, n_geo, ls.wi, 0),
+                    };
+                    counts.shadow += 1;
+                    let contribution = if ls.pdf == 0.0 {
+                        // a point light: delta, only this strategy reaches it
+                        f * cos * ls.radiance / ls.choice
+                    } else {
+                        let w = power_heuristic(ls.pdf, bsdf.pdf(wo, ls.wi, n));
+                        f * cos * ls.radiance * (w / ls.pdf)
+                    };
+                    shadow_test = Some((shadow, path.beta * contribution));
+                }
+            }
+        }
+
+        // continue the path
+        path.alive = false;
+        let u = rng.next_2d();
+        let u_lobe = rng.next_1d();
+        let Some(bs) = bsdf.sample(wo, n, front, u, u_lobe) else {
+            return shadow_test;
+        };
+        path.beta *= bs.weight;
+        path.rr_factor /= bs.radiance_scale;
+        if path.beta == Vec3::ZERO || !path.beta.is_finite() {
+            return shadow_test;
+        }
+        if depth >= self.settings.rr_depth {
+            // Russian roulette (Mitsuba: q = min(max(beta) eta^2, 0.95))
+            let q = (path.beta.max_element() * path.rr_factor).min(0.95);
+            if rng.next_1d() >= q {
+                return shadow_test;
+            }
+            path.beta /= q;
+        }
+        path.prev_delta = bs.delta;
+        path.prev_pdf = bs.pdf;
+        path.prev_point = hit.point;
+        path.ray = spawn_ray(hit.point, hit.geo_normal, bs.wi, 0);
+        counts.secondary += 1;
+        path.depth += 1;
+        path.alive = true;
+        shadow_test
     }
 }

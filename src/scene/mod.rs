@@ -35,7 +35,7 @@ pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
     load_scene_with(path, &MitsubaOptions::default()).map(|(s, _)| s)
 }
 
-use crate::accel::Accel;
+use crate::accel::{Accel, PACKET};
 use crate::camera::{CameraFrame, PinholeCamera};
 use crate::geometry::{Ray, Shapes, SurfaceHit};
 use crate::integrators::Integrator;
@@ -145,6 +145,20 @@ impl Scene {
     /// The acceleration structure the scene's rays are traced through.
     pub fn accel(&self) -> &Accel {
         &self.accel
+    }
+
+    /// [`Scene::intersect`] for the rays of `rays` in `active`, traced as a packet.
+    #[inline]
+    pub fn intersect8(&self, rays: &[Ray; PACKET], active: u32) -> [Option<SurfaceHit>; PACKET] {
+        let hits = self.accel.intersect8(&self.shapes, rays, active);
+        std::array::from_fn(|l| hits[l].map(|h| self.shapes.surface(&rays[l], &h)))
+    }
+
+    /// The mask of the rays of `rays` in `active` that something blocks within their
+    /// intervals, traced as a packet.
+    #[inline]
+    pub fn occluded8(&self, rays: &[Ray; PACKET], active: u32) -> u32 {
+        self.accel.occluded8(&self.shapes, rays, active)
     }
 
     /// Whether anything lies on `ray` within its interval.

@@ -1,0 +1,976 @@
+//! Traversing the wide BVH with a packet of eight rays at once, one ray per lane of a 256-bit
+//! register: each child box of a node, and each triangle of a leaf, is tested against all the
+//! packet's rays in one pass (I. Wald, P. Slusallek, C. Benthin, M. Wagner, "Interactive
+//! Rendering with Coherent Ray Tracing", Eurographics 2001). Rays that start together and go
+//! the same way, as the samples of one pixel do, share their node visits and leaf tests, and
+//! the traversal takes no per-ray branches.
+//!
+//! Packets of diverging rays visit many subtrees that only one or two of their rays enter.
+//! Such a subtree is handed to the one-ray traversal (`bvh_traverse`), ray by ray, as
+//! Embree's hybrid packet traversal does (Benthin, Wald, Woop, Ernst, Mark, "Combining
+//! Single and Packet-Ray Tracing for Arbitrary Ray Distributions on the Intel MIC
+//! Architecture", IEEE TVCG 18(9), 2012): see `SINGLE_AT_MOST`.
+//!
+//! Every lane computes exactly what the one-ray traversal computes for its ray: the same
+//! slab distances (the same fused multiply-adds of the same per-ray constants, `BoxRay`) and
+//! the same watertight triangle test (the same operations in the same order as
+//! `triangles4_sse`, with the ray's axis permutation made per lane by blends). So a lane's
+//! hit is the one-ray hit, bit for bit, except where two primitives are hit at the same
+//! distance (a tie on a shared edge), which either traversal may resolve either way.
+//! `packet_hits_equal_single_ray_hits` in the tests holds them to that.
+//!
+//! Rays with a direction component of 0 (whose box test is the one-ray traversal's special
+//! case, `BoxRay::hit_parallel`) are traced one at a time.
+
+use super::bvh::{leaf_parts, Bvh, BvhHit, NodeRef, EMPTY, INVALID, LANES, LEAF_BIT};
+#[cfg(target_arch = "x86_64")]
+use super::bvh::{Simd, WIDTH};
+use super::bvh_traverse;
+use crate::geometry::Ray;
+
+/// Rays in a packet.
+pub const PACKET: usize = 8;
+
+/// A subtree (or leaf) that at most this many of a packet's rays enter is traced one ray at
+/// a time: for so few rays the packet's lanes are mostly idle, and the one-ray traversal
+/// visits children nearest first for each ray and stops each ray sooner.
+const SINGLE_AT_MOST: u32 = 2;
+
+/// The closest hit of every ray of `rays` whose bit is set in `active` (the others give
+/// `None`).
+pub fn intersect8(bvh: &Bvh, rays: &[Ray; PACKET], active: u32) -> [Option<BvhHit>; PACKET] {
+    let mut out = [None; PACKET];
+    let active = active & 0xff;
+    if bvh.root == EMPTY || active == 0 {
+        return out;
+    }
+    #[cfg(target_arch = "x86_64")]
+    if one_octant(rays, active) {
+        // SAFETY: `simd` names only features the CPU has (`Simd::detect` at build time).
+        match bvh.simd {
+            Simd::Avx512 => return unsafe { intersect8_avx512(bvh, rays, active) },
+            Simd::Avx2 => return unsafe { intersect8_avx2(bvh, rays, active) },
+            Simd::Portable => {}
+        }
+    }
+    for (l, o) in out.iter_mut().enumerate() {
+        if active & (1 << l) != 0 {
+            *o = bvh_traverse::closest(bvh, &rays[l]);
+        }
+    }
+    out
+}
+
+/// Whether the directions of the rays in `active` all have the same signs, as the rays of
+/// a pixel's camera samples and their shadow rays mostly have. Other packets diverge from
+/// the root on (the samples' paths after a diffuse bounce, random rays): their rays share
+/// few node visits, and the packet traversal measured 10-15% slower for them than one ray
+/// at a time (dragon_200k.inc.rays, `bench rays --packets`), so they are traced one by one.
+#[inline]
+fn one_octant(rays: &[Ray; PACKET], active: u32) -> bool {
+    let mut neg = [0u32; 3];
+    for (l, ray) in rays.iter().enumerate() {
+        for (a, n) in neg.iter_mut().enumerate() {
+            *n |= (ray.dir[a].is_sign_negative() as u32) << l;
+        }
+    }
+    neg.iter().all(|&n| n & active == 0 || n & active == active)
+}
+
+/// The mask of the rays of `rays` in `active` that something in the tree blocks.
+pub fn occluded8(bvh: &Bvh, rays: &[Ray; PACKET], active: u32) -> u32 {
+    let active = active & 0xff;
+    if bvh.root == EMPTY || active == 0 {
+        return 0;
+    }
+    #[cfg(target_arch = "x86_64")]
+    if one_octant(rays, active) {
+        // SAFETY: as in `intersect8`.
+        match bvh.simd {
+            Simd::Avx512 => return unsafe { occluded8_avx512(bvh, rays, active) },
+            Simd::Avx2 => return unsafe { occluded8_avx2(bvh, rays, active) },
+            Simd::Portable => {}
+        }
+    }
+    let mut hit = 0;
+    for (l, ray) in rays.iter().enumerate() {
+        if active & (1 << l) != 0 && bvh_traverse::any(bvh, ray) {
+            hit |= 1 << l;
+        }
+    }
+    hit
+}
+
+#[cfg(target_arch = "x86_64")]
+mod avx {
+    use super::*;
+    use crate::accel::bvh::Block;
+    use crate::accel::bvh_traverse::{node, patch_edges, prefetch, spheres4, Stack};
+    use crate::accel::watertight::gamma;
+    use std::arch::x86_64::*;
+
+    const _: () = assert!(PACKET == 8 && WIDTH == 8 && LANES == 4);
+
+    /// Lane bits 1, 2, 4, ..., 128, to turn a lane mask into a vector mask.
+    #[inline(always)]
+    unsafe fn lane_bits() -> __m256i {
+        _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128)
+    }
+
+    /// The vector mask (all ones in the lanes) of the lane bits `m`.
+    #[inline(always)]
+    unsafe fn mask_vector(m: u32) -> __m256 {
+        let bits = lane_bits();
+        _mm256_castsi256_ps(_mm256_cmpeq_epi32(
+            _mm256_and_si256(_mm256_set1_epi32(m as i32), bits),
+            bits,
+        ))
+    }
+
+    #[inline(always)]
+    unsafe fn load(a: &[f32; PACKET]) -> __m256 {
+        _mm256_loadu_ps(a.as_ptr())
+    }
+
+    /// The smallest lane of `x` (+inf where `m` is clear).
+    #[inline(always)]
+    unsafe fn min_lane(x: __m256, m: __m256) -> f32 {
+        let x = _mm256_blendv_ps(_mm256_set1_ps(f32::INFINITY), x, m);
+        let h = _mm_min_ps(_mm256_castps256_ps128(x), _mm256_extractf128_ps::<1>(x));
+        let h = _mm_min_ps(h, _mm_movehl_ps(h, h));
+        let h = _mm_min_ss(h, _mm_shuffle_ps::<1>(h, h));
+        _mm_cvtss_f32(h)
+    }
+
+    /// The per-lane constants of the packet: each lane's `BoxRay` and `WatertightRay` in
+    /// vectors, so that each lane computes what the one-ray traversal computes for its ray.
+    pub(super) struct Packet {
+        inv: [__m256; 3],
+        inv_far: [__m256; 3],
+        c_near: [__m256; 3],
+        c_far: [__m256; 3],
+        /// Lanes whose direction is negative on the axis (their near slab is the box's max).
+        neg: [__m256; 3],
+        t_min: __m256,
+        /// The origin's coordinates on the axes kx, ky, kz of each lane's ray frame.
+        origin: [__m256; 3],
+        /// For kx, ky, kz: the lanes where that axis is y (`is1`) or z (`is2`).
+        is1: [__m256; 3],
+        is2: [__m256; 3],
+        sx: __m256,
+        sy: __m256,
+        sz: __m256,
+        abs_sz: __m256,
+    }
+
+    impl Packet {
+        /// The constants of the rays in `lanes` (other lanes get a copy of one of them),
+        /// computed as `BoxRay::new` and `WatertightRay::new` compute them, lane by lane the
+        /// same operations; and the mask of the lanes whose direction has a component of
+        /// (nearly) 0, which the packet leaves to the one-ray traversal.
+        #[inline(always)]
+        pub(super) unsafe fn new(rays: &[Ray; PACKET], lanes: u32) -> (Packet, u32) {
+            let first = lanes.trailing_zeros() as usize;
+            let mut o = [[0.0f32; PACKET]; 3];
+            let mut d = [[0.0f32; PACKET]; 3];
+            let mut t_min = [0.0f32; PACKET];
+            for l in 0..PACKET {
+                let r = if lanes & (1 << l) != 0 {
+                    &rays[l]
+                } else {
+                    &rays[first]
+                };
+                for a in 0..3 {
+                    o[a][l] = r.origin[a];
+                    d[a][l] = r.dir[a];
+                }
+                t_min[l] = r.t_min;
+            }
+            let o = [load(&o[0]), load(&o[1]), load(&o[2])];
+            let d = [load(&d[0]), load(&d[1]), load(&d[2])];
+            let sign = _mm256_set1_ps(-0.0);
+            let one = _mm256_set1_ps(1.0);
+            macro_rules! abs {
+                ($x:expr) => {
+                    _mm256_andnot_ps(sign, $x)
+                };
+            }
+            // `BoxRay::new`: a direction component below 1e-18 becomes 1e-18 with its sign
+            let tiny = _mm256_set1_ps(1e-18);
+            let small = [
+                _mm256_cmp_ps::<_CMP_LT_OQ>(abs!(d[0]), tiny),
+                _mm256_cmp_ps::<_CMP_LT_OQ>(abs!(d[1]), tiny),
+                _mm256_cmp_ps::<_CMP_LT_OQ>(abs!(d[2]), tiny),
+            ];
+            let parallel =
+                _mm256_movemask_ps(_mm256_or_ps(_mm256_or_ps(small[0], small[1]), small[2])) as u32;
+            let mut inv = [one; 3];
+            let mut inv_far = [one; 3];
+            let mut c_near = [one; 3];
+            let mut c_far = [one; 3];
+            let mut neg = [one; 3];
+            let slack = _mm256_set1_ps(2.0 * f32::EPSILON);
+            let robust = _mm256_set1_ps(bvh_traverse::ROBUST);
+            for a in 0..3 {
+                let clamped = _mm256_or_ps(_mm256_and_ps(d[a], sign), tiny);
+                inv[a] = _mm256_div_ps(one, _mm256_blendv_ps(d[a], clamped, small[a]));
+                // all ones where the sign bit of 1/d is set (the near slab is the max)
+                neg[a] = _mm256_castsi256_ps(_mm256_srai_epi32::<31>(_mm256_castps_si256(inv[a])));
+                inv_far[a] = _mm256_mul_ps(inv[a], robust);
+                let c = _mm256_mul_ps(o[a], inv[a]);
+                let cf = _mm256_mul_ps(o[a], inv_far[a]);
+                c_near[a] = _mm256_add_ps(c, _mm256_mul_ps(abs!(c), slack));
+                c_far[a] = _mm256_sub_ps(cf, _mm256_mul_ps(abs!(cf), slack));
+            }
+            // `WatertightRay::new`: kz the largest |d| (ties as there), kx and ky following
+            // it cyclically, swapped where d[kz] < 0
+            let (ax, ay, az) = (abs!(d[0]), abs!(d[1]), abs!(d[2]));
+            let x_over_y = _mm256_cmp_ps::<_CMP_GT_OQ>(ax, ay);
+            let kz0 = _mm256_and_ps(x_over_y, _mm256_cmp_ps::<_CMP_GT_OQ>(ax, az));
+            let kz1 = _mm256_andnot_ps(x_over_y, _mm256_cmp_ps::<_CMP_GT_OQ>(ay, az));
+            let kz2 = _mm256_andnot_ps(
+                _mm256_or_ps(kz0, kz1),
+                _mm256_castsi256_ps(_mm256_set1_epi32(-1)),
+            );
+            macro_rules! sel {
+                ($v:expr, $is1:expr, $is2:expr) => {
+                    _mm256_blendv_ps(_mm256_blendv_ps($v[0], $v[1], $is1), $v[2], $is2)
+                };
+            }
+            let d_kz = sel!(d, kz1, kz2);
+            let swap = _mm256_cmp_ps::<_CMP_LT_OQ>(d_kz, _mm256_setzero_ps());
+            macro_rules! either {
+                ($a:expr, $b:expr) => {
+                    _mm256_or_ps(_mm256_andnot_ps(swap, $a), _mm256_and_ps(swap, $b))
+                };
+            }
+            // before the swap (kx, ky) is (1, 2) for kz = 0, (2, 0) for 1, (0, 1) for 2
+            let kx1 = either!(kz0, kz2);
+            let kx2 = either!(kz1, kz0);
+            let ky1 = either!(kz2, kz0);
+            let ky2 = either!(kz0, kz1);
+            let d_kx = sel!(d, kx1, kx2);
+            let d_ky = sel!(d, ky1, ky2);
+            let sz = _mm256_div_ps(one, d_kz);
+            let packet = Packet {
+                inv,
+                inv_far,
+                c_near,
+                c_far,
+                neg,
+                t_min: load(&t_min),
+                origin: [sel!(o, kx1, kx2), sel!(o, ky1, ky2), sel!(o, kz1, kz2)],
+                is1: [kx1, ky1, kz1],
+                is2: [kx2, ky2, kz2],
+                sx: _mm256_div_ps(d_kx, d_kz),
+                sy: _mm256_div_ps(d_ky, d_kz),
+                sz,
+                abs_sz: abs!(sz),
+            };
+            (packet, parallel)
+        }
+
+        /// The lanes of `act` that enter child `i` of `node` before their `t_max`, and their
+        /// entry distances: `BoxRay::hit_avx` per lane.
+        #[inline(always)]
+        unsafe fn child(
+            &self,
+            node: &crate::accel::bvh::WideNode,
+            i: usize,
+            t_max: __m256,
+            act: __m256,
+        ) -> (__m256, __m256) {
+            let b = &node.bounds;
+            // macros, not closures: a closure is a function of its own, compiled without AVX
+            // where LLVM does not inline it (as in `bvh_traverse`)
+            macro_rules! slabs {
+                ($a:expr) => {{
+                    let lo = _mm256_broadcast_ss(&b[$a][i]);
+                    let hi = _mm256_broadcast_ss(&b[$a + 3][i]);
+                    let near = _mm256_blendv_ps(lo, hi, self.neg[$a]);
+                    let far = _mm256_blendv_ps(hi, lo, self.neg[$a]);
+                    (
+                        _mm256_fmsub_ps(near, self.inv[$a], self.c_near[$a]),
+                        _mm256_fmsub_ps(far, self.inv_far[$a], self.c_far[$a]),
+                    )
+                }};
+            }
+            let (x0, x1) = slabs!(0);
+            let (y0, y1) = slabs!(1);
+            let (z0, z1) = slabs!(2);
+            let t0 = _mm256_max_ps(_mm256_max_ps(x0, y0), _mm256_max_ps(z0, self.t_min));
+            let t1 = _mm256_min_ps(_mm256_min_ps(x1, y1), _mm256_min_ps(z1, t_max));
+            (_mm256_and_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(t0, t1), act), t0)
+        }
+
+        /// The watertight test of triangle `l` of block `b` for every lane: the hit mask and
+        /// (t, V, W, det) as `triangles8_avx` computes them for each lane's ray.
+        #[inline(always)]
+        unsafe fn triangle(
+            &self,
+            b: &Block,
+            l: usize,
+            t_max: __m256,
+            act: __m256,
+        ) -> (u32, __m256, __m256, __m256, __m256) {
+            // the vertex relative to each lane's origin in its sheared frame
+            macro_rules! vert {
+                ($vi:expr) => {{
+                    let p0 = _mm256_broadcast_ss(&b.v[$vi][0][l]);
+                    let p1 = _mm256_broadcast_ss(&b.v[$vi][1][l]);
+                    let p2 = _mm256_broadcast_ss(&b.v[$vi][2][l]);
+                    macro_rules! axis {
+                        ($k:expr) => {
+                            _mm256_blendv_ps(
+                                _mm256_blendv_ps(p0, p1, self.is1[$k]),
+                                p2,
+                                self.is2[$k],
+                            )
+                        };
+                    }
+                    let z = _mm256_sub_ps(axis!(2), self.origin[2]);
+                    let x = _mm256_sub_ps(
+                        _mm256_sub_ps(axis!(0), self.origin[0]),
+                        _mm256_mul_ps(self.sx, z),
+                    );
+                    let y = _mm256_sub_ps(
+                        _mm256_sub_ps(axis!(1), self.origin[1]),
+                        _mm256_mul_ps(self.sy, z),
+                    );
+                    (x, y, z)
+                }};
+            }
+            let (ax, ay, az) = vert!(0);
+            let (bx, by, bz) = vert!(1);
+            let (cx, cy, cz) = vert!(2);
+            let mut eu = _mm256_sub_ps(_mm256_mul_ps(cx, by), _mm256_mul_ps(cy, bx));
+            let mut ev = _mm256_sub_ps(_mm256_mul_ps(ax, cy), _mm256_mul_ps(ay, cx));
+            let mut ew = _mm256_sub_ps(_mm256_mul_ps(bx, ay), _mm256_mul_ps(by, ax));
+            let zero = _mm256_setzero_ps();
+            macro_rules! cmp0 {
+                ($op:ident, $x:expr) => {
+                    _mm256_cmp_ps::<$op>($x, zero)
+                };
+            }
+            let zero_mask = _mm256_movemask_ps(_mm256_and_ps(
+                _mm256_or_ps(
+                    _mm256_or_ps(cmp0!(_CMP_EQ_OQ, eu), cmp0!(_CMP_EQ_OQ, ev)),
+                    cmp0!(_CMP_EQ_OQ, ew),
+                ),
+                act,
+            ));
+            if zero_mask != 0 {
+                macro_rules! arr {
+                    ($x:expr) => {{
+                        let mut o = [0.0f32; 8];
+                        _mm256_storeu_ps(o.as_mut_ptr(), $x);
+                        o
+                    }};
+                }
+                let (mut u, mut v, mut w) = (arr!(eu), arr!(ev), arr!(ew));
+                patch_edges(
+                    zero_mask as u32,
+                    [arr!(ax), arr!(ay), arr!(bx), arr!(by), arr!(cx), arr!(cy)],
+                    [&mut u, &mut v, &mut w],
+                );
+                eu = _mm256_loadu_ps(u.as_ptr());
+                ev = _mm256_loadu_ps(v.as_ptr());
+                ew = _mm256_loadu_ps(w.as_ptr());
+            }
+            let neg = _mm256_or_ps(
+                _mm256_or_ps(cmp0!(_CMP_LT_OQ, eu), cmp0!(_CMP_LT_OQ, ev)),
+                cmp0!(_CMP_LT_OQ, ew),
+            );
+            let pos = _mm256_or_ps(
+                _mm256_or_ps(cmp0!(_CMP_GT_OQ, eu), cmp0!(_CMP_GT_OQ, ev)),
+                cmp0!(_CMP_GT_OQ, ew),
+            );
+            let det = _mm256_add_ps(_mm256_add_ps(eu, ev), ew);
+            let sum = _mm256_add_ps(
+                _mm256_add_ps(_mm256_mul_ps(eu, az), _mm256_mul_ps(ev, bz)),
+                _mm256_mul_ps(ew, cz),
+            );
+            let sign = _mm256_set1_ps(-0.0);
+            let det_sign = _mm256_and_ps(det, sign);
+            let abs_det = _mm256_andnot_ps(sign, det);
+            let t_s = _mm256_xor_ps(_mm256_mul_ps(self.sz, sum), det_sign);
+            let ok = _mm256_andnot_ps(
+                _mm256_and_ps(neg, pos),
+                _mm256_and_ps(
+                    _mm256_and_ps(_mm256_cmp_ps::<_CMP_NEQ_UQ>(det, zero), act),
+                    _mm256_and_ps(
+                        _mm256_cmp_ps::<_CMP_GT_OQ>(t_s, _mm256_mul_ps(self.t_min, abs_det)),
+                        _mm256_cmp_ps::<_CMP_LE_OQ>(t_s, _mm256_mul_ps(t_max, abs_det)),
+                    ),
+                ),
+            );
+            let mut mask = _mm256_movemask_ps(ok) as u32;
+            let mut t = zero;
+            if mask != 0 {
+                macro_rules! abs {
+                    ($x:expr) => {
+                        _mm256_andnot_ps(sign, $x)
+                    };
+                }
+                macro_rules! max3 {
+                    ($a:expr, $b:expr, $c:expr) => {
+                        _mm256_max_ps(_mm256_max_ps(abs!($a), abs!($b)), abs!($c))
+                    };
+                }
+                let max_x = max3!(ax, bx, cx);
+                let max_y = max3!(ay, by, cy);
+                let max_z = _mm256_mul_ps(max3!(az, bz, cz), self.abs_sz);
+                let (g2, g3, g5) = (
+                    _mm256_set1_ps(gamma(2)),
+                    _mm256_set1_ps(gamma(3)),
+                    _mm256_set1_ps(gamma(5)),
+                );
+                let delta_z = _mm256_mul_ps(g3, max_z);
+                let delta_x = _mm256_mul_ps(g5, _mm256_add_ps(max_x, max_z));
+                let delta_y = _mm256_mul_ps(g5, _mm256_add_ps(max_y, max_z));
+                let delta_e = _mm256_mul_ps(
+                    _mm256_set1_ps(2.0),
+                    _mm256_add_ps(
+                        _mm256_add_ps(
+                            _mm256_mul_ps(_mm256_mul_ps(g2, max_x), max_y),
+                            _mm256_mul_ps(delta_y, max_x),
+                        ),
+                        _mm256_mul_ps(delta_x, max_y),
+                    ),
+                );
+                let max_e = max3!(eu, ev, ew);
+                let num = _mm256_add_ps(
+                    _mm256_add_ps(
+                        _mm256_mul_ps(_mm256_mul_ps(g3, max_e), max_z),
+                        _mm256_mul_ps(delta_e, max_z),
+                    ),
+                    _mm256_mul_ps(delta_z, max_e),
+                );
+                let dt = _mm256_mul_ps(_mm256_set1_ps(3.0), num);
+                mask &= _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_GT_OQ>(t_s, dt)) as u32;
+                t = _mm256_div_ps(t_s, abs_det);
+            }
+            (mask, t, ev, ew, det)
+        }
+    }
+
+    /// The closest hits so far, per lane: `t` is the lane's current `t_max`.
+    struct Best {
+        t: __m256,
+        u: __m256,
+        v: __m256,
+        id: __m256i,
+    }
+
+    impl Best {
+        /// Every lane's hit.
+        #[inline(always)]
+        unsafe fn lanes(&self) -> [Option<BvhHit>; PACKET] {
+            let mut t = [0.0f32; 8];
+            let mut u = [0.0f32; 8];
+            let mut v = [0.0f32; 8];
+            let mut id = [0u32; 8];
+            _mm256_storeu_ps(t.as_mut_ptr(), self.t);
+            _mm256_storeu_ps(u.as_mut_ptr(), self.u);
+            _mm256_storeu_ps(v.as_mut_ptr(), self.v);
+            _mm256_storeu_si256(id.as_mut_ptr().cast(), self.id);
+            let mut out = [None; PACKET];
+            for l in 0..PACKET {
+                if id[l] != INVALID {
+                    out[l] = Some(BvhHit {
+                        t: t[l],
+                        u: u[l],
+                        v: v[l],
+                        id: id[l],
+                    });
+                }
+            }
+            out
+        }
+
+        #[inline(always)]
+        unsafe fn get(&self, l: usize) -> Option<BvhHit> {
+            self.lanes()[l]
+        }
+
+        /// Lane `l` set to `h` (or its t_max to `t` without a hit).
+        #[inline(always)]
+        unsafe fn set(&mut self, l: usize, h: Option<BvhHit>, t_max: f32) {
+            let mut t = [0.0f32; 8];
+            let mut u = [0.0f32; 8];
+            let mut v = [0.0f32; 8];
+            let mut id = [0u32; 8];
+            _mm256_storeu_ps(t.as_mut_ptr(), self.t);
+            _mm256_storeu_ps(u.as_mut_ptr(), self.u);
+            _mm256_storeu_ps(v.as_mut_ptr(), self.v);
+            _mm256_storeu_si256(id.as_mut_ptr().cast(), self.id);
+            match h {
+                Some(h) => (t[l], u[l], v[l], id[l]) = (h.t, h.u, h.v, h.id),
+                None => t[l] = t_max,
+            }
+            self.t = _mm256_loadu_ps(t.as_ptr());
+            self.u = _mm256_loadu_ps(u.as_ptr());
+            self.v = _mm256_loadu_ps(v.as_ptr());
+            self.id = _mm256_loadu_si256(id.as_ptr().cast());
+        }
+    }
+
+    /// `ray` with the interval ending at `t_max`.
+    #[inline(always)]
+    fn shortened(ray: &Ray, t_max: f32) -> Ray {
+        let mut r = *ray;
+        r.t_max = t_max;
+        r
+    }
+
+    /// The closest hits of the packet (see [`super::intersect8`]).
+    #[inline(always)]
+    pub(super) unsafe fn intersect8_impl(
+        bvh: &Bvh,
+        rays: &[Ray; PACKET],
+        active: u32,
+    ) -> [Option<BvhHit>; PACKET] {
+        let mut out = [None; PACKET];
+        let (p, parallel) = Packet::new(rays, active);
+        // rays parallel to an axis: one at a time (see the module's documentation)
+        let mut m = active & parallel;
+        while m != 0 {
+            let l = m.trailing_zeros() as usize;
+            m &= m - 1;
+            out[l] = bvh_traverse::intersect_from::<true>(bvh, &rays[l], bvh.root, None);
+        }
+        let lanes = active & !parallel;
+        if lanes == 0 {
+            return out;
+        }
+        let t_init: [f32; PACKET] = std::array::from_fn(|l| rays[l].t_max);
+        let mut best = Best {
+            t: load(&t_init),
+            u: _mm256_setzero_ps(),
+            v: _mm256_setzero_ps(),
+            id: _mm256_set1_epi32(INVALID as i32),
+        };
+        // entries: the child, its lanes, their entry distances and the nearest of those
+        let mut stack = Stack::<(NodeRef, u32, __m256, f32)>::new();
+        let mut sp = 0usize;
+        let (mut cur, mut mask) = (bvh.root, lanes);
+        loop {
+            if mask.count_ones() <= SINGLE_AT_MOST {
+                // few rays: each on its own through this subtree
+                let mut m = mask;
+                while m != 0 {
+                    let l = m.trailing_zeros() as usize;
+                    m &= m - 1;
+                    let mut t = [0.0f32; 8];
+                    _mm256_storeu_ps(t.as_mut_ptr(), best.t);
+                    let ray = shortened(&rays[l], t[l]);
+                    let h = bvh_traverse::intersect_from::<true>(bvh, &ray, cur, best.get(l));
+                    best.set(l, h, t[l]);
+                }
+            } else if cur & LEAF_BIT == 0 {
+                let node = node(bvh, cur);
+                let act = mask_vector(mask);
+                // the children entered, nearest (by the packet's nearest entry) on top
+                let base = sp;
+                for i in 0..WIDTH {
+                    let c = node.child[i];
+                    if c == EMPTY {
+                        continue;
+                    }
+                    let (hit, t0) = p.child(node, i, best.t, act);
+                    let m = _mm256_movemask_ps(hit) as u32;
+                    if m == 0 {
+                        continue;
+                    }
+                    prefetch(bvh, c);
+                    let e = (c, m, t0, min_lane(t0, hit));
+                    let mut j = sp;
+                    while j > base && stack.get(j - 1).3 < e.3 {
+                        stack.set(j, stack.get(j - 1));
+                        j -= 1;
+                    }
+                    stack.set(j, e);
+                    sp += 1;
+                }
+            } else {
+                leaf_closest8(bvh, &p, rays, cur, mask, &mut best);
+            }
+            // the next subtree that a lane may still find something closer in
+            loop {
+                if sp == 0 {
+                    let all = best.lanes();
+                    for (l, o) in out.iter_mut().enumerate() {
+                        if lanes & (1 << l) != 0 {
+                            *o = all[l];
+                        }
+                    }
+                    return out;
+                }
+                sp -= 1;
+                // the lanes whose hits so far are not nearer than their entry
+                let (r, m, t0, _) = stack.get(sp);
+                let live = m & _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(t0, best.t)) as u32;
+                if live != 0 {
+                    (cur, mask) = (r, live);
+                    break;
+                }
+            }
+        }
+    }
+
+    /// Tests the leaf `r` for the lanes `mask`, recording closer hits in `best`.
+    #[inline(always)]
+    unsafe fn leaf_closest8(
+        bvh: &Bvh,
+        p: &Packet,
+        rays: &[Ray; PACKET],
+        r: NodeRef,
+        mask: u32,
+        best: &mut Best,
+    ) {
+        let (first, nt, ns) = leaf_parts(r);
+        let act = mask_vector(mask);
+        for b in &bvh.blocks[first..first + nt] {
+            // the block's four triangles against the lanes' t_max before it, then the hits
+            // kept in lane order (as `closest_of` does): four independent tests, rather than
+            // one chain through t_max from each test to the next
+            let t_max = best.t;
+            let hits: [(u32, __m256, __m256, __m256, __m256); LANES] = [
+                p.triangle(b, 0, t_max, act),
+                p.triangle(b, 1, t_max, act),
+                p.triangle(b, 2, t_max, act),
+                p.triangle(b, 3, t_max, act),
+            ];
+            for (l, &(m, t, ev, ew, det)) in hits.iter().enumerate() {
+                if m == 0 {
+                    continue;
+                }
+                let id = b.ids[l];
+                // `closest_of`: kept where t <= t_max, u = V / det, v = W / det
+                let keep = _mm256_and_ps(mask_vector(m), _mm256_cmp_ps::<_CMP_LE_OQ>(t, best.t));
+                let inv = _mm256_div_ps(_mm256_set1_ps(1.0), det);
+                best.t = _mm256_blendv_ps(best.t, t, keep);
+                best.u = _mm256_blendv_ps(best.u, _mm256_mul_ps(ev, inv), keep);
+                best.v = _mm256_blendv_ps(best.v, _mm256_mul_ps(ew, inv), keep);
+                best.id = _mm256_castps_si256(_mm256_blendv_ps(
+                    _mm256_castsi256_ps(best.id),
+                    _mm256_castsi256_ps(_mm256_set1_epi32(id as i32)),
+                    keep,
+                ));
+            }
+        }
+        if ns > 0 {
+            let mut m = mask;
+            while m != 0 {
+                let l = m.trailing_zeros() as usize;
+                m &= m - 1;
+                for b in &bvh.blocks[first + nt..first + nt + ns] {
+                    let mut t = [0.0f32; 8];
+                    _mm256_storeu_ps(t.as_mut_ptr(), best.t);
+                    if let Some((t, id)) = spheres4(b, &rays[l], t[l]) {
+                        let h = BvhHit {
+                            t,
+                            u: 0.0,
+                            v: 0.0,
+                            id,
+                        };
+                        best.set(l, Some(h), t);
+                    }
+                }
+            }
+        }
+    }
+
+    /// The occluded lanes of the packet (see [`super::occluded8`]).
+    #[inline(always)]
+    pub(super) unsafe fn occluded8_impl(bvh: &Bvh, rays: &[Ray; PACKET], active: u32) -> u32 {
+        let mut done = 0u32;
+        let (p, parallel) = Packet::new(rays, active);
+        let mut m = active & parallel;
+        while m != 0 {
+            let l = m.trailing_zeros() as usize;
+            m &= m - 1;
+            if bvh_traverse::occluded_from::<true>(bvh, &rays[l], bvh.root) {
+                done |= 1 << l;
+            }
+        }
+        let lanes = active & !parallel;
+        if lanes == 0 {
+            return done;
+        }
+        let t_max: [f32; PACKET] = std::array::from_fn(|l| rays[l].t_max);
+        let t_max = load(&t_max);
+        let mut stack = Stack::<(NodeRef, u32)>::new();
+        let mut sp = 0usize;
+        let (mut cur, mut mask) = (bvh.root, lanes);
+        loop {
+            if mask.count_ones() <= SINGLE_AT_MOST {
+                let mut m = mask;
+                while m != 0 {
+                    let l = m.trailing_zeros() as usize;
+                    m &= m - 1;
+                    if bvh_traverse::occluded_from::<true>(bvh, &rays[l], cur) {
+                        done |= 1 << l;
+                    }
+                }
+            } else if cur & LEAF_BIT == 0 {
+                // in the node's order, as the one-ray any-hit traversal
+                let node = node(bvh, cur);
+                let act = mask_vector(mask);
+                for i in (0..WIDTH).rev() {
+                    let c = node.child[i];
+                    if c == EMPTY {
+                        continue;
+                    }
+                    let (hit, _) = p.child(node, i, t_max, act);
+                    let m = _mm256_movemask_ps(hit) as u32;
+                    if m != 0 {
+                        prefetch(bvh, c);
+                        stack.set(sp, (c, m));
+                        sp += 1;
+                    }
+                }
+            } else {
+                done |= leaf_any8(bvh, &p, rays, cur, mask, t_max);
+            }
+            if done == lanes {
+                return done;
+            }
+            loop {
+                if sp == 0 {
+                    return done;
+                }
+                sp -= 1;
+                let (r, m) = stack.get(sp);
+                let live = m & !done;
+                if live != 0 {
+                    (cur, mask) = (r, live);
+                    break;
+                }
+            }
+        }
+    }
+
+    /// The lanes of `mask` that something in the leaf `r` blocks.
+    #[inline(always)]
+    unsafe fn leaf_any8(
+        bvh: &Bvh,
+        p: &Packet,
+        rays: &[Ray; PACKET],
+        r: NodeRef,
+        mask: u32,
+        t_max: __m256,
+    ) -> u32 {
+        let (first, nt, ns) = leaf_parts(r);
+        let mut left = mask;
+        for b in &bvh.blocks[first..first + nt] {
+            // the four triangles independently (unused lanes have NaN vertices: no hit)
+            let act = mask_vector(left);
+            let m = p.triangle(b, 0, t_max, act).0
+                | p.triangle(b, 1, t_max, act).0
+                | p.triangle(b, 2, t_max, act).0
+                | p.triangle(b, 3, t_max, act).0;
+            left &= !m;
+            if left == 0 {
+                return mask;
+            }
+        }
+        if ns > 0 {
+            let mut m = left;
+            while m != 0 {
+                let l = m.trailing_zeros() as usize;
+                m &= m - 1;
+                let blocks = &bvh.blocks[first + nt..first + nt + ns];
+                if blocks
+                    .iter()
+                    .any(|b| spheres4(b, &rays[l], rays[l].t_max).is_some())
+                {
+                    left &= !(1 << l);
+                }
+            }
+        }
+        mask & !left
+    }
+}
+
+/// A copy of the packet traversal compiled for a target feature set.
+macro_rules! packet_copy {
+    ($features:literal, $intersect:ident, $occluded:ident) => {
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $features)]
+        unsafe fn $intersect(
+            bvh: &Bvh,
+            rays: &[Ray; PACKET],
+            active: u32,
+        ) -> [Option<BvhHit>; PACKET] {
+            avx::intersect8_impl(bvh, rays, active)
+        }
+
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $features)]
+        unsafe fn $occluded(bvh: &Bvh, rays: &[Ray; PACKET], active: u32) -> u32 {
+            avx::occluded8_impl(bvh, rays, active)
+        }
+    };
+}
+
+packet_copy!("avx2,fma", intersect8_avx2, occluded8_avx2);
+packet_copy!(
+    "avx2,fma,avx512f,avx512vl",
+    intersect8_avx512,
+    occluded8_avx512
+);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::accel::bvh::Simd;
+    use crate::geometry::{Shapes, Sphere, TriangleMesh, WithMaterial};
+    use glam::Vec3;
+
+    /// xorshift: varied inputs, no statistics needed.
+    fn next(state: &mut u64) -> f32 {
+        *state ^= *state << 13;
+        *state ^= *state >> 7;
+        *state ^= *state << 17;
+        (*state >> 40) as f32 / (1u64 << 24) as f32
+    }
+
+    /// A soup of small triangles (some on a grid, sharing edges and vertices) and spheres.
+    fn scene(s: &mut u64) -> Shapes {
+        let p = |s: &mut u64| Vec3::new(next(s), next(s), next(s)) * 2.0 - 1.0;
+        let mut positions = Vec::new();
+        for _ in 0..2000 {
+            let a = p(s);
+            positions.push(a);
+            positions.push(a + p(s) * 0.15);
+            positions.push(a + p(s) * 0.15);
+        }
+        // a grid of quads in the plane z = 0.25: shared edges and vertices
+        for i in 0..8 {
+            for j in 0..8 {
+                let q = |di: i32, dj: i32| {
+                    Vec3::new(
+                        (i + di) as f32 * 0.25 - 1.0,
+                        (j + dj) as f32 * 0.25 - 1.0,
+                        0.25,
+                    )
+                };
+                positions.extend([q(0, 0), q(1, 0), q(1, 1), q(0, 0), q(1, 1), q(0, 1)]);
+            }
+        }
+        let mut shapes = Shapes {
+            meshes: vec![TriangleMesh::soup(positions, 0)],
+            ..Default::default()
+        };
+        for _ in 0..16 {
+            shapes.spheres.push(WithMaterial {
+                shape: Sphere::new(p(s), 0.06),
+                material: 0,
+            });
+        }
+        shapes
+    }
+
+    /// Eight rays: from nearly one point in nearly one direction (a pixel's samples), or
+    /// from anywhere in any direction; some along an axis, some with a short interval.
+    fn packet(s: &mut u64, case: usize) -> [Ray; PACKET] {
+        let p = |s: &mut u64| Vec3::new(next(s), next(s), next(s)) * 2.0 - 1.0;
+        let (o, d) = (p(s) * 1.5, p(s));
+        std::array::from_fn(|l| {
+            let mut ray = match case % 3 {
+                0 => Ray::new(o + p(s) * 0.01, d + p(s) * 0.05),
+                1 => Ray::new(o + p(s) * 0.2, d + p(s) * 0.5),
+                _ => Ray::new(p(s) * 1.5, p(s)),
+            };
+            if l == 5 && case.is_multiple_of(4) {
+                // along -z, through the grid's vertices and edges
+                let g = |x: f32| (x * 4.0).round() / 4.0;
+                ray = Ray::new(Vec3::new(g(o.x), g(o.y), 3.0), Vec3::new(0.0, 0.0, -1.0));
+            }
+            if l % 3 == 1 && case.is_multiple_of(5) {
+                ray.t_max = 0.7;
+            }
+            ray
+        })
+    }
+
+    /// A lane's packet hit is the one-ray hit: the same bits of t, u, v and the same
+    /// primitive, except a different primitive at exactly the same distance (a tie). The
+    /// any-hit masks are the same. For every instruction set this CPU has, and the lanes of
+    /// random masks.
+    #[test]
+    fn packet_hits_equal_single_ray_hits() {
+        let mut s = 0x009a_c4e7_u64;
+        let shapes = scene(&mut s);
+        let mut bvh = Bvh::build(&shapes);
+        let levels: Vec<Simd> = [Simd::Portable, Simd::Avx2, Simd::Avx512]
+            .into_iter()
+            .filter(|&l| l as u8 <= bvh.simd as u8)
+            .collect();
+        let (mut hits, mut ties, mut blocked) = (0, 0, 0);
+        for case in 0..6000 {
+            let rays = packet(&mut s, case);
+            let active = if case % 7 == 0 {
+                (next(&mut s) * 256.0) as u32
+            } else {
+                0xff
+            };
+            for &level in &levels {
+                bvh.simd = level;
+                let got = intersect8(&bvh, &rays, active);
+                let occluded = occluded8(&bvh, &rays, active);
+                for (l, ray) in rays.iter().enumerate() {
+                    let want = bvh_traverse::intersect(&bvh, &shapes, ray);
+                    let want_occluded = bvh_traverse::occluded(&bvh, &shapes, ray);
+                    if active & (1 << l) == 0 {
+                        assert_eq!(got[l], None);
+                        assert_eq!(occluded & (1 << l), 0);
+                        continue;
+                    }
+                    assert_eq!(
+                        occluded & (1 << l) != 0,
+                        want_occluded,
+                        "case {case} lane {l}"
+                    );
+                    match (got[l], want) {
+                        (None, None) => {}
+                        (Some(g), Some(w)) if g.id == w.id => {
+                            assert_eq!(
+                                (g.t.to_bits(), g.u.to_bits(), g.v.to_bits()),
+                                (w.t.to_bits(), w.u.to_bits(), w.v.to_bits()),
+                                "case {case} lane {l} {level:?}"
+                            );
+                            hits += 1;
+                        }
+                        (Some(g), Some(w)) => {
+                            assert_eq!(g.t, w.t, "case {case} lane {l}: {g:?} {w:?}");
+                            ties += 1;
+                        }
+                        (g, w) => panic!("case {case} lane {l} {level:?}: {g:?} against {w:?}"),
+                    }
+                    blocked += want_occluded as usize;
+                }
+            }
+        }
+        assert!(hits > 20_000, "too few hits to compare: {hits}");
+        assert!(
+            blocked > 20_000,
+            "too few blocked rays to compare: {blocked}"
+        );
+        assert!(ties < hits / 100, "{ties} ties");
+    }
+
+    /// The empty tree hits nothing, and no lane outside the mask is traced.
+    #[test]
+    fn empty_tree_and_empty_mask() {
+        let bvh = Bvh::default();
+        let rays = [Ray::new(Vec3::ZERO, Vec3::Z); PACKET];
+        assert_eq!(intersect8(&bvh, &rays, 0xff), [None; PACKET]);
+        assert_eq!(occluded8(&bvh, &rays, 0xff), 0);
+        let mut s = 7u64;
+        let bvh = Bvh::build(&scene(&mut s));
+        assert_eq!(intersect8(&bvh, &rays, 0), [None; PACKET]);
+        assert_eq!(occluded8(&bvh, &rays, 0), 0);
+    }
+}
