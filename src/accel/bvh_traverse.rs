@@ -999,8 +999,8 @@ pub(super) fn intersect_from<const AVX: bool>(
     }
 }
 
-/// Whether anything in the tree lies in the ray's interval: children in node order, stop at
-/// the first hit.
+/// Whether anything in the tree lies in the ray's interval: the nearest child ahead of the
+/// origin first, the others in node order; stop at the first hit.
 #[inline(always)]
 fn occluded_impl<const AVX: bool>(bvh: &Bvh, ray: &Ray) -> bool {
     occluded_from::<AVX>(bvh, ray, bvh.root)
@@ -1019,11 +1019,31 @@ pub(super) fn occluded_from<const AVX: bool>(bvh: &Bvh, ray: &Ray, start: NodeRe
             let node = node(bvh, cur);
             let (mask, t_near) = br.hit_with::<AVX>(node, ray.t_max);
             if mask != 0 {
-                // in the node's order, not nearest first: measured faster for shadow and
-                // any-hit queries (incoherent rays from a surface: +20%), since the nearest
-                // boxes are those around the origin, which rarely hold the occluder
-                let _ = t_near;
+                // the nearest child entered ahead of the origin first, the others after it in
+                // the node's order. Sorting them all nearest first, as for closest hits, was
+                // 16% slower for incoherent rays from a surface (dragon_200k.inc.rays): the
+                // nearest boxes are those around the origin, which rarely hold the occluder.
+                // But rays from outside a closed mesh (camera rays on sphere_4m) that take
+                // the children in node order wander through boxes of the far side first:
+                // this order was 16-23% faster there than the node order (bench/ab.py rays,
+                // both ray sets), and on the dragon equal (coherent) or 3-5% faster.
+                let key = |i: usize| {
+                    if t_near[i] > ray.t_min {
+                        t_near[i]
+                    } else {
+                        f32::INFINITY
+                    }
+                };
+                let mut near = mask.trailing_zeros() as usize;
                 let mut m = mask & (mask - 1);
+                while m != 0 {
+                    let i = m.trailing_zeros() as usize;
+                    m &= m - 1;
+                    if key(i) < key(near) {
+                        near = i;
+                    }
+                }
+                let mut m = mask & !(1 << near);
                 while m != 0 {
                     let i = m.trailing_zeros() as usize;
                     m &= m - 1;
@@ -1031,7 +1051,7 @@ pub(super) fn occluded_from<const AVX: bool>(bvh: &Bvh, ray: &Ray, start: NodeRe
                     stack.set(sp, node.child[i]);
                     sp += 1;
                 }
-                cur = node.child[mask.trailing_zeros() as usize];
+                cur = node.child[near];
                 continue;
             }
         } else if leaf_any::<AVX>(
