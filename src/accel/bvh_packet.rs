@@ -31,9 +31,11 @@ use crate::geometry::Ray;
 /// Rays in a packet.
 pub const PACKET: usize = 8;
 
-/// A subtree (or leaf) that at most this many of a packet's rays enter is traced one ray at
-/// a time: for so few rays the packet's lanes are mostly idle, and the one-ray traversal
-/// visits children nearest first for each ray and stops each ray sooner.
+/// The subtree of an inner node that at most this many of a packet's rays enter is traced
+/// one ray at a time: for so few rays the packet's lanes are mostly idle, and the one-ray
+/// traversal visits children nearest first for each ray and stops each ray sooner. A leaf
+/// is tested as a packet however few rays reach it: the one-ray test would first set up
+/// each ray's constants again, and was 18% slower on the Cornell box's incoherent rays.
 const SINGLE_AT_MOST: u32 = 2;
 
 /// The closest hit of every ray of `rays` whose bit is set in `active` (the others give
@@ -454,64 +456,92 @@ mod avx {
         }
     }
 
-    /// The closest hits so far, per lane: `t` is the lane's current `t_max`.
+    /// The closest hits so far, per lane: `t` is the lane's current `t_max`; the
+    /// barycentrics are kept as their parts V, W and det (u = V / det, v = W / det, divided
+    /// once at the end as `closest_of` divides for the hit it keeps).
     struct Best {
         t: __m256,
-        u: __m256,
-        v: __m256,
+        ev: __m256,
+        ew: __m256,
+        det: __m256,
         id: __m256i,
     }
 
+    /// Lane arrays of [`Best`].
+    struct BestLanes {
+        t: [f32; PACKET],
+        ev: [f32; PACKET],
+        ew: [f32; PACKET],
+        det: [f32; PACKET],
+        id: [u32; PACKET],
+    }
+
     impl Best {
+        #[inline(always)]
+        unsafe fn store(&self) -> BestLanes {
+            let mut b = BestLanes {
+                t: [0.0; PACKET],
+                ev: [0.0; PACKET],
+                ew: [0.0; PACKET],
+                det: [0.0; PACKET],
+                id: [0; PACKET],
+            };
+            _mm256_storeu_ps(b.t.as_mut_ptr(), self.t);
+            _mm256_storeu_ps(b.ev.as_mut_ptr(), self.ev);
+            _mm256_storeu_ps(b.ew.as_mut_ptr(), self.ew);
+            _mm256_storeu_ps(b.det.as_mut_ptr(), self.det);
+            _mm256_storeu_si256(b.id.as_mut_ptr().cast(), self.id);
+            b
+        }
+
+        #[inline(always)]
+        unsafe fn load(&mut self, b: &BestLanes) {
+            self.t = _mm256_loadu_ps(b.t.as_ptr());
+            self.ev = _mm256_loadu_ps(b.ev.as_ptr());
+            self.ew = _mm256_loadu_ps(b.ew.as_ptr());
+            self.det = _mm256_loadu_ps(b.det.as_ptr());
+            self.id = _mm256_loadu_si256(b.id.as_ptr().cast());
+        }
+
         /// Every lane's hit.
         #[inline(always)]
         unsafe fn lanes(&self) -> [Option<BvhHit>; PACKET] {
-            let mut t = [0.0f32; 8];
-            let mut u = [0.0f32; 8];
-            let mut v = [0.0f32; 8];
-            let mut id = [0u32; 8];
-            _mm256_storeu_ps(t.as_mut_ptr(), self.t);
-            _mm256_storeu_ps(u.as_mut_ptr(), self.u);
-            _mm256_storeu_ps(v.as_mut_ptr(), self.v);
-            _mm256_storeu_si256(id.as_mut_ptr().cast(), self.id);
-            let mut out = [None; PACKET];
-            for l in 0..PACKET {
-                if id[l] != INVALID {
-                    out[l] = Some(BvhHit {
-                        t: t[l],
-                        u: u[l],
-                        v: v[l],
-                        id: id[l],
-                    });
-                }
-            }
-            out
+            let b = self.store();
+            std::array::from_fn(|l| b.hit(l))
         }
 
         #[inline(always)]
         unsafe fn get(&self, l: usize) -> Option<BvhHit> {
-            self.lanes()[l]
+            self.store().hit(l)
         }
 
-        /// Lane `l` set to `h` (or its t_max to `t` without a hit).
+        /// Lane `l` set to the hit `h` (whose u, v are kept as V = u, W = v, det = 1, which
+        /// divide back to the same bits), or its t_max to `t_max` without a hit.
         #[inline(always)]
         unsafe fn set(&mut self, l: usize, h: Option<BvhHit>, t_max: f32) {
-            let mut t = [0.0f32; 8];
-            let mut u = [0.0f32; 8];
-            let mut v = [0.0f32; 8];
-            let mut id = [0u32; 8];
-            _mm256_storeu_ps(t.as_mut_ptr(), self.t);
-            _mm256_storeu_ps(u.as_mut_ptr(), self.u);
-            _mm256_storeu_ps(v.as_mut_ptr(), self.v);
-            _mm256_storeu_si256(id.as_mut_ptr().cast(), self.id);
+            let mut b = self.store();
             match h {
-                Some(h) => (t[l], u[l], v[l], id[l]) = (h.t, h.u, h.v, h.id),
-                None => t[l] = t_max,
+                Some(h) => {
+                    (b.t[l], b.ev[l], b.ew[l], b.det[l], b.id[l]) = (h.t, h.u, h.v, 1.0, h.id)
+                }
+                None => b.t[l] = t_max,
             }
-            self.t = _mm256_loadu_ps(t.as_ptr());
-            self.u = _mm256_loadu_ps(u.as_ptr());
-            self.v = _mm256_loadu_ps(v.as_ptr());
-            self.id = _mm256_loadu_si256(id.as_ptr().cast());
+            self.load(&b);
+        }
+    }
+
+    impl BestLanes {
+        #[inline(always)]
+        fn hit(&self, l: usize) -> Option<BvhHit> {
+            (self.id[l] != INVALID).then(|| {
+                let inv = 1.0 / self.det[l];
+                BvhHit {
+                    t: self.t[l],
+                    u: self.ev[l] * inv,
+                    v: self.ew[l] * inv,
+                    id: self.id[l],
+                }
+            })
         }
     }
 
@@ -546,8 +576,9 @@ mod avx {
         let t_init: [f32; PACKET] = std::array::from_fn(|l| rays[l].t_max);
         let mut best = Best {
             t: load(&t_init),
-            u: _mm256_setzero_ps(),
-            v: _mm256_setzero_ps(),
+            ev: _mm256_setzero_ps(),
+            ew: _mm256_setzero_ps(),
+            det: _mm256_set1_ps(1.0),
             id: _mm256_set1_epi32(INVALID as i32),
         };
         // entries: the child, its lanes, their entry distances and the nearest of those
@@ -555,7 +586,7 @@ mod avx {
         let mut sp = 0usize;
         let (mut cur, mut mask) = (bvh.root, lanes);
         loop {
-            if mask.count_ones() <= SINGLE_AT_MOST {
+            if mask.count_ones() <= SINGLE_AT_MOST && cur & LEAF_BIT == 0 {
                 // few rays: each on its own through this subtree
                 let mut m = mask;
                 while m != 0 {
@@ -630,31 +661,24 @@ mod avx {
     ) {
         let (first, nt, ns) = leaf_parts(r);
         let act = mask_vector(mask);
+        // every triangle against the lanes' t_max before the leaf, then the hits kept in
+        // order where t <= t_max (as `closest_of` does): the tests do not wait for each
+        // other's outcome, only the short merge does
+        let t_max = best.t;
         for b in &bvh.blocks[first..first + nt] {
-            // the block's four triangles against the lanes' t_max before it, then the hits
-            // kept in lane order (as `closest_of` does): four independent tests, rather than
-            // one chain through t_max from each test to the next
-            let t_max = best.t;
-            let hits: [(u32, __m256, __m256, __m256, __m256); LANES] = [
-                p.triangle(b, 0, t_max, act),
-                p.triangle(b, 1, t_max, act),
-                p.triangle(b, 2, t_max, act),
-                p.triangle(b, 3, t_max, act),
-            ];
-            for (l, &(m, t, ev, ew, det)) in hits.iter().enumerate() {
+            for l in 0..LANES {
+                let (m, t, ev, ew, det) = p.triangle(b, l, t_max, act);
                 if m == 0 {
                     continue;
                 }
-                let id = b.ids[l];
-                // `closest_of`: kept where t <= t_max, u = V / det, v = W / det
                 let keep = _mm256_and_ps(mask_vector(m), _mm256_cmp_ps::<_CMP_LE_OQ>(t, best.t));
-                let inv = _mm256_div_ps(_mm256_set1_ps(1.0), det);
                 best.t = _mm256_blendv_ps(best.t, t, keep);
-                best.u = _mm256_blendv_ps(best.u, _mm256_mul_ps(ev, inv), keep);
-                best.v = _mm256_blendv_ps(best.v, _mm256_mul_ps(ew, inv), keep);
+                best.ev = _mm256_blendv_ps(best.ev, ev, keep);
+                best.ew = _mm256_blendv_ps(best.ew, ew, keep);
+                best.det = _mm256_blendv_ps(best.det, det, keep);
                 best.id = _mm256_castps_si256(_mm256_blendv_ps(
                     _mm256_castsi256_ps(best.id),
-                    _mm256_castsi256_ps(_mm256_set1_epi32(id as i32)),
+                    _mm256_castsi256_ps(_mm256_set1_epi32(b.ids[l] as i32)),
                     keep,
                 ));
             }
@@ -704,7 +728,7 @@ mod avx {
         let mut sp = 0usize;
         let (mut cur, mut mask) = (bvh.root, lanes);
         loop {
-            if mask.count_ones() <= SINGLE_AT_MOST {
+            if mask.count_ones() <= SINGLE_AT_MOST && cur & LEAF_BIT == 0 {
                 let mut m = mask;
                 while m != 0 {
                     let l = m.trailing_zeros() as usize;
