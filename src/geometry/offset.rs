@@ -24,7 +24,7 @@ const FLOAT_SCALE: f32 = 1.0 / 65536.0;
 const INT_SCALE: f32 = 256.0;
 
 /// Moves `p` off the surface with geometric normal `n_geo`, to the side that `dir` points to.
-#[inline]
+#[inline(always)]
 pub fn offset_ray_origin(p: Vec3, n_geo: Vec3, dir: Vec3) -> Vec3 {
     let n = if n_geo.dot(dir) < 0.0 { -n_geo } else { n_geo };
     let offset = |p: f32, n: f32| -> f32 {

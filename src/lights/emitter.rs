@@ -162,6 +162,7 @@ impl Emitters {
     /// Samples light arriving at `p` from the emitter `index`, which was chosen with
     /// probability `choice`; `u_rest` picks a mesh's triangle, `u` the point.
     #[allow(clippy::too_many_arguments)]
+    #[inline]
     pub fn sample_emitter(
         &self,
         index: usize,
