@@ -107,8 +107,7 @@ pub fn occluded8(bvh: &Bvh, rays: &[Ray; PACKET], active: u32) -> u32 {
 mod avx {
     use super::*;
     use crate::accel::bvh::Block;
-    use crate::accel::bvh_traverse::{node, patch_edges, prefetch, spheres4, Stack};
-    use crate::accel::watertight::gamma;
+    use crate::accel::bvh_traverse::{node, prefetch, spheres4, watertight8, RayLanes8, Stack};
     use std::arch::x86_64::*;
 
     const _: () = assert!(PACKET == 8 && WIDTH == 8 && LANES == 4);
@@ -306,7 +305,8 @@ mod avx {
         }
 
         /// The watertight test of triangle `l` of block `b` for every lane: the hit mask and
-        /// (t, V, W, det) as `triangles8_avx` computes them for each lane's ray.
+        /// (t, V, W, det) as `triangles8_avx` computes them for each lane's ray (both end in
+        /// `bvh_traverse::watertight8`).
         #[inline(always)]
         unsafe fn triangle(
             &self,
@@ -345,114 +345,13 @@ mod avx {
             let (ax, ay, az) = vert!(0);
             let (bx, by, bz) = vert!(1);
             let (cx, cy, cz) = vert!(2);
-            let mut eu = _mm256_sub_ps(_mm256_mul_ps(cx, by), _mm256_mul_ps(cy, bx));
-            let mut ev = _mm256_sub_ps(_mm256_mul_ps(ax, cy), _mm256_mul_ps(ay, cx));
-            let mut ew = _mm256_sub_ps(_mm256_mul_ps(bx, ay), _mm256_mul_ps(by, ax));
-            let zero = _mm256_setzero_ps();
-            macro_rules! cmp0 {
-                ($op:ident, $x:expr) => {
-                    _mm256_cmp_ps::<$op>($x, zero)
-                };
-            }
-            let zero_mask = _mm256_movemask_ps(_mm256_and_ps(
-                _mm256_or_ps(
-                    _mm256_or_ps(cmp0!(_CMP_EQ_OQ, eu), cmp0!(_CMP_EQ_OQ, ev)),
-                    cmp0!(_CMP_EQ_OQ, ew),
-                ),
-                act,
-            ));
-            if zero_mask != 0 {
-                macro_rules! arr {
-                    ($x:expr) => {{
-                        let mut o = [0.0f32; 8];
-                        _mm256_storeu_ps(o.as_mut_ptr(), $x);
-                        o
-                    }};
-                }
-                let (mut u, mut v, mut w) = (arr!(eu), arr!(ev), arr!(ew));
-                patch_edges(
-                    zero_mask as u32,
-                    [arr!(ax), arr!(ay), arr!(bx), arr!(by), arr!(cx), arr!(cy)],
-                    [&mut u, &mut v, &mut w],
-                );
-                eu = _mm256_loadu_ps(u.as_ptr());
-                ev = _mm256_loadu_ps(v.as_ptr());
-                ew = _mm256_loadu_ps(w.as_ptr());
-            }
-            let neg = _mm256_or_ps(
-                _mm256_or_ps(cmp0!(_CMP_LT_OQ, eu), cmp0!(_CMP_LT_OQ, ev)),
-                cmp0!(_CMP_LT_OQ, ew),
-            );
-            let pos = _mm256_or_ps(
-                _mm256_or_ps(cmp0!(_CMP_GT_OQ, eu), cmp0!(_CMP_GT_OQ, ev)),
-                cmp0!(_CMP_GT_OQ, ew),
-            );
-            let det = _mm256_add_ps(_mm256_add_ps(eu, ev), ew);
-            let sum = _mm256_add_ps(
-                _mm256_add_ps(_mm256_mul_ps(eu, az), _mm256_mul_ps(ev, bz)),
-                _mm256_mul_ps(ew, cz),
-            );
-            let sign = _mm256_set1_ps(-0.0);
-            let det_sign = _mm256_and_ps(det, sign);
-            let abs_det = _mm256_andnot_ps(sign, det);
-            let t_s = _mm256_xor_ps(_mm256_mul_ps(self.sz, sum), det_sign);
-            let ok = _mm256_andnot_ps(
-                _mm256_and_ps(neg, pos),
-                _mm256_and_ps(
-                    _mm256_and_ps(_mm256_cmp_ps::<_CMP_NEQ_UQ>(det, zero), act),
-                    _mm256_and_ps(
-                        _mm256_cmp_ps::<_CMP_GT_OQ>(t_s, _mm256_mul_ps(self.t_min, abs_det)),
-                        _mm256_cmp_ps::<_CMP_LE_OQ>(t_s, _mm256_mul_ps(t_max, abs_det)),
-                    ),
-                ),
-            );
-            let mut mask = _mm256_movemask_ps(ok) as u32;
-            let mut t = zero;
-            if mask != 0 {
-                macro_rules! abs {
-                    ($x:expr) => {
-                        _mm256_andnot_ps(sign, $x)
-                    };
-                }
-                macro_rules! max3 {
-                    ($a:expr, $b:expr, $c:expr) => {
-                        _mm256_max_ps(_mm256_max_ps(abs!($a), abs!($b)), abs!($c))
-                    };
-                }
-                let max_x = max3!(ax, bx, cx);
-                let max_y = max3!(ay, by, cy);
-                let max_z = _mm256_mul_ps(max3!(az, bz, cz), self.abs_sz);
-                let (g2, g3, g5) = (
-                    _mm256_set1_ps(gamma(2)),
-                    _mm256_set1_ps(gamma(3)),
-                    _mm256_set1_ps(gamma(5)),
-                );
-                let delta_z = _mm256_mul_ps(g3, max_z);
-                let delta_x = _mm256_mul_ps(g5, _mm256_add_ps(max_x, max_z));
-                let delta_y = _mm256_mul_ps(g5, _mm256_add_ps(max_y, max_z));
-                let delta_e = _mm256_mul_ps(
-                    _mm256_set1_ps(2.0),
-                    _mm256_add_ps(
-                        _mm256_add_ps(
-                            _mm256_mul_ps(_mm256_mul_ps(g2, max_x), max_y),
-                            _mm256_mul_ps(delta_y, max_x),
-                        ),
-                        _mm256_mul_ps(delta_x, max_y),
-                    ),
-                );
-                let max_e = max3!(eu, ev, ew);
-                let num = _mm256_add_ps(
-                    _mm256_add_ps(
-                        _mm256_mul_ps(_mm256_mul_ps(g3, max_e), max_z),
-                        _mm256_mul_ps(delta_e, max_z),
-                    ),
-                    _mm256_mul_ps(delta_z, max_e),
-                );
-                let dt = _mm256_mul_ps(_mm256_set1_ps(3.0), num);
-                mask &= _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_GT_OQ>(t_s, dt)) as u32;
-                t = _mm256_div_ps(t_s, abs_det);
-            }
-            (mask, t, ev, ew, det)
+            let ray = RayLanes8 {
+                sz: self.sz,
+                abs_sz: self.abs_sz,
+                t_min: self.t_min,
+                t_max,
+            };
+            watertight8([ax, ay, az], [bx, by, bz], [cx, cy, cz], &ray, act)
         }
     }
 

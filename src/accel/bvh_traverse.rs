@@ -600,6 +600,152 @@ fn edges_f64_lanes(
     }
 }
 
+/// The per-lane ray constants [`watertight8`] needs: 1 / d[kz] and its magnitude, and the
+/// interval.
+#[cfg(target_arch = "x86_64")]
+pub(super) struct RayLanes8 {
+    pub(super) sz: std::arch::x86_64::__m256,
+    pub(super) abs_sz: std::arch::x86_64::__m256,
+    pub(super) t_min: std::arch::x86_64::__m256,
+    pub(super) t_max: std::arch::x86_64::__m256,
+}
+
+/// The watertight test (see [`triangles4_portable`]) of eight (ray, triangle) pairs from the
+/// vertices a, b, c already in each ray's frame ((x, y) sheared, z unscaled): the lanes hit
+/// (of those in `act`), and t, V, W, det. The one-ray test of two blocks
+/// ([`triangles8_avx`], one ray in every lane) and the packet test (`bvh_packet`, one
+/// triangle in every lane) both end in it, so they compute the same bits.
+///
+/// # Safety
+/// The CPU must have AVX (inlined into the AVX2 copies of the traversals).
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+pub(super) unsafe fn watertight8(
+    [ax, ay, az]: [std::arch::x86_64::__m256; 3],
+    [bx, by, bz]: [std::arch::x86_64::__m256; 3],
+    [cx, cy, cz]: [std::arch::x86_64::__m256; 3],
+    ray: &RayLanes8,
+    act: std::arch::x86_64::__m256,
+) -> (
+    u32,
+    std::arch::x86_64::__m256,
+    std::arch::x86_64::__m256,
+    std::arch::x86_64::__m256,
+    std::arch::x86_64::__m256,
+) {
+    use std::arch::x86_64::*;
+    let mut eu = _mm256_sub_ps(_mm256_mul_ps(cx, by), _mm256_mul_ps(cy, bx));
+    let mut ev = _mm256_sub_ps(_mm256_mul_ps(ax, cy), _mm256_mul_ps(ay, cx));
+    let mut ew = _mm256_sub_ps(_mm256_mul_ps(bx, ay), _mm256_mul_ps(by, ax));
+    let zero = _mm256_setzero_ps();
+    macro_rules! cmp0 {
+        ($op:ident, $x:expr) => {
+            _mm256_cmp_ps::<$op>($x, zero)
+        };
+    }
+    let zero_mask = _mm256_movemask_ps(_mm256_and_ps(
+        _mm256_or_ps(
+            _mm256_or_ps(cmp0!(_CMP_EQ_OQ, eu), cmp0!(_CMP_EQ_OQ, ev)),
+            cmp0!(_CMP_EQ_OQ, ew),
+        ),
+        act,
+    ));
+    if zero_mask != 0 {
+        macro_rules! arr {
+            ($x:expr) => {{
+                let mut o = [0.0f32; 8];
+                _mm256_storeu_ps(o.as_mut_ptr(), $x);
+                o
+            }};
+        }
+        let (mut u, mut v, mut w) = (arr!(eu), arr!(ev), arr!(ew));
+        patch_edges(
+            zero_mask as u32,
+            [arr!(ax), arr!(ay), arr!(bx), arr!(by), arr!(cx), arr!(cy)],
+            [&mut u, &mut v, &mut w],
+        );
+        eu = _mm256_loadu_ps(u.as_ptr());
+        ev = _mm256_loadu_ps(v.as_ptr());
+        ew = _mm256_loadu_ps(w.as_ptr());
+    }
+    let neg = _mm256_or_ps(
+        _mm256_or_ps(cmp0!(_CMP_LT_OQ, eu), cmp0!(_CMP_LT_OQ, ev)),
+        cmp0!(_CMP_LT_OQ, ew),
+    );
+    let pos = _mm256_or_ps(
+        _mm256_or_ps(cmp0!(_CMP_GT_OQ, eu), cmp0!(_CMP_GT_OQ, ev)),
+        cmp0!(_CMP_GT_OQ, ew),
+    );
+    let det = _mm256_add_ps(_mm256_add_ps(eu, ev), ew);
+    let sum = _mm256_add_ps(
+        _mm256_add_ps(_mm256_mul_ps(eu, az), _mm256_mul_ps(ev, bz)),
+        _mm256_mul_ps(ew, cz),
+    );
+    // t |det| and |det| (see `triangles4_sse`)
+    let sign = _mm256_set1_ps(-0.0);
+    let det_sign = _mm256_and_ps(det, sign);
+    let abs_det = _mm256_andnot_ps(sign, det);
+    let t_s = _mm256_xor_ps(_mm256_mul_ps(ray.sz, sum), det_sign);
+    // NEQ_UQ is true for NaN, as `!=` is; NaN lanes then fail the range test
+    let ok = _mm256_andnot_ps(
+        _mm256_and_ps(neg, pos),
+        _mm256_and_ps(
+            _mm256_and_ps(_mm256_cmp_ps::<_CMP_NEQ_UQ>(det, zero), act),
+            _mm256_and_ps(
+                _mm256_cmp_ps::<_CMP_GT_OQ>(t_s, _mm256_mul_ps(ray.t_min, abs_det)),
+                _mm256_cmp_ps::<_CMP_LE_OQ>(t_s, _mm256_mul_ps(ray.t_max, abs_det)),
+            ),
+        ),
+    );
+    let mut mask = _mm256_movemask_ps(ok) as u32;
+    let mut t = zero;
+    if mask != 0 {
+        macro_rules! abs {
+            ($x:expr) => {
+                _mm256_andnot_ps(sign, $x)
+            };
+        }
+        macro_rules! max3 {
+            ($a:expr, $b:expr, $c:expr) => {
+                _mm256_max_ps(_mm256_max_ps(abs!($a), abs!($b)), abs!($c))
+            };
+        }
+        let max_x = max3!(ax, bx, cx);
+        let max_y = max3!(ay, by, cy);
+        let max_z = _mm256_mul_ps(max3!(az, bz, cz), ray.abs_sz);
+        let (g2, g3, g5) = (
+            _mm256_set1_ps(gamma(2)),
+            _mm256_set1_ps(gamma(3)),
+            _mm256_set1_ps(gamma(5)),
+        );
+        let delta_z = _mm256_mul_ps(g3, max_z);
+        let delta_x = _mm256_mul_ps(g5, _mm256_add_ps(max_x, max_z));
+        let delta_y = _mm256_mul_ps(g5, _mm256_add_ps(max_y, max_z));
+        let delta_e = _mm256_mul_ps(
+            _mm256_set1_ps(2.0),
+            _mm256_add_ps(
+                _mm256_add_ps(
+                    _mm256_mul_ps(_mm256_mul_ps(g2, max_x), max_y),
+                    _mm256_mul_ps(delta_y, max_x),
+                ),
+                _mm256_mul_ps(delta_x, max_y),
+            ),
+        );
+        let max_e = max3!(eu, ev, ew);
+        let num = _mm256_add_ps(
+            _mm256_add_ps(
+                _mm256_mul_ps(_mm256_mul_ps(g3, max_e), max_z),
+                _mm256_mul_ps(delta_e, max_z),
+            ),
+            _mm256_mul_ps(delta_z, max_e),
+        );
+        let dt = _mm256_mul_ps(_mm256_set1_ps(3.0), num);
+        mask &= _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_GT_OQ>(t_s, dt)) as u32;
+        t = _mm256_div_ps(t_s, abs_det);
+    }
+    (mask, t, ev, ew, det)
+}
+
 /// The watertight test of the eight triangles of two blocks at once with AVX (lanes 0..4 the
 /// first block, 4..8 the second), for the leaves of two triangle blocks: the same operations
 /// as [`triangles4_sse`] on 256-bit registers, so the same bits per lane, at about the cost
@@ -642,112 +788,18 @@ unsafe fn triangles8_avx(b0: &Block, b1: &Block, wr: &WatertightRay) -> Lanes<8>
     let (ax, ay, az) = vert!(0);
     let (bx, by, bz) = vert!(1);
     let (cx, cy, cz) = vert!(2);
-    let mut eu = _mm256_sub_ps(_mm256_mul_ps(cx, by), _mm256_mul_ps(cy, bx));
-    let mut ev = _mm256_sub_ps(_mm256_mul_ps(ax, cy), _mm256_mul_ps(ay, cx));
-    let mut ew = _mm256_sub_ps(_mm256_mul_ps(bx, ay), _mm256_mul_ps(by, ax));
-    let zero = _mm256_setzero_ps();
-    macro_rules! cmp0 {
-        ($op:ident, $x:expr) => {
-            _mm256_cmp_ps::<$op>($x, zero)
-        };
-    }
-    let zero_mask = _mm256_movemask_ps(_mm256_or_ps(
-        _mm256_or_ps(cmp0!(_CMP_EQ_OQ, eu), cmp0!(_CMP_EQ_OQ, ev)),
-        cmp0!(_CMP_EQ_OQ, ew),
-    ));
-    if zero_mask != 0 {
-        macro_rules! arr {
-            ($x:expr) => {{
-                let mut o = [0.0f32; 8];
-                _mm256_storeu_ps(o.as_mut_ptr(), $x);
-                o
-            }};
-        }
-        let (mut u, mut v, mut w) = (arr!(eu), arr!(ev), arr!(ew));
-        patch_edges(
-            zero_mask as u32,
-            [arr!(ax), arr!(ay), arr!(bx), arr!(by), arr!(cx), arr!(cy)],
-            [&mut u, &mut v, &mut w],
-        );
-        eu = _mm256_loadu_ps(u.as_ptr());
-        ev = _mm256_loadu_ps(v.as_ptr());
-        ew = _mm256_loadu_ps(w.as_ptr());
-    }
-    let neg = _mm256_or_ps(
-        _mm256_or_ps(cmp0!(_CMP_LT_OQ, eu), cmp0!(_CMP_LT_OQ, ev)),
-        cmp0!(_CMP_LT_OQ, ew),
+    let (mask, t, ev, ew, det) = watertight8(
+        [ax, ay, az],
+        [bx, by, bz],
+        [cx, cy, cz],
+        &RayLanes8 {
+            sz: _mm256_set1_ps(wr.sz),
+            abs_sz: _mm256_set1_ps(wr.sz.abs()),
+            t_min: _mm256_set1_ps(wr.t_min),
+            t_max: _mm256_set1_ps(wr.t_max),
+        },
+        _mm256_castsi256_ps(_mm256_set1_epi32(-1)),
     );
-    let pos = _mm256_or_ps(
-        _mm256_or_ps(cmp0!(_CMP_GT_OQ, eu), cmp0!(_CMP_GT_OQ, ev)),
-        cmp0!(_CMP_GT_OQ, ew),
-    );
-    let det = _mm256_add_ps(_mm256_add_ps(eu, ev), ew);
-    let sum = _mm256_add_ps(
-        _mm256_add_ps(_mm256_mul_ps(eu, az), _mm256_mul_ps(ev, bz)),
-        _mm256_mul_ps(ew, cz),
-    );
-    // t |det| and |det| (see `triangles4_sse`)
-    let sign = _mm256_set1_ps(-0.0);
-    let det_sign = _mm256_and_ps(det, sign);
-    let abs_det = _mm256_andnot_ps(sign, det);
-    let t_s = _mm256_xor_ps(_mm256_mul_ps(_mm256_set1_ps(wr.sz), sum), det_sign);
-    // NEQ_UQ is true for NaN, as `!=` is; NaN lanes then fail the range test
-    let ok = _mm256_andnot_ps(
-        _mm256_and_ps(neg, pos),
-        _mm256_and_ps(
-            _mm256_cmp_ps::<_CMP_NEQ_UQ>(det, zero),
-            _mm256_and_ps(
-                _mm256_cmp_ps::<_CMP_GT_OQ>(t_s, _mm256_mul_ps(_mm256_set1_ps(wr.t_min), abs_det)),
-                _mm256_cmp_ps::<_CMP_LE_OQ>(t_s, _mm256_mul_ps(_mm256_set1_ps(wr.t_max), abs_det)),
-            ),
-        ),
-    );
-    let mut mask = _mm256_movemask_ps(ok) as u32;
-    let mut t = zero;
-    if mask != 0 {
-        macro_rules! abs {
-            ($x:expr) => {
-                _mm256_andnot_ps(sign, $x)
-            };
-        }
-        macro_rules! max3 {
-            ($a:expr, $b:expr, $c:expr) => {
-                _mm256_max_ps(_mm256_max_ps(abs!($a), abs!($b)), abs!($c))
-            };
-        }
-        let max_x = max3!(ax, bx, cx);
-        let max_y = max3!(ay, by, cy);
-        let max_z = _mm256_mul_ps(max3!(az, bz, cz), _mm256_set1_ps(wr.sz.abs()));
-        let (g2, g3, g5) = (
-            _mm256_set1_ps(gamma(2)),
-            _mm256_set1_ps(gamma(3)),
-            _mm256_set1_ps(gamma(5)),
-        );
-        let delta_z = _mm256_mul_ps(g3, max_z);
-        let delta_x = _mm256_mul_ps(g5, _mm256_add_ps(max_x, max_z));
-        let delta_y = _mm256_mul_ps(g5, _mm256_add_ps(max_y, max_z));
-        let delta_e = _mm256_mul_ps(
-            _mm256_set1_ps(2.0),
-            _mm256_add_ps(
-                _mm256_add_ps(
-                    _mm256_mul_ps(_mm256_mul_ps(g2, max_x), max_y),
-                    _mm256_mul_ps(delta_y, max_x),
-                ),
-                _mm256_mul_ps(delta_x, max_y),
-            ),
-        );
-        let max_e = max3!(eu, ev, ew);
-        let num = _mm256_add_ps(
-            _mm256_add_ps(
-                _mm256_mul_ps(_mm256_mul_ps(g3, max_e), max_z),
-                _mm256_mul_ps(delta_e, max_z),
-            ),
-            _mm256_mul_ps(delta_z, max_e),
-        );
-        let dt = _mm256_mul_ps(_mm256_set1_ps(3.0), num);
-        mask &= _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_GT_OQ>(t_s, dt)) as u32;
-        t = _mm256_div_ps(t_s, abs_det);
-    }
     let mut out = Lanes {
         mask,
         t: [0.0; 8],
