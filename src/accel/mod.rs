@@ -130,3 +130,92 @@ impl Accel {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{Disk, Plane, Sphere, TriangleMesh, WithMaterial};
+    use glam::{Mat4, Vec3};
+
+    fn next(state: &mut u64) -> f32 {
+        *state ^= *state << 13;
+        *state ^= *state >> 7;
+        *state ^= *state << 17;
+        (*state >> 40) as f32 / (1u64 << 24) as f32
+    }
+
+    /// The packet queries of both structures answer as the one-ray queries do, lane by lane,
+    /// in a scene with what lies outside the tree too (planes and disks): the same
+    /// primitive at the same distance, or a tie at the same distance.
+    #[test]
+    fn packet_queries_equal_one_ray_queries_with_planes_and_disks() {
+        let mut s = 0x51ab_1e55_u64;
+        let p = |s: &mut u64| Vec3::new(next(s), next(s), next(s)) * 2.0 - 1.0;
+        let mut positions = Vec::new();
+        for _ in 0..300 {
+            let a = p(&mut s);
+            positions.extend([a, a + p(&mut s) * 0.2, a + p(&mut s) * 0.2]);
+        }
+        let shapes = Shapes {
+            meshes: vec![TriangleMesh::soup(positions, 0)],
+            spheres: (0..5)
+                .map(|_| WithMaterial {
+                    shape: Sphere::new(p(&mut s), 0.1),
+                    material: 0,
+                })
+                .collect(),
+            planes: vec![WithMaterial {
+                shape: Plane::new(Vec3::new(0.0, -0.9, 0.0), Vec3::Y),
+                material: 0,
+            }],
+            disks: vec![WithMaterial {
+                shape: Disk::new(&Mat4::from_translation(Vec3::new(0.2, 0.1, 0.6)), false).unwrap(),
+                material: 0,
+            }],
+        };
+        let (mut hits, mut unbounded) = (0, 0);
+        for accel in [Accel::build(&shapes), Accel::build_linear(&shapes)] {
+            for case in 0..3000 {
+                let (o, d) = (p(&mut s) * 1.5, p(&mut s));
+                // a pixel's samples (one octant: the packet traversal), or any rays
+                let rays: [Ray; PACKET] = std::array::from_fn(|_| {
+                    if case % 2 == 0 {
+                        Ray::new(o + p(&mut s) * 0.01, d + p(&mut s) * 0.02)
+                    } else {
+                        Ray::new(p(&mut s) * 1.5, p(&mut s))
+                    }
+                });
+                let active = if case % 5 == 0 { 0b1011_0110 } else { 0xff };
+                let got = accel.intersect8(&shapes, &rays, active);
+                let blocked = accel.occluded8(&shapes, &rays, active);
+                for (l, ray) in rays.iter().enumerate() {
+                    if active & (1 << l) == 0 {
+                        assert!(got[l].is_none() && blocked & (1 << l) == 0);
+                        continue;
+                    }
+                    let want = accel.intersect(&shapes, ray);
+                    assert_eq!(blocked & (1 << l) != 0, accel.occluded(&shapes, ray));
+                    match (got[l], want) {
+                        (Some(g), Some(w)) => {
+                            assert_eq!(g.t, w.t, "case {case} lane {l}");
+                            if g.prim == w.prim {
+                                assert_eq!((g.u, g.v), (w.u, w.v));
+                            }
+                            hits += 1;
+                            unbounded += matches!(
+                                w.prim,
+                                crate::geometry::PrimitiveId::Plane(_)
+                                    | crate::geometry::PrimitiveId::Disk(_)
+                            ) as usize;
+                        }
+                        (g, w) => assert_eq!(g, w, "case {case} lane {l}"),
+                    }
+                }
+            }
+        }
+        assert!(
+            hits > 10_000 && unbounded > 1000,
+            "{hits} hits, {unbounded} on planes or disks"
+        );
+    }
+}
