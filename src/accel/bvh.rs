@@ -14,6 +14,7 @@
 //! Infinite planes have no bounds: `Accel` tests them beside the tree.
 
 use super::bvh_build;
+use super::bvh_packet::{self, PACKET};
 use super::bvh_traverse;
 use crate::geometry::{PrimitiveHit, PrimitiveId, Ray, Shapes};
 
@@ -214,19 +215,36 @@ impl Bvh {
     /// The closest hit of `ray` in its interval among the tree's primitives.
     #[inline]
     pub fn intersect(&self, shapes: &Shapes, ray: &Ray) -> Option<PrimitiveHit> {
-        let h = bvh_traverse::intersect(self, shapes, ray)?;
-        Some(PrimitiveHit {
-            t: h.t,
-            u: h.u,
-            v: h.v,
-            prim: self.primitive_id(h.id),
-        })
+        self.primitive_hit(bvh_traverse::intersect(self, shapes, ray)?)
     }
 
     /// Whether any of the tree's primitives lies in the ray's interval.
     #[inline]
     pub fn occluded(&self, shapes: &Shapes, ray: &Ray) -> bool {
         bvh_traverse::occluded(self, shapes, ray)
+    }
+
+    /// [`Bvh::intersect`] for the rays of `rays` in `active`, traced as a packet
+    /// (`bvh_packet`); `None` for the other lanes.
+    #[inline]
+    pub fn intersect8(&self, rays: &[Ray; PACKET], active: u32) -> [Option<PrimitiveHit>; PACKET] {
+        bvh_packet::intersect8(self, rays, active).map(|h| self.primitive_hit(h?))
+    }
+
+    /// The mask of the rays of `rays` in `active` that the tree's primitives block.
+    #[inline]
+    pub fn occluded8(&self, rays: &[Ray; PACKET], active: u32) -> u32 {
+        bvh_packet::occluded8(self, rays, active)
+    }
+
+    #[inline]
+    fn primitive_hit(&self, h: BvhHit) -> Option<PrimitiveHit> {
+        Some(PrimitiveHit {
+            t: h.t,
+            u: h.u,
+            v: h.v,
+            prim: self.primitive_id(h.id),
+        })
     }
 
     /// The scene's name of the tree's primitive `id`.

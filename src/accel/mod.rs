@@ -76,30 +76,25 @@ impl Accel {
         rays: &[Ray; PACKET],
         active: u32,
     ) -> [Option<PrimitiveHit>; PACKET] {
-        let lanes = |f: &mut dyn FnMut(usize) -> Option<PrimitiveHit>| {
+        /// `f` of the lanes in `active`, `None` for the others.
+        fn lanes(
+            active: u32,
+            mut f: impl FnMut(usize) -> Option<PrimitiveHit>,
+        ) -> [Option<PrimitiveHit>; PACKET] {
             std::array::from_fn(|l| if active & (1 << l) != 0 { f(l) } else { None })
-        };
+        }
         match self {
-            Accel::Linear => lanes(&mut |l| linear::intersect(shapes, &rays[l])),
+            Accel::Linear => lanes(active, |l| linear::intersect(shapes, &rays[l])),
             Accel::Bvh(bvh) => {
                 let mut shortened = *rays;
                 let unbounded: [Option<PrimitiveHit>; PACKET] =
                     if shapes.planes.is_empty() && shapes.disks.is_empty() {
                         [None; PACKET]
                     } else {
-                        lanes(&mut |l| shapes.intersect_unbounded(&mut shortened[l]))
+                        lanes(active, |l| shapes.intersect_unbounded(&mut shortened[l]))
                     };
-                let tree = bvh_packet::intersect8(bvh, &shortened, active);
-                std::array::from_fn(|l| {
-                    tree[l]
-                        .map(|h| PrimitiveHit {
-                            t: h.t,
-                            u: h.u,
-                            v: h.v,
-                            prim: bvh.primitive_id(h.id),
-                        })
-                        .or(unbounded[l])
-                })
+                let tree = bvh.intersect8(&shortened, active);
+                std::array::from_fn(|l| tree[l].or(unbounded[l]))
             }
         }
     }
@@ -126,7 +121,7 @@ impl Accel {
         }
         match self {
             Accel::Linear => blocked,
-            Accel::Bvh(bvh) => blocked | bvh_packet::occluded8(bvh, rays, rest),
+            Accel::Bvh(bvh) => blocked | bvh.occluded8(rays, rest),
         }
     }
 }
