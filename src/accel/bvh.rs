@@ -228,7 +228,12 @@ impl Bvh {
     /// (`bvh_packet`); `None` for the other lanes.
     #[inline]
     pub fn intersect8(&self, rays: &[Ray; PACKET], active: u32) -> [Option<PrimitiveHit>; PACKET] {
-        bvh_packet::intersect8(self, rays, active).map(|h| self.primitive_hit(h?))
+        let hits = bvh_packet::intersect8(self, rays, active);
+        let mut out = [None; PACKET];
+        for l in bvh_packet::lanes(active) {
+            out[l] = hits[l].and_then(|h| self.primitive_hit(h));
+        }
+        out
     }
 
     /// The mask of the rays of `rays` in `active` that the tree's primitives block.

@@ -31,6 +31,21 @@ use crate::geometry::Ray;
 /// Rays in a packet.
 pub const PACKET: usize = 8;
 
+/// The lanes set in `mask`, in increasing order. A loop over them takes one branch per lane
+/// set and a mispredicted one at its end, where a test of every lane's bit would take eight
+/// branches that mispredict as often as paths end at random.
+#[inline]
+pub fn lanes(mask: u32) -> impl Iterator<Item = usize> {
+    let mut m = mask;
+    std::iter::from_fn(move || {
+        (m != 0).then(|| {
+            let l = m.trailing_zeros() as usize;
+            m &= m - 1;
+            l
+        })
+    })
+}
+
 /// The subtree of an inner node that at most this many of a packet's rays enter is traced
 /// one ray at a time: for so few rays the packet's lanes are mostly idle, and the one-ray
 /// traversal visits children nearest first for each ray and stops each ray sooner. A leaf
@@ -55,10 +70,8 @@ pub fn intersect8(bvh: &Bvh, rays: &[Ray; PACKET], active: u32) -> [Option<BvhHi
             Simd::Portable => {}
         }
     }
-    for (l, o) in out.iter_mut().enumerate() {
-        if active & (1 << l) != 0 {
-            *o = bvh_traverse::closest(bvh, &rays[l]);
-        }
+    for l in lanes(active) {
+        out[l] = bvh_traverse::closest(bvh, &rays[l]);
     }
     out
 }
@@ -95,8 +108,8 @@ pub fn occluded8(bvh: &Bvh, rays: &[Ray; PACKET], active: u32) -> u32 {
         }
     }
     let mut hit = 0;
-    for (l, ray) in rays.iter().enumerate() {
-        if active & (1 << l) != 0 && bvh_traverse::any(bvh, ray) {
+    for l in lanes(active) {
+        if bvh_traverse::any(bvh, &rays[l]) {
             hit |= 1 << l;
         }
     }

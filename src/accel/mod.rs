@@ -19,7 +19,7 @@ pub mod watertight;
 
 use crate::geometry::{PrimitiveHit, Ray, Shapes};
 use bvh::Bvh;
-pub use bvh_packet::PACKET;
+pub use bvh_packet::{lanes, PACKET};
 
 /// The structure a scene's rays are traced through.
 #[derive(Clone, Debug, Default)]
@@ -77,22 +77,24 @@ impl Accel {
         active: u32,
     ) -> [Option<PrimitiveHit>; PACKET] {
         /// `f` of the lanes in `active`, `None` for the others.
-        fn lanes(
+        fn in_lanes(
             active: u32,
             mut f: impl FnMut(usize) -> Option<PrimitiveHit>,
         ) -> [Option<PrimitiveHit>; PACKET] {
-            std::array::from_fn(|l| if active & (1 << l) != 0 { f(l) } else { None })
+            let mut out = [None; PACKET];
+            for l in lanes(active) {
+                out[l] = f(l);
+            }
+            out
         }
         match self {
-            Accel::Linear => lanes(active, |l| linear::intersect(shapes, &rays[l])),
+            Accel::Linear => in_lanes(active, |l| linear::intersect(shapes, &rays[l])),
             Accel::Bvh(bvh) => {
+                if shapes.planes.is_empty() && shapes.disks.is_empty() {
+                    return bvh.intersect8(rays, active);
+                }
                 let mut shortened = *rays;
-                let unbounded: [Option<PrimitiveHit>; PACKET] =
-                    if shapes.planes.is_empty() && shapes.disks.is_empty() {
-                        [None; PACKET]
-                    } else {
-                        lanes(active, |l| shapes.intersect_unbounded(&mut shortened[l]))
-                    };
+                let unbounded = in_lanes(active, |l| shapes.intersect_unbounded(&mut shortened[l]));
                 let tree = bvh.intersect8(&shortened, active);
                 std::array::from_fn(|l| tree[l].or(unbounded[l]))
             }
@@ -106,15 +108,13 @@ impl Accel {
         let mut blocked = 0u32;
         let mut rest = active & 0xff;
         if !matches!(self, Accel::Bvh(_)) || !shapes.planes.is_empty() || !shapes.disks.is_empty() {
-            for (l, ray) in rays.iter().enumerate() {
-                if rest & (1 << l) != 0 {
-                    let hit = match self {
-                        Accel::Linear => linear::occluded(shapes, ray),
-                        Accel::Bvh(_) => shapes.occluded_unbounded(ray),
-                    };
-                    if hit {
-                        blocked |= 1 << l;
-                    }
+            for l in lanes(rest) {
+                let hit = match self {
+                    Accel::Linear => linear::occluded(shapes, &rays[l]),
+                    Accel::Bvh(_) => shapes.occluded_unbounded(&rays[l]),
+                };
+                if hit {
+                    blocked |= 1 << l;
                 }
             }
             rest &= !blocked;

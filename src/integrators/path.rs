@@ -22,7 +22,7 @@
 
 use super::mis::power_heuristic;
 use super::{PathSettings, RayCounts};
-use crate::accel::PACKET;
+use crate::accel::{lanes, PACKET};
 use crate::geometry::{spawn_ray, spawn_ray_to, Ray, SurfaceHit};
 use crate::sampling::Sampler;
 use crate::scene::Scene;
@@ -126,10 +126,7 @@ impl PathIntegrator {
         while alive != 0 {
             let hits = scene.intersect8(&rays, alive);
             let mut tested = 0u32;
-            for l in 0..PACKET {
-                if alive & (1 << l) == 0 {
-                    continue;
-                }
+            for l in lanes(alive) {
                 let path = &mut paths[l];
                 if let Some((s, c)) = self.vertex(scene, path, hits[l], &mut rngs[l], counts) {
                     (shadows[l], light[l]) = (s, c);
@@ -142,10 +139,8 @@ impl PathIntegrator {
                 }
             }
             let blocked = scene.occluded8(&shadows, tested);
-            for l in 0..PACKET {
-                if tested & !blocked & (1 << l) != 0 {
-                    paths[l].radiance += light[l];
-                }
+            for l in lanes(tested & !blocked) {
+                paths[l].radiance += light[l];
             }
         }
         paths.map(|p| p.radiance)
@@ -155,7 +150,7 @@ impl PathIntegrator {
     /// there, the shadow ray of next event estimation (returned, with the light it brings,
     /// for the caller to trace), and the next segment sampled from the BSDF (or the path
     /// ended).
-    #[inline]
+    #[inline(always)]
     fn vertex(
         &self,
         scene: &Scene,

@@ -35,7 +35,7 @@ pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
     load_scene_with(path, &MitsubaOptions::default()).map(|(s, _)| s)
 }
 
-use crate::accel::{Accel, PACKET};
+use crate::accel::{lanes, Accel, PACKET};
 use crate::camera::{CameraFrame, PinholeCamera};
 use crate::geometry::{Ray, Shapes, SurfaceHit};
 use crate::integrators::Integrator;
@@ -151,7 +151,11 @@ impl Scene {
     #[inline]
     pub fn intersect8(&self, rays: &[Ray; PACKET], active: u32) -> [Option<SurfaceHit>; PACKET] {
         let hits = self.accel.intersect8(&self.shapes, rays, active);
-        std::array::from_fn(|l| hits[l].map(|h| self.shapes.surface(&rays[l], &h)))
+        let mut out = [None; PACKET];
+        for l in lanes(active) {
+            out[l] = hits[l].map(|h| self.shapes.surface(&rays[l], &h));
+        }
+        out
     }
 
     /// The mask of the rays of `rays` in `active` that something blocks within their
