@@ -415,13 +415,6 @@ mod avx {
             self.id = _mm256_loadu_si256(b.id.as_ptr().cast());
         }
 
-        /// Every lane's hit.
-        #[inline(always)]
-        unsafe fn lanes(&self) -> [Option<BvhHit>; PACKET] {
-            let b = self.store();
-            std::array::from_fn(|l| b.hit(l))
-        }
-
         #[inline(always)]
         unsafe fn get(&self, l: usize) -> Option<BvhHit> {
             self.store().hit(l)
@@ -541,11 +534,9 @@ mod avx {
             // the next subtree that a lane may still find something closer in
             loop {
                 if sp == 0 {
-                    let all = best.lanes();
-                    for (l, o) in out.iter_mut().enumerate() {
-                        if lanes & (1 << l) != 0 {
-                            *o = all[l];
-                        }
+                    let all = best.store();
+                    for l in super::lanes(lanes) {
+                        out[l] = all.hit(l);
                     }
                     return out;
                 }
