@@ -81,15 +81,18 @@ pub fn intersect8(bvh: &Bvh, rays: &[Ray; PACKET], active: u32) -> [Option<BvhHi
 /// the root on (the samples' paths after a diffuse bounce, random rays): their rays share
 /// few node visits, and the packet traversal measured 10-15% slower for them than one ray
 /// at a time (dragon_200k.inc.rays, `bench rays --packets`), so they are traced one by one.
-#[inline]
+#[inline(always)]
 fn one_octant(rays: &[Ray; PACKET], active: u32) -> bool {
-    let mut neg = [0u32; 3];
-    for (l, ray) in rays.iter().enumerate() {
-        for (a, n) in neg.iter_mut().enumerate() {
-            *n |= (ray.dir[a].is_sign_negative() as u32) << l;
-        }
+    // the sign bits of the components, and-ed and or-ed over the lanes: all equal where
+    // the and and the or agree
+    let (mut all, mut any) = (u32::MAX, 0u32);
+    for l in lanes(active) {
+        let d = rays[l].dir;
+        let signs = (d.x.to_bits() >> 31) | (d.y.to_bits() >> 31) << 1 | (d.z.to_bits() >> 31) << 2;
+        all &= signs;
+        any |= signs;
     }
-    neg.iter().all(|&n| n & active == 0 || n & active == active)
+    all == any
 }
 
 /// The mask of the rays of `rays` in `active` that something in the tree blocks.
