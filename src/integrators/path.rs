@@ -128,7 +128,8 @@ impl PathIntegrator {
             let mut tested = 0u32;
             for l in lanes(alive) {
                 let path = &mut paths[l];
-                if let Some((s, c)) = self.vertex(scene, path, hits[l], &mut rngs[l], counts) {
+                let hit = hits[l].map(|h| scene.surface(&path.ray, &h));
+                if let Some((s, c)) = self.vertex(scene, path, hit, &mut rngs[l], counts) {
                     (shadows[l], light[l]) = (s, c);
                     tested |= 1 << l;
                 }

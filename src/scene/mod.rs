@@ -35,9 +35,9 @@ pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
     load_scene_with(path, &MitsubaOptions::default()).map(|(s, _)| s)
 }
 
-use crate::accel::{lanes, Accel, PACKET};
+use crate::accel::{Accel, PACKET};
 use crate::camera::{CameraFrame, PinholeCamera};
-use crate::geometry::{Ray, Shapes, SurfaceHit};
+use crate::geometry::{PrimitiveHit, Ray, Shapes, SurfaceHit};
 use crate::integrators::Integrator;
 use crate::lights::{Emitters, PointLight};
 use crate::materials::Material;
@@ -147,15 +147,17 @@ impl Scene {
         &self.accel
     }
 
-    /// [`Scene::intersect`] for the rays of `rays` in `active`, traced as a packet.
+    /// The closest primitives along the rays of `rays` in `active`, traced as a packet:
+    /// what [`Scene::intersect`] finds before [`Scene::surface`] describes the surface there.
     #[inline]
-    pub fn intersect8(&self, rays: &[Ray; PACKET], active: u32) -> [Option<SurfaceHit>; PACKET] {
-        let hits = self.accel.intersect8(&self.shapes, rays, active);
-        let mut out = [None; PACKET];
-        for l in lanes(active) {
-            out[l] = hits[l].map(|h| self.shapes.surface(&rays[l], &h));
-        }
-        out
+    pub fn intersect8(&self, rays: &[Ray; PACKET], active: u32) -> [Option<PrimitiveHit>; PACKET] {
+        self.accel.intersect8(&self.shapes, rays, active)
+    }
+
+    /// The local geometry at the hit `hit` of `ray`.
+    #[inline]
+    pub fn surface(&self, ray: &Ray, hit: &PrimitiveHit) -> SurfaceHit {
+        self.shapes.surface(ray, hit)
     }
 
     /// The mask of the rays of `rays` in `active` that something blocks within their
