@@ -62,7 +62,7 @@ pub fn intersect8(bvh: &Bvh, rays: &[Ray; PACKET], active: u32) -> [Option<BvhHi
         return out;
     }
     #[cfg(target_arch = "x86_64")]
-    if one_octant(rays, active) {
+    if packet_pays(bvh, rays, active) {
         // SAFETY: `simd` names only features the CPU has (`Simd::detect` at build time).
         match bvh.simd {
             Simd::Avx512 => return unsafe { intersect8_avx512(bvh, rays, active) },
@@ -74,6 +74,16 @@ pub fn intersect8(bvh: &Bvh, rays: &[Ray; PACKET], active: u32) -> [Option<BvhHi
         out[l] = bvh_traverse::closest(bvh, &rays[l]);
     }
     out
+}
+
+/// Whether the packet traversal pays for these rays: where their directions have the same
+/// signs ([`one_octant`]), or where the tree has at most one inner node (as the Cornell box
+/// has), which every ray visits anyway, so that the packet shares that visit and its leaf
+/// tests take no per-ray branches: +3% on the Cornell box's renders (`bench/ab.py render`,
+/// 6 rounds) over tracing its diverging rays one at a time.
+#[inline(always)]
+fn packet_pays(bvh: &Bvh, rays: &[Ray; PACKET], active: u32) -> bool {
+    bvh.nodes.len() <= 1 || one_octant(rays, active)
 }
 
 /// Whether the directions of the rays in `active` all have the same signs, as the rays of
@@ -102,7 +112,7 @@ pub fn occluded8(bvh: &Bvh, rays: &[Ray; PACKET], active: u32) -> u32 {
         return 0;
     }
     #[cfg(target_arch = "x86_64")]
-    if one_octant(rays, active) {
+    if packet_pays(bvh, rays, active) {
         // SAFETY: as in `intersect8`.
         match bvh.simd {
             Simd::Avx512 => return unsafe { occluded8_avx512(bvh, rays, active) },
@@ -766,19 +776,20 @@ mod tests {
         (*state >> 40) as f32 / (1u64 << 24) as f32
     }
 
-    /// A soup of small triangles (some on a grid, sharing edges and vertices) and spheres.
-    fn scene(s: &mut u64) -> Shapes {
+    /// A soup of `soup` small triangles, a grid of `grid` x `grid` quads (sharing edges and
+    /// vertices) and `spheres` spheres.
+    fn scene(s: &mut u64, soup: usize, grid: i32, spheres: usize) -> Shapes {
         let p = |s: &mut u64| Vec3::new(next(s), next(s), next(s)) * 2.0 - 1.0;
         let mut positions = Vec::new();
-        for _ in 0..2000 {
+        for _ in 0..soup {
             let a = p(s);
             positions.push(a);
             positions.push(a + p(s) * 0.15);
             positions.push(a + p(s) * 0.15);
         }
         // a grid of quads in the plane z = 0.25: shared edges and vertices
-        for i in 0..8 {
-            for j in 0..8 {
+        for i in 0..grid {
+            for j in 0..grid {
                 let q = |di: i32, dj: i32| {
                     Vec3::new(
                         (i + di) as f32 * 0.25 - 1.0,
@@ -793,7 +804,7 @@ mod tests {
             meshes: vec![TriangleMesh::soup(positions, 0)],
             ..Default::default()
         };
-        for _ in 0..16 {
+        for _ in 0..spheres {
             shapes.spheres.push(WithMaterial {
                 shape: Sphere::new(p(s), 0.06),
                 material: 0,
@@ -827,22 +838,31 @@ mod tests {
 
     /// A lane's packet hit is the one-ray hit: the same bits of t, u, v and the same
     /// primitive, except a different primitive at exactly the same distance (a tie). The
-    /// any-hit masks are the same. For every instruction set this CPU has, and the lanes of
-    /// random masks.
+    /// any-hit masks are the same. For every instruction set this CPU has, the lanes of
+    /// random masks, a large tree and a tree of one node (which takes diverging packets too).
     #[test]
     fn packet_hits_equal_single_ray_hits() {
         let mut s = 0x009a_c4e7_u64;
-        let shapes = scene(&mut s);
-        let mut bvh = Bvh::build(&shapes);
+        let large = scene(&mut s, 2000, 8, 16);
+        packets_against_single_rays(&large, 6000, &mut s, 20_000);
+        let small = scene(&mut s, 40, 4, 2);
+        assert_eq!(Bvh::build(&small).nodes.len(), 1);
+        packets_against_single_rays(&small, 6000, &mut s, 2_000);
+    }
+
+    /// `cases` packets through the tree over `shapes`, each lane against its ray alone, with
+    /// at least `at_least` hits and blocked rays compared.
+    fn packets_against_single_rays(shapes: &Shapes, cases: usize, s: &mut u64, at_least: usize) {
+        let mut bvh = Bvh::build(shapes);
         let levels: Vec<Simd> = [Simd::Portable, Simd::Avx2, Simd::Avx512]
             .into_iter()
             .filter(|&l| l as u8 <= bvh.simd as u8)
             .collect();
         let (mut hits, mut ties, mut blocked) = (0, 0, 0);
-        for case in 0..6000 {
-            let rays = packet(&mut s, case);
+        for case in 0..cases {
+            let rays = packet(s, case);
             let active = if case % 7 == 0 {
-                (next(&mut s) * 256.0) as u32
+                (next(s) * 256.0) as u32
             } else {
                 0xff
             };
@@ -851,8 +871,8 @@ mod tests {
                 let got = intersect8(&bvh, &rays, active);
                 let occluded = occluded8(&bvh, &rays, active);
                 for (l, ray) in rays.iter().enumerate() {
-                    let want = bvh_traverse::intersect(&bvh, &shapes, ray);
-                    let want_occluded = bvh_traverse::occluded(&bvh, &shapes, ray);
+                    let want = bvh_traverse::intersect(&bvh, shapes, ray);
+                    let want_occluded = bvh_traverse::occluded(&bvh, shapes, ray);
                     if active & (1 << l) == 0 {
                         assert_eq!(got[l], None);
                         assert_eq!(occluded & (1 << l), 0);
@@ -883,9 +903,9 @@ mod tests {
                 }
             }
         }
-        assert!(hits > 20_000, "too few hits to compare: {hits}");
+        assert!(hits > at_least, "too few hits to compare: {hits}");
         assert!(
-            blocked > 20_000,
+            blocked > at_least,
             "too few blocked rays to compare: {blocked}"
         );
         assert!(ties < hits / 100, "{ties} ties");
@@ -899,7 +919,7 @@ mod tests {
         assert_eq!(intersect8(&bvh, &rays, 0xff), [None; PACKET]);
         assert_eq!(occluded8(&bvh, &rays, 0xff), 0);
         let mut s = 7u64;
-        let bvh = Bvh::build(&scene(&mut s));
+        let bvh = Bvh::build(&scene(&mut s, 100, 2, 2));
         assert_eq!(intersect8(&bvh, &rays, 0), [None; PACKET]);
         assert_eq!(occluded8(&bvh, &rays, 0), 0);
     }
