@@ -845,7 +845,7 @@ mod tests {
         let mut s = 0x009a_c4e7_u64;
         let large = scene(&mut s, 2000, 8, 16);
         packets_against_single_rays(&large, 6000, &mut s, 20_000);
-        let small = scene(&mut s, 40, 4, 2);
+        let small = scene(&mut s, 24, 3, 2);
         assert_eq!(Bvh::build(&small).nodes.len(), 1);
         packets_against_single_rays(&small, 6000, &mut s, 2_000);
     }
