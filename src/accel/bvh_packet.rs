@@ -89,7 +89,7 @@ fn packet_pays(bvh: &Bvh, rays: &[Ray; PACKET], active: u32) -> bool {
 /// Whether the directions of the rays in `active` all have the same signs, as the rays of
 /// a pixel's camera samples and their shadow rays mostly have. Other packets diverge from
 /// the root on (the samples' paths after a diffuse bounce, random rays): their rays share
-/// few node visits, and the packet traversal measured 10-15% slower for them than one ray
+/// few node visits, and the packet traversal measured 8-15% slower for them than one ray
 /// at a time (dragon_200k.inc.rays, `bench rays --packets`), so they are traced one by one.
 #[inline(always)]
 fn one_octant(rays: &[Ray; PACKET], active: u32) -> bool {
