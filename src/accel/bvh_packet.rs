@@ -48,7 +48,8 @@ pub fn lanes(mask: u32) -> impl Iterator<Item = usize> {
 
 /// The subtree of an inner node that at most this many of a packet's rays enter is traced
 /// one ray at a time: for so few rays the packet's lanes are mostly idle, and the one-ray
-/// traversal visits children nearest first for each ray and stops each ray sooner. A leaf
+/// traversal visits children nearest first for each ray and stops each ray sooner (1, 2 and
+/// 3 measured the same on the dragon's coherent rays as packets, `bench rays --packets`). A leaf
 /// is tested as a packet however few rays reach it: the one-ray test would first set up
 /// each ray's constants again, and was 18% slower on the Cornell box's incoherent rays.
 const SINGLE_AT_MOST: u32 = 2;
