@@ -83,6 +83,7 @@ pub fn intersect8(bvh: &Bvh, rays: &[Ray; PACKET], active: u32) -> [Option<BvhHi
 /// tests take no per-ray branches: +3% on the Cornell box's renders (`bench/ab.py render`,
 /// 6 rounds) over tracing its diverging rays one at a time.
 #[inline(always)]
+#[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
 fn packet_pays(bvh: &Bvh, rays: &[Ray; PACKET], active: u32) -> bool {
     bvh.nodes.len() <= 1 || one_octant(rays, active)
 }
@@ -93,6 +94,7 @@ fn packet_pays(bvh: &Bvh, rays: &[Ray; PACKET], active: u32) -> bool {
 /// few node visits, and the packet traversal measured 8-15% slower for them than one ray
 /// at a time (dragon_200k.inc.rays, `bench rays --packets`), so they are traced one by one.
 #[inline(always)]
+#[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
 fn one_octant(rays: &[Ray; PACKET], active: u32) -> bool {
     // the sign bits of the components, and-ed and or-ed over the lanes: all equal where
     // the and and the or agree
