@@ -768,27 +768,19 @@ packet_copy!(
 mod tests {
     use super::*;
     use crate::accel::bvh::Simd;
+    use crate::accel::test_inputs::{next, point};
     use crate::geometry::{Shapes, Sphere, TriangleMesh, WithMaterial};
     use glam::Vec3;
-
-    /// xorshift: varied inputs, no statistics needed.
-    fn next(state: &mut u64) -> f32 {
-        *state ^= *state << 13;
-        *state ^= *state >> 7;
-        *state ^= *state << 17;
-        (*state >> 40) as f32 / (1u64 << 24) as f32
-    }
 
     /// A soup of `soup` small triangles, a grid of `grid` x `grid` quads (sharing edges and
     /// vertices) and `spheres` spheres.
     fn scene(s: &mut u64, soup: usize, grid: i32, spheres: usize) -> Shapes {
-        let p = |s: &mut u64| Vec3::new(next(s), next(s), next(s)) * 2.0 - 1.0;
         let mut positions = Vec::new();
         for _ in 0..soup {
-            let a = p(s);
+            let a = point(s);
             positions.push(a);
-            positions.push(a + p(s) * 0.15);
-            positions.push(a + p(s) * 0.15);
+            positions.push(a + point(s) * 0.15);
+            positions.push(a + point(s) * 0.15);
         }
         // a grid of quads in the plane z = 0.25: shared edges and vertices
         for i in 0..grid {
@@ -809,7 +801,7 @@ mod tests {
         };
         for _ in 0..spheres {
             shapes.spheres.push(WithMaterial {
-                shape: Sphere::new(p(s), 0.06),
+                shape: Sphere::new(point(s), 0.06),
                 material: 0,
             });
         }
@@ -819,13 +811,12 @@ mod tests {
     /// Eight rays: from nearly one point in nearly one direction (a pixel's samples), or
     /// from anywhere in any direction; some along an axis, some with a short interval.
     fn packet(s: &mut u64, case: usize) -> [Ray; PACKET] {
-        let p = |s: &mut u64| Vec3::new(next(s), next(s), next(s)) * 2.0 - 1.0;
-        let (o, d) = (p(s) * 1.5, p(s));
+        let (o, d) = (point(s) * 1.5, point(s));
         std::array::from_fn(|l| {
             let mut ray = match case % 3 {
-                0 => Ray::new(o + p(s) * 0.01, d + p(s) * 0.05),
-                1 => Ray::new(o + p(s) * 0.2, d + p(s) * 0.5),
-                _ => Ray::new(p(s) * 1.5, p(s)),
+                0 => Ray::new(o + point(s) * 0.01, d + point(s) * 0.05),
+                1 => Ray::new(o + point(s) * 0.2, d + point(s) * 0.5),
+                _ => Ray::new(point(s) * 1.5, point(s)),
             };
             if l == 5 && case.is_multiple_of(4) {
                 // along -z, through the grid's vertices and edges

@@ -1192,15 +1192,8 @@ pub(super) fn any(bvh: &Bvh, ray: &Ray) -> bool {
 
 #[cfg(test)]
 mod tests {
+    use super::super::test_inputs::{next, point};
     use super::*;
-
-    /// A small xorshift generator: the test needs no statistics, only varied inputs.
-    fn next(state: &mut u64) -> f32 {
-        *state ^= *state << 13;
-        *state ^= *state >> 7;
-        *state ^= *state << 17;
-        (*state >> 40) as f32 / (1u64 << 24) as f32
-    }
 
     /// The vectorised triangle tests (SSE, and AVX on two blocks) give the same bits as the
     /// portable one: random blocks
@@ -1283,20 +1276,19 @@ mod tests {
     fn every_simd_copy_gives_the_same_hits() {
         use crate::geometry::{TriangleMesh, WithMaterial};
         let mut s = 0x0dd_ba11_u64;
-        let p = |s: &mut u64| Vec3::new(next(s), next(s), next(s)) * 2.0 - 1.0;
         let mut positions = Vec::new();
         for _ in 0..3000 {
-            let a = p(&mut s);
+            let a = point(&mut s);
             positions.push(a);
-            positions.push(a + p(&mut s) * 0.1);
-            positions.push(a + p(&mut s) * 0.1);
+            positions.push(a + point(&mut s) * 0.1);
+            positions.push(a + point(&mut s) * 0.1);
         }
         let mut shapes = Shapes {
             meshes: vec![TriangleMesh::soup(positions, 0)],
             ..Default::default()
         };
         for _ in 0..20 {
-            let sphere = Sphere::new(p(&mut s), 0.05);
+            let sphere = Sphere::new(point(&mut s), 0.05);
             shapes.spheres.push(WithMaterial {
                 shape: sphere,
                 material: 0,
@@ -1310,7 +1302,7 @@ mod tests {
             .collect();
         let mut hits = 0;
         for case in 0..5000 {
-            let mut ray = Ray::new(p(&mut s) * 1.5, p(&mut s));
+            let mut ray = Ray::new(point(&mut s) * 1.5, point(&mut s));
             if case % 3 == 0 {
                 ray.t_max = 0.5;
             }

@@ -126,18 +126,32 @@ impl Accel {
     }
 }
 
+/// Varied inputs for the tests of the acceleration structures, which need no statistics: a
+/// small xorshift generator.
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::geometry::{Disk, Plane, Sphere, TriangleMesh, WithMaterial};
-    use glam::{Mat4, Vec3};
+pub(crate) mod test_inputs {
+    use glam::Vec3;
 
-    fn next(state: &mut u64) -> f32 {
+    /// The next number in [0, 1) of the stream `state`.
+    pub(crate) fn next(state: &mut u64) -> f32 {
         *state ^= *state << 13;
         *state ^= *state >> 7;
         *state ^= *state << 17;
         (*state >> 40) as f32 / (1u64 << 24) as f32
     }
+
+    /// A point of the cube [-1, 1]^3.
+    pub(crate) fn point(state: &mut u64) -> Vec3 {
+        Vec3::new(next(state), next(state), next(state)) * 2.0 - 1.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::test_inputs::point;
+    use super::*;
+    use crate::geometry::{Disk, Plane, Sphere, TriangleMesh, WithMaterial};
+    use glam::{Mat4, Vec3};
 
     /// The packet queries of both structures answer as the one-ray queries do, lane by lane,
     /// in a scene with what lies outside the tree too (planes and disks): the same
@@ -145,17 +159,16 @@ mod tests {
     #[test]
     fn packet_queries_equal_one_ray_queries_with_planes_and_disks() {
         let mut s = 0x51ab_1e55_u64;
-        let p = |s: &mut u64| Vec3::new(next(s), next(s), next(s)) * 2.0 - 1.0;
         let mut positions = Vec::new();
         for _ in 0..300 {
-            let a = p(&mut s);
-            positions.extend([a, a + p(&mut s) * 0.2, a + p(&mut s) * 0.2]);
+            let a = point(&mut s);
+            positions.extend([a, a + point(&mut s) * 0.2, a + point(&mut s) * 0.2]);
         }
         let shapes = Shapes {
             meshes: vec![TriangleMesh::soup(positions, 0)],
             spheres: (0..5)
                 .map(|_| WithMaterial {
-                    shape: Sphere::new(p(&mut s), 0.1),
+                    shape: Sphere::new(point(&mut s), 0.1),
                     material: 0,
                 })
                 .collect(),
@@ -171,13 +184,13 @@ mod tests {
         let (mut hits, mut unbounded) = (0, 0);
         for accel in [Accel::build(&shapes), Accel::build_linear(&shapes)] {
             for case in 0..3000 {
-                let (o, d) = (p(&mut s) * 1.5, p(&mut s));
+                let (o, d) = (point(&mut s) * 1.5, point(&mut s));
                 // a pixel's samples (one octant: the packet traversal), or any rays
                 let rays: [Ray; PACKET] = std::array::from_fn(|_| {
                     if case % 2 == 0 {
-                        Ray::new(o + p(&mut s) * 0.01, d + p(&mut s) * 0.02)
+                        Ray::new(o + point(&mut s) * 0.01, d + point(&mut s) * 0.02)
                     } else {
-                        Ray::new(p(&mut s) * 1.5, p(&mut s))
+                        Ray::new(point(&mut s) * 1.5, point(&mut s))
                     }
                 });
                 let active = if case % 5 == 0 { 0b1011_0110 } else { 0xff };
