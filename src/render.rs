@@ -55,37 +55,18 @@ pub fn render(scene: &Scene, on_tile: &(dyn Fn() + Sync)) -> RenderOutput {
                 },
             )
         }),
-        Integrator::Path(settings) => {
-            let p = PathIntegrator::new(settings);
-            render_tiles(scene, on_tile, |x, y, counts| {
-                pixel_mean(
-                    scene,
-                    &camera,
-                    x,
-                    y,
-                    counts,
-                    |rays, rngs, active, counts| p.radiance8(scene, rays, rngs, active, counts),
-                )
-            })
-        }
-        Integrator::Direct { hide_emitters } => {
-            // direct light = two path segments, no Russian roulette
-            let p = PathIntegrator::new(PathSettings {
+        Integrator::Path(settings) => render_paths(scene, &camera, on_tile, settings),
+        // direct light = two path segments, no Russian roulette
+        Integrator::Direct { hide_emitters } => render_paths(
+            scene,
+            &camera,
+            on_tile,
+            PathSettings {
                 max_depth: 2,
                 rr_depth: u32::MAX,
                 hide_emitters,
-            });
-            render_tiles(scene, on_tile, |x, y, counts| {
-                pixel_mean(
-                    scene,
-                    &camera,
-                    x,
-                    y,
-                    counts,
-                    |rays, rngs, active, counts| p.radiance8(scene, rays, rngs, active, counts),
-                )
-            })
-        }
+            },
+        ),
     };
     let (image, variance) = pixels;
     RenderOutput {
@@ -93,6 +74,22 @@ pub fn render(scene: &Scene, on_tile: &(dyn Fn() + Sync)) -> RenderOutput {
         variance,
         rays,
     }
+}
+
+/// Every pixel's mean and variance with the path tracer of `settings`, its samples traced
+/// eight at a time (`PathIntegrator::radiance8`).
+fn render_paths(
+    scene: &Scene,
+    camera: &PinholeCamera,
+    on_tile: &(dyn Fn() + Sync),
+    settings: PathSettings,
+) -> ((Image, Image), RayCounts) {
+    let p = PathIntegrator::new(settings);
+    render_tiles(scene, on_tile, |x, y, counts| {
+        pixel_mean(scene, camera, x, y, counts, |rays, rngs, active, counts| {
+            p.radiance8(scene, rays, rngs, active, counts)
+        })
+    })
 }
 
 /// Runs `pixel` for every pixel of the scene's window, tile by tile in parallel, and
