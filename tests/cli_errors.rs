@@ -267,6 +267,18 @@ fn zero_up_vector() {
 }
 
 #[test]
+fn unknown_sampler() {
+    check(
+        "unknown-sampler",
+        "height = 6\n",
+        "height = 6\nsampler = \"halton\"\n",
+        10,
+        11,
+        "unknown sampler `halton` (expected one of stratified, independent, sobol)",
+    );
+}
+
+#[test]
 fn unknown_shape_type() {
     check(
         "unknown-shape",

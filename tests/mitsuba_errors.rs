@@ -78,6 +78,29 @@ fn unknown_plugin() {
     );
 }
 
+/// Mitsuba's `ldsampler` loads as the Owen-scrambled Sobol sampler; an unknown sampler names
+/// the ones there are.
+#[test]
+fn samplers() {
+    let with = |sampler: &str| {
+        format!(
+            "<scene version=\"3.0.0\">\n    <sensor type=\"perspective\">\n        <sampler type=\"{sampler}\"><integer name=\"sample_count\" value=\"16\"/></sampler>\n    </sensor>\n</scene>\n"
+        )
+    };
+    let (scene, _) = load(
+        "ldsampler",
+        &[("s.xml", &with("ldsampler"))],
+        &MitsubaOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(scene.image.sampler, snell::sampling::SamplerKind::Sobol);
+    assert_eq!(scene.image.spp, 16);
+    assert_eq!(
+        error("halton", &[("s.xml", &with("halton"))]),
+        "s.xml:3:24: unknown sampler plugin `halton` (supported: independent, stratified, ldsampler)"
+    );
+}
+
 #[test]
 fn unknown_parameter_is_an_error_unless_lenient() {
     let xml = "<scene version=\"3.0.0\">\n    SENSOR\n    <shape type=\"sphere\">\n        <float name=\"radiu\" value=\"1\"/>\n    </shape>\n</scene>\n";

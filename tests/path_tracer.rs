@@ -63,36 +63,50 @@ fn worst_tile_z(
 #[test]
 fn agrees_with_mitsuba_on_every_reference_scene() {
     for (name, mitsuba_relmse) in MITSUBA_RELMSE_64SPP {
-        let mut s = load_scene(&shared(&format!("{name}.xml"))).unwrap();
-        assert_eq!(s.image.spp, 64);
-        s.image.sampler = SamplerKind::Stratified;
-        let out = run(&s);
-        let reference = read_exr(&shared(&format!("refs/{name}.exr"))).unwrap();
-        let c = compare(&out.image, &reference, 16);
-        let (z, tx, ty) = worst_tile_z(&out.image, &out.variance, &reference, 4096.0, 64.0);
-        eprintln!(
-            "{name}: relative MSE {:.3e} (Mitsuba {mitsuba_relmse:e}), mean deviation {:.3}%, worst tile ({tx}, {ty}) at {z:.2} standard errors, {} samples dropped",
-            c.relative_mse,
-            100.0 * c.mean_deviation,
-            out.rays.dropped
-        );
-        assert_eq!(out.rays.dropped, 0, "{name}: NaN or infinite samples");
-        assert!(
-            c.mean_deviation < 0.01,
-            "{name}: channel means {:?} vs {:?}",
-            c.mean,
-            c.reference_mean
-        );
-        assert!(
-            z < 5.0,
-            "{name}: tile ({tx}, {ty}) is {z:.2} standard errors off"
-        );
-        assert!(
-            c.relative_mse <= mitsuba_relmse,
-            "{name}: relative MSE {} > Mitsuba's {mitsuba_relmse}",
-            c.relative_mse
-        );
+        agrees_with_mitsuba(name, mitsuba_relmse, SamplerKind::Stratified);
     }
+}
+
+/// The same criteria with Owen-scrambled Sobol points (issue #5, item 3's `sobol_burley`).
+#[test]
+fn agrees_with_mitsuba_with_sobol_points() {
+    for (name, mitsuba_relmse) in MITSUBA_RELMSE_64SPP {
+        agrees_with_mitsuba(name, mitsuba_relmse, SamplerKind::Sobol);
+    }
+}
+
+/// Channel means within 1%, no 16x16 tile off by 5 standard errors, relative MSE at most
+/// Mitsuba's own at 64 spp, and no dropped samples.
+fn agrees_with_mitsuba(name: &str, mitsuba_relmse: f64, sampler: SamplerKind) {
+    let mut s = load_scene(&shared(&format!("{name}.xml"))).unwrap();
+    assert_eq!(s.image.spp, 64);
+    s.image.sampler = sampler;
+    let out = run(&s);
+    let reference = read_exr(&shared(&format!("refs/{name}.exr"))).unwrap();
+    let c = compare(&out.image, &reference, 16);
+    let (z, tx, ty) = worst_tile_z(&out.image, &out.variance, &reference, 4096.0, 64.0);
+    eprintln!(
+        "{name}, {sampler:?}: relative MSE {:.3e} (Mitsuba {mitsuba_relmse:e}), mean deviation {:.3}%, worst tile ({tx}, {ty}) at {z:.2} standard errors, {} samples dropped",
+        c.relative_mse,
+        100.0 * c.mean_deviation,
+        out.rays.dropped
+    );
+    assert_eq!(out.rays.dropped, 0, "{name}: NaN or infinite samples");
+    assert!(
+        c.mean_deviation < 0.01,
+        "{name}: channel means {:?} vs {:?}",
+        c.mean,
+        c.reference_mean
+    );
+    assert!(
+        z < 5.0,
+        "{name}: tile ({tx}, {ty}) is {z:.2} standard errors off"
+    );
+    assert!(
+        c.relative_mse <= mitsuba_relmse,
+        "{name}: relative MSE {} > Mitsuba's {mitsuba_relmse}",
+        c.relative_mse
+    );
 }
 
 /// The independent sampler (what the XML files name) is unbiased too: channel means within 1%.
@@ -333,7 +347,11 @@ fn path_tracer_is_bit_identical_on_one_and_two_threads() {
     s.image.width = 40;
     s.image.height = 40;
     s.image.spp = 8;
-    for sampler in [SamplerKind::Stratified, SamplerKind::Independent] {
+    for sampler in [
+        SamplerKind::Stratified,
+        SamplerKind::Independent,
+        SamplerKind::Sobol,
+    ] {
         s.image.sampler = sampler;
         assert_eq!(
             bits(&render_on_threads(&s, 1)),

@@ -32,8 +32,9 @@ pub struct RenderBenchArgs {
     /// llvm_ad_rgb or scalar_rgb, through bench/mitsuba_render.py.
     #[arg(long)]
     mitsuba: Option<String>,
-    /// Snell's sampler: stratified (its default) or independent.
-    #[arg(long, default_value = "stratified")]
+    /// Snell's sampler: sobol (Owen-scrambled Sobol points, the lowest error at the same
+    /// speed), stratified or independent.
+    #[arg(long, default_value = "sobol")]
     sampler: String,
     /// Samples per pixel of the Snell reference rendered for scenes without refs/NAME.exr.
     #[arg(long, default_value_t = 1024)]
@@ -55,11 +56,13 @@ pub fn run(args: RenderBenchArgs) -> Result<(), String> {
     } else {
         args.scenes.clone()
     };
-    let sampler = match args.sampler.as_str() {
-        "stratified" => SamplerKind::Stratified,
-        "independent" => SamplerKind::Independent,
-        other => return Err(format!("unknown sampler `{other}`")),
-    };
+    let sampler = SamplerKind::from_name(&args.sampler).ok_or_else(|| {
+        format!(
+            "unknown sampler `{}` (expected one of {})",
+            args.sampler,
+            SamplerKind::NAMES
+        )
+    })?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.threads)
         .build()

@@ -38,8 +38,8 @@ pub struct RenderArgs {
     /// The integrator's maximum depth (Mitsuba's max_depth for path; recursion depth for whitted).
     #[arg(long, allow_hyphen_values = true, value_parser = clap::value_parser!(i32).range(-1..))]
     max_depth: Option<i32>,
-    /// How samples are placed: stratified (padded jittered strata in every dimension) or
-    /// independent (overrides the scene's).
+    /// How samples are placed: stratified (padded jittered strata in every dimension), sobol
+    /// (padded Owen-scrambled Sobol points) or independent (overrides the scene's).
     #[arg(long)]
     sampler: Option<String>,
     /// Write a first-hit quantity instead of rendering: position, normal, distance, depth, albedo
@@ -102,15 +102,12 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
         scene.image.crop = None;
     }
     if let Some(name) = &args.sampler {
-        scene.image.sampler = match name.as_str() {
-            "stratified" => SamplerKind::Stratified,
-            "independent" => SamplerKind::Independent,
-            other => {
-                return Err(format!(
-                    "unknown sampler `{other}` (expected stratified or independent)"
-                ))
-            }
-        };
+        scene.image.sampler = SamplerKind::from_name(name).ok_or_else(|| {
+            format!(
+                "unknown sampler `{name}` (expected one of {})",
+                SamplerKind::NAMES
+            )
+        })?;
     }
     if let Some(name) = &args.integrator {
         scene.integrator = Integrator::by_name(name, args.max_depth).ok_or_else(|| {

@@ -8,6 +8,7 @@ pub mod pixel;
 pub mod rng;
 pub mod sampler;
 pub mod sincos;
+pub mod sobol;
 pub mod warp;
 
 pub use pixel::{stratify, PixelFilter, SamplerKind};

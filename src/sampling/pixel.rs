@@ -8,6 +8,25 @@ pub enum SamplerKind {
     Stratified,
     /// Every sample uniform over the pixel, independently (Mitsuba's `independent`).
     Independent,
+    /// Owen-scrambled Sobol points, padded pair by pair (pbrt's and Cycles' `sobol` with
+    /// Burley's scrambling; see [`super::sobol`]). Mitsuba's `ldsampler`, also a scrambled
+    /// (0,2)-sequence, loads as this.
+    Sobol,
+}
+
+impl SamplerKind {
+    /// The names the scene files and the command line take, as `from_name` reads them.
+    pub const NAMES: &'static str = "stratified, independent, sobol";
+
+    /// The sampler called `name` in TOML scenes and on the command line.
+    pub fn from_name(name: &str) -> Option<SamplerKind> {
+        match name {
+            "stratified" => Some(SamplerKind::Stratified),
+            "independent" => Some(SamplerKind::Independent),
+            "sobol" => Some(SamplerKind::Sobol),
+            _ => None,
+        }
+    }
 }
 
 /// The pixel reconstruction filter, applied by filter importance sampling: each sample is

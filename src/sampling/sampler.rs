@@ -5,13 +5,15 @@
 //! the point on a light, the BSDF direction of each bounce, ...) is a jittered grid or a Latin
 //! hypercube over the pixel's `spp` samples, and the samples are assigned to its strata by a
 //! permutation that differs per pixel and per dimension, so the dimensions are not correlated.
-//! Single dimensions are stratified the same way. `Independent` draws every number
-//! independently (Mitsuba's `independent`).
+//! Single dimensions are stratified the same way. `Sobol` pads Owen-scrambled Sobol points in
+//! the same way ([`super::sobol`]); a single dimension is the first coordinate of a pair.
+//! `Independent` draws every number independently (Mitsuba's `independent`).
 //!
 //! Every number derives from (seed, pixel, sample index, dimension) alone, so images do not
 //! depend on thread counts or tile order.
 
 use super::pixel::{permute, stratify};
+use super::sobol;
 
 use super::{SampleRng, SamplerKind};
 
@@ -94,18 +96,28 @@ impl Sampler {
         (index, key)
     }
 
+    /// The scrambled Sobol point of this sample in dimension pair `dimension`: the index
+    /// shuffle's and the two coordinates' seeds from the pixel's key and the pair.
+    #[inline]
+    fn sobol(&self, dimension: u64) -> (f32, f32) {
+        let key = mix(self.pixel_key, dimension);
+        let more = mix(key, 1);
+        sobol::scrambled_point(self.index, [key as u32, (key >> 32) as u32, more as u32])
+    }
+
     /// The next pair of numbers in [0, 1)^2.
     #[inline]
     pub fn next_2d(&mut self) -> (f32, f32) {
         let d = self.dimension;
         self.dimension += 1;
-        let (jx, jy) = (self.rng.next_f32(), self.rng.next_f32());
         match self.kind {
-            SamplerKind::Independent => (jx, jy),
+            SamplerKind::Independent => (self.rng.next_f32(), self.rng.next_f32()),
             SamplerKind::Stratified => {
+                let (jx, jy) = (self.rng.next_f32(), self.rng.next_f32());
                 let (index, key) = self.stratum(d);
                 stratify(index, self.spp, key, jx, jy)
             }
+            SamplerKind::Sobol => self.sobol(d),
         }
     }
 
@@ -114,13 +126,14 @@ impl Sampler {
     pub fn next_1d(&mut self) -> f32 {
         let d = self.dimension;
         self.dimension += 1;
-        let j = self.rng.next_f32();
         match self.kind {
-            SamplerKind::Independent => j,
+            SamplerKind::Independent => self.rng.next_f32(),
             SamplerKind::Stratified => {
+                let j = self.rng.next_f32();
                 let (index, _) = self.stratum(d);
                 ((index as f32 + j) / self.spp as f32).min(1.0 - f32::EPSILON / 2.0)
             }
+            SamplerKind::Sobol => self.sobol(d).0,
         }
     }
 }
@@ -159,6 +172,61 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// Sobol: over 16 samples of a pixel, each single dimension has one number in each
+    /// sixteenth, and each pair one point in each of the 4 x 4 cells (and the 2 x 8, 8 x 2, ...
+    /// elementary intervals, tested in `sobol`).
+    #[test]
+    fn sobol_dimensions_are_stratified() {
+        let spp = 16u32;
+        let mut singles = vec![vec![0u32; 16]; 4];
+        let mut pairs = vec![vec![0u32; 16]; 4];
+        for i in 0..spp {
+            let mut s = Sampler::new(SamplerKind::Sobol, 7, 3, 9, i, spp);
+            for d in 0..4 {
+                let (x, y) = s.next_2d();
+                pairs[d][(y * 4.0) as usize * 4 + (x * 4.0) as usize] += 1;
+                singles[d][(s.next_1d() * 16.0) as usize] += 1;
+            }
+        }
+        for d in 0..4 {
+            assert!(
+                singles[d].iter().all(|&c| c == 1),
+                "dim {d}: {:?}",
+                singles[d]
+            );
+            assert!(pairs[d].iter().all(|&c| c == 1), "pair {d}: {:?}", pairs[d]);
+        }
+    }
+
+    /// Sobol: the pairs of one sample are shuffled independently (padding), so the first
+    /// coordinates of two pairs are uncorrelated over the samples of many pixels, and pixels
+    /// differ.
+    #[test]
+    fn sobol_pairs_and_pixels_are_decorrelated() {
+        let (mut sa, mut sb, mut saa, mut sbb, mut sab, mut n) = (0.0f64, 0.0, 0.0, 0.0, 0.0, 0.0);
+        for px in 0..256 {
+            for i in 0..16 {
+                let mut s = Sampler::new(SamplerKind::Sobol, 1, px, 0, i, 16);
+                let a = s.next_2d().0 as f64;
+                let b = s.next_2d().0 as f64;
+                (sa, sb, saa, sbb, sab, n) = (
+                    sa + a,
+                    sb + b,
+                    saa + a * a,
+                    sbb + b * b,
+                    sab + a * b,
+                    n + 1.0,
+                );
+            }
+        }
+        let cov = sab / n - sa / n * (sb / n);
+        let r = cov / ((saa / n - (sa / n).powi(2)) * (sbb / n - (sb / n).powi(2))).sqrt();
+        // 4096 pairs: the standard error of r is about 1/64
+        assert!(r.abs() < 0.05, "correlation {r}");
+        let first = |px| Sampler::new(SamplerKind::Sobol, 1, px, 0, 0, 16).next_2d();
+        assert_ne!(first(0), first(1));
     }
 
     #[test]

@@ -346,18 +346,16 @@ impl Checker<'_> {
             image.seed = seed;
         }
         if let Some(s) = &f.sampler {
-            image.sampler = match s.get_ref().as_str() {
-                "stratified" => SamplerKind::Stratified,
-                "independent" => SamplerKind::Independent,
-                other => {
-                    return Err(self.error(
-                        s.span(),
-                        format!(
-                        "unknown sampler `{other}` (expected \"stratified\" or \"independent\")"
+            image.sampler = SamplerKind::from_name(s.get_ref()).ok_or_else(|| {
+                self.error(
+                    s.span(),
+                    format!(
+                        "unknown sampler `{}` (expected one of {})",
+                        s.get_ref(),
+                        SamplerKind::NAMES
                     ),
-                    ))
-                }
-            };
+                )
+            })?;
         }
         if let Some(fl) = &f.filter {
             image.filter = match fl.get_ref().as_str() {

@@ -14,7 +14,7 @@
 //! | `<shape>` | `obj`, `ply`, `rectangle`, `cube`, `sphere`, `disk` |
 //! | `<bsdf>` | `diffuse`, `twosided`, `conductor`, `dielectric`, `phong` (extension) |
 //! | `<emitter>` | `point`, `area` (inside a shape), `constant` |
-//! | `<sensor>` | `perspective`, with `<film type="hdrfilm">`, `<rfilter>` `box`/`tent`/`gaussian`, `<sampler>` `independent`/`stratified` |
+//! | `<sensor>` | `perspective`, with `<film type="hdrfilm">`, `<rfilter>` `box`/`tent`/`gaussian`, `<sampler>` `independent`/`stratified`/`ldsampler` (as `sobol`) |
 //! | `<integrator>` | `path`, `direct`, `whitted` (extension) |
 
 mod document;
@@ -370,7 +370,11 @@ impl<'a> Builder<'a> {
                 }
                 SamplerKind::Stratified
             }
-            other => return Err(self.unknown_plugin(&p, other, "independent, stratified")),
+            // a scrambled (0,2)-sequence, as Mitsuba's own is
+            "ldsampler" => SamplerKind::Sobol,
+            other => {
+                return Err(self.unknown_plugin(&p, other, "independent, stratified, ldsampler"))
+            }
         };
         let spp = p.integer("sample_count")?.unwrap_or(4);
         if spp < 1 {
