@@ -67,17 +67,20 @@ pub fn sobol_2d(index: u32) -> (u32, u32) {
     (index.reverse_bits(), y)
 }
 
-/// Burley's hash of `x` under `seed` (2020, listing 3, after S. Laine and T. Karras, 2011) in
-/// which bit k of the result depends only on bits 0..=k of `x`: adding a number carries
-/// upwards, and `x ^= x * c` with an even c flips bit k by a function of the bits below it.
-/// So it is a bijection, and on the reversed bits of a fraction it is an Owen scramble.
+/// A hash of `x` under `seed` in which bit k of the result depends only on bits 0..=k of
+/// `x`: adding a number carries upwards, multiplying by an odd number is a bijection whose
+/// bit k depends on the bits up to k, and `x ^= x * c` with an even c flips bit k by a
+/// function of the bits below it. So it is a bijection, and on the reversed bits of a fraction
+/// it is an Owen scramble. The constants are N. Vegdahl's ("Building a better LK hash",
+/// psychopath.io, 2021, also Cycles' `reversed_bit_owen`), which randomise the high bits
+/// better than Laine and Karras' (2011) and Burley's (2020, listing 3) own.
 #[inline]
 fn laine_karras_permutation(mut x: u32, seed: u32) -> u32 {
+    x ^= x.wrapping_mul(0x3d20_adea);
     x = x.wrapping_add(seed);
-    x ^= x.wrapping_mul(0x6c50_b47c);
-    x ^= x.wrapping_mul(0xb82f_1e52);
-    x ^= x.wrapping_mul(0xc7af_e638);
-    x ^= x.wrapping_mul(0x8d22_f6e6);
+    x = x.wrapping_mul((seed >> 16) | 1);
+    x ^= x.wrapping_mul(0x0552_6c56);
+    x ^= x.wrapping_mul(0x53a2_2864);
     x
 }
 
