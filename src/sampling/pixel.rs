@@ -8,9 +8,9 @@ pub enum SamplerKind {
     Stratified,
     /// Every sample uniform over the pixel, independently (Mitsuba's `independent`).
     Independent,
-    /// Owen-scrambled Sobol points, padded pair by pair (pbrt's and Cycles' `sobol` with
-    /// Burley's scrambling; see [`super::sobol`]). Mitsuba's `ldsampler`, also a scrambled
-    /// (0,2)-sequence, loads as this.
+    /// Owen-scrambled Sobol points, padded pair by pair, as pbrt-v4's `PaddedSobolSampler`
+    /// and Cycles' Sobol-Burley place them (see [`super::sobol`]). Mitsuba's `ldsampler`, also
+    /// a scrambled (0,2)-sequence, loads as this.
     Sobol,
 }
 
