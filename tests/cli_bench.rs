@@ -197,3 +197,42 @@ fn packets_are_reported_beside_the_file_order() {
         assert_eq!(field(l, "mismatches"), "0");
     }
 }
+
+/// `snell bench render` (issue #5, item 8) without Mitsuba, on the Cornell box at 4 spp: one
+/// RENDER line naming the scene, the sample count and the sampler, with a samples-per-second
+/// figure and the relative MSE against Mitsuba's reference: at 4 spp about 16 times the
+/// 64-spp figure (0.0023), 0.053 here, and far below a black image's (r^2 / (r^2 + 0.01) per
+/// pixel, about 0.5 for r = 0.1 and more for brighter ones).
+#[test]
+fn bench_render_reports_speed_and_error() {
+    let cbox = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/scenes/mitsuba/cbox.xml");
+    let out = Command::new(SNELL)
+        .args(["bench", "render"])
+        .arg(&cbox)
+        .args(["--spp", "4", "--repeats", "1", "--threads", "2"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    let line = stdout
+        .lines()
+        .find(|l| {
+            l.starts_with(
+                "RENDER snell cbox 256x256 4 spp sobol sampler path max_depth 8 threads 2:",
+            )
+        })
+        .unwrap_or_else(|| panic!("no RENDER line in\n{stdout}"));
+    let number_before = |unit: &str| -> f64 {
+        let head = &line[..line
+            .find(unit)
+            .unwrap_or_else(|| panic!("no `{unit}` in {line}"))];
+        head.rsplit(' ').nth(1).unwrap().parse().unwrap()
+    };
+    assert!(number_before("M samples/s") > 0.0, "{line}");
+    let relmse: f64 = line.rsplit(' ').next().unwrap().parse().unwrap();
+    assert!(relmse > 0.02 && relmse < 0.12, "{line}");
+}

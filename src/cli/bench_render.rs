@@ -122,8 +122,9 @@ pub fn run(args: RenderBenchArgs) -> Result<(), String> {
             other => other.name().to_owned(),
         };
         out!(
-            "RENDER snell {name} {w}x{h} {} spp {integrator} threads {}: load+build {:.3} s (build {:.3} s), render {:.3} s, {:.3} M samples/s, {:.2} M rays/s, relative MSE {:.3e}",
+            "RENDER snell {name} {w}x{h} {} spp {} sampler {integrator} threads {}: load+build {:.3} s (build {:.3} s), render {:.3} s, {:.3} M samples/s, {:.2} M rays/s, relative MSE {:.3e}",
             args.spp,
+            args.sampler,
             args.threads,
             load_s,
             scene.build_seconds,
