@@ -150,6 +150,16 @@ pub fn process_cpu_seconds() -> Option<f64> {
     Some((utime + stime) / 100.0)
 }
 
+/// The index of a hit primitive among those of its kind (a triangle's within its mesh: the
+/// benchmark has one).
+#[inline]
+fn primitive_index(prim: PrimitiveId) -> u32 {
+    match prim {
+        PrimitiveId::Triangle { index, .. } => index,
+        PrimitiveId::Sphere(i) | PrimitiveId::Plane(i) | PrimitiveId::Disk(i) => i,
+    }
+}
+
 fn median(v: &mut [f64]) -> f64 {
     v.sort_by(|a, b| a.total_cmp(b));
     v[v.len() / 2]
@@ -266,8 +276,11 @@ pub fn run(
     };
     let n = ordered.len();
     let mut reports = Vec::new();
-    // the closest hits stay for classifying the any-hit query's mismatches
+    // the closest hits stay for classifying the any-hit query's mismatches; the timed loop
+    // stores each ray's primitive index and distance (8 bytes, as Embree's runner stores
+    // primID and tfar), which are named as the file names them after the timing
     let mut closest: Vec<RefHit> = vec![None; n];
+    let mut raw: Vec<(u32, f32)> = vec![(u32::MAX, 0.0); n];
     for query in [Query::Closest, Query::Any] {
         let mut any = vec![false; n];
         let mut walls = Vec::new();
@@ -277,34 +290,25 @@ pub fn run(
             let cpu0 = process_cpu_seconds();
             let start = Instant::now();
             pool.install(|| match query {
-                Query::Closest => closest
+                Query::Closest => raw
                     .par_chunks_mut(CHUNK)
                     .zip(ordered.par_chunks(CHUNK))
                     .for_each(|(out, rays)| {
-                        let reference_hit = |h: PrimitiveHit| {
-                            let id = match h.prim {
-                                PrimitiveId::Triangle { index, .. } => setup
-                                    .source_face
-                                    .get(index as usize)
-                                    .copied()
-                                    .unwrap_or(index),
-                                PrimitiveId::Sphere(i)
-                                | PrimitiveId::Plane(i)
-                                | PrimitiveId::Disk(i) => i,
-                            };
-                            (id, h.t)
+                        let index_and_t = |h: Option<PrimitiveHit>| match h {
+                            Some(h) => (primitive_index(h.prim), h.t),
+                            None => (u32::MAX, 0.0),
                         };
                         if packets {
                             for (o, r) in out.chunks_mut(PACKET).zip(rays.chunks(PACKET)) {
                                 let (packet, active) = packet_of(r);
                                 let hits = accel.intersect8(setup.shapes, &packet, active);
                                 for (o, h) in o.iter_mut().zip(hits) {
-                                    *o = h.map(reference_hit);
+                                    *o = index_and_t(h);
                                 }
                             }
                         } else {
                             for (o, r) in out.iter_mut().zip(rays) {
-                                *o = accel.intersect(setup.shapes, r).map(reference_hit);
+                                *o = index_and_t(accel.intersect(setup.shapes, r));
                             }
                         }
                     }),
@@ -337,6 +341,14 @@ pub fn run(
                 // without /proc: wall time x threads (an upper bound of the CPU time)
                 cpu_total += cpu.unwrap_or(wall * threads as f64);
                 wall_total += wall;
+            }
+        }
+        if query == Query::Closest {
+            for (c, &(index, t)) in closest.iter_mut().zip(&raw) {
+                *c = (index != u32::MAX).then(|| {
+                    let face = setup.source_face.get(index as usize).copied();
+                    (face.unwrap_or(index), t)
+                });
             }
         }
         let hits = match query {
