@@ -73,7 +73,7 @@ pub fn sobol_2d(index: u32) -> (u32, u32) {
 /// function of the bits below it. So it is a bijection, and on the reversed bits of a fraction
 /// it is an Owen scramble. The constants are N. Vegdahl's ("Building a better LK hash",
 /// psychopath.io, 2021, also Cycles' `reversed_bit_owen`), which randomise the high bits
-/// better than Laine and Karras' (2011) and Burley's (2020, listing 3) own.
+/// better than Laine and Karras' (2011) and Burley's (2020) own.
 #[inline]
 fn laine_karras_permutation(mut x: u32, seed: u32) -> u32 {
     x ^= x.wrapping_mul(0x3d20_adea);
@@ -84,8 +84,8 @@ fn laine_karras_permutation(mut x: u32, seed: u32) -> u32 {
     x
 }
 
-/// The nested uniform (Owen) scramble of the binary fraction `x` under `seed`: digit k of
-/// the result depends only on the digits before it (Burley 2020, listing 2).
+/// The nested uniform (Owen) scramble of the binary fraction `x` under `seed`: whether digit
+/// k is flipped depends only on the digits before it (Burley 2020).
 #[inline]
 pub fn owen_scramble(x: u32, seed: u32) -> u32 {
     laine_karras_permutation(x.reverse_bits(), seed).reverse_bits()
