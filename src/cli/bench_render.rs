@@ -56,13 +56,7 @@ pub fn run(args: RenderBenchArgs) -> Result<(), String> {
     } else {
         args.scenes.clone()
     };
-    let sampler = SamplerKind::from_name(&args.sampler).ok_or_else(|| {
-        format!(
-            "unknown sampler `{}` (expected one of {})",
-            args.sampler,
-            SamplerKind::NAMES
-        )
-    })?;
+    let sampler = SamplerKind::from_name(&args.sampler)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.threads)
         .build()

@@ -102,12 +102,7 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
         scene.image.crop = None;
     }
     if let Some(name) = &args.sampler {
-        scene.image.sampler = SamplerKind::from_name(name).ok_or_else(|| {
-            format!(
-                "unknown sampler `{name}` (expected one of {})",
-                SamplerKind::NAMES
-            )
-        })?;
+        scene.image.sampler = SamplerKind::from_name(name)?;
     }
     if let Some(name) = &args.integrator {
         scene.integrator = Integrator::by_name(name, args.max_depth).ok_or_else(|| {

@@ -15,16 +15,16 @@ pub enum SamplerKind {
 }
 
 impl SamplerKind {
-    /// The names the scene files and the command line take, as `from_name` reads them.
-    pub const NAMES: &'static str = "stratified, independent, sobol";
-
-    /// The sampler called `name` in TOML scenes and on the command line.
-    pub fn from_name(name: &str) -> Option<SamplerKind> {
+    /// The sampler called `name` in TOML scenes and on the command line, or the message
+    /// that names the ones there are.
+    pub fn from_name(name: &str) -> Result<SamplerKind, String> {
         match name {
-            "stratified" => Some(SamplerKind::Stratified),
-            "independent" => Some(SamplerKind::Independent),
-            "sobol" => Some(SamplerKind::Sobol),
-            _ => None,
+            "stratified" => Ok(SamplerKind::Stratified),
+            "independent" => Ok(SamplerKind::Independent),
+            "sobol" => Ok(SamplerKind::Sobol),
+            other => Err(format!(
+                "unknown sampler `{other}` (expected one of stratified, independent, sobol)"
+            )),
         }
     }
 }

@@ -96,13 +96,11 @@ impl Sampler {
         (index, key)
     }
 
-    /// The scrambled Sobol point of this sample in dimension pair `dimension`: the index
-    /// shuffle's and the two coordinates' seeds from the pixel's key and the pair.
+    /// The seeds of dimension pair `dimension`'s index shuffle and first coordinate, from the
+    /// pixel's key; the second coordinate's is `mix` of it again (only pairs need it).
     #[inline]
-    fn sobol(&self, dimension: u64) -> (f32, f32) {
-        let key = mix(self.pixel_key, dimension);
-        let more = mix(key, 1);
-        sobol::scrambled_point(self.index, [key as u32, (key >> 32) as u32, more as u32])
+    fn sobol_key(&self, dimension: u64) -> u64 {
+        mix(self.pixel_key, dimension)
     }
 
     /// The next pair of numbers in [0, 1)^2.
@@ -117,7 +115,11 @@ impl Sampler {
                 let (index, key) = self.stratum(d);
                 stratify(index, self.spp, key, jx, jy)
             }
-            SamplerKind::Sobol => self.sobol(d),
+            SamplerKind::Sobol => {
+                let key = self.sobol_key(d);
+                let seeds = [key as u32, (key >> 32) as u32, mix(key, 1) as u32];
+                sobol::scrambled_point(self.index, seeds)
+            }
         }
     }
 
@@ -133,7 +135,10 @@ impl Sampler {
                 let (index, _) = self.stratum(d);
                 ((index as f32 + j) / self.spp as f32).min(1.0 - f32::EPSILON / 2.0)
             }
-            SamplerKind::Sobol => self.sobol(d).0,
+            SamplerKind::Sobol => {
+                let key = self.sobol_key(d);
+                sobol::scrambled_1d(self.index, [key as u32, (key >> 32) as u32])
+            }
         }
     }
 }

@@ -108,6 +108,16 @@ pub fn scrambled_point(index: u32, seeds: [u32; 3]) -> (f32, f32) {
     )
 }
 
+/// The first coordinate of [`scrambled_point`] alone (seeds: index shuffle, x), for a single
+/// dimension: the van der Corput point, without the second dimension's work.
+#[inline]
+pub fn scrambled_1d(index: u32, seeds: [u32; 2]) -> f32 {
+    to_unit(owen_scramble(
+        owen_scramble(index, seeds[0]).reverse_bits(),
+        seeds[1],
+    ))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -166,6 +176,18 @@ mod tests {
         ] {
             let points: Vec<_> = (0..1u32 << m).map(|i| scrambled_point(i, seeds)).collect();
             assert!(is_net(&points, m), "m = {m}, seeds {seeds:?}");
+        }
+    }
+
+    /// A single dimension is exactly the first coordinate of a pair.
+    #[test]
+    fn one_dimension_is_the_pairs_first() {
+        for i in 0..64 {
+            let seeds = [i * 7 + 1, 0x1234_5678 ^ i, 99];
+            assert_eq!(
+                scrambled_1d(i, [seeds[0], seeds[1]]),
+                scrambled_point(i, seeds).0
+            );
         }
     }
 

@@ -346,16 +346,8 @@ impl Checker<'_> {
             image.seed = seed;
         }
         if let Some(s) = &f.sampler {
-            image.sampler = SamplerKind::from_name(s.get_ref()).ok_or_else(|| {
-                self.error(
-                    s.span(),
-                    format!(
-                        "unknown sampler `{}` (expected one of {})",
-                        s.get_ref(),
-                        SamplerKind::NAMES
-                    ),
-                )
-            })?;
+            image.sampler =
+                SamplerKind::from_name(s.get_ref()).map_err(|m| self.error(s.span(), m))?;
         }
         if let Some(fl) = &f.filter {
             image.filter = match fl.get_ref().as_str() {
