@@ -113,7 +113,15 @@ pub(super) struct BoxRay {
     /// The axes on which the direction is (nearly) 0, where the ray keeps its coordinate:
     /// see [`BoxRay::hit_parallel`].
     parallel: [bool; 3],
-    pub(super) any_parallel: bool,
+    /// A direction parallel to an axis, or a `t_min` that is not +0 or above: such rays take
+    /// [`BoxRay::hit_parallel`], whose maxima and minima are floating-point ones. All others
+    /// may compare distances as the signed integers of their bits, as Embree's AVX2 traversal
+    /// does (`maxi`/`mini` in its `bvh_node_aabb.h`): for floats of which at least one is
+    /// +0 or above that order is the floats' order, and the entry distance is a maximum
+    /// that includes `t_min` >= +0. Where an exit distance is negative the integer minimum
+    /// may be another negative one than the float minimum, but any negative one is below
+    /// the entry distance, so the box is missed either way.
+    general: bool,
     origin: Vec3A,
 }
 
@@ -148,13 +156,16 @@ impl BoxRay {
             far: near.map(|p| (p + 3) % 6),
             t_min: ray.t_min,
             parallel: [0, 1, 2].map(|a| (parallel >> a) & 1 != 0),
-            any_parallel: parallel != 0,
+            general: parallel != 0 || !(ray.t_min >= 0.0 && ray.t_min.is_sign_positive()),
             origin,
         }
     }
 
-    /// [`BoxRay::hit`] with AVX and FMA intrinsics: the same arithmetic, and the mask straight
-    /// from `vmovmskps` (LLVM builds it from the bools with a chain of packs).
+    /// [`BoxRay::hit`] with AVX2 and FMA intrinsics: the same slab distances, their maxima,
+    /// minima and comparison on integers (for the rays that are not `general`, which gives
+    /// the same boxes), and the mask straight from `vmovmskps` (LLVM builds it from the bools
+    /// with a chain of packs). The integer steps took 6% more closest and 5-10% more any
+    /// hits a second on the dragon (`bench/ab.py rays 5`).
     ///
     /// # Safety
     /// The CPU must have AVX and FMA. Not itself a `#[target_feature]` function so that it can
@@ -180,25 +191,29 @@ impl BoxRay {
         let x1 = _mm256_fmsub_ps(fx, s(self.inv_far.x), s(self.c_far.x));
         let y1 = _mm256_fmsub_ps(fy, s(self.inv_far.y), s(self.c_far.y));
         let z1 = _mm256_fmsub_ps(fz, s(self.inv_far.z), s(self.c_far.z));
-        let t0 = _mm256_max_ps(
-            _mm256_max_ps(x0, y0),
-            _mm256_max_ps(z0, _mm256_set1_ps(self.t_min)),
+        // the maxima, minima and the comparison on the distances' bits as signed integers
+        // (see `BoxRay::general`): one cycle each instead of four on the chain of dependent
+        // steps from a node to the next
+        let i = _mm256_castps_si256;
+        let t0 = _mm256_max_epi32(
+            _mm256_max_epi32(i(x0), i(y0)),
+            _mm256_max_epi32(i(z0), _mm256_set1_epi32(self.t_min.to_bits() as i32)),
         );
-        let t1 = _mm256_min_ps(
-            _mm256_min_ps(x1, y1),
-            _mm256_min_ps(z1, _mm256_set1_ps(t_max)),
+        let t1 = _mm256_min_epi32(
+            _mm256_min_epi32(i(x1), i(y1)),
+            _mm256_min_epi32(i(z1), _mm256_set1_epi32(t_max.to_bits() as i32)),
         );
-        let mask = _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(t0, t1)) as u32;
+        let missed = _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(t0, t1))) as u32;
         let mut t_near = [0.0f32; WIDTH];
-        _mm256_storeu_ps(t_near.as_mut_ptr(), t0);
-        (mask, t_near)
+        _mm256_storeu_ps(t_near.as_mut_ptr(), _mm256_castsi256_ps(t0));
+        (!missed & 0xff, t_near)
     }
 
     /// The slab test with the AVX version where `AVX` (checked by the caller), else the
     /// portable one.
     #[inline(always)]
     fn hit_with<const AVX: bool>(&self, node: &WideNode, t_max: f32) -> (u32, [f32; WIDTH]) {
-        if self.any_parallel {
+        if self.general {
             return self.hit_parallel(node, t_max);
         }
         #[cfg(target_arch = "x86_64")]
@@ -1271,7 +1286,9 @@ mod tests {
 
     /// The three compiled copies of the traversal (portable, AVX2, AVX-512) give the same
     /// bits for closest hits and the same answers for any-hit queries, on a random soup of
-    /// triangles and spheres, for every copy this CPU can run.
+    /// triangles and spheres, for every copy this CPU can run. Some rays start their
+    /// interval below 0 or at -0.0, where the AVX copies' integer comparisons would be
+    /// wrong and `BoxRay::general` must send them to the floating-point box test.
     #[test]
     fn every_simd_copy_gives_the_same_hits() {
         use crate::geometry::{TriangleMesh, WithMaterial};
@@ -1301,10 +1318,17 @@ mod tests {
             .filter(|&l| l as u8 <= best as u8)
             .collect();
         let mut hits = 0;
+        let mut behind = 0;
         for case in 0..5000 {
             let mut ray = Ray::new(point(&mut s) * 1.5, point(&mut s));
             if case % 3 == 0 {
                 ray.t_max = 0.5;
+            }
+            match case % 5 {
+                1 => ray.t_min = -2.0,
+                2 => ray.t_min = -0.0,
+                3 => ray.t_min = 0.25,
+                _ => {}
             }
             let mut answers = Vec::new();
             for &level in &levels {
@@ -1314,6 +1338,7 @@ mod tests {
                 answers.push((h, occluded(&bvh, &shapes, &ray)));
             }
             hits += answers[0].0.is_some() as usize;
+            behind += answers[0].0.is_some_and(|h| f32::from_bits(h.0) < 0.0) as usize;
             assert!(
                 answers.iter().all(|a| *a == answers[0]),
                 "case {case}: {answers:?}"
@@ -1321,5 +1346,6 @@ mod tests {
             assert_eq!(answers[0].0.is_some(), answers[0].1, "case {case}");
         }
         assert!(hits > 500, "too few hits to compare: {hits}");
+        assert!(behind >= 5, "too few hits behind the origin: {behind}");
     }
 }
