@@ -19,8 +19,9 @@
 //! distance (a tie on a shared edge), which either traversal may resolve either way.
 //! `packet_hits_equal_single_ray_hits` in the tests holds them to that.
 //!
-//! Rays with a direction component of 0 (whose box test is the one-ray traversal's special
-//! case, `BoxRay::hit_parallel`) are traced one at a time.
+//! Rays with a direction component of 0, or with an interval that starts below +0 (whose box
+//! test is the one-ray traversal's general case, `BoxRay::hit_parallel`), are traced one at
+//! a time.
 
 use super::bvh::{leaf_parts, Bvh, BvhHit, NodeRef, EMPTY, INVALID, LANES, LEAF_BIT};
 #[cfg(target_arch = "x86_64")]
@@ -196,8 +197,8 @@ mod avx {
     impl Packet {
         /// The constants of the rays in `lanes` (other lanes get a copy of one of them),
         /// computed as `BoxRay::new` and `WatertightRay::new` compute them, lane by lane the
-        /// same operations; and the mask of the lanes whose direction has a component of
-        /// (nearly) 0, which the packet leaves to the one-ray traversal.
+        /// same operations; and the mask of the lanes that the packet leaves to the one-ray
+        /// traversal: a direction with a component of (nearly) 0, or `t_min` below +0.
         #[inline(always)]
         pub(super) unsafe fn new(rays: &[Ray; PACKET], lanes: u32) -> (Packet, u32) {
             let first = lanes.trailing_zeros() as usize;
@@ -232,8 +233,16 @@ mod avx {
                 _mm256_cmp_ps::<_CMP_LT_OQ>(abs!(d[1]), tiny),
                 _mm256_cmp_ps::<_CMP_LT_OQ>(abs!(d[2]), tiny),
             ];
-            let parallel =
-                _mm256_movemask_ps(_mm256_or_ps(_mm256_or_ps(small[0], small[1]), small[2])) as u32;
+            // rays parallel to an axis, and rays whose interval starts below +0 (the integer
+            // box test is for t_min >= +0, see `BoxRay::general`): one at a time
+            let t_min_bits = _mm256_castps_si256(load(&t_min));
+            let below_zero =
+                _mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_setzero_si256(), t_min_bits));
+            let nan = _mm256_cmp_ps::<_CMP_UNORD_Q>(load(&t_min), load(&t_min));
+            let single = _mm256_movemask_ps(_mm256_or_ps(
+                _mm256_or_ps(_mm256_or_ps(small[0], small[1]), small[2]),
+                _mm256_or_ps(below_zero, nan),
+            )) as u32;
             let mut inv = [one; 3];
             let mut inv_far = [one; 3];
             let mut c_near = [one; 3];
@@ -297,7 +306,7 @@ mod avx {
                 sz,
                 abs_sz: abs!(sz),
             };
-            (packet, parallel)
+            (packet, single)
         }
 
         /// The lanes of `act` that enter child `i` of `node` before their `t_max`, and their
@@ -328,9 +337,19 @@ mod avx {
             let (x0, x1) = slabs!(0);
             let (y0, y1) = slabs!(1);
             let (z0, z1) = slabs!(2);
-            let t0 = _mm256_max_ps(_mm256_max_ps(x0, y0), _mm256_max_ps(z0, self.t_min));
-            let t1 = _mm256_min_ps(_mm256_min_ps(x1, y1), _mm256_min_ps(z1, t_max));
-            (_mm256_and_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(t0, t1), act), t0)
+            // on the bits as signed integers, as `BoxRay::hit_avx` (the lanes for which that
+            // would be wrong are not in the packet: see `Packet::new`)
+            let i = _mm256_castps_si256;
+            let t0 = _mm256_max_epi32(
+                _mm256_max_epi32(i(x0), i(y0)),
+                _mm256_max_epi32(i(z0), i(self.t_min)),
+            );
+            let t1 = _mm256_min_epi32(
+                _mm256_min_epi32(i(x1), i(y1)),
+                _mm256_min_epi32(i(z1), i(t_max)),
+            );
+            let missed = _mm256_castsi256_ps(_mm256_cmpgt_epi32(t0, t1));
+            (_mm256_andnot_ps(missed, act), _mm256_castsi256_ps(t0))
         }
 
         /// The watertight test of triangle `l` of block `b` for every lane: the hit mask and
@@ -482,15 +501,15 @@ mod avx {
         active: u32,
     ) -> [Option<BvhHit>; PACKET] {
         let mut out = [None; PACKET];
-        let (p, parallel) = Packet::new(rays, active);
-        // rays parallel to an axis: one at a time (see the module's documentation)
-        let mut m = active & parallel;
+        let (p, single) = Packet::new(rays, active);
+        // rays parallel to an axis or starting below +0: one at a time (see `Packet::new`)
+        let mut m = active & single;
         while m != 0 {
             let l = m.trailing_zeros() as usize;
             m &= m - 1;
             out[l] = bvh_traverse::intersect_from::<true>(bvh, &rays[l], bvh.root, None);
         }
-        let lanes = active & !parallel;
+        let lanes = active & !single;
         if lanes == 0 {
             return out;
         }
@@ -628,8 +647,8 @@ mod avx {
     #[inline(always)]
     pub(super) unsafe fn occluded8_impl(bvh: &Bvh, rays: &[Ray; PACKET], active: u32) -> u32 {
         let mut done = 0u32;
-        let (p, parallel) = Packet::new(rays, active);
-        let mut m = active & parallel;
+        let (p, single) = Packet::new(rays, active);
+        let mut m = active & single;
         while m != 0 {
             let l = m.trailing_zeros() as usize;
             m &= m - 1;
@@ -637,7 +656,7 @@ mod avx {
                 done |= 1 << l;
             }
         }
-        let lanes = active & !parallel;
+        let lanes = active & !single;
         if lanes == 0 {
             return done;
         }
@@ -809,7 +828,8 @@ mod tests {
     }
 
     /// Eight rays: from nearly one point in nearly one direction (a pixel's samples), or
-    /// from anywhere in any direction; some along an axis, some with a short interval.
+    /// from anywhere in any direction; some along an axis, some with a short interval, some
+    /// with an interval that starts below +0.
     fn packet(s: &mut u64, case: usize) -> [Ray; PACKET] {
         let (o, d) = (point(s) * 1.5, point(s));
         std::array::from_fn(|l| {
@@ -825,6 +845,13 @@ mod tests {
             }
             if l % 3 == 1 && case.is_multiple_of(5) {
                 ray.t_max = 0.7;
+            }
+            // intervals starting behind the origin, and at -0.0 (both traced one at a time)
+            if l % 4 == 2 && case % 6 == 1 {
+                ray.t_min = -1.0;
+            }
+            if l == 7 && case % 6 == 2 {
+                ray.t_min = -0.0;
             }
             ray
         })

@@ -168,8 +168,8 @@ impl BoxRay {
     /// hits a second on the dragon (`bench/ab.py rays 5`).
     ///
     /// # Safety
-    /// The CPU must have AVX and FMA. Not itself a `#[target_feature]` function so that it can
-    /// be inlined (always) into the AVX2 copies of the traversal, whose features it uses.
+    /// The CPU must have AVX2 and FMA. Not itself a `#[target_feature]` function so that it
+    /// can be inlined (always) into the AVX2 copies of the traversal, whose features it uses.
     #[cfg(target_arch = "x86_64")]
     #[inline(always)]
     unsafe fn hit_avx(&self, node: &WideNode, t_max: f32) -> (u32, [f32; WIDTH]) {
