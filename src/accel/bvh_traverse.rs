@@ -1026,6 +1026,27 @@ pub(super) fn intersect_from<const AVX: bool>(
                     cur = node.child[mask.trailing_zeros() as usize];
                     continue;
                 }
+                // two children (the most common case after one): the nearer goes on at once,
+                // the farther on the stack, with no store and load of the nearer on the way
+                // to its node. 2% more coherent closest hits a second on the dragon
+                // (`bench/ab.py rays 6`, twice); before the integer box test it measured equal.
+                let rest = mask & (mask - 1);
+                if rest & (rest - 1) == 0 {
+                    let (a, b) = (
+                        mask.trailing_zeros() as usize,
+                        rest.trailing_zeros() as usize,
+                    );
+                    let (near, far) = if t_near[b] < t_near[a] {
+                        (b, a)
+                    } else {
+                        (a, b)
+                    };
+                    prefetch(bvh, node.child[far]);
+                    stack.set(sp, (node.child[far], t_near[far]));
+                    sp += 1;
+                    cur = node.child[near];
+                    continue;
+                }
                 // push the children hit, then sort them far to near so the nearest is on top
                 let base = sp;
                 let mut m = mask;
