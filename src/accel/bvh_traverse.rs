@@ -1182,6 +1182,21 @@ traversal_copy!(
     occluded_avx512
 );
 
+/// The portable copies of the traversal, out of line: inlined into the dispatchers below,
+/// their frames of 5 KiB (the stack, and a stack probe) were set up on every call, also by
+/// the rays that go on to a SIMD copy: out of line, 2-3% more coherent rays a second on
+/// the dragon (`RAYS=coh bench/ab.py rays 8`).
+#[inline(never)]
+fn intersect_portable(bvh: &Bvh, ray: &Ray) -> Option<BvhHit> {
+    intersect_impl::<false>(bvh, ray)
+}
+
+/// See [`intersect_portable`].
+#[inline(never)]
+fn occluded_portable(bvh: &Bvh, ray: &Ray) -> bool {
+    occluded_impl::<false>(bvh, ray)
+}
+
 /// The closest hit of `ray` among the tree's primitives.
 #[inline]
 pub fn intersect(bvh: &Bvh, _shapes: &Shapes, ray: &Ray) -> Option<BvhHit> {
@@ -1201,7 +1216,7 @@ pub(super) fn closest(bvh: &Bvh, ray: &Ray) -> Option<BvhHit> {
         Simd::Avx2 => return unsafe { intersect_avx2(bvh, ray) },
         Simd::Portable => {}
     }
-    intersect_impl::<false>(bvh, ray)
+    intersect_portable(bvh, ray)
 }
 
 /// Whether any of the tree's primitives lies in the ray's interval.
@@ -1223,7 +1238,7 @@ pub(super) fn any(bvh: &Bvh, ray: &Ray) -> bool {
         Simd::Avx2 => return unsafe { occluded_avx2(bvh, ray) },
         Simd::Portable => {}
     }
-    occluded_impl::<false>(bvh, ray)
+    occluded_portable(bvh, ray)
 }
 
 #[cfg(test)]
