@@ -31,8 +31,14 @@ pub enum Emitter {
     /// A point light: a delta light, reachable only by next event estimation.
     Point(PointLight),
     /// An emissive triangle mesh, sampled uniformly by area: a triangle by the cumulative
-    /// areas `cdf`, then a point on it.
-    Mesh { mesh: u32, cdf: Vec<f32>, area: f32 },
+    /// areas `cdf`, then a point on it. `normals` are the triangles' unit geometric normals
+    /// (0 for a degenerate one), computed once rather than for every sample.
+    Mesh {
+        mesh: u32,
+        cdf: Vec<f32>,
+        normals: Vec<Vec3>,
+        area: f32,
+    },
     /// An emissive sphere, sampled uniformly in the cone of directions it subtends (by area
     /// from inside).
     Sphere { index: u32 },
@@ -84,15 +90,19 @@ impl Emitters {
             let mut slot = None;
             if emits(m.material) && !m.is_empty() {
                 let mut cdf = Vec::with_capacity(m.len());
+                let mut normals = Vec::with_capacity(m.len());
                 let mut total = 0.0f32;
                 for t in 0..m.len() {
-                    total += 0.5 * m.triangle(t).normal().length();
+                    let n = m.triangle(t).normal();
+                    total += 0.5 * n.length();
                     cdf.push(total);
+                    normals.push(n.normalize_or_zero());
                 }
                 slot = Some(e.list.len() as u32);
                 e.list.push(Emitter::Mesh {
                     mesh: i as u32,
                     cdf,
+                    normals,
                     area: total,
                 });
             }
@@ -187,14 +197,18 @@ impl Emitters {
                     choice,
                 });
             }
-            Emitter::Mesh { mesh, cdf, area } => {
+            Emitter::Mesh {
+                mesh,
+                cdf,
+                normals,
+                area,
+            } => {
                 let m = &shapes.meshes[*mesh as usize];
                 let target = u_rest * area;
                 let t = cdf.partition_point(|&c| c < target).min(cdf.len() - 1);
-                let tri = m.triangle(t);
                 let (b1, b2) = uniform_triangle(u);
-                let q = tri.point_at(b1, b2);
-                (q, tri.normal().normalize(), 1.0 / area, m.material)
+                let q = m.triangle(t).point_at(b1, b2);
+                (q, normals[t], 1.0 / area, m.material)
             }
             Emitter::Sphere { index } => {
                 let s = &shapes.spheres[*index as usize];
@@ -250,7 +264,8 @@ impl Emitters {
         if dist2 == 0.0 {
             return None;
         }
-        let wi = d / dist2.sqrt();
+        // one division, not one per component (glam divides each)
+        let wi = d * (1.0 / dist2.sqrt());
         let cos = n_light.dot(wi).abs();
         if cos == 0.0 {
             return None;

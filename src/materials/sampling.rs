@@ -121,7 +121,23 @@ impl Bsdf {
             })
         };
         match *self {
-            Bsdf::Diffuse { .. } | Bsdf::Phong { .. } => {
+            Bsdf::Diffuse { reflectance } => {
+                // f cos / pdf = (R / π) cos / (cos / π) = R: the weight without the
+                // arithmetic (as Mitsuba's `diffuse` returns it), and no division
+                let wi = Frame::new(n).to_world(cosine_hemisphere(u));
+                let cos = wi.dot(n);
+                if cos <= 0.0 || wo.dot(n) <= 0.0 {
+                    return None;
+                }
+                Some(BsdfSample {
+                    wi,
+                    weight: reflectance,
+                    pdf: cosine_hemisphere_pdf(cos),
+                    delta: false,
+                    radiance_scale: 1.0,
+                })
+            }
+            Bsdf::Phong { .. } => {
                 let mut u_lobe = u_lobe;
                 if let Bsdf::Phong {
                     diffuse,
