@@ -1320,6 +1320,87 @@ mod tests {
         assert!(hits > 1000, "too few hits to compare: {hits}");
     }
 
+    /// The AVX2 box test, which compares slab distances as integers, enters the same children
+    /// as the floating-point one at the same entry distances, on random nodes (empty slots,
+    /// flat boxes, boxes behind the origin or around it, coordinates on a coarse grid so that
+    /// distances of exactly 0 occur) and rays (`t_max` finite or not). The one difference
+    /// allowed is a box that the ray's interval touches only at t = 0 and below, which no
+    /// primitive hit (t > t_min >= 0) can lie in.
+    #[test]
+    fn integer_box_test_enters_the_boxes_the_float_test_enters() {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if !(is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma")) {
+                return;
+            }
+            let mut s = 0xb0c5_u64;
+            let coord = |s: &mut u64| {
+                let x = next(s) * 4.0 - 2.0;
+                if next(s) < 0.3 {
+                    x.round()
+                } else {
+                    x
+                }
+            };
+            let (mut entered, mut touched) = (0, 0);
+            for case in 0..20_000 {
+                let mut node = WideNode::EMPTY;
+                for i in 0..WIDTH {
+                    if next(&mut s) < 0.15 {
+                        continue; // an empty slot
+                    }
+                    for a in 0..3 {
+                        let (p, q) = (coord(&mut s), coord(&mut s));
+                        let flat = next(&mut s) < 0.1;
+                        node.bounds[a][i] = p.min(q);
+                        node.bounds[a + 3][i] = if flat { p.min(q) } else { p.max(q) };
+                    }
+                }
+                let o = Vec3::new(coord(&mut s), coord(&mut s), coord(&mut s));
+                let d = point(&mut s);
+                let mut ray = Ray::new(o, d);
+                if case % 3 == 0 {
+                    ray.t_max = next(&mut s) * 3.0;
+                }
+                let br = BoxRay::new(&ray);
+                if br.general {
+                    continue;
+                }
+                let (fm, ft) = br.hit(&node, ray.t_max);
+                // SAFETY: the CPU has AVX2 and FMA (checked above).
+                let (im, it) = unsafe { br.hit_avx(&node, ray.t_max) };
+                for i in 0..WIDTH {
+                    let (f, n) = (fm >> i & 1 != 0, im >> i & 1 != 0);
+                    if n {
+                        assert!(f, "case {case} child {i}: entered only by the integer test");
+                    }
+                    if f && !n {
+                        // only a box whose exit distance is at most 0
+                        let b = node.child_box(i);
+                        let far = (0..3)
+                            .map(|a| {
+                                let inv = 1.0 / d[a];
+                                ((if inv < 0.0 { b.min[a] } else { b.max[a] }) - o[a]) * inv
+                            })
+                            .fold(f32::INFINITY, f32::min);
+                        assert!(far <= 1e-6, "case {case} child {i}: missed, exit at {far}");
+                        touched += 1;
+                    }
+                    if f && n {
+                        assert_eq!(ft[i], it[i], "case {case} child {i}");
+                        entered += 1;
+                    }
+                }
+            }
+            assert!(entered > 10_000, "too few boxes entered: {entered}");
+            // the grid makes the touching case happen, so that its check above runs
+            assert!(
+                touched > 0,
+                "no box touched only at t <= 0 ({entered} entered)"
+            );
+        }
+    }
+
     /// The three compiled copies of the traversal (portable, AVX2, AVX-512) give the same
     /// bits for closest hits and the same answers for any-hit queries, on a random soup of
     /// triangles and spheres, for every copy this CPU can run. Some rays start their
