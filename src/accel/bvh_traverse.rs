@@ -14,7 +14,9 @@
 //! The slab test is robust in the sense of T. Ize, "Robust BVH Ray Traversal", JCGT 2(2),
 //! 2013: the exit distance is enlarged (by 1 + 2 gamma(5), see `ROBUST`, and the rounding of
 //! o / d covered as `BoxRay` says) so that rounding never makes a ray miss a box it touches,
-//! which the watertight triangle test needs to stay watertight.
+//! which the watertight triangle test needs to stay watertight. The AVX2 copies compare the
+//! slab distances as the signed integers of their bits, as Embree does: the same boxes, in a
+//! quarter of the latency (`BoxRay::general` says for which rays that holds).
 
 use super::bvh::{
     leaf_parts, node_index, Block, Bvh, BvhHit, NodeRef, Simd, WideNode, INVALID, LANES, LEAF_BIT,
