@@ -15,8 +15,9 @@
 //! 2013: the exit distance is enlarged (by 1 + 2 gamma(5), see `ROBUST`, and the rounding of
 //! o / d covered as `BoxRay` says) so that rounding never makes a ray miss a box it touches,
 //! which the watertight triangle test needs to stay watertight. The AVX2 copies compare the
-//! slab distances as the signed integers of their bits, as Embree does: the same boxes, in a
-//! quarter of the latency (`BoxRay::general` says for which rays that holds).
+//! slab distances as the signed integers of their bits, as Embree does: the same boxes, with
+//! one-cycle maxima and minima instead of four-cycle ones (`BoxRay::general` says for which
+//! rays that holds).
 
 use super::bvh::{
     leaf_parts, node_index, Block, Bvh, BvhHit, NodeRef, Simd, WideNode, INVALID, LANES, LEAF_BIT,
