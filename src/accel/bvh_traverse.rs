@@ -118,12 +118,12 @@ pub(super) struct BoxRay {
     parallel: [bool; 3],
     /// A direction parallel to an axis, or a `t_min` that is not +0 or above: such rays take
     /// [`BoxRay::hit_parallel`], whose maxima and minima are floating-point ones. All others
-    /// may compare distances as the signed integers of their bits, as Embree's AVX2 traversal
-    /// does (`maxi`/`mini` in its `bvh_node_aabb.h`): for floats of which at least one is
-    /// +0 or above that order is the floats' order, and the entry distance is a maximum
-    /// that includes `t_min` >= +0. Where an exit distance is negative the integer minimum
-    /// may be another negative one than the float minimum, but any negative one is below
-    /// the entry distance, so the box is missed either way.
+    /// may compare distances as the signed integers of their bits, as Embree's AVX2 node
+    /// test does (its `maxi`/`mini`): where one of two floats is +0 or above, that order is
+    /// the floats' order, and the entry distance is a maximum that includes `t_min` >= +0.
+    /// Where an exit distance is negative the integer minimum may be another negative one
+    /// than the float minimum, but any negative one is below the entry distance, so the box
+    /// is missed either way.
     general: bool,
     origin: Vec3A,
 }
