@@ -137,40 +137,30 @@ impl Bsdf {
                     radiance_scale: 1.0,
                 })
             }
-            Bsdf::Phong { .. } => {
-                let mut u_lobe = u_lobe;
-                if let Bsdf::Phong {
-                    diffuse,
-                    specular,
-                    mirror,
-                    ..
-                } = *self
-                {
-                    // the mirror term, chosen with probability pm: weight mirror / pm
-                    let pm = Self::phong_mirror_probability(diffuse, specular, mirror);
-                    if u_lobe < pm {
-                        return delta(reflect(wo, n), mirror / pm, 1.0);
-                    }
-                    u_lobe = (u_lobe - pm) / (1.0 - pm);
+            Bsdf::Phong {
+                diffuse,
+                specular,
+                exponent,
+                mirror,
+            } => {
+                // the mirror term, chosen with probability pm: weight mirror / pm
+                let pm = Self::phong_mirror_probability(diffuse, specular, mirror);
+                if u_lobe < pm {
+                    return delta(reflect(wo, n), mirror / pm, 1.0);
                 }
-                let wi = match *self {
-                    Bsdf::Phong {
-                        diffuse,
-                        specular,
-                        exponent,
-                        ..
-                    } if u_lobe < Self::phong_lobe_probability(diffuse, specular) => {
-                        // cos^n α around the mirror direction of ω_o: cos α = u^(1/(n+1))
-                        let cos_alpha = u.0.powf(1.0 / (exponent + 1.0));
-                        let sin_alpha = (1.0 - cos_alpha * cos_alpha).max(0.0).sqrt();
-                        let (sin_phi, cos_phi) = sin_cos_turns(u.1);
-                        Frame::new(reflect(wo, n)).to_world(Vec3::new(
-                            sin_alpha * cos_phi,
-                            sin_alpha * sin_phi,
-                            cos_alpha,
-                        ))
-                    }
-                    _ => Frame::new(n).to_world(cosine_hemisphere(u)),
+                let u_lobe = (u_lobe - pm) / (1.0 - pm);
+                let wi = if u_lobe < Self::phong_lobe_probability(diffuse, specular) {
+                    // cos^n α around the mirror direction of ω_o: cos α = u^(1/(n+1))
+                    let cos_alpha = u.0.powf(1.0 / (exponent + 1.0));
+                    let sin_alpha = (1.0 - cos_alpha * cos_alpha).max(0.0).sqrt();
+                    let (sin_phi, cos_phi) = sin_cos_turns(u.1);
+                    Frame::new(reflect(wo, n)).to_world(Vec3::new(
+                        sin_alpha * cos_phi,
+                        sin_alpha * sin_phi,
+                        cos_alpha,
+                    ))
+                } else {
+                    Frame::new(n).to_world(cosine_hemisphere(u))
                 };
                 let pdf = self.pdf(wo, wi, n);
                 if pdf <= 0.0 {
