@@ -235,10 +235,11 @@ mod avx {
             ];
             // rays parallel to an axis, and rays whose interval starts below +0 (the integer
             // box test is for t_min >= +0, see `BoxRay::general`): one at a time
-            let t_min_bits = _mm256_castps_si256(load(&t_min));
+            let t_min = load(&t_min);
+            let t_min_bits = _mm256_castps_si256(t_min);
             let below_zero =
                 _mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_setzero_si256(), t_min_bits));
-            let nan = _mm256_cmp_ps::<_CMP_UNORD_Q>(load(&t_min), load(&t_min));
+            let nan = _mm256_cmp_ps::<_CMP_UNORD_Q>(t_min, t_min);
             let single = _mm256_movemask_ps(_mm256_or_ps(
                 _mm256_or_ps(_mm256_or_ps(small[0], small[1]), small[2]),
                 _mm256_or_ps(below_zero, nan),
@@ -297,7 +298,7 @@ mod avx {
                 c_near,
                 c_far,
                 neg,
-                t_min: load(&t_min),
+                t_min,
                 origin: [sel!(o, kx1, kx2), sel!(o, ky1, ky2), sel!(o, kz1, kz2)],
                 is1: [kx1, ky1, kz1],
                 is2: [kx2, ky2, kz2],
