@@ -150,6 +150,10 @@ impl Emitters {
 
     /// Samples light arriving at `p` from one emitter chosen with `u_choice`, with `u` for the
     /// point on it. `materials` give the radiance and sidedness of emissive shapes.
+    ///
+    /// Always inlined (with `sample_emitter`), so that the sample stays in registers rather
+    /// than going back through the stack: see `Shapes::surface`.
+    #[inline(always)]
     pub fn sample(
         &self,
         shapes: &Shapes,
@@ -172,7 +176,7 @@ impl Emitters {
     /// Samples light arriving at `p` from the emitter `index`, which was chosen with
     /// probability `choice`; `u_rest` picks a mesh's triangle, `u` the point.
     #[allow(clippy::too_many_arguments)]
-    #[inline]
+    #[inline(always)]
     pub fn sample_emitter(
         &self,
         index: usize,

@@ -101,8 +101,9 @@ impl Bsdf {
 
     /// Samples ω_i for ω_o. `front` tells whether ω_o is on the outside (the side the
     /// surface's normal points to), which transparent materials need; `u` and `u_lobe` are
-    /// uniform numbers. `None` when the sample carries no light.
-    #[inline]
+    /// uniform numbers. `None` when the sample carries no light. Always inlined, so that the
+    /// sample stays in registers (see `Shapes::surface`).
+    #[inline(always)]
     pub fn sample(
         &self,
         wo: Vec3,

@@ -155,7 +155,7 @@ impl Scene {
     }
 
     /// The local geometry at the hit `hit` of `ray`.
-    #[inline]
+    #[inline(always)]
     pub fn surface(&self, ray: &Ray, hit: &PrimitiveHit) -> SurfaceHit {
         self.shapes.surface(ray, hit)
     }
