@@ -90,6 +90,7 @@ impl Shapes {
     /// (a failed store-to-load forward). Inlined, the fields stay in registers: with
     /// `Emitters::sample` and `Bsdf::sample` inlined too, and the path's vertex and next ray
     /// written in place, Cornell box renders +13%, the dragon's +6% (`bench/ab.py render 5`).
+    #[inline(always)]
     pub fn surface(&self, ray: &Ray, hit: &PrimitiveHit) -> SurfaceHit {
         match hit.prim {
             PrimitiveId::Sphere(i) => {
