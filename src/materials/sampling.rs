@@ -74,7 +74,9 @@ impl Bsdf {
 
     /// The solid-angle density with which `sample` picks ω_i (the non-delta lobes only: a
     /// Phong material's mirror term is a delta lobe chosen with its own probability).
-    #[inline]
+    /// Always inlined into the path tracer's next event estimation, for the reason of
+    /// `Sampler::next_2d`.
+    #[inline(always)]
     pub fn pdf(&self, wo: Vec3, wi: Vec3, n: Vec3) -> f32 {
         let cos = wi.dot(n);
         if cos <= 0.0 || wo.dot(n) <= 0.0 {

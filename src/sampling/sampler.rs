@@ -104,7 +104,12 @@ impl Sampler {
     }
 
     /// The next pair of numbers in [0, 1)^2.
-    #[inline]
+    ///
+    /// This and `next_1d` are always inlined: the path tracer draws five numbers at a vertex,
+    /// and each call made it spill its live SSE registers to the stack and load them back
+    /// (the System V ABI saves none of them across a call): renders +4% (`bench/ab.py
+    /// render 6`, with `Bsdf::pdf` inlined too).
+    #[inline(always)]
     pub fn next_2d(&mut self) -> (f32, f32) {
         let d = self.dimension;
         self.dimension += 1;
@@ -124,7 +129,7 @@ impl Sampler {
     }
 
     /// The next number in [0, 1).
-    #[inline]
+    #[inline(always)]
     pub fn next_1d(&mut self) -> f32 {
         let d = self.dimension;
         self.dimension += 1;
