@@ -4,10 +4,10 @@
 //! through [`crate::sampling::SampleRng`]; its samples are summed in index order by one thread. So the image is
 //! bit-identical whatever the number of threads or the order in which tiles finish.
 
-use crate::accel::PACKET;
 use crate::camera::PinholeCamera;
 use crate::film::Image;
 use crate::geometry::Ray;
+use crate::integrators::path::{PathBatch, BATCH};
 use crate::integrators::{Integrator, PathIntegrator, PathSettings, RayCounts};
 use crate::sampling::{PixelSampler, Sampler, SamplerKind};
 use crate::scene::Scene;
@@ -37,24 +37,23 @@ pub fn tile_count(scene: &Scene) -> u64 {
 pub fn render(scene: &Scene, on_tile: &(dyn Fn() + Sync)) -> RenderOutput {
     let camera = scene.pinhole_camera();
     let (pixels, rays) = match scene.integrator {
-        Integrator::Whitted(w) => render_tiles(scene, on_tile, |x, y, counts| {
-            pixel_mean(
-                scene,
-                &camera,
-                x,
-                y,
-                counts,
-                |rays, rngs, active, counts| {
-                    std::array::from_fn(|l| {
-                        if active & (1 << l) != 0 {
-                            w.compute_color(scene, &rays[l], &mut rngs[l], counts)
-                        } else {
-                            Vec3::ZERO
+        Integrator::Whitted(w) => {
+            render_tiles(scene, on_tile, SampleBatch::new, |samples, x, y, counts| {
+                pixel_mean(
+                    scene,
+                    &camera,
+                    samples,
+                    x,
+                    y,
+                    counts,
+                    |rays, rngs, out, counts| {
+                        for ((ray, rng), out) in rays.iter().zip(rngs).zip(out) {
+                            *out = w.compute_color(scene, ray, rng, counts);
                         }
-                    })
-                },
-            )
-        }),
+                    },
+                )
+            })
+        }
         Integrator::Path(settings) => render_paths(scene, &camera, on_tile, settings),
         // direct light = two path segments, no Russian roulette
         Integrator::Direct { hide_emitters } => render_paths(
@@ -77,7 +76,7 @@ pub fn render(scene: &Scene, on_tile: &(dyn Fn() + Sync)) -> RenderOutput {
 }
 
 /// Every pixel's mean and variance with the path tracer of `settings`, its samples traced
-/// eight at a time (`PathIntegrator::radiance8`).
+/// together (`PathIntegrator::radiance_batch`).
 fn render_paths(
     scene: &Scene,
     camera: &PinholeCamera,
@@ -85,22 +84,31 @@ fn render_paths(
     settings: PathSettings,
 ) -> ((Image, Image), RayCounts) {
     let p = PathIntegrator::new(settings);
-    render_tiles(scene, on_tile, |x, y, counts| {
-        pixel_mean(scene, camera, x, y, counts, |rays, rngs, active, counts| {
-            p.radiance8(scene, rays, rngs, active, counts)
-        })
+    let scratch = || (SampleBatch::new(), PathBatch::new());
+    render_tiles(scene, on_tile, scratch, |(samples, paths), x, y, counts| {
+        pixel_mean(
+            scene,
+            camera,
+            samples,
+            x,
+            y,
+            counts,
+            |rays, rngs, out, counts| p.radiance_batch(scene, paths, rays, rngs, out, counts),
+        )
     })
 }
 
 /// Runs `pixel` for every pixel of the scene's window, tile by tile in parallel, and
-/// assembles the image in a fixed order.
-fn render_tiles<F, P>(
+/// assembles the image in a fixed order. Each tile's pixels share working memory made by
+/// `scratch` (whatever a pixel leaves in it must not change the next pixel's value).
+fn render_tiles<S, F, P>(
     scene: &Scene,
     on_tile: &(dyn Fn() + Sync),
+    scratch: impl Fn() -> S + Sync,
     pixel: F,
 ) -> (P::Images, RayCounts)
 where
-    F: Fn(u32, u32, &mut RayCounts) -> P + Sync,
+    F: Fn(&mut S, u32, u32, &mut RayCounts) -> P + Sync,
     P: PixelValue,
 {
     let [wx, wy, w, h] = scene.image.window();
@@ -112,10 +120,11 @@ where
         .par_iter()
         .map(|&(x0, y0)| {
             let mut counts = RayCounts::default();
+            let mut memory = scratch();
             let mut pixels = Vec::with_capacity((TILE_SIZE * TILE_SIZE) as usize);
             for y in y0..(y0 + TILE_SIZE).min(h) {
                 for x in x0..(x0 + TILE_SIZE).min(w) {
-                    pixels.push(pixel(wx + x, wy + y, &mut counts));
+                    pixels.push(pixel(&mut memory, wx + x, wy + y, &mut counts));
                 }
             }
             on_tile();
@@ -162,42 +171,65 @@ impl PixelValue for (Vec3, Vec3) {
     }
 }
 
+/// The samples of a pixel traced together: their camera rays, random numbers and radiance
+/// (working memory that a tile's pixels share: made for each pixel, it took 2% of a render).
+struct SampleBatch {
+    rays: [Ray; BATCH],
+    rngs: [Sampler; BATCH],
+    radiance: [Vec3; BATCH],
+}
+
+impl SampleBatch {
+    fn new() -> Box<Self> {
+        Box::new(SampleBatch {
+            rays: [Ray::new(Vec3::ZERO, Vec3::Z); BATCH],
+            rngs: [Sampler::new(SamplerKind::Independent, 0, 0, 0, 0, 1); BATCH],
+            radiance: [Vec3::ZERO; BATCH],
+        })
+    }
+}
+
 /// The filtered mean of the pixel's samples and the variance of that mean: each sample's
 /// position comes from the sampler and the pixel filter, its radiance from `radiance`, which
-/// takes up to [`PACKET`] samples at once (the camera rays, the samples' random numbers, and
-/// the mask of the lanes in use). A sample that is NaN or infinite is dropped (it counts as
-/// zero) and counted in `counts.dropped`. The sums run in sample order, so the result does
-/// not depend on how the samples are grouped.
+/// takes up to [`BATCH`] samples at once (their camera rays and random numbers, and where to
+/// write their radiance), with `samples` to keep them in. A sample that is NaN or infinite
+/// is dropped (it counts as zero) and counted in `counts.dropped`. The sums run in sample
+/// order, so the result does not depend on how the samples are grouped.
 fn pixel_mean(
     scene: &Scene,
     camera: &PinholeCamera,
+    samples: &mut SampleBatch,
     x: u32,
     y: u32,
     counts: &mut RayCounts,
-    radiance: impl Fn(&[Ray; PACKET], &mut [Sampler; PACKET], u32, &mut RayCounts) -> [Vec3; PACKET],
+    mut radiance: impl FnMut(&[Ray], &mut [Sampler], &mut [Vec3], &mut RayCounts),
 ) -> (Vec3, Vec3) {
     let spp = scene.image.spp;
     let pixel = PixelSampler::new(scene.image.sampler, scene.image.seed, x, y, spp);
     let centre_only = spp == 1 && scene.image.sampler == SamplerKind::Stratified;
     let mut sum = Vec3::ZERO;
     let mut sum_sq = Vec3::ZERO;
-    for first in (0..spp).step_by(PACKET) {
-        let n = (spp - first).min(PACKET as u32);
-        let mut rngs: [Sampler; PACKET] =
-            std::array::from_fn(|l| pixel.sample(first + (l as u32).min(n - 1)));
-        let rays: [Ray; PACKET] = std::array::from_fn(|l| {
-            let u = rngs[l].next_2d();
+    let SampleBatch {
+        rays,
+        rngs,
+        radiance: l,
+    } = samples;
+    for first in (0..spp).step_by(BATCH) {
+        let n = (spp - first).min(BATCH as u32) as usize;
+        for (i, (ray, rng)) in rays.iter_mut().zip(rngs.iter_mut()).take(n).enumerate() {
+            *rng = pixel.sample(first + i as u32);
+            let u = rng.next_2d();
             // one stratified sample goes through the pixel centre, whatever the filter
             let (dx, dy) = if centre_only {
                 (0.5, 0.5)
             } else {
                 scene.image.filter.place(u)
             };
-            camera.ray(x as f32 + dx, y as f32 + dy)
-        });
+            *ray = camera.ray(x as f32 + dx, y as f32 + dy);
+        }
         counts.camera += n as u64;
-        let l = radiance(&rays, &mut rngs, (1 << n) - 1, counts);
-        for l in &l[..n as usize] {
+        radiance(&rays[..n], &mut rngs[..n], &mut l[..n], counts);
+        for l in &l[..n] {
             if l.is_finite() {
                 sum += *l;
                 sum_sq += *l * *l;
@@ -250,21 +282,26 @@ impl Aov {
 pub fn render_aov(scene: &Scene, aov: Aov) -> Image {
     let camera = scene.pinhole_camera();
     let forward = scene.camera.forward;
-    render_tiles(scene, &|| {}, |x, y, counts| {
-        let ray = camera.ray(x as f32 + 0.5, y as f32 + 0.5);
-        counts.camera += 1;
-        let Some(hit) = scene.intersect(&ray) else {
-            return Vec3::ZERO;
-        };
-        match aov {
-            Aov::Position => hit.point,
-            Aov::Normal => hit.geo_normal,
-            Aov::Distance => Vec3::splat((hit.point - ray.origin).length()),
-            Aov::Depth => Vec3::splat((hit.point - ray.origin).dot(forward)),
-            Aov::Albedo => scene.materials[hit.material as usize]
-                .bsdf
-                .diffuse_reflectance(),
-        }
-    })
+    render_tiles(
+        scene,
+        &|| {},
+        || (),
+        |_, x, y, counts| {
+            let ray = camera.ray(x as f32 + 0.5, y as f32 + 0.5);
+            counts.camera += 1;
+            let Some(hit) = scene.intersect(&ray) else {
+                return Vec3::ZERO;
+            };
+            match aov {
+                Aov::Position => hit.point,
+                Aov::Normal => hit.geo_normal,
+                Aov::Distance => Vec3::splat((hit.point - ray.origin).length()),
+                Aov::Depth => Vec3::splat((hit.point - ray.origin).dot(forward)),
+                Aov::Albedo => scene.materials[hit.material as usize]
+                    .bsdf
+                    .diffuse_reflectance(),
+            }
+        },
+    )
     .0
 }

@@ -361,13 +361,14 @@ fn path_tracer_is_bit_identical_on_one_and_two_threads() {
     }
 }
 
-/// The paths of a pixel's samples traced together, eight at a time with packets of rays
-/// (`PathIntegrator::radiance8`, what renders use), give each sample exactly the radiance
-/// that `PathIntegrator::radiance` gives it alone: the Cornell box and the dragon mesh under
-/// an area light, including partly filled packets.
+/// The paths of a pixel's samples traced together, in batches with packets of rays
+/// (`PathIntegrator::radiance_batch`, what renders use), give each sample exactly the
+/// radiance that `PathIntegrator::radiance` gives it alone: the Cornell box and the dragon
+/// mesh under an area light; a full batch and a partly filled one (77 = 64 + 13 samples), in
+/// working memory reused from batch to batch and from pixel to pixel.
 #[test]
-fn eight_paths_at_once_equal_one_path_at_a_time() {
-    use snell::accel::PACKET;
+fn paths_traced_together_equal_one_path_at_a_time() {
+    use snell::integrators::path::{PathBatch, BATCH};
     use snell::integrators::{Integrator, PathIntegrator, RayCounts};
     use snell::sampling::PixelSampler;
     let dragon = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/bench/dragon_area.xml");
@@ -379,7 +380,8 @@ fn eight_paths_at_once_equal_one_path_at_a_time() {
         };
         let p = PathIntegrator::new(settings);
         let camera = s.pinhole_camera();
-        let spp = 13;
+        let spp = 77;
+        let mut batch = PathBatch::new();
         for (x, y) in [(128, 128), (40, 200), (200, 30), (130, 160), (10, 10)] {
             let pixel = PixelSampler::new(s.image.sampler, s.image.seed, x, y, spp);
             let ray = |rng: &mut snell::sampling::Sampler| {
@@ -394,21 +396,20 @@ fn eight_paths_at_once_equal_one_path_at_a_time() {
                     p.radiance(&s, &r, &mut rng, &mut counts)
                 })
                 .collect();
-            for first in (0..spp).step_by(PACKET) {
-                let n = (spp - first).min(PACKET as u32);
-                let mut rngs: [_; PACKET] =
-                    std::array::from_fn(|l| pixel.sample(first + (l as u32).min(n - 1)));
-                let rays: [_; PACKET] = std::array::from_fn(|l| ray(&mut rngs[l]));
-                let together = p.radiance8(&s, &rays, &mut rngs, (1 << n) - 1, &mut counts);
-                for l in 0..n as usize {
+            for first in (0..spp).step_by(BATCH) {
+                let n = (spp - first).min(BATCH as u32);
+                let mut rngs: Vec<_> = (first..first + n).map(|i| pixel.sample(i)).collect();
+                let rays: Vec<_> = rngs.iter_mut().map(ray).collect();
+                let mut together = vec![Vec3::NAN; n as usize];
+                p.radiance_batch(&s, &mut batch, &rays, &mut rngs, &mut together, &mut counts);
+                for (l, t) in together.iter().enumerate() {
                     let a = alone[first as usize + l];
                     let b = |v: Vec3| v.to_array().map(f32::to_bits);
-                    assert_eq!(b(together[l]), b(a), "{} pixel {x},{y}", scene.display());
+                    assert_eq!(b(*t), b(a), "{} pixel {x},{y}", scene.display());
                     compared += (a != Vec3::ZERO) as usize;
                 }
-                assert!(together[n as usize..].iter().all(|&v| v == Vec3::ZERO));
             }
         }
     }
-    assert!(compared > 60, "only {compared} lit samples compared");
+    assert!(compared > 400, "only {compared} lit samples compared");
 }

@@ -15,10 +15,10 @@
 //! segment only if k + 1 <= max_depth. So 1 shows only emitters, 2 is direct lighting.
 //!
 //! The three steps are the functions `arrive`, `next_event` and `scatter`.
-//! [`PathIntegrator::radiance`] runs them for one path, [`PathIntegrator::radiance8`] for
-//! eight paths at once (the samples of one pixel), whose rays are traced as packets
-//! (`accel::bvh_packet`): each path gets exactly the numbers it gets alone, since its random
-//! numbers are its own and the packet's hits are the one-ray hits.
+//! [`PathIntegrator::radiance`] runs them for one path, [`PathIntegrator::radiance_batch`]
+//! for up to [`BATCH`] paths at once (the samples of one pixel), whose rays are traced in
+//! packets (`accel::bvh_packet`): each path gets exactly the numbers it gets alone, since its
+//! random numbers are its own and the packet's hits are the one-ray hits.
 
 use super::mis::power_heuristic;
 use super::{PathSettings, RayCounts};
@@ -27,6 +27,10 @@ use crate::geometry::{spawn_ray, spawn_ray_to, Ray, SurfaceHit};
 use crate::sampling::Sampler;
 use crate::scene::Scene;
 use glam::Vec3;
+
+/// The number of paths [`PathIntegrator::radiance_batch`] traces together.
+pub const BATCH: usize = 64;
+const PACKETS: usize = BATCH / PACKET;
 
 /// The path tracer.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -84,6 +88,34 @@ struct Vertex {
     n_geo: Vec3,
 }
 
+/// The working memory of [`PathIntegrator::radiance_batch`], kept from call to call: made
+/// afresh for each pixel, its 14 KiB took 5% of a render at 16 samples a pixel.
+pub struct PathBatch {
+    paths: [PathState; BATCH],
+    /// Each segment's rays in packets, and the path of each lane: the segment traced now in
+    /// one of the two, the next one written into the other as the paths scatter.
+    rays: [[[Ray; PACKET]; PACKETS]; 2],
+    owner: [[u8; BATCH]; 2],
+    /// The shadow rays of the segment, the path of each, and the light each brings.
+    shadows: [[Ray; PACKET]; PACKETS],
+    shadow_owner: [u8; BATCH],
+    light: [Vec3; BATCH],
+}
+
+impl PathBatch {
+    pub fn new() -> Box<Self> {
+        let ray = Ray::new(Vec3::ZERO, Vec3::Z);
+        Box::new(PathBatch {
+            paths: [PathState::new(&ray); BATCH],
+            rays: [[[ray; PACKET]; PACKETS]; 2],
+            owner: [[0; BATCH]; 2],
+            shadows: [[ray; PACKET]; PACKETS],
+            shadow_owner: [0; BATCH],
+            light: [Vec3::ZERO; BATCH],
+        })
+    }
+}
+
 /// Next event estimation's shadow ray and the radiance it adds if nothing blocks it.
 type ShadowTest = (Ray, Vec3);
 
@@ -126,72 +158,92 @@ impl PathIntegrator {
         path.radiance
     }
 
-    /// The radiance along the camera rays of the lanes in `active` (the others give 0): the
-    /// paths advance together, a segment at a time, and each segment's rays and shadow rays
-    /// are traced as a packet.
+    /// The radiance along each of the camera rays `camera_rays` (at most [`BATCH`]), written
+    /// to `out`, with `rngs` the paths' random numbers and `batch` to work in.
     ///
-    /// Each of the three steps at a vertex runs for all the lanes before the next one starts.
-    /// (That measured the same as one lane's three steps after another; it is the shape the
-    /// steps will keep when they are computed for the eight lanes at once.)
-    pub fn radiance8(
+    /// The paths advance together, a segment at a time. Each segment's rays are traced in
+    /// packets of eight (`accel::bvh_packet`), and so are the shadow rays of next event
+    /// estimation, which are all traced before the next segment. The paths still alive are
+    /// packed afresh for every segment: with the eight samples of a pixel in a packet, as
+    /// many packets were traced as with full ones although the paths end at random, and 14%
+    /// of the Cornell box's packets held one ray.
+    ///
+    /// Lanes that a packet does not use hold rays left from earlier: the traversal ignores
+    /// them.
+    pub fn radiance_batch(
         &self,
         scene: &Scene,
-        camera_rays: &[Ray; PACKET],
-        rngs: &mut [Sampler; PACKET],
-        active: u32,
+        batch: &mut PathBatch,
+        camera_rays: &[Ray],
+        rngs: &mut [Sampler],
+        out: &mut [Vec3],
         counts: &mut RayCounts,
-    ) -> [Vec3; PACKET] {
-        let mut paths = camera_rays.map(|r| PathState::new(&r));
-        let mut alive = if self.max_depth() == 0 {
-            0
-        } else {
-            active & 0xff
-        };
-        let mut rays = *camera_rays;
-        let mut shadows = *camera_rays;
-        let mut light = [Vec3::ZERO; PACKET];
-        let mut vertices = [Vertex::default(); PACKET];
-        while alive != 0 {
-            let hits = scene.intersect8(&rays, alive);
-            let mut scattering = 0u32;
-            for l in lanes(alive) {
-                let ray = &rays[l];
-                let hit = hits[l].map(|h| scene.surface(ray, &h));
-                if self.arrive(scene, &mut paths[l], ray, hit, &mut vertices[l]) {
-                    scattering |= 1 << l;
-                }
-            }
-            let mut tested = 0u32;
-            for l in lanes(scattering) {
-                let vertex = &vertices[l];
-                if let Some((s, c)) =
-                    self.next_event(scene, &paths[l], vertex, &mut rngs[l], counts)
-                {
-                    (shadows[l], light[l]) = (s, c);
-                    tested |= 1 << l;
-                }
-            }
-            alive = 0;
-            for l in lanes(scattering) {
-                let path = &mut paths[l];
-                self.scatter(
-                    scene,
-                    path,
-                    &vertices[l],
-                    &mut rngs[l],
-                    counts,
-                    &mut rays[l],
-                );
-                if path.alive {
-                    alive |= 1 << l;
-                }
-            }
-            let blocked = scene.occluded8(&shadows, tested);
-            for l in lanes(tested & !blocked) {
-                paths[l].radiance += light[l];
-            }
+    ) {
+        let n = camera_rays.len();
+        assert!(n <= BATCH && rngs.len() == n && out.len() == n);
+        let PathBatch {
+            paths,
+            rays,
+            owner,
+            shadows,
+            shadow_owner,
+            light,
+        } = batch;
+        let mut alive = if self.max_depth() == 0 { 0 } else { n };
+        for (i, ray) in camera_rays.iter().enumerate() {
+            paths[i] = PathState::new(ray);
+            rays[0][i / PACKET][i % PACKET] = *ray;
+            owner[0][i] = i as u8;
         }
-        paths.map(|p| p.radiance)
+        let mut vertex = Vertex::default();
+        let mut segment = 0;
+        while alive > 0 {
+            // the two buffers take turns (swapping them copied 4 KiB a segment)
+            let ([a, b], [oa, ob]) = (&mut *rays, &mut *owner);
+            let (now, next, now_owner, next_owner) = if segment % 2 == 0 {
+                (a, b, oa, ob)
+            } else {
+                (b, a, ob, oa)
+            };
+            let (mut next_alive, mut tested) = (0, 0);
+            for (k, packet) in now.iter().enumerate().take(alive.div_ceil(PACKET)) {
+                let count = (alive - k * PACKET).min(PACKET);
+                let hits = scene.intersect8(packet, (1 << count) - 1);
+                for (l, ray) in packet.iter().enumerate().take(count) {
+                    let i = now_owner[k * PACKET + l] as usize;
+                    let path = &mut paths[i];
+                    let hit = hits[l].map(|h| scene.surface(ray, &h));
+                    if !self.arrive(scene, path, ray, hit, &mut vertex) {
+                        continue;
+                    }
+                    let rng = &mut rngs[i];
+                    if let Some((s, c)) = self.next_event(scene, path, &vertex, rng, counts) {
+                        shadows[tested / PACKET][tested % PACKET] = s;
+                        (shadow_owner[tested], light[tested]) = (i as u8, c);
+                        tested += 1;
+                    }
+                    let slot = &mut next[next_alive / PACKET][next_alive % PACKET];
+                    self.scatter(scene, path, &vertex, rng, counts, slot);
+                    if path.alive {
+                        next_owner[next_alive] = i as u8;
+                        next_alive += 1;
+                    }
+                }
+            }
+            for (k, packet) in shadows.iter().enumerate().take(tested.div_ceil(PACKET)) {
+                let used = (1 << (tested - k * PACKET).min(PACKET)) - 1;
+                let lit = !scene.occluded8(packet, used) & used;
+                for l in lanes(lit) {
+                    let j = k * PACKET + l;
+                    paths[shadow_owner[j] as usize].radiance += light[j];
+                }
+            }
+            segment += 1;
+            alive = next_alive;
+        }
+        for (o, p) in out.iter_mut().zip(paths.iter()) {
+            *o = p.radiance;
+        }
     }
 
     /// The first step at the end of the path's current segment `ray`, which found `hit`: the

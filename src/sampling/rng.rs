@@ -5,7 +5,7 @@
 /// 2014) whose state and stream are seeded by hashing (seed, pixel x, pixel y, sample index)
 /// with the SplitMix64 finaliser (S. Vigna, after G. Steele et al., "Fast splittable
 /// pseudorandom number generators", OOPSLA 2014).
-#[derive(Clone, Debug)]
+#[derive(Clone, Copy, Debug)]
 pub struct SampleRng {
     state: u64,
     inc: u64,

@@ -18,7 +18,7 @@ use super::sobol;
 use super::{SampleRng, SamplerKind};
 
 /// The sample stream of one sample of one pixel.
-#[derive(Clone, Debug)]
+#[derive(Clone, Copy, Debug)]
 pub struct Sampler {
     rng: SampleRng,
     kind: SamplerKind,
