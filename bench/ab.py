@@ -14,7 +14,7 @@ Build each version first and copy its binary aside, e.g.
 RAYS=coh,inc picks the sets; THREADS, default 1) with 2 timed passes a round, and prints per
 binary and query the best and the median Mrays/s over the rounds. `render` renders each scene
 (env SCENES, default the Cornell box and scenes/bench/dragon_area.xml, at SPP=16 samples per
-pixel) and prints the fastest render time and its ratio to the first binary's.
+pixel, with the scenes' samplers or SAMPLER) and prints the fastest render time and its ratio to the first binary's.
 """
 import json
 import os
@@ -53,12 +53,13 @@ def render(rounds, bins):
                os.path.join(repo, "scenes/bench/dragon_area.xml")]
     scenes = os.environ.get("SCENES", " ".join(default)).split()
     spp = os.environ.get("SPP", "16")
+    sampler = os.environ.get("SAMPLER")
     best = {}
     for _ in range(rounds):
         for b in bins:
             for s in scenes:
                 cmd = [b, "render", s, "-o", "/tmp/snell-ab.exr", "--spp", spp, "--threads", "1",
-                       "--stats", "-q"]
+                       "--stats", "-q"] + (["--sampler", sampler] if sampler else [])
                 out = subprocess.run(cmd, capture_output=True, text=True, check=True)
                 t = float(re.search(r"rendering\s+([0-9.]+) s", out.stdout + out.stderr).group(1))
                 best[(b, s)] = min(best.get((b, s), float("inf")), t)

@@ -23,6 +23,8 @@ pub struct Sampler {
     rng: SampleRng,
     kind: SamplerKind,
     index: u32,
+    /// `index` with its bits reversed, which the Sobol points start from.
+    reversed_index: u32,
     spp: u32,
     pixel_key: u64,
     dimension: u64,
@@ -70,6 +72,7 @@ impl PixelSampler {
             rng: SampleRng::new(self.seed, self.x, self.y, index),
             kind: self.kind,
             index,
+            reversed_index: index.reverse_bits(),
             spp: self.spp,
             pixel_key: self.pixel_key,
             dimension: 0,
@@ -123,7 +126,7 @@ impl Sampler {
             SamplerKind::Sobol => {
                 let key = self.sobol_key(d);
                 let seeds = [key as u32, (key >> 32) as u32, mix(key, 1) as u32];
-                sobol::scrambled_point(self.index, seeds)
+                sobol::scrambled_point_fast(self.reversed_index, seeds)
             }
         }
     }
@@ -142,7 +145,7 @@ impl Sampler {
             }
             SamplerKind::Sobol => {
                 let key = self.sobol_key(d);
-                sobol::scrambled_1d(self.index, [key as u32, (key >> 32) as u32])
+                sobol::scrambled_1d_fast(self.reversed_index, [key as u32, (key >> 32) as u32])
             }
         }
     }

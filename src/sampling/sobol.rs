@@ -118,9 +118,93 @@ pub fn scrambled_1d(index: u32, seeds: [u32; 2]) -> f32 {
     ))
 }
 
+/// The reversed second coordinate of a point, straight from the bits of the scrambled index
+/// before their reversal: entry [b][x] is `rev(M rev(x << 8b))`, with M the second dimension's
+/// matrix. Reversal and M are linear over xor, so the entries of a number's four bytes xor to
+/// `rev(M rev(n))`. [`scrambled_point_fast`] needs the second coordinate only reversed (its
+/// Owen scramble reverses it first), and has the index only unreversed: so it takes no
+/// reversal for the table.
+const REVERSED_TABLE: [[u32; 256]; 4] = {
+    let v = second_dimension();
+    let mut t = [[0u32; 256]; 4];
+    let mut b = 0;
+    while b < 4 {
+        let mut x = 0;
+        while x < 256 {
+            let mut acc = 0u32;
+            let mut bit = 0;
+            while bit < 8 {
+                if x & (1 << bit) != 0 {
+                    // bit 8b + bit of n is bit 31 - 8b - bit of rev(n)
+                    acc ^= v[31 - 8 * b - bit];
+                }
+                bit += 1;
+            }
+            t[b][x] = acc.reverse_bits();
+            x += 1;
+        }
+        b += 1;
+    }
+    t
+};
+
+/// [`scrambled_point`] for the index whose bits reversed are `reversed_index`, with three bit
+/// reversals instead of five: the Owen scramble of the index, `rev(LK(rev(i)))`, is reversed
+/// again at once by the first coordinate (the van der Corput point), so it stays unreversed,
+/// and the second coordinate is made reversed by [`REVERSED_TABLE`]. The reversals were the
+/// most of the sampler's work, and the sampler 25% of a Cornell box render. Equal to
+/// `scrambled_point` bit for bit (`fast_points_equal_the_definition`).
+#[inline(always)]
+pub fn scrambled_point_fast(reversed_index: u32, seeds: [u32; 3]) -> (f32, f32) {
+    let l = laine_karras_permutation(reversed_index, seeds[0]);
+    let b = l.to_le_bytes();
+    let y_reversed = REVERSED_TABLE[0][b[0] as usize]
+        ^ REVERSED_TABLE[1][b[1] as usize]
+        ^ REVERSED_TABLE[2][b[2] as usize]
+        ^ REVERSED_TABLE[3][b[3] as usize];
+    (
+        to_unit(laine_karras_permutation(l.reverse_bits(), seeds[1]).reverse_bits()),
+        to_unit(laine_karras_permutation(y_reversed, seeds[2]).reverse_bits()),
+    )
+}
+
+/// [`scrambled_1d`] for the index whose bits reversed are `reversed_index`: the first
+/// coordinate of [`scrambled_point_fast`].
+#[inline(always)]
+pub fn scrambled_1d_fast(reversed_index: u32, seeds: [u32; 2]) -> f32 {
+    let l = laine_karras_permutation(reversed_index, seeds[0]);
+    to_unit(laine_karras_permutation(l.reverse_bits(), seeds[1]).reverse_bits())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The fast points are the definition's, bit for bit, for indices and seeds of every
+    /// kind.
+    #[test]
+    fn fast_points_equal_the_definition() {
+        let mut s = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            s as u32
+        };
+        for k in 0..20_000u32 {
+            let i = if k < 256 { k } else { next() };
+            let seeds = [next(), next(), next()];
+            let fast = scrambled_point_fast(i.reverse_bits(), seeds);
+            let slow = scrambled_point(i, seeds);
+            assert_eq!(fast.0.to_bits(), slow.0.to_bits(), "{i} {seeds:?}");
+            assert_eq!(fast.1.to_bits(), slow.1.to_bits(), "{i} {seeds:?}");
+            let one = scrambled_1d_fast(i.reverse_bits(), [seeds[0], seeds[1]]);
+            assert_eq!(
+                one.to_bits(),
+                scrambled_1d(i, [seeds[0], seeds[1]]).to_bits()
+            );
+        }
+    }
 
     /// The first eight points of Sobol's first two dimensions, as tabulated (e.g. Joe and
     /// Kuo's generator's output): x 0, 1/2, 1/4, 3/4, 1/8, 5/8, 3/8, 7/8 and
