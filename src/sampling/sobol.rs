@@ -28,10 +28,11 @@ const fn second_dimension() -> [u32; 32] {
     v
 }
 
-/// The second dimension's matrix applied to each byte of the index: entry [b][x] is the xor
+/// The second dimension's matrix M applied to each byte of a number: entry [b][x] is the xor
 /// of the direction numbers of the set bits of x << 8b, so a point costs four lookups instead
-/// of a loop over 32 bits.
-const BYTE_TABLE: [[u32; 256]; 4] = {
+/// of a loop over 32 bits. With `reversed`, entry [b][x] is `rev(M rev(x << 8b))` instead
+/// (see [`REVERSED_TABLE`]).
+const fn byte_tables(reversed: bool) -> [[u32; 256]; 4] {
     let v = second_dimension();
     let mut t = [[0u32; 256]; 4];
     let mut b = 0;
@@ -42,17 +43,21 @@ const BYTE_TABLE: [[u32; 256]; 4] = {
             let mut bit = 0;
             while bit < 8 {
                 if x & (1 << bit) != 0 {
-                    acc ^= v[8 * b + bit];
+                    // bit 8b + bit of n is bit 31 - 8b - bit of rev(n)
+                    acc ^= v[if reversed { 31 - 8 * b - bit } else { 8 * b + bit }];
                 }
                 bit += 1;
             }
-            t[b][x] = acc;
+            t[b][x] = if reversed { acc.reverse_bits() } else { acc };
             x += 1;
         }
         b += 1;
     }
     t
-};
+}
+
+/// The byte tables of M.
+const BYTE_TABLE: [[u32; 256]; 4] = byte_tables(false);
 
 /// Point `index` of the first two Sobol dimensions, as 32-bit binary fractions: the first is
 /// the van der Corput radical inverse (the bits of the index reversed), the second the index
@@ -124,29 +129,7 @@ pub fn scrambled_1d(index: u32, seeds: [u32; 2]) -> f32 {
 /// `rev(M rev(n))`. [`scrambled_point_fast`] needs the second coordinate only reversed (its
 /// Owen scramble reverses it first), and has the index only unreversed: so it takes no
 /// reversal for the table.
-const REVERSED_TABLE: [[u32; 256]; 4] = {
-    let v = second_dimension();
-    let mut t = [[0u32; 256]; 4];
-    let mut b = 0;
-    while b < 4 {
-        let mut x = 0;
-        while x < 256 {
-            let mut acc = 0u32;
-            let mut bit = 0;
-            while bit < 8 {
-                if x & (1 << bit) != 0 {
-                    // bit 8b + bit of n is bit 31 - 8b - bit of rev(n)
-                    acc ^= v[31 - 8 * b - bit];
-                }
-                bit += 1;
-            }
-            t[b][x] = acc.reverse_bits();
-            x += 1;
-        }
-        b += 1;
-    }
-    t
-};
+const REVERSED_TABLE: [[u32; 256]; 4] = byte_tables(true);
 
 /// [`scrambled_point`] for the index whose bits reversed are `reversed_index`, with three bit
 /// reversals instead of five: the Owen scramble of the index, `rev(LK(rev(i)))`, is reversed
