@@ -43,7 +43,11 @@ const fn byte_tables(reversed: bool) -> [[u32; 256]; 4] {
             let mut bit = 0;
             while bit < 8 {
                 // bit 8b + bit of n is bit 31 - 8b - bit of rev(n)
-                let k = if reversed { 31 - 8 * b - bit } else { 8 * b + bit };
+                let k = if reversed {
+                    31 - 8 * b - bit
+                } else {
+                    8 * b + bit
+                };
                 if x & (1 << bit) != 0 {
                     acc ^= v[k];
                 }
