@@ -139,7 +139,7 @@ const REVERSED_TABLE: [[u32; 256]; 4] = byte_tables(true);
 /// [`scrambled_point`] for the index whose bits reversed are `reversed_index`, with three bit
 /// reversals instead of five: the Owen scramble of the index, `rev(LK(rev(i)))`, is reversed
 /// again at once by the first coordinate (the van der Corput point), so it stays unreversed,
-/// and the second coordinate is made reversed by [`REVERSED_TABLE`]. The reversals were the
+/// and the second coordinate is made reversed by `REVERSED_TABLE`. The reversals were the
 /// most of the sampler's work, and the sampler 25% of a Cornell box render. Equal to
 /// `scrambled_point` bit for bit (`fast_points_equal_the_definition`).
 #[inline(always)]
