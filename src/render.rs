@@ -171,8 +171,9 @@ impl PixelValue for (Vec3, Vec3) {
     }
 }
 
-/// The samples of a pixel traced together: their camera rays, random numbers and radiance
-/// (working memory that a tile's pixels share: made for each pixel, it took 2% of a render).
+/// The samples of a pixel traced together: their camera rays, random numbers and radiance.
+/// Working memory that a tile's pixels share, as `PathBatch` is: made afresh for each pixel,
+/// the two took 5% of the dragon's render at 16 samples a pixel (`bench/ab.py render 4`).
 struct SampleBatch {
     rays: [Ray; BATCH],
     rngs: [Sampler; BATCH],

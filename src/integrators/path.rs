@@ -31,6 +31,8 @@ use glam::Vec3;
 /// The number of paths [`PathIntegrator::radiance_batch`] traces together.
 pub const BATCH: usize = 64;
 const PACKETS: usize = BATCH / PACKET;
+// the paths of a batch are numbered in a byte, and fill whole packets
+const _: () = assert!(BATCH <= 256 && BATCH % PACKET == 0);
 
 /// The path tracer.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -88,8 +90,8 @@ struct Vertex {
     n_geo: Vec3,
 }
 
-/// The working memory of [`PathIntegrator::radiance_batch`], kept from call to call: made
-/// afresh for each pixel, its 14 KiB took 5% of a render at 16 samples a pixel.
+/// The working memory of [`PathIntegrator::radiance_batch`] (14 KiB), kept from call to call
+/// (see `render::SampleBatch`).
 pub struct PathBatch {
     paths: [PathState; BATCH],
     /// Each segment's rays in packets, and the path of each lane: the segment traced now in
