@@ -32,7 +32,7 @@ use glam::Vec3;
 pub const BATCH: usize = 64;
 const PACKETS: usize = BATCH / PACKET;
 // the paths of a batch are numbered in a byte, and fill whole packets
-const _: () = assert!(BATCH <= 256 && BATCH % PACKET == 0);
+const _: () = assert!(BATCH <= 256 && BATCH.is_multiple_of(PACKET));
 
 /// The path tracer.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
