@@ -32,7 +32,7 @@ pub struct RenderBenchArgs {
     /// llvm_ad_rgb or scalar_rgb, through bench/mitsuba_render.py.
     #[arg(long)]
     mitsuba: Option<String>,
-    /// Snell's sampler: sobol (Owen-scrambled Sobol points: the lowest error, at 10-15% more
+    /// Snell's sampler: sobol (Owen-scrambled Sobol points: the lowest error, at 10-20% more
     /// time a sample than independent), stratified or independent (the scenes' own, as
     /// Mitsuba renders them).
     #[arg(long, default_value = "sobol")]

@@ -140,8 +140,9 @@ const REVERSED_TABLE: [[u32; 256]; 4] = byte_tables(true);
 /// reversals instead of five: the Owen scramble of the index, `rev(LK(rev(i)))`, is reversed
 /// again at once by the first coordinate (the van der Corput point), so it stays unreversed,
 /// and the second coordinate is made reversed by `REVERSED_TABLE`. The reversals were the
-/// most of the sampler's work, and the sampler 25% of a Cornell box render. Equal to
-/// `scrambled_point` bit for bit (`fast_points_equal_the_definition`).
+/// most of the sampler's work: a Cornell box render took 25% longer with the Sobol sampler
+/// than with the independent one. Equal to `scrambled_point` bit for bit
+/// (`fast_points_equal_the_definition`).
 #[inline(always)]
 pub fn scrambled_point_fast(reversed_index: u32, seeds: [u32; 3]) -> (f32, f32) {
     let l = laine_karras_permutation(reversed_index, seeds[0]);
@@ -151,7 +152,7 @@ pub fn scrambled_point_fast(reversed_index: u32, seeds: [u32; 3]) -> (f32, f32) 
         ^ REVERSED_TABLE[2][b[2] as usize]
         ^ REVERSED_TABLE[3][b[3] as usize];
     (
-        to_unit(laine_karras_permutation(l.reverse_bits(), seeds[1]).reverse_bits()),
+        first_coordinate(l, seeds[1]),
         to_unit(laine_karras_permutation(y_reversed, seeds[2]).reverse_bits()),
     )
 }
@@ -160,8 +161,14 @@ pub fn scrambled_point_fast(reversed_index: u32, seeds: [u32; 3]) -> (f32, f32) 
 /// coordinate of [`scrambled_point_fast`].
 #[inline(always)]
 pub fn scrambled_1d_fast(reversed_index: u32, seeds: [u32; 2]) -> f32 {
-    let l = laine_karras_permutation(reversed_index, seeds[0]);
-    to_unit(laine_karras_permutation(l.reverse_bits(), seeds[1]).reverse_bits())
+    first_coordinate(laine_karras_permutation(reversed_index, seeds[0]), seeds[1])
+}
+
+/// The Owen-scrambled first coordinate under `seed`, from `l`, the scrambled index before its
+/// last reversal (which is the van der Corput point: the index's reversal reversed back).
+#[inline(always)]
+fn first_coordinate(l: u32, seed: u32) -> f32 {
+    to_unit(laine_karras_permutation(l.reverse_bits(), seed).reverse_bits())
 }
 
 #[cfg(test)]
