@@ -222,7 +222,7 @@ fn build_counting(shapes: &Shapes, triangles: usize, skipped: usize) -> Accel {
     let accel = Accel::build(shapes);
     match &accel {
         Accel::Bvh(b) => assert_eq!((b.triangles, b.skipped), (triangles, skipped)),
-        Accel::Linear => panic!("expected a BVH"),
+        _ => panic!("expected a BVH"),
     }
     accel
 }
@@ -408,7 +408,7 @@ fn pathological_scales_keep_the_depth_bounded() {
             "depth {}",
             b.depth()
         ),
-        Accel::Linear => panic!("expected a BVH"),
+        _ => panic!("expected a BVH"),
     }
     let mut rng = Rng::new(5);
     let lin = Accel::build_linear(&shapes);
@@ -452,7 +452,7 @@ fn rays_along_the_faces_of_a_flat_box() {
     };
     match &Accel::build(&shapes) {
         Accel::Bvh(t) => assert!(t.depth() >= 1, "the test needs inner nodes"),
-        Accel::Linear => panic!("expected a BVH"),
+        _ => panic!("expected a BVH"),
     }
     let bvh = Accel::build(&shapes);
     let linear = Accel::build_linear(&shapes);

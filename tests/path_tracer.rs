@@ -413,3 +413,67 @@ fn paths_traced_together_equal_one_path_at_a_time() {
     }
     assert!(compared > 400, "only {compared} lit samples compared");
 }
+
+/// A render's rays written down (`accel::recording`, for `bench render --floor`) are all
+/// the rays it counts, recording leaves its image bit for bit as it was, and the rays traced
+/// again in their packets find what each finds alone: in the Cornell box most closest-hit
+/// rays a surface (some camera rays and bounces leave by the open front), some shadow rays
+/// blocked by the boxes, and, unbounded, every shadow ray something (the light, or the
+/// ceiling beyond it).
+#[test]
+fn recorded_rays_are_the_rays_of_the_render() {
+    use snell::accel::recording::RayLog;
+    let mut s = load_scene(&shared("cbox.xml")).unwrap();
+    s.image.width = 24;
+    s.image.height = 24;
+    s.image.spp = 8;
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let plain = one.install(|| run(&s));
+    let mut recorded = s.clone();
+    let recording = recorded.record_rays();
+    let out = one.install(|| run(&recorded));
+    assert_eq!(
+        bits(&plain.image),
+        bits(&out.image),
+        "recording changed the image"
+    );
+    let log = recording.log.lock().unwrap().clone();
+    let counts = out.rays;
+    let (closest, shadow) = (RayLog::rays(&log.closest), RayLog::rays(&log.occlusion));
+    assert_eq!(closest as u64, counts.camera + counts.secondary);
+    assert_eq!(shadow as u64, counts.shadow);
+    assert!(shadow > 1000, "{counts:?}");
+    // `floor::record` makes the same recording
+    let again = snell::bench::floor::record(&s, 8).unwrap();
+    assert_eq!(RayLog::rays(&again.closest), closest);
+    assert_eq!(RayLog::rays(&again.occlusion), shadow);
+    // traced again in their packets, they find what each finds alone
+    let one_by_one = |queries: &[snell::accel::recording::Query], occlusion: bool| {
+        let mut n = 0;
+        for q in queries {
+            for l in (0..8).filter(|l| q.active & (1 << l) != 0) {
+                n += if occlusion {
+                    s.occluded(&q.rays[l]) as usize
+                } else {
+                    s.intersect(&q.rays[l]).is_some() as usize
+                };
+            }
+        }
+        n
+    };
+    let hits = RayLog::replay(s.accel(), &s.shapes, &log.closest, false);
+    assert_eq!(hits, one_by_one(&log.closest, false));
+    assert!(hits > closest / 2 && hits < closest, "{hits} of {closest}");
+    let blocked = RayLog::replay(s.accel(), &s.shapes, &log.occlusion, true);
+    assert_eq!(blocked, one_by_one(&log.occlusion, true));
+    assert!(blocked > 0 && blocked < shadow / 2, "{blocked} of {shadow}");
+    // as written for other tracers, unbounded: every shadow ray hits something
+    let eps = snell::bench::floor::written_offset(&s);
+    // 1e-5 of the diagonal of the box, which spans a little more than [-1, 1]^3
+    assert!(eps > 1e-5 * 12f32.sqrt() && eps < 1e-5 * 3.5, "{eps}");
+    let written = snell::bench::floor::as_written(&log.occlusion, eps);
+    assert_eq!(RayLog::replay(s.accel(), &s.shapes, &written, true), shadow);
+}

@@ -15,11 +15,14 @@ pub mod bvh_stats;
 pub mod bvh_traverse;
 pub mod linear;
 pub mod memory;
+pub mod recording;
 pub mod watertight;
 
 use crate::geometry::{PrimitiveHit, Ray, Shapes};
 use bvh::Bvh;
 pub use bvh_packet::{lanes, PACKET};
+use recording::Recording;
+use std::sync::Arc;
 
 /// The structure a scene's rays are traced through.
 #[derive(Clone, Debug, Default)]
@@ -29,6 +32,8 @@ pub enum Accel {
     Linear,
     /// The BVH over triangles and spheres; planes and disks are tested one after the other.
     Bvh(Box<Bvh>),
+    /// Another structure whose queries are written down (`recording`): for benchmarks.
+    Recording(Arc<Recording>),
 }
 
 impl Accel {
@@ -47,6 +52,7 @@ impl Accel {
     pub fn intersect(&self, shapes: &Shapes, ray: &Ray) -> Option<PrimitiveHit> {
         match self {
             Accel::Linear => linear::intersect(shapes, ray),
+            Accel::Recording(r) => r.intersect(shapes, ray),
             Accel::Bvh(bvh) if shapes.planes.is_empty() && shapes.disks.is_empty() => {
                 bvh.intersect(shapes, ray)
             }
@@ -64,6 +70,7 @@ impl Accel {
         match self {
             Accel::Linear => linear::occluded(shapes, ray),
             Accel::Bvh(bvh) => shapes.occluded_unbounded(ray) || bvh.occluded(shapes, ray),
+            Accel::Recording(r) => r.occluded(shapes, ray),
         }
     }
 
@@ -89,6 +96,7 @@ impl Accel {
         }
         match self {
             Accel::Linear => in_lanes(active, |l| linear::intersect(shapes, &rays[l])),
+            Accel::Recording(r) => r.intersect8(shapes, rays, active),
             Accel::Bvh(bvh) => {
                 if shapes.planes.is_empty() && shapes.disks.is_empty() {
                     return bvh.intersect8(rays, active);
@@ -105,13 +113,16 @@ impl Accel {
     /// those blocked.
     #[inline]
     pub fn occluded8(&self, shapes: &Shapes, rays: &[Ray; PACKET], active: u32) -> u32 {
+        if let Accel::Recording(r) = self {
+            return r.occluded8(shapes, rays, active);
+        }
         let mut blocked = 0u32;
         let mut rest = active & 0xff;
         if !matches!(self, Accel::Bvh(_)) || !shapes.planes.is_empty() || !shapes.disks.is_empty() {
             for l in lanes(rest) {
                 let hit = match self {
                     Accel::Linear => linear::occluded(shapes, &rays[l]),
-                    Accel::Bvh(_) => shapes.occluded_unbounded(&rays[l]),
+                    Accel::Bvh(_) | Accel::Recording(_) => shapes.occluded_unbounded(&rays[l]),
                 };
                 if hit {
                     blocked |= 1 << l;
@@ -120,7 +131,7 @@ impl Accel {
             rest &= !blocked;
         }
         match self {
-            Accel::Linear => blocked,
+            Accel::Linear | Accel::Recording(_) => blocked,
             Accel::Bvh(bvh) => blocked | bvh.occluded8(rays, rest),
         }
     }

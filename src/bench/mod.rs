@@ -9,6 +9,7 @@
 //! `/proc` is not available, wall time x threads. Mrays per CPU-second is robust
 //! to other load on the machine, wall Mrays/s is not.
 
+pub mod floor;
 pub mod rays;
 
 use crate::accel::{Accel, PACKET};
@@ -262,7 +263,7 @@ pub fn run(
     let n_tri: usize = setup.shapes.meshes.iter().map(|m| m.len()).sum();
     let (bvh_bytes, bvh_triangles) = match &accel {
         Accel::Bvh(b) => (b.bytes(), b.triangles.max(1)),
-        Accel::Linear => (0, n_tri.max(1)),
+        Accel::Linear | Accel::Recording(_) => (0, n_tri.max(1)),
     };
     let mesh_bytes: usize = setup
         .shapes

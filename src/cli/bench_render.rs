@@ -4,8 +4,10 @@
 //! quality.
 
 use clap::Args;
+use snell::accel::recording::{Query, RayLog};
+use snell::bench::floor;
 use snell::film::{compare, read_exr, write_image, Image};
-use snell::integrators::Integrator;
+use snell::integrators::{Integrator, RayCounts};
 use snell::render::render;
 use snell::sampling::SamplerKind;
 use snell::scene::load_scene;
@@ -40,6 +42,16 @@ pub struct RenderBenchArgs {
     /// Samples per pixel of the Snell reference rendered for scenes without refs/NAME.exr.
     #[arg(long, default_value_t = 1024)]
     reference_spp: u32,
+    /// Also trace the render's rays alone, with Snell and with Embree (through
+    /// ../shared/bench/embree/run.sh, which installs Embree with apt if it is missing): what
+    /// the traversal alone costs, and so the most a renderer tracing at that speed could
+    /// reach (`snell::bench::floor`). Scenes of triangle meshes only.
+    #[arg(long)]
+    floor: bool,
+    /// Samples per pixel of the render whose rays `--floor` records (the times are scaled to
+    /// `--spp` by the ray counts).
+    #[arg(long, default_value_t = 8)]
+    floor_spp: u32,
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -78,7 +90,7 @@ pub fn run(args: RenderBenchArgs) -> Result<(), String> {
         let [_, _, w, h] = scene.image.window();
         let samples = w as f64 * h as f64 * args.spp as f64;
         let mut image = Image::new(1, 1);
-        let mut rays = 0;
+        let mut rays = RayCounts::default();
         let mut times = Vec::new();
         for i in 0..=args.repeats {
             let start = Instant::now();
@@ -86,7 +98,7 @@ pub fn run(args: RenderBenchArgs) -> Result<(), String> {
             if i > 0 {
                 times.push(start.elapsed().as_secs_f64());
             }
-            rays = out.rays.total();
+            rays = out.rays;
             image = out.image;
         }
         let render_s = median(times);
@@ -125,9 +137,10 @@ pub fn run(args: RenderBenchArgs) -> Result<(), String> {
             scene.build_seconds,
             render_s,
             samples / render_s / 1e6,
-            rays as f64 / render_s / 1e6,
+            rays.total() as f64 / render_s / 1e6,
             relmse
         );
+        let mut mitsuba_s = None;
         if let Some(variant) = &args.mitsuba {
             let exr = out_dir.join(format!("{name}_mitsuba.exr"));
             let script = here.join("bench/mitsuba_render.py");
@@ -155,6 +168,7 @@ pub fn run(args: RenderBenchArgs) -> Result<(), String> {
                 .and_then(|s| s.split([',', '}']).next())
                 .and_then(|s| s.trim().parse().ok())
                 .ok_or_else(|| format!("unexpected output of {}: {line}", script.display()))?;
+            mitsuba_s = Some(seconds);
             let mi_relmse = compare(&read_exr(&exr)?, &reference, 16).relative_mse;
             out!(
                 "RENDER mitsuba-{variant} {name} {w}x{h} {} spp threads {}: render {:.3} s, {:.3} M samples/s, relative MSE {:.3e}",
@@ -171,6 +185,162 @@ pub fn run(args: RenderBenchArgs) -> Result<(), String> {
                 (seconds * mi_relmse) / (render_s * relmse)
             );
         }
+        if args.floor {
+            let prefix = out_dir.join(&name);
+            let floor = Floor::measure(&scene, &args, &pool, &prefix, &rays)?;
+            floor.print(&name, &args, render_s, mitsuba_s)?;
+        }
     }
     Ok(())
+}
+
+/// The traversal floor of one scene (`--floor`): seconds to trace the rays of a render at
+/// `--spp` alone.
+struct Floor {
+    /// Rays a sample: closest-hit (camera and bounces) and shadow rays.
+    closest_per_sample: f64,
+    shadow_per_sample: f64,
+    /// Snell's seconds for the rays as the render traced them, and as written for Embree.
+    snell_closest: f64,
+    snell_shadow: f64,
+    snell_closest_written: f64,
+    snell_shadow_written: f64,
+    /// The share of the closest-hit rays as written that hit something, in Snell and in
+    /// Embree: equal unless a tracer finds the surfaces the rays leave.
+    snell_hits: f64,
+    embree_hits: f64,
+    /// Embree's fastest API and its rate (Mrays/s) for the closest-hit rays and for the
+    /// shadow rays (unbounded), and the seconds they make.
+    embree_closest: (String, f64),
+    embree_shadow: (String, f64),
+    embree: f64,
+}
+
+impl Floor {
+    fn measure(
+        scene: &snell::scene::Scene,
+        args: &RenderBenchArgs,
+        pool: &rayon::ThreadPool,
+        prefix: &Path,
+        full: &RayCounts,
+    ) -> Result<Floor, String> {
+        let log = floor::record(scene, args.floor_spp)?;
+        let (closest, shadow) = (RayLog::rays(&log.closest), RayLog::rays(&log.occlusion));
+        // the recorded render's times, scaled to the full render's rays
+        let closest_scale = (full.camera + full.secondary) as f64 / closest.max(1) as f64;
+        let shadow_scale = full.shadow as f64 / shadow.max(1) as f64;
+        let time = |queries: &[Query], occlusion| {
+            pool.install(|| floor::time_replay(scene, queries, occlusion, args.repeats))
+        };
+        let eps = floor::written_offset(scene);
+        let (closest_w, shadow_w) = (
+            floor::as_written(&log.closest, eps),
+            floor::as_written(&log.occlusion, eps),
+        );
+        let snell_closest = time(&log.closest, false) * closest_scale;
+        let snell_shadow = time(&log.occlusion, true) * shadow_scale;
+        let snell_closest_written = time(&closest_w, false) * closest_scale;
+        let snell_shadow_written = time(&shadow_w, true) * shadow_scale;
+        let snell_hits = pool.install(|| {
+            RayLog::replay(scene.accel(), &scene.shapes, &closest_w, false) as f64
+                / closest.max(1) as f64
+        });
+        floor::write_for_embree(scene, &closest_w, &shadow_w, prefix)?;
+        let runner = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/bench/embree/run.sh");
+        let out = Command::new(&runner)
+            .arg(prefix)
+            .args(["--threads", &args.threads.to_string()])
+            .args(["--apis", "i1,o1,i8,o8,i16,o16"])
+            .args(["--reps", &args.repeats.max(1).to_string()])
+            .output()
+            .map_err(|e| format!("cannot run {}: {e}", runner.display()))?;
+        let text = String::from_utf8_lossy(&out.stdout);
+        if !out.status.success() {
+            return Err(format!(
+                "the Embree runner failed:\n{}",
+                String::from_utf8_lossy(&out.stderr)
+            ));
+        }
+        let best = |set, query| {
+            floor::best_embree_rate(&text, set, query, args.threads).ok_or_else(|| {
+                format!("no {set} {query} line in the Embree runner's output:\n{text}")
+            })
+        };
+        // the runner's "coherent" file holds the closest-hit rays, its "incoherent" one the
+        // shadow rays
+        let embree_closest = best("coherent", 'i')?;
+        let embree_hits = floor::embree_hit_fraction(&text, "coherent")
+            .ok_or_else(|| format!("no hit fraction in the Embree runner's output:\n{text}"))?;
+        let embree_shadow = best("incoherent", 'o')?;
+        let embree = (closest as f64 * closest_scale / embree_closest.1
+            + shadow as f64 * shadow_scale / embree_shadow.1)
+            / 1e6;
+        let [_, _, w, h] = scene.image.window();
+        let samples = w as f64 * h as f64 * args.spp as f64;
+        Ok(Floor {
+            closest_per_sample: (full.camera + full.secondary) as f64 / samples,
+            shadow_per_sample: full.shadow as f64 / samples,
+            snell_closest,
+            snell_shadow,
+            snell_closest_written,
+            snell_shadow_written,
+            snell_hits,
+            embree_hits,
+            embree_closest,
+            embree_shadow,
+            embree,
+        })
+    }
+
+    fn print(
+        &self,
+        name: &str,
+        args: &RenderBenchArgs,
+        render_s: f64,
+        mitsuba_s: Option<f64>,
+    ) -> Result<(), String> {
+        let snell = self.snell_closest + self.snell_shadow;
+        let written = self.snell_closest_written + self.snell_shadow_written;
+        out!(
+            "FLOOR {name} {} spp threads {}: {:.2} closest-hit and {:.2} shadow rays a sample \
+             (recorded at {} spp); the render's rays alone: Snell {:.3} s (closest {:.3}, shadow \
+             {:.3}), {:.0}% of its render",
+            args.spp,
+            args.threads,
+            self.closest_per_sample,
+            self.shadow_per_sample,
+            args.floor_spp,
+            snell,
+            self.snell_closest,
+            self.snell_shadow,
+            100.0 * snell / render_s,
+        );
+        out!(
+            "FLOOR {name}: as written for Embree (unbounded, moved off their surfaces): Snell \
+             {:.3} s (closest {:.3}, shadow {:.3}), Embree {:.3} s (closest {} {:.2} Mrays/s, \
+             shadow {} {:.2} Mrays/s); closest rays that hit: Snell {:.2}%, Embree {:.2}%",
+            written,
+            self.snell_closest_written,
+            self.snell_shadow_written,
+            self.embree,
+            self.embree_closest.0,
+            self.embree_closest.1,
+            self.embree_shadow.0,
+            self.embree_shadow.1,
+            100.0 * self.snell_hits,
+            100.0 * self.embree_hits,
+        );
+        if let Some(m) = mitsuba_s {
+            // with shading free, a renderer can go no faster than its rays alone
+            out!(
+                "FLOOR {name}: with shading free, tracing at Embree's speed allows at most {:.2}x \
+                 Mitsuba's samples/s (Snell's speed on the same rays {:.2}x; on the render's own \
+                 {:.2}x)",
+                m / self.embree,
+                m / written,
+                m / snell
+            );
+        }
+        Ok(())
+    }
 }

@@ -35,6 +35,7 @@ pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
     load_scene_with(path, &MitsubaOptions::default()).map(|(s, _)| s)
 }
 
+use crate::accel::recording::{RayLog, Recording};
 use crate::accel::{Accel, PACKET};
 use crate::camera::{CameraFrame, PinholeCamera};
 use crate::geometry::{PrimitiveHit, Ray, Shapes, SurfaceHit};
@@ -42,6 +43,7 @@ use crate::integrators::Integrator;
 use crate::lights::{Emitters, PointLight};
 use crate::materials::Material;
 use glam::Vec3;
+use std::sync::{Arc, Mutex};
 
 /// The image to render.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -145,6 +147,18 @@ impl Scene {
     /// The acceleration structure the scene's rays are traced through.
     pub fn accel(&self) -> &Accel {
         &self.accel
+    }
+
+    /// From now on, writes down every query the scene's rays make (`accel::recording`), and
+    /// returns the recording, whose log fills as the scene is rendered.
+    pub fn record_rays(&mut self) -> Arc<Recording> {
+        let inner = std::mem::take(&mut self.accel);
+        let recording = Arc::new(Recording {
+            inner,
+            log: Mutex::new(RayLog::default()),
+        });
+        self.accel = Accel::Recording(recording.clone());
+        recording
     }
 
     /// The closest primitives along the rays of `rays` in `active`, traced as a packet:
