@@ -417,9 +417,8 @@ fn paths_traced_together_equal_one_path_at_a_time() {
 /// A render's rays written down (`accel::recording`, for `bench render --floor`) are all
 /// the rays it counts, recording leaves its image bit for bit as it was, and the rays traced
 /// again in their packets find what each finds alone: in the Cornell box most closest-hit
-/// rays a surface (some camera rays and bounces leave by the open front), some shadow rays
-/// blocked by the boxes, and, unbounded, every shadow ray something (the light, or the
-/// ceiling beyond it).
+/// rays a surface (some camera rays and bounces leave by the open front) and some shadow
+/// rays blocked by the boxes; and as written for Embree, nearly the same.
 #[test]
 fn recorded_rays_are_the_rays_of_the_render() {
     use snell::accel::recording::RayLog;
@@ -470,10 +469,20 @@ fn recorded_rays_are_the_rays_of_the_render() {
     let blocked = RayLog::replay(s.accel(), &s.shapes, &log.occlusion, true);
     assert_eq!(blocked, one_by_one(&log.occlusion, true));
     assert!(blocked > 0 && blocked < shadow / 2, "{blocked} of {shadow}");
-    // as written for other tracers, unbounded: every shadow ray hits something
+    // as written for Embree, the origins moved 1e-5 of the diagonal of the box (which spans
+    // a little more than [-1, 1]^3) along the rays: the same hits but for a few at edges
     let eps = snell::bench::floor::written_offset(&s);
-    // 1e-5 of the diagonal of the box, which spans a little more than [-1, 1]^3
     assert!(eps > 1e-5 * 12f32.sqrt() && eps < 1e-5 * 3.5, "{eps}");
     let written = snell::bench::floor::as_written(&log.occlusion, eps);
-    assert_eq!(RayLog::replay(s.accel(), &s.shapes, &written, true), shadow);
+    let blocked_written = RayLog::replay(s.accel(), &s.shapes, &written, true);
+    assert!(
+        blocked_written.abs_diff(blocked) * 1000 <= shadow,
+        "{blocked_written} {blocked}"
+    );
+    let written = snell::bench::floor::as_written(&log.closest, eps);
+    let hits_written = RayLog::replay(s.accel(), &s.shapes, &written, false);
+    assert!(
+        hits_written.abs_diff(hits) * 1000 <= closest,
+        "{hits_written} {hits}"
+    );
 }

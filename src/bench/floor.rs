@@ -1,19 +1,17 @@
 //! The traversal floor of a render: the rays a render traces, traced again alone, by Snell
-//! and (through the shared Embree runner) by Embree. What the rays alone cost bounds how fast
-//! any renderer that traces them at that speed can render the scene, however cheap its
-//! shading: `snell bench render --floor`.
+//! and by Embree. What the rays alone cost bounds how fast any renderer that traces them at
+//! that speed can render the scene, however cheap its shading: `snell bench render --floor`.
 //!
 //! The rays are recorded from a render on one thread (`accel::recording`), in the packets
-//! the path tracer made. Snell traces them again in those packets; Embree gets them as ray
-//! files (closest-hit rays, then shadow rays) in the format of `../shared/bench/README.md`,
-//! which has no ray ends: shadow rays reach Embree unbounded, and every origin moved a little
-//! along its ray ([`as_written`]). Snell traces the rays so written too, so that the two are
-//! compared on the same rays, and its time for the rays as the render traced them says how
-//! far that moves the cost.
+//! the path tracer made. Snell traces them again in those packets. Embree gets them as ray
+//! files with their intervals (`bench/embree_bounded.cpp`: the ray files of
+//! `../shared/bench` have no ray ends, and a render's shadow rays end at the light), each
+//! origin moved a little along its ray ([`as_written`]); Snell traces the rays so written
+//! too, so that both are timed on the same rays and find the same hits.
 
 use crate::accel::lanes;
 use crate::accel::recording::{Query, RayLog};
-use crate::geometry::{Ray, Shapes};
+use crate::geometry::Shapes;
 use crate::render::render;
 use crate::scene::Scene;
 use glam::Vec3;
@@ -40,20 +38,22 @@ pub fn record(scene: &Scene, spp: u32) -> Result<RayLog, String> {
     Ok(log.clone())
 }
 
-/// The queries as a ray file gives them (`../shared/bench/README.md`: origins and
-/// directions, traced with t_min = 0 and t_max = +inf): unit directions, no end, and each
-/// origin moved `eps` along its direction. Snell moves a ray's origin off its surface by a
-/// few ulps and rejects hits within that rounding error (`accel::watertight`); a tracer
-/// that starts at t = 0 may find the surface the ray leaves, and stop there. `eps` of
-/// 1e-5 times the scene's diagonal is the offset the shared ray files use.
+/// The queries as the ray files give them to Embree: each origin moved `eps` along its ray,
+/// to the same end point. Snell moves a ray's origin off its surface by a few ulps and
+/// rejects hits within that rounding error (`accel::watertight`); Embree, from t = 0, may
+/// find the surface a ray leaves and stop there. `eps` of 1e-5 times the scene's diagonal
+/// is the offset the shared ray files use.
 pub fn as_written(queries: &[Query], eps: f32) -> Vec<Query> {
     queries
         .iter()
         .map(|q| {
             let mut q = *q;
             for r in &mut q.rays {
-                let d = r.dir.normalize_or_zero();
-                *r = Ray::new(r.origin + d * eps, d);
+                let step = eps / r.dir.length();
+                if step.is_finite() {
+                    r.origin += r.dir * step;
+                    r.t_max -= step;
+                }
             }
             q
         })
@@ -90,8 +90,8 @@ pub fn time_replay(scene: &Scene, queries: &[Query], occlusion: bool, repeats: u
 }
 
 /// Writes the scene's triangles (world space) to `prefix.ply` and the rays of `closest` and
-/// `shadow` (queries [`as_written`]) to `prefix.coh.rays` and `prefix.inc.rays`, the files
-/// `../shared/bench/embree/run.sh PREFIX` traces. Only scenes of triangle meshes.
+/// `shadow` to `prefix.closest.rays8` and `prefix.shadow.rays8` (float32 origin, direction,
+/// t_min, t_max: the files of `bench/embree_bounded.cpp`). Only scenes of triangle meshes.
 pub fn write_for_embree(
     scene: &Scene,
     closest: &[Query],
@@ -102,14 +102,9 @@ pub fn write_for_embree(
     if !(s.spheres.is_empty() && s.planes.is_empty() && s.disks.is_empty()) {
         return Err("the traversal floor takes scenes of triangle meshes only".into());
     }
-    let with_ext = |ext: &str| {
-        let mut p = prefix.as_os_str().to_owned();
-        p.push(ext);
-        std::path::PathBuf::from(p)
-    };
     let io = |p: &Path, e: std::io::Error| format!("{}: {e}", p.display());
     // binary little-endian PLY: float x, y, z vertices and list uchar int faces
-    let ply = with_ext(".ply");
+    let ply = with_extension(prefix, ".ply");
     let vertices: usize = s.meshes.iter().map(|m| m.positions.len()).sum();
     let faces: usize = s.meshes.iter().map(|m| m.len()).sum();
     let mut out = Vec::new();
@@ -120,11 +115,9 @@ pub fn write_for_embree(
          property list uchar int vertex_indices\nend_header\n"
     )
     .map_err(|e| io(&ply, e))?;
-    for m in &s.meshes {
-        for p in &m.positions {
-            for c in p.to_array() {
-                out.extend(c.to_le_bytes());
-            }
+    for p in s.meshes.iter().flat_map(|m| &m.positions) {
+        for c in p.to_array() {
+            out.extend(c.to_le_bytes());
         }
     }
     let mut base = 0u32;
@@ -138,12 +131,13 @@ pub fn write_for_embree(
         base += m.positions.len() as u32;
     }
     std::fs::write(&ply, out).map_err(|e| io(&ply, e))?;
-    for (ext, queries) in [(".coh.rays", closest), (".inc.rays", shadow)] {
-        let path = with_ext(ext);
-        let mut out = Vec::with_capacity(RayLog::rays(queries) * 24);
+    for (ext, queries) in [(".closest.rays8", closest), (".shadow.rays8", shadow)] {
+        let path = with_extension(prefix, ext);
+        let mut out = Vec::with_capacity(RayLog::rays(queries) * 32);
         for q in queries {
             for r in lanes(q.active).map(|l| &q.rays[l]) {
-                for c in r.origin.to_array().into_iter().chain(r.dir.to_array()) {
+                let o = r.origin.to_array().into_iter();
+                for c in o.chain(r.dir.to_array()).chain([r.t_min, r.t_max]) {
                     out.extend(c.to_le_bytes());
                 }
             }
@@ -153,65 +147,69 @@ pub fn write_for_embree(
     Ok(())
 }
 
-/// The best wall-clock rate, in Mrays/s, among the lines of the Embree runner's output for
-/// ray set `set` ("coherent" or "incoherent"), `threads` and an API that starts with
-/// `query` ('i' closest hit, 'o' occlusion); with the API's name.
-pub fn best_embree_rate(
-    output: &str,
-    set: &str,
-    query: char,
-    threads: usize,
-) -> Option<(String, f64)> {
-    // TRACE embree3 MESH medium RAYSET API THREADS NRAYS WALL_MRAYS_MED ...
+/// `prefix` with `ext` appended.
+pub fn with_extension(prefix: &Path, ext: &str) -> std::path::PathBuf {
+    let mut p = prefix.as_os_str().to_owned();
+    p.push(ext);
+    p.into()
+}
+
+/// The API and the rate (Mrays/s) of the fastest of the lines `BOUNDED API THREADS NRAYS
+/// MRAYS HITS` of `bench/embree_bounded.cpp`'s output, with the hits it found.
+pub fn best_embree_rate(output: &str) -> Option<(String, f64, usize)> {
     output
         .lines()
         .filter_map(|line| {
             let f: Vec<&str> = line.split('\t').collect();
-            (f.len() > 8
-                && f[0] == "TRACE"
-                && f[4] == set
-                && f[5].starts_with(query)
-                && f[6].parse() == Ok(threads))
-            .then(|| Some((f[5].to_owned(), f[8].parse::<f64>().ok()?)))
-            .flatten()
+            (f.len() == 6 && f[0] == "BOUNDED")
+                .then(|| {
+                    Some((
+                        f[1].to_owned(),
+                        f[4].parse::<f64>().ok()?,
+                        f[5].parse().ok()?,
+                    ))
+                })
+                .flatten()
         })
         .max_by(|a, b| a.1.total_cmp(&b.1))
-}
-
-/// The hit fraction the Embree runner reports for ray set `set` (the same on all its lines
-/// of the set: that of its one-ray closest-hit reference).
-pub fn embree_hit_fraction(output: &str, set: &str) -> Option<f64> {
-    output.lines().find_map(|line| {
-        let f: Vec<&str> = line.split('\t').collect();
-        (f.len() > 12 && f[0] == "TRACE" && f[4] == set)
-            .then(|| f[12].parse().ok())
-            .flatten()
-    })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geometry::Ray;
 
     #[test]
     fn the_best_embree_rate_is_read_from_the_runner_lines() {
-        let out = "BUILD\tembree3\tx\n\
-            TRACE\tembree3\tcbox\tmedium\tcoherent\ti1\t2\t100\t26.1\t24\t30\t15\t0.9\t0\n\
-            TRACE\tembree3\tcbox\tmedium\tcoherent\ti8\t2\t100\t65.4\t61\t67\t54\t0.9\t0\n\
-            TRACE\tembree3\tcbox\tmedium\tcoherent\ti16\t1\t100\t99.0\t61\t67\t54\t0.9\t0\n\
-            TRACE\tembree3\tcbox\tmedium\tcoherent\to8\t2\t100\t80.0\t61\t67\t54\t0.9\t0\n\
-            TRACE\tembree3\tcbox\tmedium\tincoherent\ti8\t2\t100\t90.0\t61\t67\t54\t0.9\t0\n";
-        // the 1-thread i16, the occlusion o8 and the other ray set are not candidates
+        let out = "BOUNDED\ti1\t2\t100\t26.1\t90\n\
+            BOUNDED\ti8\t2\t100\t65.4\t90\n\
+            skip this\n\
+            BOUNDED\ti16\t2\t100\tnan?\t90\n";
+        assert_eq!(best_embree_rate(out), Some(("i8".to_owned(), 65.4, 90)));
+        assert_eq!(best_embree_rate("nothing"), None);
+    }
+
+    #[test]
+    fn written_rays_end_where_they_ended() {
+        let q = Query {
+            rays: [Ray {
+                origin: Vec3::new(1.0, 2.0, 3.0),
+                dir: Vec3::new(0.0, 4.0, 0.0),
+                t_min: 0.0,
+                t_max: 1.0,
+                depth: 0,
+            }; crate::accel::PACKET],
+            active: 1,
+            single: true,
+        };
+        let w = as_written(&[q], 0.5)[0].rays[0];
+        assert_eq!(w.origin, Vec3::new(1.0, 2.5, 3.0));
+        assert_eq!(w.origin + w.dir * w.t_max, Vec3::new(1.0, 6.0, 3.0));
+        let mut unbounded = q;
+        unbounded.rays[0].t_max = f32::INFINITY;
         assert_eq!(
-            best_embree_rate(out, "coherent", 'i', 2),
-            Some(("i8".to_owned(), 65.4))
+            as_written(&[unbounded], 0.5)[0].rays[0].t_max,
+            f32::INFINITY
         );
-        assert_eq!(
-            best_embree_rate(out, "coherent", 'o', 2),
-            Some(("o8".to_owned(), 80.0))
-        );
-        assert_eq!(best_embree_rate(out, "incoherent", 'o', 2), None);
-        assert_eq!(embree_hit_fraction(out, "coherent"), Some(0.9));
-        assert_eq!(embree_hit_fraction(out, "elsewhere"), None);
     }
 }

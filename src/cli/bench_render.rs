@@ -43,7 +43,7 @@ pub struct RenderBenchArgs {
     #[arg(long, default_value_t = 1024)]
     reference_spp: u32,
     /// Also trace the render's rays alone, with Snell and with Embree (through
-    /// ../shared/bench/embree/run.sh, which installs Embree with apt if it is missing): what
+    /// bench/embree_bounded.sh, which installs Embree with apt if it is missing): what
     /// the traversal alone costs, and so the most a renderer tracing at that speed could
     /// reach (`snell::bench::floor`). Scenes of triangle meshes only.
     #[arg(long)]
@@ -52,6 +52,9 @@ pub struct RenderBenchArgs {
     /// `--spp` by the ray counts).
     #[arg(long, default_value_t = 8)]
     floor_spp: u32,
+    /// With `--floor`: Snell's times only, without Embree (for comparing builds of Snell).
+    #[arg(long)]
+    floor_snell_only: bool,
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -205,15 +208,23 @@ struct Floor {
     snell_shadow: f64,
     snell_closest_written: f64,
     snell_shadow_written: f64,
-    /// The share of the closest-hit rays as written that hit something, in Snell and in
-    /// Embree: equal unless a tracer finds the surfaces the rays leave.
-    snell_hits: f64,
-    embree_hits: f64,
-    /// Embree's fastest API and its rate (Mrays/s) for the closest-hit rays and for the
-    /// shadow rays (unbounded), and the seconds they make.
-    embree_closest: (String, f64),
-    embree_shadow: (String, f64),
-    embree: f64,
+    /// The rays as written that hit something (closest-hit rays) and that are blocked
+    /// (shadow rays), by Snell.
+    snell_hits: (usize, usize),
+    embree: Option<EmbreeFloor>,
+}
+
+/// Embree's part of a [`Floor`].
+struct EmbreeFloor {
+    /// As [`Floor::snell_hits`]: nearly equal to Snell's, unless a tracer finds the surfaces
+    /// the rays leave.
+    hits: (usize, usize),
+    /// Embree's fastest API (one-ray or packets of 4, 8 or 16, on BVHs of medium and of high
+    /// build quality) and its rate (Mrays/s), for the closest-hit rays and for the shadow
+    /// rays, and the seconds they make.
+    closest: (String, f64),
+    shadow: (String, f64),
+    seconds: f64,
 }
 
 impl Floor {
@@ -242,42 +253,14 @@ impl Floor {
         let snell_closest_written = time(&closest_w, false) * closest_scale;
         let snell_shadow_written = time(&shadow_w, true) * shadow_scale;
         let snell_hits = pool.install(|| {
-            RayLog::replay(scene.accel(), &scene.shapes, &closest_w, false) as f64
-                / closest.max(1) as f64
+            (
+                RayLog::replay(scene.accel(), &scene.shapes, &closest_w, false),
+                RayLog::replay(scene.accel(), &scene.shapes, &shadow_w, true),
+            )
         });
-        floor::write_for_embree(scene, &closest_w, &shadow_w, prefix)?;
-        let runner = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/bench/embree/run.sh");
-        let out = Command::new(&runner)
-            .arg(prefix)
-            .args(["--threads", &args.threads.to_string()])
-            .args(["--apis", "i1,o1,i8,o8,i16,o16"])
-            .args(["--reps", &args.repeats.max(1).to_string()])
-            .output()
-            .map_err(|e| format!("cannot run {}: {e}", runner.display()))?;
-        let text = String::from_utf8_lossy(&out.stdout);
-        if !out.status.success() {
-            return Err(format!(
-                "the Embree runner failed:\n{}",
-                String::from_utf8_lossy(&out.stderr)
-            ));
-        }
-        let best = |set, query| {
-            floor::best_embree_rate(&text, set, query, args.threads).ok_or_else(|| {
-                format!("no {set} {query} line in the Embree runner's output:\n{text}")
-            })
-        };
-        // the runner's "coherent" file holds the closest-hit rays, its "incoherent" one the
-        // shadow rays
-        let embree_closest = best("coherent", 'i')?;
-        let embree_hits = floor::embree_hit_fraction(&text, "coherent")
-            .ok_or_else(|| format!("no hit fraction in the Embree runner's output:\n{text}"))?;
-        let embree_shadow = best("incoherent", 'o')?;
-        let embree = (closest as f64 * closest_scale / embree_closest.1
-            + shadow as f64 * shadow_scale / embree_shadow.1)
-            / 1e6;
         let [_, _, w, h] = scene.image.window();
         let samples = w as f64 * h as f64 * args.spp as f64;
-        Ok(Floor {
+        let mut floor = Floor {
             closest_per_sample: (full.camera + full.secondary) as f64 / samples,
             shadow_per_sample: full.shadow as f64 / samples,
             snell_closest,
@@ -285,11 +268,48 @@ impl Floor {
             snell_closest_written,
             snell_shadow_written,
             snell_hits,
-            embree_hits,
-            embree_closest,
-            embree_shadow,
-            embree,
-        })
+            embree: None,
+        };
+        if args.floor_snell_only {
+            return Ok(floor);
+        }
+        floor::write_for_embree(scene, &closest_w, &shadow_w, prefix)?;
+        let runner = Path::new(env!("CARGO_MANIFEST_DIR")).join("bench/embree_bounded.sh");
+        let embree_best = |ext: &str, apis: [&str; 4]| -> Result<(String, f64, usize), String> {
+            let mut text = String::new();
+            for quality in ["medium", "high"] {
+                let out = Command::new(&runner)
+                    .arg(floor::with_extension(prefix, ".ply"))
+                    .arg(floor::with_extension(prefix, ext))
+                    .arg(args.threads.to_string())
+                    .arg(args.repeats.max(1).to_string())
+                    .arg(quality)
+                    .args(apis)
+                    .output()
+                    .map_err(|e| format!("cannot run {}: {e}", runner.display()))?;
+                if !out.status.success() {
+                    return Err(format!(
+                        "{} failed:\n{}",
+                        runner.display(),
+                        String::from_utf8_lossy(&out.stderr)
+                    ));
+                }
+                text.push_str(&String::from_utf8_lossy(&out.stdout));
+            }
+            floor::best_embree_rate(&text)
+                .ok_or_else(|| format!("no rates in the output of {}:\n{text}", runner.display()))
+        };
+        let (ac, rc, hc) = embree_best(".closest.rays8", ["i1", "i4", "i8", "i16"])?;
+        let (ashadow, rs, hs) = embree_best(".shadow.rays8", ["o1", "o4", "o8", "o16"])?;
+        let seconds =
+            (closest as f64 * closest_scale / rc + shadow as f64 * shadow_scale / rs) / 1e6;
+        floor.embree = Some(EmbreeFloor {
+            hits: (hc, hs),
+            closest: (ac, rc),
+            shadow: (ashadow, rs),
+            seconds,
+        });
+        Ok(floor)
     }
 
     fn print(
@@ -315,20 +335,26 @@ impl Floor {
             self.snell_shadow,
             100.0 * snell / render_s,
         );
+        let Some(e) = &self.embree else {
+            return Ok(());
+        };
         out!(
-            "FLOOR {name}: as written for Embree (unbounded, moved off their surfaces): Snell \
+            "FLOOR {name}: as written for Embree (origins moved off their surfaces): Snell \
              {:.3} s (closest {:.3}, shadow {:.3}), Embree {:.3} s (closest {} {:.2} Mrays/s, \
-             shadow {} {:.2} Mrays/s); closest rays that hit: Snell {:.2}%, Embree {:.2}%",
+             shadow {} {:.2} Mrays/s); hits of the recorded closest-hit rays: Snell {}, Embree \
+             {}; blocked shadow rays: Snell {}, Embree {}",
             written,
             self.snell_closest_written,
             self.snell_shadow_written,
-            self.embree,
-            self.embree_closest.0,
-            self.embree_closest.1,
-            self.embree_shadow.0,
-            self.embree_shadow.1,
-            100.0 * self.snell_hits,
-            100.0 * self.embree_hits,
+            e.seconds,
+            e.closest.0,
+            e.closest.1,
+            e.shadow.0,
+            e.shadow.1,
+            self.snell_hits.0,
+            e.hits.0,
+            self.snell_hits.1,
+            e.hits.1,
         );
         if let Some(m) = mitsuba_s {
             // with shading free, a renderer can go no faster than its rays alone
@@ -336,7 +362,7 @@ impl Floor {
                 "FLOOR {name}: with shading free, tracing at Embree's speed allows at most {:.2}x \
                  Mitsuba's samples/s (Snell's speed on the same rays {:.2}x; on the render's own \
                  {:.2}x)",
-                m / self.embree,
+                m / e.seconds,
                 m / written,
                 m / snell
             );
