@@ -109,6 +109,21 @@ fn one_octant(rays: &[Ray; PACKET], active: u32) -> bool {
     all == any
 }
 
+/// Whether the rays in `active` all end (a finite `t_max`), as the shadow rays of next event
+/// estimation towards area and point lights do: each ends on a light, and the shadow rays of
+/// a pixel's samples traced together converge on the lights they were sampled on, so that
+/// they share the subtrees around them whatever their directions' signs. The packet
+/// traversal for such packets, against [`packet_pays`] alone, traced the shadow rays of the
+/// dragon's render 6% faster (the fastest of 8 alternating rounds of `bench render
+/// scenes/bench/dragon_area.xml --floor --floor-snell-only --spp 16`, 0.081 s against 0.085
+/// s). Unbounded rays keep [`packet_pays`]: random unbounded rays were 8% slower as packets
+/// (`bench rays --packets` on dragon_200k.inc.rays, any hit).
+#[inline(always)]
+#[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
+fn all_end(rays: &[Ray; PACKET], active: u32) -> bool {
+    lanes(active).all(|l| rays[l].t_max < f32::INFINITY)
+}
+
 /// The mask of the rays of `rays` in `active` that something in the tree blocks.
 pub fn occluded8(bvh: &Bvh, rays: &[Ray; PACKET], active: u32) -> u32 {
     let active = active & 0xff;
@@ -116,7 +131,7 @@ pub fn occluded8(bvh: &Bvh, rays: &[Ray; PACKET], active: u32) -> u32 {
         return 0;
     }
     #[cfg(target_arch = "x86_64")]
-    if packet_pays(bvh, rays, active) {
+    if all_end(rays, active) || packet_pays(bvh, rays, active) {
         // SAFETY: as in `intersect8`.
         match bvh.simd {
             Simd::Avx512 => return unsafe { occluded8_avx512(bvh, rays, active) },
