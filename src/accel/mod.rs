@@ -7,6 +7,8 @@
 //!   [`watertight`]. Infinite planes have no bounds, and disks are rare: both are tested
 //!   beside it (`Shapes::intersect_unbounded`). [`bvh_packet`] traverses it with eight rays
 //!   at once, for rays that travel together (a pixel's samples).
+//! * [`recording`] answers through another structure and writes every query down, so that
+//!   a render's rays can be traced again alone (`snell bench render --floor`).
 
 pub mod bvh;
 pub mod bvh_build;
