@@ -486,3 +486,37 @@ fn recorded_rays_are_the_rays_of_the_render() {
         "{hits_written} {hits}"
     );
 }
+
+/// `bench render --floor` writes only scenes of triangle meshes for Embree, and says so for
+/// others (a sphere here); for the Cornell box it writes its 36 triangles and 32 bytes a ray.
+#[test]
+fn floor_files_for_embree() {
+    use snell::accel::recording::RayLog;
+    use snell::bench::floor::{record, with_extension, write_for_embree};
+    let dir = std::env::temp_dir().join(format!("snell-floor-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let sphere = "[materials.half]\ntype = \"diffuse\"\nreflectance = [0.5, 0.5, 0.5]\n[[shapes]]\ntype = \"sphere\"\ncenter = [0, 0, 0]\nradius = 1\nmaterial = \"half\"\n";
+    let s = parse_scene(
+        Path::new("sphere.toml"),
+        &format!("{INSIDE_SPHERE}{sphere}"),
+    )
+    .unwrap();
+    let err = write_for_embree(&s, &[], &[], &dir.join("sphere")).unwrap_err();
+    assert!(err.contains("triangle meshes only"), "{err}");
+    let mut s = load_scene(&shared("cbox.xml")).unwrap();
+    (s.image.width, s.image.height) = (8, 8);
+    let log = record(&s, 2).unwrap();
+    let prefix = dir.join("cbox");
+    write_for_embree(&s, &log.closest, &log.occlusion, &prefix).unwrap();
+    let ply = std::fs::read(with_extension(&prefix, ".ply")).unwrap();
+    let header = String::from_utf8_lossy(&ply[..200]).into_owned();
+    assert!(header.contains("element face 36\n"), "{header}");
+    let len = |ext| {
+        std::fs::metadata(with_extension(&prefix, ext))
+            .unwrap()
+            .len() as usize
+    };
+    assert_eq!(len(".closest.rays8"), 32 * RayLog::rays(&log.closest));
+    assert_eq!(len(".shadow.rays8"), 32 * RayLog::rays(&log.occlusion));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
