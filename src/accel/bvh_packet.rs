@@ -114,10 +114,10 @@ fn one_octant(rays: &[Ray; PACKET], active: u32) -> bool {
 /// a pixel's samples traced together converge on the lights they were sampled on, so that
 /// they share the subtrees around them whatever their directions' signs. The packet
 /// traversal for such packets, against [`packet_pays`] alone, traced the shadow rays of the
-/// dragon's render 6% faster (the fastest of 8 alternating rounds of `bench render
-/// scenes/bench/dragon_area.xml --floor --floor-snell-only --spp 16`, 0.081 s against 0.085
-/// s). Unbounded rays keep [`packet_pays`]: random unbounded rays were 8% slower as packets
-/// (`bench rays --packets` on dragon_200k.inc.rays, any hit).
+/// dragon's render 6% faster, 0.081 s against 0.086 s (the render's rays alone, the fastest
+/// of 6 alternating rounds: `SCENES=scenes/bench/dragon_area.xml python3 bench/ab.py floor 6
+/// OLD NEW`). Unbounded rays keep [`packet_pays`]: random unbounded rays were 8% slower as
+/// packets (`bench rays --packets` on dragon_200k.inc.rays, any hit).
 #[inline(always)]
 #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
 fn all_end(rays: &[Ray; PACKET], active: u32) -> bool {
