@@ -57,6 +57,21 @@ pub struct RenderBenchArgs {
     floor_snell_only: bool,
 }
 
+/// The standard output of `command` (named `what` in errors), or why there is none: it
+/// could not start, or it failed (with its standard error).
+fn stdout_of(command: &mut Command, what: &str) -> Result<String, String> {
+    let out = command
+        .output()
+        .map_err(|e| format!("cannot run {what}: {e}"))?;
+    if !out.status.success() {
+        return Err(format!(
+            "{what} failed:\n{}",
+            String::from_utf8_lossy(&out.stderr)
+        ));
+    }
+    Ok(String::from_utf8_lossy(&out.stdout).into_owned())
+}
+
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(|a, b| a.partial_cmp(b).unwrap());
     v[v.len() / 2]
@@ -147,24 +162,17 @@ pub fn run(args: RenderBenchArgs) -> Result<(), String> {
         if let Some(variant) = &args.mitsuba {
             let exr = out_dir.join(format!("{name}_mitsuba.exr"));
             let script = here.join("bench/mitsuba_render.py");
-            let out = Command::new("python3")
-                .arg(&script)
-                .arg(path)
-                .arg(args.spp.to_string())
-                .arg(args.threads.to_string())
-                .arg(&exr)
-                .arg(variant)
-                .arg(args.repeats.to_string())
-                .output()
-                .map_err(|e| format!("cannot run {}: {e}", script.display()))?;
-            if !out.status.success() {
-                return Err(format!(
-                    "Mitsuba failed on {}:\n{}",
-                    path.display(),
-                    String::from_utf8_lossy(&out.stderr)
-                ));
-            }
-            let line = String::from_utf8_lossy(&out.stdout);
+            let line = stdout_of(
+                Command::new("python3")
+                    .arg(&script)
+                    .arg(path)
+                    .arg(args.spp.to_string())
+                    .arg(args.threads.to_string())
+                    .arg(&exr)
+                    .arg(variant)
+                    .arg(args.repeats.to_string()),
+                &format!("Mitsuba ({}) on {}", script.display(), path.display()),
+            )?;
             let seconds: f64 = line
                 .split("\"seconds\": ")
                 .nth(1)
@@ -278,23 +286,16 @@ impl Floor {
         let embree_best = |ext: &str, apis: [&str; 4]| -> Result<(String, f64, usize), String> {
             let mut text = String::new();
             for quality in ["medium", "high"] {
-                let out = Command::new(&runner)
-                    .arg(floor::with_extension(prefix, ".ply"))
-                    .arg(floor::with_extension(prefix, ext))
-                    .arg(args.threads.to_string())
-                    .arg(args.repeats.max(1).to_string())
-                    .arg(quality)
-                    .args(apis)
-                    .output()
-                    .map_err(|e| format!("cannot run {}: {e}", runner.display()))?;
-                if !out.status.success() {
-                    return Err(format!(
-                        "{} failed:\n{}",
-                        runner.display(),
-                        String::from_utf8_lossy(&out.stderr)
-                    ));
-                }
-                text.push_str(&String::from_utf8_lossy(&out.stdout));
+                text += &stdout_of(
+                    Command::new(&runner)
+                        .arg(floor::with_extension(prefix, ".ply"))
+                        .arg(floor::with_extension(prefix, ext))
+                        .arg(args.threads.to_string())
+                        .arg(args.repeats.max(1).to_string())
+                        .arg(quality)
+                        .args(apis),
+                    &runner.display().to_string(),
+                )?;
             }
             floor::best_embree_rate(&text)
                 .ok_or_else(|| format!("no rates in the output of {}:\n{text}", runner.display()))
