@@ -115,28 +115,24 @@ impl Accel {
     /// those blocked.
     #[inline]
     pub fn occluded8(&self, shapes: &Shapes, rays: &[Ray; PACKET], active: u32) -> u32 {
-        if let Accel::Recording(r) = self {
-            return r.occluded8(shapes, rays, active);
-        }
+        let active = active & 0xff;
+        let bvh = match self {
+            Accel::Recording(r) => return r.occluded8(shapes, rays, active),
+            Accel::Linear => return lanes_where(active, |l| linear::occluded(shapes, &rays[l])),
+            Accel::Bvh(bvh) => bvh,
+        };
         let mut blocked = 0u32;
-        let mut rest = active & 0xff;
-        if !matches!(self, Accel::Bvh(_)) || !shapes.planes.is_empty() || !shapes.disks.is_empty() {
-            for l in lanes(rest) {
-                let hit = match self {
-                    Accel::Linear => linear::occluded(shapes, &rays[l]),
-                    Accel::Bvh(_) | Accel::Recording(_) => shapes.occluded_unbounded(&rays[l]),
-                };
-                if hit {
-                    blocked |= 1 << l;
-                }
-            }
-            rest &= !blocked;
+        if !shapes.planes.is_empty() || !shapes.disks.is_empty() {
+            blocked = lanes_where(active, |l| shapes.occluded_unbounded(&rays[l]));
         }
-        match self {
-            Accel::Linear | Accel::Recording(_) => blocked,
-            Accel::Bvh(bvh) => blocked | bvh.occluded8(rays, rest),
-        }
+        blocked | bvh.occluded8(rays, active & !blocked)
     }
+}
+
+/// The mask of the lanes of `mask` for which `f` holds.
+#[inline(always)]
+fn lanes_where(mask: u32, mut f: impl FnMut(usize) -> bool) -> u32 {
+    lanes(mask).filter(|&l| f(l)).fold(0, |m, l| m | 1 << l)
 }
 
 /// Varied inputs for the tests of the acceleration structures, which need no statistics: a

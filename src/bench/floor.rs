@@ -34,8 +34,8 @@ pub fn record(scene: &Scene, spp: u32) -> Result<RayLog, String> {
         .map_err(|e| e.to_string())?;
     pool.install(|| render(&scene, &|| {}));
     drop(scene);
-    let log = recording.log.lock().unwrap_or_else(|e| e.into_inner());
-    Ok(log.clone())
+    let mut log = recording.log.lock().unwrap_or_else(|e| e.into_inner());
+    Ok(std::mem::take(&mut *log))
 }
 
 /// The queries as the ray files give them to Embree: each origin moved `eps` along its ray,

@@ -198,7 +198,7 @@ pub fn run(args: RenderBenchArgs) -> Result<(), String> {
         }
         if args.floor {
             let prefix = out_dir.join(&name);
-            let floor = Floor::measure(&scene, &args, &pool, &prefix, &rays)?;
+            let floor = Floor::measure(&scene, &args, &pool, &prefix, &rays, samples)?;
             floor.print(&name, &args, render_s, mitsuba_s)?;
         }
     }
@@ -242,6 +242,7 @@ impl Floor {
         pool: &rayon::ThreadPool,
         prefix: &Path,
         full: &RayCounts,
+        samples: f64,
     ) -> Result<Floor, String> {
         let log = floor::record(scene, args.floor_spp)?;
         let (closest, shadow) = (RayLog::rays(&log.closest), RayLog::rays(&log.occlusion));
@@ -266,8 +267,6 @@ impl Floor {
                 RayLog::replay(scene.accel(), &scene.shapes, &shadow_w, true),
             )
         });
-        let [_, _, w, h] = scene.image.window();
-        let samples = w as f64 * h as f64 * args.spp as f64;
         let mut floor = Floor {
             closest_per_sample: (full.camera + full.secondary) as f64 / samples,
             shadow_per_sample: full.shadow as f64 / samples,
