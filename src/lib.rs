@@ -9,24 +9,35 @@
 //!
 //! | module | concept |
 //! | --- | --- |
-//! | [`geometry`] | rays, shapes and their intersection |
-//! | [`accel`] | the set of shapes a ray is traced against |
+//! | [`geometry`] | rays, bounding boxes, local frames, ray offsets |
+//! | [`shapes`] | sphere, plane, disk, triangle, mesh: intersection and the surface at a hit |
+//! | [`accel`] | the set of shapes a ray is traced against: brute force and the BVH |
 //! | [`optics`] | reflection, refraction, Fresnel |
-//! | [`materials`] | how surfaces scatter light (Phong, mirror, glass) |
-//! | [`lights`] | point lights |
+//! | [`materials`] | how surfaces scatter light: one BSDF per file |
+//! | [`lights`] | point lights, area lights, the environment |
 //! | [`camera`] | the pinhole camera |
-//! | [`sampling`] | random numbers and samples inside a pixel |
-//! | [`integrators`] | COMPUTECOLOR: the Whitted integrator |
+//! | [`sampling`] | random numbers, samplers, pixel filters, warps |
+//! | [`integrators`] | COMPUTECOLOR (the Whitted integrator) and the path tracer |
 //! | [`film`] | the image and its output as PNG and EXR |
-//! | [`scene`] | the scene description and its TOML loader |
+//! | [`scene`] | the scene as data |
+//! | [`settings`] | how to render it: integrator, samples, seed, resolution |
+//! | [`formats`] | the TOML and Mitsuba XML scene formats, and their errors |
+//! | [`meshio`] | OBJ and PLY files |
 //! | [`render`] | tiles in parallel, deterministically |
 //!
-//! The small public API: [`scene::load_scene`], [`render::render`], [`film::write_image`].
+//! The small public API: [`formats::load_scene`], [`render::render`], [`film::write_image`].
+//!
+//! What imports what, from the top: the command line uses `render`, `formats` and `bench`;
+//! `formats` builds a `scene` and its `settings` from every family; `render` runs the
+//! `integrators` over the `scene` with the `settings`; the integrators read the `scene`
+//! (`accel`, `shapes`, `materials`, `lights`); the families use `geometry`, `optics` and
+//! `sampling`. The scene imports no integrator and no format.
 
 pub mod accel;
 pub mod bench;
 pub mod camera;
 pub mod film;
+pub mod formats;
 pub mod geometry;
 pub mod integrators;
 pub mod lights;
@@ -36,5 +47,7 @@ pub mod optics;
 pub mod render;
 pub mod sampling;
 pub mod scene;
+pub mod settings;
+pub mod shapes;
 
 pub use glam::Vec3;

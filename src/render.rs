@@ -1,4 +1,5 @@
-//! Rendering: every pixel's samples, traced in parallel over tiles.
+//! Rendering: every pixel's samples, traced in parallel over tiles, for a scene and its
+//! render settings.
 //!
 //! Determinism: a pixel's value depends only on the scene and on (seed, pixel, sample index)
 //! through [`crate::sampling::SampleRng`]; its samples are summed in index order by one thread. So the image is
@@ -11,6 +12,7 @@ use crate::integrators::path::{PathBatch, BATCH};
 use crate::integrators::{Integrator, PathIntegrator, PathSettings, RayCounts};
 use crate::sampling::{PixelSampler, Sampler, SamplerKind};
 use crate::scene::Scene;
+use crate::settings::RenderSettings;
 use glam::Vec3;
 use rayon::prelude::*;
 
@@ -27,20 +29,27 @@ pub struct RenderOutput {
 }
 
 /// The number of tiles of a render, for progress bars.
-pub fn tile_count(scene: &Scene) -> u64 {
-    let [_, _, w, h] = scene.image.window();
+pub fn tile_count(settings: &RenderSettings) -> u64 {
+    let [_, _, w, h] = settings.image.window();
     (w.div_ceil(TILE_SIZE) * h.div_ceil(TILE_SIZE)) as u64
 }
 
-/// Renders `scene` on the current rayon thread pool, calling `on_tile` after each finished
-/// tile (from any thread).
-pub fn render(scene: &Scene, on_tile: &(dyn Fn() + Sync)) -> RenderOutput {
-    let camera = scene.pinhole_camera();
-    let (pixels, rays) = match scene.integrator {
-        Integrator::Whitted(w) => {
-            render_tiles(scene, on_tile, SampleBatch::new, |samples, x, y, counts| {
+/// Renders `scene` with `settings` on the current rayon thread pool, calling `on_tile` after
+/// each finished tile (from any thread).
+pub fn render(
+    scene: &Scene,
+    settings: &RenderSettings,
+    on_tile: &(dyn Fn() + Sync),
+) -> RenderOutput {
+    let camera = settings.camera(scene);
+    let (pixels, rays) = match settings.integrator {
+        Integrator::Whitted(w) => render_tiles(
+            settings,
+            on_tile,
+            SampleBatch::new,
+            |samples, x, y, counts| {
                 pixel_mean(
-                    scene,
+                    settings,
                     &camera,
                     samples,
                     x,
@@ -52,12 +61,13 @@ pub fn render(scene: &Scene, on_tile: &(dyn Fn() + Sync)) -> RenderOutput {
                         }
                     },
                 )
-            })
-        }
-        Integrator::Path(settings) => render_paths(scene, &camera, on_tile, settings),
+            },
+        ),
+        Integrator::Path(path) => render_paths(scene, settings, &camera, on_tile, path),
         // direct light = two path segments, no Russian roulette
         Integrator::Direct { hide_emitters } => render_paths(
             scene,
+            settings,
             &camera,
             on_tile,
             PathSettings {
@@ -79,30 +89,36 @@ pub fn render(scene: &Scene, on_tile: &(dyn Fn() + Sync)) -> RenderOutput {
 /// together (`PathIntegrator::radiance_batch`).
 fn render_paths(
     scene: &Scene,
+    settings: &RenderSettings,
     camera: &PinholeCamera,
     on_tile: &(dyn Fn() + Sync),
-    settings: PathSettings,
+    path: PathSettings,
 ) -> ((Image, Image), RayCounts) {
-    let p = PathIntegrator::new(settings);
+    let p = PathIntegrator::new(path);
     let scratch = || (SampleBatch::new(), PathBatch::new());
-    render_tiles(scene, on_tile, scratch, |(samples, paths), x, y, counts| {
-        pixel_mean(
-            scene,
-            camera,
-            samples,
-            x,
-            y,
-            counts,
-            |rays, rngs, out, counts| p.radiance_batch(scene, paths, rays, rngs, out, counts),
-        )
-    })
+    render_tiles(
+        settings,
+        on_tile,
+        scratch,
+        |(samples, paths), x, y, counts| {
+            pixel_mean(
+                settings,
+                camera,
+                samples,
+                x,
+                y,
+                counts,
+                |rays, rngs, out, counts| p.radiance_batch(scene, paths, rays, rngs, out, counts),
+            )
+        },
+    )
 }
 
-/// Runs `pixel` for every pixel of the scene's window, tile by tile in parallel, and
+/// Runs `pixel` for every pixel of the settings' window, tile by tile in parallel, and
 /// assembles the image in a fixed order. Each tile's pixels share working memory made by
 /// `scratch` (whatever a pixel leaves in it must not change the next pixel's value).
 fn render_tiles<S, F, P>(
-    scene: &Scene,
+    settings: &RenderSettings,
     on_tile: &(dyn Fn() + Sync),
     scratch: impl Fn() -> S + Sync,
     pixel: F,
@@ -111,7 +127,7 @@ where
     F: Fn(&mut S, u32, u32, &mut RayCounts) -> P + Sync,
     P: PixelValue,
 {
-    let [wx, wy, w, h] = scene.image.window();
+    let [wx, wy, w, h] = settings.image.window();
     let tiles_x = w.div_ceil(TILE_SIZE);
     let tiles: Vec<(u32, u32)> = (0..h.div_ceil(TILE_SIZE))
         .flat_map(|ty| (0..tiles_x).map(move |tx| (tx * TILE_SIZE, ty * TILE_SIZE)))
@@ -197,7 +213,7 @@ impl SampleBatch {
 /// is dropped (it counts as zero) and counted in `counts.dropped`. The sums run in sample
 /// order, so the result does not depend on how the samples are grouped.
 fn pixel_mean(
-    scene: &Scene,
+    settings: &RenderSettings,
     camera: &PinholeCamera,
     samples: &mut SampleBatch,
     x: u32,
@@ -205,9 +221,10 @@ fn pixel_mean(
     counts: &mut RayCounts,
     mut radiance: impl FnMut(&[Ray], &mut [Sampler], &mut [Vec3], &mut RayCounts),
 ) -> (Vec3, Vec3) {
-    let spp = scene.image.spp;
-    let pixel = PixelSampler::new(scene.image.sampler, scene.image.seed, x, y, spp);
-    let centre_only = spp == 1 && scene.image.sampler == SamplerKind::Stratified;
+    let image = &settings.image;
+    let spp = image.spp;
+    let pixel = PixelSampler::new(image.sampler, image.seed, x, y, spp);
+    let centre_only = spp == 1 && image.sampler == SamplerKind::Stratified;
     let mut sum = Vec3::ZERO;
     let mut sum_sq = Vec3::ZERO;
     let SampleBatch {
@@ -224,7 +241,7 @@ fn pixel_mean(
             let (dx, dy) = if centre_only {
                 (0.5, 0.5)
             } else {
-                scene.image.filter.place(u)
+                image.filter.place(u)
             };
             *ray = camera.ray(x as f32 + dx, y as f32 + dy);
         }
@@ -280,11 +297,11 @@ impl Aov {
 }
 
 /// One ray through each pixel centre, writing `aov` of its first hit (0 for a miss).
-pub fn render_aov(scene: &Scene, aov: Aov) -> Image {
-    let camera = scene.pinhole_camera();
+pub fn render_aov(scene: &Scene, settings: &RenderSettings, aov: Aov) -> Image {
+    let camera = settings.camera(scene);
     let forward = scene.camera.forward;
     render_tiles(
-        scene,
+        settings,
         &|| {},
         || (),
         |_, x, y, counts| {

@@ -8,9 +8,8 @@ use common::{soup, Rng};
 use proptest::prelude::*;
 use proptest::test_runner::{Config as ProptestConfig, RngSeed};
 use snell::accel::Accel;
-use snell::geometry::{
-    Plane, PrimitiveHit, PrimitiveId, Ray, Shapes, Sphere, TriangleMesh, WithMaterial,
-};
+use snell::geometry::Ray;
+use snell::shapes::{Plane, PrimitiveHit, PrimitiveId, Shapes, Sphere, TriangleMesh};
 use snell::Vec3;
 
 /// Whether a hit is a triangle hit within 1e-3 (barycentric) of an edge, where the
@@ -89,24 +88,17 @@ fn random_scene(
             .collect();
         meshes.push(soup(&tri, meshes.len() as u32));
     }
-    let spheres = (0..spheres)
-        .map(|_| WithMaterial {
-            shape: Sphere::new(p(rng), 0.1 * scale * rng.f() + 1e-3 * scale),
-            material: 0,
-        })
-        .collect();
-    let planes = (0..planes)
-        .map(|_| WithMaterial {
-            shape: Plane::new(p(rng), rng.dir()),
-            material: 0,
-        })
-        .collect();
-    Shapes {
-        spheres,
-        planes,
+    let mut shapes = Shapes {
         meshes,
         ..Shapes::default()
+    };
+    for _ in 0..spheres {
+        shapes.push(Sphere::new(p(rng), 0.1 * scale * rng.f() + 1e-3 * scale), 0);
     }
+    for _ in 0..planes {
+        shapes.push(Plane::new(p(rng), rng.dir()), 0);
+    }
+    shapes
 }
 
 fn check_rays(

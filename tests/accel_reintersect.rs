@@ -8,7 +8,8 @@ mod common;
 
 use common::Rng;
 use snell::accel::Accel;
-use snell::geometry::{spawn_ray, spawn_ray_to, Shapes, Triangle};
+use snell::geometry::{spawn_ray, spawn_ray_to};
+use snell::shapes::{Shapes, Triangle};
 use snell::Vec3;
 
 #[test]

@@ -7,7 +7,8 @@ mod common;
 
 use common::Rng;
 use snell::accel::Accel;
-use snell::geometry::{Ray, Shapes, TriangleMesh};
+use snell::geometry::Ray;
+use snell::shapes::{Shapes, TriangleMesh};
 use snell::Vec3;
 
 fn lat_long_sphere(rng: &mut Rng, n_theta: u32, n_phi: u32) -> TriangleMesh {
@@ -49,8 +50,7 @@ fn lat_long_sphere(rng: &mut Rng, n_theta: u32, n_phi: u32) -> TriangleMesh {
     TriangleMesh {
         positions,
         indices,
-        normals: Vec::new(),
-        material: 0,
+        ..TriangleMesh::default()
     }
 }
 

@@ -5,7 +5,8 @@
 //! cases are the Lambertian and normalised Phong lobes (the GGX cases of the peer list do not
 //! apply).
 
-use snell::materials::Bsdf;
+use snell::geometry::Frame;
+use snell::materials::{Bsdf, Diffuse, Phong};
 use snell::sampling::SampleRng;
 use snell::Vec3;
 use std::f64::consts::PI;
@@ -95,15 +96,15 @@ fn chi2_p_value_against(sampled: &Bsdf, claimed: &Bsdf, wo: Vec3, seed: u64) -> 
         |rng| {
             sampled
                 .sample(
+                    &Frame::new(Vec3::Z),
                     wo,
-                    Vec3::Z,
                     true,
                     (rng.next_f32(), rng.next_f32()),
                     rng.next_f32(),
                 )
                 .map(|s| s.wi)
         },
-        |wi| claimed.pdf(wo, wi, Vec3::Z),
+        |wi| claimed.pdf(&Frame::new(Vec3::Z), wo, wi),
         seed,
     )
 }
@@ -174,21 +175,21 @@ fn chi2(
 #[test]
 fn bsdf_sampling_matches_its_pdf() {
     let bsdfs = [
-        Bsdf::Diffuse {
+        Bsdf::Diffuse(Diffuse {
             reflectance: Vec3::splat(0.5),
-        },
-        Bsdf::Phong {
+        }),
+        Bsdf::Phong(Phong {
             diffuse: Vec3::splat(0.4),
             specular: Vec3::splat(0.5),
             exponent: 20.0,
             mirror: Vec3::ZERO,
-        },
-        Bsdf::Phong {
+        }),
+        Bsdf::Phong(Phong {
             diffuse: Vec3::ZERO,
             specular: Vec3::splat(0.8),
             exponent: 5.0,
             mirror: Vec3::ZERO,
-        },
+        }),
     ];
     let directions = [
         Vec3::Z,
@@ -212,11 +213,13 @@ fn bsdf_sampling_matches_its_pdf() {
 /// is rejected.
 #[test]
 fn chi2_rejects_a_wrong_pdf() {
-    let phong = |exponent| Bsdf::Phong {
-        diffuse: Vec3::ZERO,
-        specular: Vec3::splat(0.8),
-        exponent,
-        mirror: Vec3::ZERO,
+    let phong = |exponent| {
+        Bsdf::Phong(Phong {
+            diffuse: Vec3::ZERO,
+            specular: Vec3::splat(0.8),
+            exponent,
+            mirror: Vec3::ZERO,
+        })
     };
     let (sampled, claimed) = (phong(20.0), phong(25.0));
     let wo = Vec3::new(0.6, 0.0, 0.8);

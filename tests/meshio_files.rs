@@ -48,7 +48,7 @@ fn ascii_ply_with_normals_uvs_and_a_quad() {
     assert_eq!(m.source_face, vec![0, 0, 1]);
     assert_eq!(m.mesh.material, 7);
     assert_eq!(m.mesh.normals[0], Vec3::Z, "normals are normalised");
-    assert_eq!(m.uvs[2], [1.0, 1.0]);
+    assert_eq!(m.mesh.uvs[2].to_array(), [1.0, 1.0]);
     assert_eq!(m.mesh.positions[4], Vec3::Z);
 }
 
@@ -136,7 +136,7 @@ fn binary_ply_both_endians_and_index_types() {
             assert_eq!(l.degenerate, 1, "{name}");
             assert_eq!(m.source_face, vec![0, 1]);
             assert_eq!(
-                m.uvs[1],
+                m.mesh.uvs[1].to_array(),
                 [0.25, 1.0],
                 "{name}: s, t read as texture coordinates"
             );
@@ -153,7 +153,8 @@ fn ply_texture_u_v_names() {
                 element face 1\nproperty list uchar uint vertex_indices\nend_header\n\
                 0 0 0 0 0\n1 0 0 1 0\n0 1 0 0 1\n3 0 1 2\n";
     let l = load_mesh(&write("texuv.ply", text.as_bytes()), 0).unwrap();
-    assert_eq!(l.meshes[0].uvs, vec![[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]);
+    let uvs: Vec<[f32; 2]> = l.meshes[0].mesh.uvs.iter().map(|t| t.to_array()).collect();
+    assert_eq!(uvs, vec![[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]);
 }
 
 #[test]
@@ -260,7 +261,7 @@ fn obj_objects_polygons_and_degenerate() {
     let first = &l.meshes[0].mesh;
     assert_eq!(first.len(), 2, "the quad is two triangles");
     assert_eq!(first.normals.len(), first.positions.len());
-    assert_eq!(l.meshes[0].uvs.len(), first.positions.len());
+    assert_eq!(l.meshes[0].mesh.uvs.len(), first.positions.len());
     assert_eq!(first.material, 2);
     assert_eq!(l.triangles(), 3);
     assert_eq!(l.degenerate, 1, "f 5 5 6 is degenerate");

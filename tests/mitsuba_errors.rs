@@ -1,7 +1,7 @@
 //! Mitsuba XML mechanics and malformed scenes (issue #4, items 1, 3 and 8): each bad file gives
 //! its exact message with file, line and column.
 
-use snell::scene::{load_scene_with, MitsubaOptions, Scene};
+use snell::formats::{load_scene_with, LoadedScene, MitsubaOptions};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -23,12 +23,17 @@ fn load(
     name: &str,
     files: &[(&str, &str)],
     options: &MitsubaOptions,
-) -> Result<(Scene, Vec<String>), String> {
+) -> Result<(LoadedScene, Vec<String>), String> {
     let d = dir(name);
     for (file, text) in files {
         std::fs::write(d.join(file), text.replace("SENSOR", SENSOR)).unwrap();
     }
-    load_scene_with(&d.join(files[0].0), options).map_err(|e| e.to_string())
+    load_scene_with(&d.join(files[0].0), options)
+        .map(|l| {
+            let w = l.warnings.clone();
+            (l, w)
+        })
+        .map_err(|e| e.to_string())
 }
 
 /// The error's first line, with the temporary folder taken out of paths.
@@ -93,8 +98,11 @@ fn samplers() {
         &MitsubaOptions::default(),
     )
     .unwrap();
-    assert_eq!(scene.image.sampler, snell::sampling::SamplerKind::Sobol);
-    assert_eq!(scene.image.spp, 16);
+    assert_eq!(
+        scene.settings.image.sampler,
+        snell::sampling::SamplerKind::Sobol
+    );
+    assert_eq!(scene.settings.image.spp, 16);
     assert_eq!(
         error("halton", &[("s.xml", &with("halton"))]),
         "s.xml:3:24: unknown sampler plugin `halton` (supported: independent, stratified, ldsampler)"
@@ -113,7 +121,7 @@ fn unknown_parameter_is_an_error_unless_lenient() {
         ..Default::default()
     };
     let (scene, warnings) = load("param-lenient", &[("s.xml", xml)], &lenient).unwrap();
-    assert_eq!(scene.shapes.spheres.len(), 1);
+    assert_eq!(scene.scene.shapes.analytic.len(), 1);
     assert_eq!(warnings.len(), 1);
     assert!(
         warnings[0].contains("unsupported parameter `radiu`"),
@@ -187,19 +195,22 @@ fn xml_mechanics() {
     std::fs::create_dir_all(d.join("parts")).unwrap();
     std::fs::write(d.join("s.xml"), main).unwrap();
     std::fs::write(d.join("parts/materials.xml"), materials).unwrap();
-    let (scene, warnings) = load_scene_with(&d.join("s.xml"), &MitsubaOptions::default()).unwrap();
-    assert!(warnings.is_empty());
-    assert_eq!(scene.image.spp, 16);
-    let sphere = scene.shapes.spheres[0];
+    let scene = load_scene_with(&d.join("s.xml"), &MitsubaOptions::default()).unwrap();
+    assert!(scene.warnings.is_empty());
+    assert_eq!(scene.settings.image.spp, 16);
+    let sphere = scene.scene.shapes.analytic[0];
+    let snell::shapes::Shape::Sphere(shape) = sphere.shape else {
+        panic!("not a sphere: {sphere:?}");
+    };
     // scale 2 then translate 1: radius 0.5 at x = 1
-    assert_eq!(sphere.shape.radius, 0.5);
-    assert_eq!(sphere.shape.center, snell::Vec3::new(1.0, 0.0, 0.0));
-    let glass = scene.materials[sphere.material as usize]
+    assert_eq!(shape.radius, 0.5);
+    assert_eq!(shape.center, snell::Vec3::new(1.0, 0.0, 0.0));
+    let glass = scene.scene.materials[sphere.material as usize]
         .bsdf
         .transmission()
         .unwrap();
     assert!((glass.ior - 1.5 / 1.333).abs() < 1e-6);
-    let grey = scene.materials[scene.shapes.meshes[0].material as usize]
+    let grey = scene.scene.materials[scene.scene.shapes.meshes[0].material as usize]
         .bsdf
         .diffuse_reflectance();
     assert!(
@@ -211,8 +222,8 @@ fn xml_mechanics() {
         defines: vec![("spp".into(), "3".into())],
         lenient: false,
     };
-    let (scene, _) = load_scene_with(&d.join("s.xml"), &options).unwrap();
-    assert_eq!(scene.image.spp, 3);
+    let scene = load_scene_with(&d.join("s.xml"), &options).unwrap();
+    assert_eq!(scene.settings.image.spp, 3);
 }
 
 #[test]

@@ -2,9 +2,9 @@
 //! (AOVs) equal Mitsuba's, and direct lighting matches Mitsuba's render.
 
 use snell::film::{compare, read_exr, Image};
+use snell::formats::{load_scene, LoadedScene};
 use snell::integrators::{Integrator, WhittedIntegrator};
 use snell::render::{render, render_aov, Aov};
-use snell::scene::{load_scene, Scene};
 use snell::Vec3;
 use std::path::{Path, PathBuf};
 
@@ -16,7 +16,7 @@ fn shared(rel: &str) -> PathBuf {
         .join(rel)
 }
 
-fn scene(name: &str) -> Scene {
+fn scene(name: &str) -> LoadedScene {
     load_scene(&shared(&format!("{name}.xml"))).unwrap_or_else(|e| panic!("{name}: {e}"))
 }
 
@@ -25,27 +25,34 @@ fn every_reference_scene_loads() {
     for name in SCENES {
         let s = scene(name);
         assert_eq!(
-            (s.image.width, s.image.height, s.image.spp),
+            (
+                s.settings.image.width,
+                s.settings.image.height,
+                s.settings.image.spp
+            ),
             (256, 256, 64),
             "{name}"
         );
     }
     let cbox = scene("cbox");
     assert_eq!(
-        cbox.shapes.meshes.len(),
+        cbox.scene.shapes.meshes.len(),
         8,
         "6 rectangles (light included) and 2 cubes"
     );
     assert_eq!(
-        cbox.materials
+        cbox.scene
+            .materials
             .iter()
             .filter(|m| m.emission != Vec3::ZERO)
             .count(),
         1
     );
-    assert!(matches!(cbox.integrator, Integrator::Path(p) if p.max_depth == 8 && p.rr_depth == 5));
-    assert_eq!(scene("furnace").background, Vec3::ONE);
-    assert_eq!(scene("whitted").shapes.spheres.len(), 3);
+    assert!(
+        matches!(cbox.settings.integrator, Integrator::Path(p) if p.max_depth == 8 && p.rr_depth == 5)
+    );
+    assert_eq!(scene("furnace").scene.background, Vec3::ONE);
+    assert_eq!(scene("whitted").scene.shapes.analytic.len(), 3);
 }
 
 /// The pixels of our first-hit image that differ from Mitsuba's by more than 1e-4 relative,
@@ -54,10 +61,10 @@ fn every_reference_scene_loads() {
 /// moves the hit point along the surface by 1/cos as much) and the others; and how many pixels
 /// hit a different surface (or only one of the two hit) at a different distance: a ray that
 /// meets two surfaces exactly where they join (a box's corner edge) may be given to either.
-fn aov_mismatches(s: &Scene, name: &str) -> (Vec<String>, Vec<String>, usize) {
-    let camera = s.pinhole_camera();
-    let ours_n = render_aov(s, Aov::Normal);
-    let ours_d = render_aov(s, Aov::Distance);
+fn aov_mismatches(s: &LoadedScene, name: &str) -> (Vec<String>, Vec<String>, usize) {
+    let camera = s.settings.camera(&s.scene);
+    let ours_n = render_aov(&s.scene, &s.settings, Aov::Normal);
+    let ours_d = render_aov(&s.scene, &s.settings, Aov::Distance);
     let ref_d = read_exr(&shared(&format!("aov/{name}_dist.exr"))).unwrap();
     let mut grazing = Vec::new();
     let ref_n = read_exr(&shared(&format!("aov/{name}_ng.exr"))).unwrap();
@@ -68,7 +75,7 @@ fn aov_mismatches(s: &Scene, name: &str) -> (Vec<String>, Vec<String>, usize) {
         (Aov::Distance, "dist"),
         (Aov::Normal, "ng"),
     ] {
-        let ours: Image = render_aov(s, aov);
+        let ours: Image = render_aov(&s.scene, &s.settings, aov);
         let reference = read_exr(&shared(&format!("aov/{name}_{file}.exr"))).unwrap();
         assert_eq!(
             (ours.width, ours.height),
@@ -152,9 +159,9 @@ fn direct_lighting_matches_mitsuba() {
         },
     ] {
         let mut s = scene("point_light");
-        s.integrator = integrator;
-        assert_eq!(s.image.spp, 64);
-        let ours = render(&s, &|| {}).image;
+        s.settings.integrator = integrator;
+        assert_eq!(s.settings.image.spp, 64);
+        let ours = render(&s.scene, &s.settings, &|| {}).image;
         let reference = read_exr(&shared("refs/point_light.exr")).unwrap();
         let c = compare(&ours, &reference, 16);
         let name = integrator.name();

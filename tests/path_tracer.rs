@@ -5,9 +5,9 @@ mod common;
 
 use common::{bits, render_on_threads};
 use snell::film::{compare, read_exr, Image};
+use snell::formats::{load_scene, parse_scene, LoadedScene};
 use snell::render::{render, RenderOutput};
 use snell::sampling::SamplerKind;
-use snell::scene::{load_scene, parse_scene, Scene};
 use snell::Vec3;
 use std::path::{Path, PathBuf};
 
@@ -17,8 +17,8 @@ fn shared(rel: &str) -> PathBuf {
         .join(rel)
 }
 
-fn run(s: &Scene) -> RenderOutput {
-    render(s, &|| {})
+fn run(s: &LoadedScene) -> RenderOutput {
+    render(&s.scene, &s.settings, &|| {})
 }
 
 /// Mitsuba 3.9.1's own relative MSE at 64 spp against these references (issue #5).
@@ -79,8 +79,8 @@ fn agrees_with_mitsuba_with_sobol_points() {
 /// Mitsuba's own at 64 spp, and no dropped samples.
 fn agrees_with_mitsuba(name: &str, mitsuba_relmse: f64, sampler: SamplerKind) {
     let mut s = load_scene(&shared(&format!("{name}.xml"))).unwrap();
-    assert_eq!(s.image.spp, 64);
-    s.image.sampler = sampler;
+    assert_eq!(s.settings.image.spp, 64);
+    s.settings.image.sampler = sampler;
     let out = run(&s);
     let reference = read_exr(&shared(&format!("refs/{name}.exr"))).unwrap();
     let c = compare(&out.image, &reference, 16);
@@ -114,7 +114,7 @@ fn agrees_with_mitsuba(name: &str, mitsuba_relmse: f64, sampler: SamplerKind) {
 fn independent_sampler_agrees_in_the_mean() {
     for name in ["cbox", "whitted"] {
         let mut s = load_scene(&shared(&format!("{name}.xml"))).unwrap();
-        s.image.sampler = SamplerKind::Independent;
+        s.settings.image.sampler = SamplerKind::Independent;
         let out = run(&s);
         let reference = read_exr(&shared(&format!("refs/{name}.exr"))).unwrap();
         let c = compare(&out.image, &reference, 16);
@@ -132,8 +132,8 @@ fn independent_sampler_agrees_in_the_mean() {
 #[test]
 fn cbox_light_pixel_at_depth_one() {
     let mut s = load_scene(&shared("cbox.xml")).unwrap();
-    s.integrator = s.integrator.with_max_depth(1);
-    s.image.spp = 4;
+    s.settings.integrator = s.settings.integrator.with_max_depth(1);
+    s.settings.image.spp = 4;
     let img = run(&s).image;
     // the light spans rows 32 to 41 of the image around the centre column
     let light = img.get(128, 36);
@@ -344,15 +344,15 @@ material = "grey"
 #[test]
 fn path_tracer_is_bit_identical_on_one_and_two_threads() {
     let mut s = load_scene(&shared("cbox.xml")).unwrap();
-    s.image.width = 40;
-    s.image.height = 40;
-    s.image.spp = 8;
+    s.settings.image.width = 40;
+    s.settings.image.height = 40;
+    s.settings.image.spp = 8;
     for sampler in [
         SamplerKind::Stratified,
         SamplerKind::Independent,
         SamplerKind::Sobol,
     ] {
-        s.image.sampler = sampler;
+        s.settings.image.sampler = sampler;
         assert_eq!(
             bits(&render_on_threads(&s, 1)),
             bits(&render_on_threads(&s, 2)),
@@ -375,17 +375,18 @@ fn paths_traced_together_equal_one_path_at_a_time() {
     let mut compared = 0;
     for scene in [shared("cbox.xml"), dragon] {
         let s = load_scene(&scene).unwrap();
-        let Integrator::Path(settings) = s.integrator else {
+        let Integrator::Path(settings) = s.settings.integrator else {
             panic!("{}: not the path tracer", scene.display());
         };
         let p = PathIntegrator::new(settings);
-        let camera = s.pinhole_camera();
+        let camera = s.settings.camera(&s.scene);
         let spp = 77;
         let mut batch = PathBatch::new();
         for (x, y) in [(128, 128), (40, 200), (200, 30), (130, 160), (10, 10)] {
-            let pixel = PixelSampler::new(s.image.sampler, s.image.seed, x, y, spp);
+            let pixel =
+                PixelSampler::new(s.settings.image.sampler, s.settings.image.seed, x, y, spp);
             let ray = |rng: &mut snell::sampling::Sampler| {
-                let (dx, dy) = s.image.filter.place(rng.next_2d());
+                let (dx, dy) = s.settings.image.filter.place(rng.next_2d());
                 camera.ray(x as f32 + dx, y as f32 + dy)
             };
             let mut counts = RayCounts::default();
@@ -393,7 +394,7 @@ fn paths_traced_together_equal_one_path_at_a_time() {
                 .map(|i| {
                     let mut rng = pixel.sample(i);
                     let r = ray(&mut rng);
-                    p.radiance(&s, &r, &mut rng, &mut counts)
+                    p.radiance(&s.scene, &r, &mut rng, &mut counts)
                 })
                 .collect();
             for first in (0..spp).step_by(BATCH) {
@@ -401,7 +402,14 @@ fn paths_traced_together_equal_one_path_at_a_time() {
                 let mut rngs: Vec<_> = (first..first + n).map(|i| pixel.sample(i)).collect();
                 let rays: Vec<_> = rngs.iter_mut().map(ray).collect();
                 let mut together = vec![Vec3::NAN; n as usize];
-                p.radiance_batch(&s, &mut batch, &rays, &mut rngs, &mut together, &mut counts);
+                p.radiance_batch(
+                    &s.scene,
+                    &mut batch,
+                    &rays,
+                    &mut rngs,
+                    &mut together,
+                    &mut counts,
+                );
                 for (l, t) in together.iter().enumerate() {
                     let a = alone[first as usize + l];
                     let b = |v: Vec3| v.to_array().map(f32::to_bits);
@@ -423,16 +431,16 @@ fn paths_traced_together_equal_one_path_at_a_time() {
 fn recorded_rays_are_the_rays_of_the_render() {
     use snell::accel::recording::RayLog;
     let mut s = load_scene(&shared("cbox.xml")).unwrap();
-    s.image.width = 24;
-    s.image.height = 24;
-    s.image.spp = 8;
+    s.settings.image.width = 24;
+    s.settings.image.height = 24;
+    s.settings.image.spp = 8;
     let one = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
         .build()
         .unwrap();
     let plain = one.install(|| run(&s));
     let mut recorded = s.clone();
-    let recording = recorded.record_rays();
+    let recording = recorded.scene.record_rays();
     let out = one.install(|| run(&recorded));
     assert_eq!(
         bits(&plain.image),
@@ -446,7 +454,7 @@ fn recorded_rays_are_the_rays_of_the_render() {
     assert_eq!(shadow as u64, counts.shadow);
     assert!(shadow > 1000, "{counts:?}");
     // `floor::record` makes the same recording
-    let again = snell::bench::floor::record(&s, 8).unwrap();
+    let again = snell::bench::floor::record(&s.scene, &s.settings, 8).unwrap();
     assert_eq!(RayLog::rays(&again.closest), closest);
     assert_eq!(RayLog::rays(&again.occlusion), shadow);
     // traced again in their packets, they find what each finds alone
@@ -455,32 +463,32 @@ fn recorded_rays_are_the_rays_of_the_render() {
         for q in queries {
             for l in (0..8).filter(|l| q.active & (1 << l) != 0) {
                 n += if occlusion {
-                    s.occluded(&q.rays[l]) as usize
+                    s.scene.occluded(&q.rays[l]) as usize
                 } else {
-                    s.intersect(&q.rays[l]).is_some() as usize
+                    s.scene.intersect(&q.rays[l]).is_some() as usize
                 };
             }
         }
         n
     };
-    let hits = RayLog::replay(s.accel(), &s.shapes, &log.closest, false);
+    let hits = RayLog::replay(s.scene.accel(), &s.scene.shapes, &log.closest, false);
     assert_eq!(hits, one_by_one(&log.closest, false));
     assert!(hits > closest / 2 && hits < closest, "{hits} of {closest}");
-    let blocked = RayLog::replay(s.accel(), &s.shapes, &log.occlusion, true);
+    let blocked = RayLog::replay(s.scene.accel(), &s.scene.shapes, &log.occlusion, true);
     assert_eq!(blocked, one_by_one(&log.occlusion, true));
     assert!(blocked > 0 && blocked < shadow / 2, "{blocked} of {shadow}");
     // as written for Embree, the origins moved 1e-5 of the diagonal of the box (which spans
     // a little more than [-1, 1]^3) along the rays: the same hits but for a few at edges
-    let eps = snell::bench::floor::written_offset(&s);
+    let eps = snell::bench::floor::written_offset(&s.scene);
     assert!(eps > 1e-5 * 12f32.sqrt() && eps < 1e-5 * 3.5, "{eps}");
     let written = snell::bench::floor::as_written(&log.occlusion, eps);
-    let blocked_written = RayLog::replay(s.accel(), &s.shapes, &written, true);
+    let blocked_written = RayLog::replay(s.scene.accel(), &s.scene.shapes, &written, true);
     assert!(
         blocked_written.abs_diff(blocked) * 1000 <= shadow,
         "{blocked_written} {blocked}"
     );
     let written = snell::bench::floor::as_written(&log.closest, eps);
-    let hits_written = RayLog::replay(s.accel(), &s.shapes, &written, false);
+    let hits_written = RayLog::replay(s.scene.accel(), &s.scene.shapes, &written, false);
     assert!(
         hits_written.abs_diff(hits) * 1000 <= closest,
         "{hits_written} {hits}"
@@ -501,13 +509,13 @@ fn floor_files_for_embree() {
         &format!("{INSIDE_SPHERE}{sphere}"),
     )
     .unwrap();
-    let err = write_for_embree(&s, &[], &[], &dir.join("sphere")).unwrap_err();
+    let err = write_for_embree(&s.scene, &[], &[], &dir.join("sphere")).unwrap_err();
     assert!(err.contains("triangle meshes only"), "{err}");
     let mut s = load_scene(&shared("cbox.xml")).unwrap();
-    (s.image.width, s.image.height) = (8, 8);
-    let log = record(&s, 2).unwrap();
+    (s.settings.image.width, s.settings.image.height) = (8, 8);
+    let log = record(&s.scene, &s.settings, 2).unwrap();
     let prefix = dir.join("cbox");
-    write_for_embree(&s, &log.closest, &log.occlusion, &prefix).unwrap();
+    write_for_embree(&s.scene, &log.closest, &log.occlusion, &prefix).unwrap();
     let ply = std::fs::read(with_extension(&prefix, ".ply")).unwrap();
     let header = String::from_utf8_lossy(&ply[..200]).into_owned();
     assert!(header.contains("element face 36\n"), "{header}");

@@ -4,7 +4,8 @@
 mod common;
 
 use common::Rng;
-use snell::geometry::{spawn_ray, spawn_ray_to, Plane, Ray, Sphere, Triangle};
+use snell::geometry::{spawn_ray, spawn_ray_to, Ray};
+use snell::shapes::{Plane, Sphere, Triangle};
 
 /// 1000 random triangles with coordinates of magnitude 10^U(-8, 8); from a hit point, 1000 rays
 /// in random directions and 1000 rays to random points (t_max = 1) never hit the triangle.

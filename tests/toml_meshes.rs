@@ -1,7 +1,7 @@
 //! Mesh files in TOML scenes (issue #3, item 1): placement by a transform, flat or smooth
 //! shading, and errors that name the place in the scene file.
 
-use snell::scene::{load_scene_with, MitsubaOptions, Scene};
+use snell::formats::{load_scene_with, LoadedScene, MitsubaOptions};
 use std::path::PathBuf;
 
 fn dir(name: &str) -> PathBuf {
@@ -17,11 +17,16 @@ const CAMERA: &str = "[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\nfov = 40\n
 /// triangle.
 const OBJ: &str = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 2 2\nf 1 2 3 4\nf 5 5 5\n";
 
-fn load(name: &str, shape: &str) -> Result<(Scene, Vec<String>), String> {
+fn load(name: &str, shape: &str) -> Result<(LoadedScene, Vec<String>), String> {
     let d = dir(name);
     std::fs::write(d.join("m/square.obj"), OBJ).unwrap();
     std::fs::write(d.join("s.toml"), format!("{CAMERA}[[shapes]]\n{shape}")).unwrap();
-    load_scene_with(&d.join("s.toml"), &MitsubaOptions::default()).map_err(|e| e.to_string())
+    load_scene_with(&d.join("s.toml"), &MitsubaOptions::default())
+        .map(|l| {
+            let w = l.warnings.clone();
+            (l, w)
+        })
+        .map_err(|e| e.to_string())
 }
 
 #[test]
@@ -31,7 +36,7 @@ fn placed_by_transform_in_order() {
         "type = \"mesh\"\nfile = \"m/square.obj\"\ntransform = [{ scale = [2, 2, 2] }, { rotate = [0, 0, 1, 90] }, { translate = [10, 0, 0] }]\n",
     )
     .unwrap();
-    let m = &scene.shapes.meshes[0];
+    let m = &scene.scene.shapes.meshes[0];
     assert_eq!(
         m.len(),
         2,
@@ -58,7 +63,7 @@ fn smooth_shading_computes_vertex_normals() {
         "type = \"mesh\"\nfile = \"m/square.obj\"\nshading = \"smooth\"\n",
     )
     .unwrap();
-    let m = &scene.shapes.meshes[0];
+    let m = &scene.scene.shapes.meshes[0];
     assert_eq!(m.normals.len(), m.positions.len());
     assert!((m.normals[0] - snell::Vec3::Z).length() < 1e-6);
 }

@@ -4,18 +4,18 @@ mod common;
 
 use approx::assert_relative_eq;
 use common::{bits, render_on_threads};
+use snell::formats::{parse_scene, LoadedScene};
 use snell::render::render;
-use snell::scene::{parse_scene, Scene};
 use snell::Vec3;
 use std::f32::consts::PI;
 use std::path::Path;
 
-fn scene(toml: &str) -> Scene {
+fn scene(toml: &str) -> LoadedScene {
     parse_scene(Path::new("test.toml"), toml).unwrap_or_else(|e| panic!("{e}"))
 }
 
-fn render_image(s: &Scene) -> snell::film::Image {
-    render(s, &|| {}).image
+fn render_image(s: &LoadedScene) -> snell::film::Image {
+    render(&s.scene, &s.settings, &|| {}).image
 }
 
 /// A camera 5 above the origin looking straight down: with 1 spp and an odd image size the
@@ -270,13 +270,13 @@ material = "m"
 
 #[test]
 fn same_image_on_one_and_two_threads() {
-    let mut s = snell::scene::load_scene(Path::new("scenes/lecture.toml")).unwrap();
-    s.image.width = 48;
-    s.image.height = 36;
-    s.image.spp = 5;
+    let mut s = snell::formats::load_scene(Path::new("scenes/lecture.toml")).unwrap();
+    s.settings.image.width = 48;
+    s.settings.image.height = 36;
+    s.settings.image.spp = 5;
     let two = render_on_threads(&s, 2);
     assert_eq!(bits(&render_on_threads(&s, 1)), bits(&two));
     // and the seed matters
-    s.image.seed += 1;
+    s.settings.image.seed += 1;
     assert_ne!(bits(&render_on_threads(&s, 2)), bits(&two));
 }

@@ -16,7 +16,8 @@
 use super::bvh_build;
 use super::bvh_packet::{self, PACKET};
 use super::bvh_traverse;
-use crate::geometry::{PrimitiveHit, PrimitiveId, Ray, Shapes};
+use crate::geometry::Ray;
+use crate::shapes::{PrimitiveHit, PrimitiveId, Shapes};
 
 /// Children per node. 8 matches AVX (one 256-bit register per slab plane).
 pub const WIDTH: usize = 8;
@@ -126,9 +127,13 @@ pub struct Bvh {
     pub(crate) blocks: Vec<Block>,
     /// The root: an inner node, a leaf, or [`EMPTY`] for a tree without primitives.
     pub(crate) root: NodeRef,
-    /// Primitive ids: triangle `index` of mesh `m` is `tri_offsets[m] + index`; sphere `i`
-    /// is `tri_offsets.last() + i`.
+    /// Primitive ids: triangle `index` of mesh `m` is `tri_offsets[m] + index`; the sphere
+    /// `i` of the scene's analytic shapes is `tri_offsets.last() + i`.
     pub tri_offsets: Vec<u32>,
+    /// The analytic shapes that are not in the tree (all but the spheres: infinite planes
+    /// have no bounds, and disks are rare), by their index: tested one after the other beside
+    /// it.
+    pub outside: Vec<u32>,
     /// Triangles in the tree (degenerate and non-finite ones are left out: no ray hits them).
     pub triangles: usize,
     /// Triangles left out.
@@ -146,6 +151,7 @@ impl Default for Bvh {
             blocks: Vec::new(),
             root: EMPTY,
             tri_offsets: Vec::new(),
+            outside: Vec::new(),
             triangles: 0,
             skipped: 0,
             simd: Simd::default(),
@@ -257,7 +263,7 @@ impl Bvh {
     pub fn primitive_id(&self, id: u32) -> PrimitiveId {
         let n_tri = *self.tri_offsets.last().unwrap_or(&0);
         if id >= n_tri {
-            return PrimitiveId::Sphere(id - n_tri);
+            return PrimitiveId::Shape(id - n_tri);
         }
         // the last mesh starting at or below `id` (empty meshes share their successor's
         // offset and are skipped so): with few meshes a branch-free count of the offsets,
@@ -279,7 +285,7 @@ impl Bvh {
     pub fn bytes(&self) -> usize {
         self.nodes.len() * std::mem::size_of::<WideNode>()
             + self.blocks.len() * std::mem::size_of::<Block>()
-            + self.tri_offsets.len() * 4
+            + (self.tri_offsets.len() + self.outside.len()) * 4
     }
 
     /// Depth of the tree in nodes (a leaf root has depth 0).

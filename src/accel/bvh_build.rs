@@ -27,7 +27,8 @@ use super::bvh::{
     WIDTH,
 };
 use super::memory;
-use crate::geometry::{Aabb, Shapes};
+use crate::geometry::Aabb;
+use crate::shapes::{Shape, Shapes};
 use glam::{Vec3, Vec4};
 use rayon::prelude::*;
 
@@ -151,7 +152,8 @@ fn blocks(n: usize) -> f32 {
     n.div_ceil(LANES) as f32
 }
 
-/// Builds the tree over `shapes`' triangles and spheres.
+/// Builds the tree over `shapes`' triangles and spheres; the other analytic shapes are listed
+/// in [`Bvh::outside`], to be tested beside it.
 pub fn build(shapes: &Shapes) -> Bvh {
     let mut tri_offsets = Vec::with_capacity(shapes.meshes.len() + 1);
     let mut n = 0u32;
@@ -167,7 +169,7 @@ pub fn build(shapes: &Shapes) -> Bvh {
     // degenerate and non-finite ones marked and removed afterwards, which costs a pass only
     // where there are any (a filtering iterator collects through a list of pieces, and the
     // copying took a quarter of this step on the dragon)
-    let mut prims: Vec<Prim> = memory::vec_with_huge_pages(n as usize + shapes.spheres.len());
+    let mut prims: Vec<Prim> = memory::vec_with_huge_pages(n as usize + shapes.analytic.len());
     for (mi, m) in shapes.meshes.iter().enumerate() {
         let base = tri_offsets[mi];
         let from = prims.len();
@@ -194,9 +196,15 @@ pub fn build(shapes: &Shapes) -> Bvh {
         }
     }
     let triangles = prims.len();
-    for (i, s) in shapes.spheres.iter().enumerate() {
-        let r = Vec3::splat(s.shape.radius.abs());
-        let c = s.shape.center;
+    // a sphere's id is n_tri + its index among the analytic shapes
+    let mut outside = Vec::new();
+    for (i, s) in shapes.analytic.iter().enumerate() {
+        let Shape::Sphere(s) = s.shape else {
+            outside.push(i as u32);
+            continue;
+        };
+        let r = Vec3::splat(s.radius.abs());
+        let c = s.center;
         if c.is_finite() && r.is_finite() {
             prims.push(Prim::new(c - r, c + r, n_tri + i as u32));
         }
@@ -207,6 +215,7 @@ pub fn build(shapes: &Shapes) -> Bvh {
     if prims.is_empty() {
         return Bvh {
             tri_offsets,
+            outside,
             skipped,
             simd,
             ..Bvh::default()
@@ -223,6 +232,7 @@ pub fn build(shapes: &Shapes) -> Bvh {
         blocks,
         root,
         tri_offsets,
+        outside,
         triangles,
         skipped,
         simd,
@@ -805,7 +815,9 @@ fn make_blocks(
                         }
                     }
                 } else {
-                    let s = shapes.spheres[(id - n_tri) as usize].shape;
+                    let Shape::Sphere(s) = shapes.analytic[(id - n_tri) as usize].shape else {
+                        unreachable!("only spheres are put in the tree");
+                    };
                     for axis in 0..3 {
                         b.v[0][axis][lane] = s.center[axis];
                     }
@@ -880,7 +892,7 @@ fn make_blocks(
 mod tests {
     use super::super::bvh::{leaf_parts, node_index, INVALID, NODE_REF_SCALE};
     use super::*;
-    use crate::geometry::{Sphere, TriangleMesh, WithMaterial};
+    use crate::shapes::{Sphere, TriangleMesh, WithMaterial};
 
     /// A deterministic scene of `n` small random triangles in two meshes and `n / 10` spheres.
     fn random_shapes(n: usize) -> Shapes {
@@ -902,17 +914,13 @@ mod tests {
             TriangleMesh::soup(positions, 0)
         };
         let meshes = vec![mesh(n / 2), mesh(n - n / 2)];
-        let spheres = (0..n / 10)
+        let analytic = (0..n / 10)
             .map(|_| WithMaterial {
-                shape: Sphere::new(Vec3::new(next(), next(), next()) * 10.0, 0.1 + next()),
+                shape: Sphere::new(Vec3::new(next(), next(), next()) * 10.0, 0.1 + next()).into(),
                 material: 0,
             })
             .collect();
-        Shapes {
-            meshes,
-            spheres,
-            ..Shapes::default()
-        }
+        Shapes { meshes, analytic }
     }
 
     /// The default tree is the empty one: no hits, and no node followed (a derived default
@@ -936,7 +944,7 @@ mod tests {
             let bvh = build(&shapes);
             let n_tri = *bvh.tri_offsets.last().unwrap() as usize;
             let mut seen_nodes = vec![false; bvh.nodes.len()];
-            let mut seen_prims = vec![0u32; n_tri + shapes.spheres.len()];
+            let mut seen_prims = vec![0u32; n_tri + shapes.analytic.len()];
             // (reference, the box its parent gives it)
             let mut stack = vec![(bvh.root, None::<Aabb>)];
             while let Some((r, parent_box)) = stack.pop() {

@@ -804,7 +804,7 @@ mod tests {
     use super::*;
     use crate::accel::bvh::Simd;
     use crate::accel::test_inputs::{next, point};
-    use crate::geometry::{Shapes, Sphere, TriangleMesh, WithMaterial};
+    use crate::shapes::{Shapes, Sphere, TriangleMesh};
     use glam::Vec3;
 
     /// A soup of `soup` small triangles, a grid of `grid` x `grid` quads (sharing edges and
@@ -835,10 +835,7 @@ mod tests {
             ..Default::default()
         };
         for _ in 0..spheres {
-            shapes.spheres.push(WithMaterial {
-                shape: Sphere::new(point(s), 0.06),
-                material: 0,
-            });
+            shapes.push(Sphere::new(point(s), 0.06), 0);
         }
         shapes
     }

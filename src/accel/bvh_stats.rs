@@ -128,7 +128,7 @@ impl Bvh {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::{Shapes, TriangleMesh};
+    use crate::shapes::{Shapes, TriangleMesh};
 
     /// Triangles as a mesh of unshared vertices, each given by its corners' (x, y) at z = 0.
     fn flat_mesh(tris: &[[(f32, f32); 3]]) -> Shapes {
@@ -176,14 +176,11 @@ mod tests {
     /// alone can have).
     #[test]
     fn a_mixed_leaf_counts_all_its_blocks() {
-        use crate::geometry::{Sphere, WithMaterial};
+        use crate::shapes::Sphere;
         let mut shapes = flat_mesh(&square(0.0)[..1]);
-        shapes.spheres = (0..9)
-            .map(|_| WithMaterial {
-                shape: Sphere::new(Vec3::new(0.3, 0.3, 0.0), 0.2),
-                material: 0,
-            })
-            .collect();
+        for _ in 0..9 {
+            shapes.push(Sphere::new(Vec3::new(0.3, 0.3, 0.0), 0.2), 0);
+        }
         let s = Bvh::build(&shapes).statistics();
         assert_eq!((s.inner_nodes, s.leaves, s.leaf_blocks), (0, 1, [0, 0, 1]));
         assert_eq!((s.sah_leaves, s.leaf_fill), (4.0, 10.0 / 16.0));

@@ -25,7 +25,8 @@ use super::bvh::{
 };
 use super::bvh_build::MAX_DEPTH;
 use super::watertight::{edges_f64, gamma, WatertightRay};
-use crate::geometry::{Ray, Shapes, Sphere};
+use crate::geometry::Ray;
+use crate::shapes::{Shapes, Sphere};
 use glam::{Vec3, Vec3A};
 
 /// Stack entries: at most WIDTH - 1 children wait per level.
@@ -1411,7 +1412,7 @@ mod tests {
     /// wrong and `BoxRay::general` must send them to the floating-point box test.
     #[test]
     fn every_simd_copy_gives_the_same_hits() {
-        use crate::geometry::{TriangleMesh, WithMaterial};
+        use crate::shapes::TriangleMesh;
         let mut s = 0x0dd_ba11_u64;
         let mut positions = Vec::new();
         for _ in 0..3000 {
@@ -1426,10 +1427,7 @@ mod tests {
         };
         for _ in 0..20 {
             let sphere = Sphere::new(point(&mut s), 0.05);
-            shapes.spheres.push(WithMaterial {
-                shape: sphere,
-                material: 0,
-            });
+            shapes.push(sphere, 0);
         }
         let mut bvh = Bvh::build(&shapes);
         let best = bvh.simd;

@@ -1,25 +1,23 @@
 //! Brute force: test the ray against every primitive.
 
-use crate::geometry::{PrimitiveHit, PrimitiveId, Ray, Shapes};
+use crate::geometry::Ray;
+use crate::shapes::{PrimitiveHit, PrimitiveId, Shapes};
 
 /// The closest hit of `ray` among all primitives. Each hit found shortens the ray's interval
 /// (t_max = t) so that later primitives must be closer to count.
 pub fn intersect(shapes: &Shapes, ray: &Ray) -> Option<PrimitiveHit> {
     let mut ray = *ray;
     let mut best = None;
-    for (i, s) in shapes.spheres.iter().enumerate() {
+    for (i, s) in shapes.analytic.iter().enumerate() {
         if let Some(t) = s.shape.intersect(&ray) {
             ray.t_max = t;
             best = Some(PrimitiveHit {
                 t,
                 u: 0.0,
                 v: 0.0,
-                prim: PrimitiveId::Sphere(i as u32),
+                prim: PrimitiveId::Shape(i as u32),
             });
         }
-    }
-    if let Some(h) = shapes.intersect_unbounded(&mut ray) {
-        best = Some(h);
     }
     for (m, mesh) in shapes.meshes.iter().enumerate() {
         for i in 0..mesh.len() {
@@ -43,10 +41,9 @@ pub fn intersect(shapes: &Shapes, ray: &Ray) -> Option<PrimitiveHit> {
 /// Whether any primitive lies in the ray's interval; stops at the first one found.
 pub fn occluded(shapes: &Shapes, ray: &Ray) -> bool {
     shapes
-        .spheres
+        .analytic
         .iter()
         .any(|s| s.shape.intersect(ray).is_some())
-        || shapes.occluded_unbounded(ray)
         || shapes
             .meshes
             .iter()

@@ -4,8 +4,8 @@
 //!   faster structure is tested against.
 //! * [`bvh`] is a wide bounding volume hierarchy over the triangles and spheres (built by
 //!   [`bvh_build`], traversed by [`bvh_traverse`]), with the watertight triangle test of
-//!   [`watertight`]. Infinite planes have no bounds, and disks are rare: both are tested
-//!   beside it (`Shapes::intersect_unbounded`). [`bvh_packet`] traverses it with eight rays
+//!   [`watertight`]. The other analytic shapes (infinite planes have no bounds, disks are
+//!   rare) are tested beside it (`Shapes::intersect_listed`). [`bvh_packet`] traverses it with eight rays
 //!   at once, for rays that travel together (a pixel's samples).
 //! * [`recording`] answers through another structure and writes every query down, so that
 //!   a render's rays can be traced again alone (`snell bench render --floor`).
@@ -20,7 +20,8 @@ pub mod memory;
 pub mod recording;
 pub mod watertight;
 
-use crate::geometry::{PrimitiveHit, Ray, Shapes};
+use crate::geometry::Ray;
+use crate::shapes::{PrimitiveHit, Shapes};
 use bvh::Bvh;
 pub use bvh_packet::{lanes, PACKET};
 use recording::Recording;
@@ -32,7 +33,7 @@ pub enum Accel {
     /// Every primitive, one after the other.
     #[default]
     Linear,
-    /// The BVH over triangles and spheres; planes and disks are tested one after the other.
+    /// The BVH over triangles and spheres; the other shapes are tested one after the other.
     Bvh(Box<Bvh>),
     /// Another structure whose queries are written down (`recording`): for benchmarks.
     Recording(Arc<Recording>),
@@ -55,12 +56,10 @@ impl Accel {
         match self {
             Accel::Linear => linear::intersect(shapes, ray),
             Accel::Recording(r) => r.intersect(shapes, ray),
-            Accel::Bvh(bvh) if shapes.planes.is_empty() && shapes.disks.is_empty() => {
-                bvh.intersect(shapes, ray)
-            }
+            Accel::Bvh(bvh) if bvh.outside.is_empty() => bvh.intersect(shapes, ray),
             Accel::Bvh(bvh) => {
                 let mut ray = *ray;
-                let best = shapes.intersect_unbounded(&mut ray);
+                let best = shapes.intersect_listed(&bvh.outside, &mut ray);
                 bvh.intersect(shapes, &ray).or(best)
             }
         }
@@ -71,7 +70,9 @@ impl Accel {
     pub fn occluded(&self, shapes: &Shapes, ray: &Ray) -> bool {
         match self {
             Accel::Linear => linear::occluded(shapes, ray),
-            Accel::Bvh(bvh) => shapes.occluded_unbounded(ray) || bvh.occluded(shapes, ray),
+            Accel::Bvh(bvh) => {
+                shapes.occluded_listed(&bvh.outside, ray) || bvh.occluded(shapes, ray)
+            }
             Accel::Recording(r) => r.occluded(shapes, ray),
         }
     }
@@ -100,11 +101,13 @@ impl Accel {
             Accel::Linear => in_lanes(active, |l| linear::intersect(shapes, &rays[l])),
             Accel::Recording(r) => r.intersect8(shapes, rays, active),
             Accel::Bvh(bvh) => {
-                if shapes.planes.is_empty() && shapes.disks.is_empty() {
+                if bvh.outside.is_empty() {
                     return bvh.intersect8(rays, active);
                 }
                 let mut shortened = *rays;
-                let unbounded = in_lanes(active, |l| shapes.intersect_unbounded(&mut shortened[l]));
+                let unbounded = in_lanes(active, |l| {
+                    shapes.intersect_listed(&bvh.outside, &mut shortened[l])
+                });
                 let tree = bvh.intersect8(&shortened, active);
                 std::array::from_fn(|l| tree[l].or(unbounded[l]))
             }
@@ -122,8 +125,8 @@ impl Accel {
             Accel::Bvh(bvh) => bvh,
         };
         let mut blocked = 0u32;
-        if !shapes.planes.is_empty() || !shapes.disks.is_empty() {
-            blocked = lanes_where(active, |l| shapes.occluded_unbounded(&rays[l]));
+        if !bvh.outside.is_empty() {
+            blocked = lanes_where(active, |l| shapes.occluded_listed(&bvh.outside, &rays[l]));
         }
         blocked | bvh.occluded8(rays, active & !blocked)
     }
@@ -159,7 +162,7 @@ pub(crate) mod test_inputs {
 mod tests {
     use super::test_inputs::point;
     use super::*;
-    use crate::geometry::{Disk, Plane, Sphere, TriangleMesh, WithMaterial};
+    use crate::shapes::{Disk, Plane, PrimitiveId, Sphere, TriangleMesh};
     use glam::{Mat4, Vec3};
 
     /// The packet queries of both structures answer as the one-ray queries do, lane by lane,
@@ -173,23 +176,16 @@ mod tests {
             let a = point(&mut s);
             positions.extend([a, a + point(&mut s) * 0.2, a + point(&mut s) * 0.2]);
         }
-        let shapes = Shapes {
+        let mut shapes = Shapes {
             meshes: vec![TriangleMesh::soup(positions, 0)],
-            spheres: (0..5)
-                .map(|_| WithMaterial {
-                    shape: Sphere::new(point(&mut s), 0.1),
-                    material: 0,
-                })
-                .collect(),
-            planes: vec![WithMaterial {
-                shape: Plane::new(Vec3::new(0.0, -0.9, 0.0), Vec3::Y),
-                material: 0,
-            }],
-            disks: vec![WithMaterial {
-                shape: Disk::new(&Mat4::from_translation(Vec3::new(0.2, 0.1, 0.6)), false).unwrap(),
-                material: 0,
-            }],
+            ..Shapes::default()
         };
+        for _ in 0..5 {
+            shapes.push(Sphere::new(point(&mut s), 0.1), 0);
+        }
+        shapes.push(Plane::new(Vec3::new(0.0, -0.9, 0.0), Vec3::Y), 0);
+        let disk = Disk::new(&Mat4::from_translation(Vec3::new(0.2, 0.1, 0.6)), false);
+        shapes.push(disk.unwrap(), 0);
         let (mut hits, mut unbounded) = (0, 0);
         for accel in [Accel::build(&shapes), Accel::build_linear(&shapes)] {
             for case in 0..3000 {
@@ -219,11 +215,7 @@ mod tests {
                                 assert_eq!((g.u, g.v), (w.u, w.v));
                             }
                             hits += 1;
-                            unbounded += matches!(
-                                w.prim,
-                                crate::geometry::PrimitiveId::Plane(_)
-                                    | crate::geometry::PrimitiveId::Disk(_)
-                            ) as usize;
+                            unbounded += matches!(w.prim, PrimitiveId::Shape(i) if i >= 5) as usize;
                         }
                         (g, w) => assert_eq!(g, w, "case {case} lane {l}"),
                     }

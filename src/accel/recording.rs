@@ -5,7 +5,8 @@
 //! exactly the render's rays.
 
 use super::{Accel, PACKET};
-use crate::geometry::{PrimitiveHit, Ray, Shapes};
+use crate::geometry::Ray;
+use crate::shapes::{PrimitiveHit, Shapes};
 use std::sync::Mutex;
 
 /// One query as the integrator asked it: a packet of rays with its active lanes, or a single

@@ -23,11 +23,12 @@
 //! Intersections": the error bound delta_t of t computed from the transformed vertices).
 //!
 //! Unlike the paper's listing we do not cull back faces: a hit needs U, V, W all >= 0 or
-//! all <= 0. The results mean what [`crate::geometry::Triangle::intersect`]'s `TriangleHit`
+//! all <= 0. The results mean what [`crate::shapes::Triangle::intersect`]'s `TriangleHit`
 //! means: `u` is the barycentric of vertex b (V / det), `v` that of vertex c (W / det).
 
-use crate::geometry::triangle::TriangleHit;
-use crate::geometry::{Ray, Triangle};
+use crate::geometry::Ray;
+use crate::shapes::triangle::TriangleHit;
+use crate::shapes::Triangle;
 use glam::Vec3;
 
 /// The per-ray part of the test: the axis permutation and the shear, computed once per ray

@@ -11,9 +11,10 @@
 
 use crate::accel::lanes;
 use crate::accel::recording::{Query, RayLog};
-use crate::geometry::Shapes;
 use crate::render::render;
 use crate::scene::Scene;
+use crate::settings::RenderSettings;
+use crate::shapes::Shapes;
 use glam::Vec3;
 use rayon::prelude::*;
 use std::io::Write;
@@ -24,15 +25,16 @@ use std::time::Instant;
 const CHUNK: usize = 256;
 
 /// The rays of a render of `scene` at `spp` samples a pixel, recorded on one thread.
-pub fn record(scene: &Scene, spp: u32) -> Result<RayLog, String> {
+pub fn record(scene: &Scene, settings: &RenderSettings, spp: u32) -> Result<RayLog, String> {
     let mut scene = scene.clone();
-    scene.image.spp = spp;
+    let mut settings = *settings;
+    settings.image.spp = spp;
     let recording = scene.record_rays();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
         .build()
         .map_err(|e| e.to_string())?;
-    pool.install(|| render(&scene, &|| {}));
+    pool.install(|| render(&scene, &settings, &|| {}));
     drop(scene);
     let mut log = recording.log.lock().unwrap_or_else(|e| e.into_inner());
     Ok(std::mem::take(&mut *log))
@@ -99,7 +101,7 @@ pub fn write_for_embree(
     prefix: &Path,
 ) -> Result<(), String> {
     let s = &scene.shapes;
-    if !(s.spheres.is_empty() && s.planes.is_empty() && s.disks.is_empty()) {
+    if !s.analytic.is_empty() {
         return Err("the traversal floor takes scenes of triangle meshes only".into());
     }
     let io = |p: &Path, e: std::io::Error| format!("{}: {e}", p.display());

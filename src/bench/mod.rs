@@ -13,7 +13,8 @@ pub mod floor;
 pub mod rays;
 
 use crate::accel::{Accel, PACKET};
-use crate::geometry::{PrimitiveHit, PrimitiveId, Ray, Shapes};
+use crate::geometry::Ray;
+use crate::shapes::{PrimitiveHit, PrimitiveId, Shapes};
 use rayon::prelude::*;
 use rays::{classify, closest_mismatch, Mismatch, RefHit};
 use std::time::Instant;
@@ -157,7 +158,7 @@ pub fn process_cpu_seconds() -> Option<f64> {
 fn primitive_index(prim: PrimitiveId) -> u32 {
     match prim {
         PrimitiveId::Triangle { index, .. } => index,
-        PrimitiveId::Sphere(i) | PrimitiveId::Plane(i) | PrimitiveId::Disk(i) => i,
+        PrimitiveId::Shape(i) => i,
     }
 }
 

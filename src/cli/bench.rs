@@ -3,8 +3,8 @@
 
 use clap::{Args, Subcommand, ValueEnum};
 use snell::bench::{self, rays, Setup};
-use snell::geometry::Shapes;
 use snell::meshio::load_mesh;
+use snell::shapes::Shapes;
 use std::path::PathBuf;
 
 #[derive(Args)]

@@ -7,10 +7,10 @@ use clap::Args;
 use snell::accel::recording::{Query, RayLog};
 use snell::bench::floor;
 use snell::film::{compare, read_exr, write_image, Image};
+use snell::formats::{load_scene, LoadedScene};
 use snell::integrators::{Integrator, RayCounts};
 use snell::render::render;
 use snell::sampling::SamplerKind;
-use snell::scene::load_scene;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
@@ -99,20 +99,24 @@ pub fn run(args: RenderBenchArgs) -> Result<(), String> {
             .file_stem()
             .map_or("scene".into(), |s| s.to_string_lossy().into_owned());
         let load_start = Instant::now();
-        let mut scene = pool
+        let LoadedScene {
+            scene,
+            mut settings,
+            ..
+        } = pool
             .install(|| load_scene(path))
             .map_err(|e| e.to_string())?;
         let load_s = load_start.elapsed().as_secs_f64();
-        scene.image.spp = args.spp;
-        scene.image.sampler = sampler;
-        let [_, _, w, h] = scene.image.window();
+        settings.image.spp = args.spp;
+        settings.image.sampler = sampler;
+        let [_, _, w, h] = settings.image.window();
         let samples = w as f64 * h as f64 * args.spp as f64;
         let mut image = Image::new(1, 1);
         let mut rays = RayCounts::default();
         let mut times = Vec::new();
         for i in 0..=args.repeats {
             let start = Instant::now();
-            let out = pool.install(|| render(&scene, &|| {}));
+            let out = pool.install(|| render(&scene, &settings, &|| {}));
             if i > 0 {
                 times.push(start.elapsed().as_secs_f64());
             }
@@ -129,20 +133,20 @@ pub fn run(args: RenderBenchArgs) -> Result<(), String> {
         let reference = if reference_path.exists() {
             read_exr(&reference_path)?
         } else {
-            let mut high = scene.clone();
+            let mut high = settings;
             high.image.spp = args.reference_spp;
-            high.image.seed = scene.image.seed + 1;
+            high.image.seed = settings.image.seed + 1;
             eprintln!(
                 "{name}: no refs/{name}.exr, rendering a {} spp Snell reference",
                 args.reference_spp
             );
-            let r = pool.install(|| render(&high, &|| {})).image;
+            let r = pool.install(|| render(&scene, &high, &|| {})).image;
             write_image(&r, &out_dir.join(format!("{name}_reference.exr")))
                 .map_err(|e| e.to_string())?;
             r
         };
         let relmse = compare(&image, &reference, 16).relative_mse;
-        let integrator = match scene.integrator {
+        let integrator = match settings.integrator {
             Integrator::Path(p) => format!("path max_depth {}", p.max_depth),
             other => other.name().to_owned(),
         };
@@ -198,7 +202,7 @@ pub fn run(args: RenderBenchArgs) -> Result<(), String> {
         }
         if args.floor {
             let prefix = out_dir.join(&name);
-            let floor = Floor::measure(&scene, &args, &pool, &prefix, &rays, samples)?;
+            let floor = Floor::measure(&scene, &settings, &args, &pool, &prefix, &rays, samples)?;
             floor.print(&name, &args, render_s, mitsuba_s)?;
         }
     }
@@ -238,13 +242,14 @@ struct EmbreeFloor {
 impl Floor {
     fn measure(
         scene: &snell::scene::Scene,
+        settings: &snell::settings::RenderSettings,
         args: &RenderBenchArgs,
         pool: &rayon::ThreadPool,
         prefix: &Path,
         full: &RayCounts,
         samples: f64,
     ) -> Result<Floor, String> {
-        let log = floor::record(scene, args.floor_spp)?;
+        let log = floor::record(scene, settings, args.floor_spp)?;
         let (closest, shadow) = (RayLog::rays(&log.closest), RayLog::rays(&log.occlusion));
         // the recorded render's times, scaled to the full render's rays
         let closest_scale = (full.camera + full.secondary) as f64 / closest.max(1) as f64;

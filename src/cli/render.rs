@@ -3,10 +3,10 @@
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use snell::film::OutputFile;
+use snell::formats::{load_scene_with, LoadedScene, MitsubaOptions};
 use snell::integrators::Integrator;
 use snell::render::{render, render_aov, tile_count, Aov};
 use snell::sampling::SamplerKind;
-use snell::scene::{load_scene_with, MitsubaOptions};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -81,38 +81,41 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
         lenient: args.lenient,
     };
     let load_start = Instant::now();
-    let (mut scene, warnings) =
-        load_scene_with(&args.scene, &options).map_err(|e| e.to_string())?;
+    let LoadedScene {
+        scene,
+        mut settings,
+        warnings,
+    } = load_scene_with(&args.scene, &options).map_err(|e| e.to_string())?;
     let load_seconds = load_start.elapsed().as_secs_f64();
     for w in &warnings {
         eprintln!("{w}");
     }
     if let Some(spp) = args.spp {
-        scene.image.spp = spp;
+        settings.image.spp = spp;
     }
     if let Some(seed) = args.seed {
-        scene.image.seed = seed;
+        settings.image.seed = seed;
     }
     if let Some(w) = args.width {
-        scene.image.width = w;
-        scene.image.crop = None;
+        settings.image.width = w;
+        settings.image.crop = None;
     }
     if let Some(h) = args.height {
-        scene.image.height = h;
-        scene.image.crop = None;
+        settings.image.height = h;
+        settings.image.crop = None;
     }
     if let Some(name) = &args.sampler {
-        scene.image.sampler = SamplerKind::from_name(name)?;
+        settings.image.sampler = SamplerKind::from_name(name)?;
     }
     if let Some(name) = &args.integrator {
-        scene.integrator = Integrator::by_name(name, args.max_depth).ok_or_else(|| {
+        settings.integrator = Integrator::by_name(name, args.max_depth).ok_or_else(|| {
             format!(
                 "unknown integrator `{name}` (expected one of: {})",
                 Integrator::NAMES
             )
         })?;
     } else if let Some(d) = args.max_depth {
-        scene.integrator = scene.integrator.with_max_depth(d);
+        settings.integrator = settings.integrator.with_max_depth(d);
     }
     // reserve the output before spending time on the render
     let output = OutputFile::create(&args.output).map_err(|e| e.to_string())?;
@@ -124,15 +127,17 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
     let pool = pool.build().map_err(|e| e.to_string())?;
 
     if let Some(aov) = aov {
-        let image = pool.install(|| render_aov(&scene, aov));
+        let image = pool.install(|| render_aov(&scene, &settings, aov));
         return output.commit(&image).map_err(|e| e.to_string());
     }
 
     let bar = if args.quiet {
         ProgressBar::hidden()
     } else {
-        let bar =
-            ProgressBar::with_draw_target(Some(tile_count(&scene)), ProgressDrawTarget::stderr());
+        let bar = ProgressBar::with_draw_target(
+            Some(tile_count(&settings)),
+            ProgressDrawTarget::stderr(),
+        );
         bar.set_style(
             ProgressStyle::with_template(
                 "{spinner} [{elapsed_precise}] {wide_bar} {percent:>3}% tiles, ETA {eta}",
@@ -142,7 +147,7 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
         bar
     };
     let start = Instant::now();
-    let out = pool.install(|| render(&scene, &|| bar.inc(1)));
+    let out = pool.install(|| render(&scene, &settings, &|| bar.inc(1)));
     let seconds = start.elapsed().as_secs_f64();
     bar.finish_and_clear();
     output.commit(&out.image).map_err(|e| e.to_string())?;
@@ -153,8 +158,8 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
         );
     }
     if args.stats {
-        let [_, _, w, h] = scene.image.window();
-        let samples = w as f64 * h as f64 * scene.image.spp as f64;
+        let [_, _, w, h] = settings.image.window();
+        let samples = w as f64 * h as f64 * settings.image.spp as f64;
         let r = &out.rays;
         eprintln!(
             "loading     {:>10.3} s (of which building the BVH {:.3} s)",
@@ -188,14 +193,14 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
     }
     if !args.quiet {
         let rays = out.rays.total() as f64;
-        let [_, _, w, h] = scene.image.window();
+        let [_, _, w, h] = settings.image.window();
         eprintln!(
             "{}: {}x{} at {} spp ({}) in {:.2} s (+{:.2} s loading), {:.2} M rays ({:.2} M camera, {:.2} M reflected/refracted, {:.2} M shadow), {:.2} M rays/s on {} threads, {} samples dropped (NaN or infinite)",
             args.output.display(),
             w,
             h,
-            scene.image.spp,
-            scene.integrator.name(),
+            settings.image.spp,
+            settings.integrator.name(),
             seconds,
             load_seconds,
             rays / 1e6,

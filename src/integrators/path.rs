@@ -23,9 +23,10 @@
 use super::mis::power_heuristic;
 use super::{PathSettings, RayCounts};
 use crate::accel::{lanes, PACKET};
-use crate::geometry::{spawn_ray, spawn_ray_to, Ray, SurfaceHit};
+use crate::geometry::{spawn_ray, spawn_ray_to, Frame, Ray};
 use crate::sampling::Sampler;
 use crate::scene::Scene;
+use crate::shapes::SurfaceHit;
 use glam::Vec3;
 
 /// The number of paths [`PathIntegrator::radiance_batch`] traces together.
@@ -73,8 +74,8 @@ impl PathState {
     }
 }
 
-/// A vertex the path scatters from: where it is, which way it came, and the normals turned
-/// to that side.
+/// A vertex the path scatters from: where it is, which way it came, and the shading frame and
+/// geometric normal turned to that side.
 #[derive(Clone, Copy, Debug, Default)]
 struct Vertex {
     point: Vec3,
@@ -85,8 +86,8 @@ struct Vertex {
     wo: Vec3,
     /// Whether the ray arrived at the front side.
     front: bool,
-    /// The shading and geometric normals on the side of `wo`.
-    n: Vec3,
+    /// The shading frame and the geometric normal on the side of `wo`.
+    frame: Frame,
     n_geo: Vec3,
 }
 
@@ -293,18 +294,14 @@ impl PathIntegrator {
             path.alive = false;
             return false;
         }
-        let (n, n_geo) = if front {
-            (hit.shading_normal, hit.geo_normal)
-        } else {
-            (-hit.shading_normal, -hit.geo_normal)
-        };
+        let (n, n_geo) = hit.normals_on_side(front);
         *vertex = Vertex {
             point: hit.point,
             geo_normal: hit.geo_normal,
             material: hit.material,
             wo,
             front,
-            n,
+            frame: Frame::new(n),
             n_geo,
         };
         true
@@ -325,14 +322,14 @@ impl PathIntegrator {
         if bsdf.is_delta() {
             return None;
         }
-        let (wo, n, n_geo) = (v.wo, v.n, v.n_geo);
+        let (wo, frame, n_geo) = (v.wo, &v.frame, v.n_geo);
         let u_choice = rng.next_1d();
         let u = rng.next_2d();
         let ls = scene
             .emitters
             .sample(&scene.shapes, &scene.materials, v.point, u_choice, u)?;
-        let cos = ls.wi.dot(n);
-        let f = bsdf.eval(wo, ls.wi, n);
+        let cos = ls.wi.dot(frame.n);
+        let f = bsdf.eval(frame, wo, ls.wi);
         if !(cos > 0.0 && n_geo.dot(ls.wi) > 0.0 && f != Vec3::ZERO && ls.radiance != Vec3::ZERO) {
             return None;
         }
@@ -345,7 +342,7 @@ impl PathIntegrator {
             // a point light: delta, only this strategy reaches it
             f * cos * ls.radiance / ls.choice
         } else {
-            let w = power_heuristic(ls.pdf, bsdf.pdf(wo, ls.wi, n));
+            let w = power_heuristic(ls.pdf, bsdf.pdf(frame, wo, ls.wi));
             f * cos * ls.radiance * (w / ls.pdf)
         };
         Some((shadow, path.beta * contribution))
@@ -367,7 +364,7 @@ impl PathIntegrator {
         path.alive = false;
         let u = rng.next_2d();
         let u_lobe = rng.next_1d();
-        let Some(bs) = bsdf.sample(v.wo, v.n, v.front, u, u_lobe) else {
+        let Some(bs) = bsdf.sample(&v.frame, v.wo, v.front, u, u_lobe) else {
             return;
         };
         path.beta *= bs.weight;

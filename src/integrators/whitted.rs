@@ -14,12 +14,12 @@
 //! further rays.
 
 use super::RayCounts;
-use crate::geometry::{spawn_ray, spawn_ray_to, Ray, SurfaceHit};
-use crate::lights::Emitter;
-use crate::materials::{Bsdf, Transmission};
+use crate::geometry::{spawn_ray, spawn_ray_to, Frame, Ray};
+use crate::materials::{Bsdf, Dielectric};
 use crate::optics::{fresnel_dielectric, reflect, refract_at_interface, Refraction};
 use crate::sampling::Sampler;
 use crate::scene::Scene;
+use crate::shapes::SurfaceHit;
 use glam::Vec3;
 
 /// The Whitted integrator's settings.
@@ -71,14 +71,11 @@ impl WhittedIntegrator {
         if !material.scatters_on(front) {
             return color;
         }
-        let (n, n_geo) = if front {
-            (hit.shading_normal, hit.geo_normal)
-        } else {
-            (-hit.shading_normal, -hit.geo_normal)
-        };
+        let (n, n_geo) = hit.normals_on_side(front);
         if bsdf.has_glossy() {
             color += self.ambient * bsdf.diffuse_reflectance();
-            color += self.direct_light(scene, bsdf, &hit, wo, n, n_geo, rng, counts);
+            let frame = Frame::new(n);
+            color += self.direct_light(scene, bsdf, &hit, wo, &frame, n_geo, rng, counts);
         }
         if ray.depth >= self.max_depth {
             return color;
@@ -101,11 +98,12 @@ impl WhittedIntegrator {
         bsdf: &Bsdf,
         hit: &SurfaceHit,
         wo: Vec3,
-        n: Vec3,
+        frame: &Frame,
         n_geo: Vec3,
         rng: &mut Sampler,
         counts: &mut RayCounts,
     ) -> Vec3 {
+        let n = frame.n;
         let mut sum = Vec3::ZERO;
         for light in &scene.lights {
             let s = light.sample(hit.point);
@@ -118,22 +116,15 @@ impl WhittedIntegrator {
             if scene.occluded(&spawn_ray_to(hit.point, n_geo, light.position)) {
                 continue;
             }
-            sum += bsdf.brdf(wo, s.wi, n) * s.irradiance * cos_theta;
+            sum += bsdf.eval(frame, wo, s.wi) * s.irradiance * cos_theta;
         }
-        for (i, e) in scene.emitters.list.iter().enumerate() {
-            if matches!(e, Emitter::Point(_) | Emitter::Environment { .. }) {
+        for e in &scene.emitters.list {
+            if !e.is_area() {
                 continue;
             }
             let (u_rest, u) = (rng.next_1d(), rng.next_2d());
-            let Some(ls) = scene.emitters.sample_emitter(
-                i,
-                1.0,
-                &scene.shapes,
-                &scene.materials,
-                hit.point,
-                u_rest,
-                u,
-            ) else {
+            let Some(ls) = e.sample(1.0, &scene.shapes, &scene.materials, hit.point, u_rest, u)
+            else {
                 continue;
             };
             let cos_theta = n.dot(ls.wi);
@@ -147,7 +138,7 @@ impl WhittedIntegrator {
             let Some(target) = ls.target else { continue };
             counts.shadow += 1;
             if !scene.occluded(&spawn_ray_to(hit.point, n_geo, target)) {
-                sum += bsdf.brdf(wo, ls.wi, n) * ls.radiance * (cos_theta / ls.pdf);
+                sum += bsdf.eval(frame, wo, ls.wi) * ls.radiance * (cos_theta / ls.pdf);
             }
         }
         sum
@@ -184,7 +175,7 @@ impl WhittedIntegrator {
         &self,
         scene: &Scene,
         hit: &SurfaceHit,
-        tr: Transmission,
+        tr: Dielectric,
         wo: Vec3,
         depth: u32,
         rng: &mut Sampler,

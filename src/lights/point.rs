@@ -1,5 +1,7 @@
-//! The point light (lecture 3 recalled in lecture 4: "the contribution of point light sources").
+//! The point light (lecture 3 recalled in lecture 4: "the contribution of point light
+//! sources"; Mitsuba's `point`).
 
+use super::EmitterSample;
 use glam::Vec3;
 
 /// An isotropic point light of radiant intensity `intensity` (W/sr per RGB channel).
@@ -34,6 +36,20 @@ impl PointLight {
             wi: to_light / distance,
             distance,
             irradiance: self.intensity / r2,
+        }
+    }
+
+    /// The light's sample for next event estimation, chosen with probability `choice`: a
+    /// delta light, density 0.
+    #[inline(always)]
+    pub fn sample_emitter(&self, p: Vec3, choice: f32) -> EmitterSample {
+        let s = self.sample(p);
+        EmitterSample {
+            wi: s.wi,
+            target: Some(self.position),
+            radiance: s.irradiance,
+            pdf: 0.0,
+            choice,
         }
     }
 }

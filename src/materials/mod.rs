@@ -1,33 +1,51 @@
 //! Materials: how a surface scatters the light that reaches it.
 //!
-//! The lecture's materials "have" up to three behaviours (lecture 4, Algorithms 1 and 2):
-//! a glossy/diffuse part lit by the point lights (the Phong model of the previous class), a
+//! The lecture's materials "have" up to three behaviours (lecture 4, Algorithms 1 and 2): a
+//! glossy/diffuse part lit by the point lights (the Phong model of the previous class), a
 //! perfect specular reflection (`hasSpecular`) and a perfect specular transmission
-//! (`hasTransmission`). Each variant of [`Bsdf`] states which it has.
+//! (`hasTransmission`). [`Bsdf`] declares, once, what every kind answers, and both
+//! integrators ask only that:
+//! * which behaviours it has ([`Bsdf::has_glossy`], [`Bsdf::is_delta`]), its diffuse albedo;
+//! * `eval` (f), `pdf` and `sample` for the path tracer, and for the Whitted integrator's
+//!   direct light (`eval`);
+//! * the lecture's `hasSpecular()` and `hasTransmission()` for the Whitted integrator's
+//!   recursion ([`Bsdf::mirror_reflectance`], [`Bsdf::transmission`]).
+//!
+//! Directions point away from the surface and are given in world space together with the
+//! local shading frame ([`Frame`]), whose z axis is the shading normal turned to the side of
+//! ω_o (the integrator decides whether a one-sided surface scatters at all). The lecture's
+//! BSDFs are written with that normal, as the slides write them; kinds with tangent-dependent
+//! lobes take `frame.to_local`. Delta BSDFs (mirror, conductor, glass) have no density: their
+//! samples carry `delta = true` and their weight directly.
+//!
+//! | kind | file | scene names |
+//! | --- | --- | --- |
+//! | Lambertian | [`diffuse`] | `diffuse` |
+//! | normalised Phong (+ mirror term) | [`phong`] | `phong` |
+//! | perfect mirror | [`mirror`] | TOML `mirror`; Mitsuba `conductor` with `material="none"` |
+//! | smooth conductor | [`conductor`] | `conductor` with `eta`, `k` |
+//! | smooth dielectric, the lecture's glass | [`dielectric`] | `dielectric`; TOML `glass` |
 //!
 //! All quantities are physical: reflectances are fractions in [0, 1] per RGB channel and the
 //! glossy part is a BRDF in 1/sr, so that a surface never reflects more than it receives.
+//!
+//! A new kind is one new file and one line in [`Bsdf`] (and in each `match` of its one
+//! delegating `impl`).
 
+pub mod conductor;
+pub mod dielectric;
+pub mod diffuse;
+pub mod mirror;
 pub mod phong;
-pub mod sampling;
 
-pub use phong::{diffuse_brdf, phong_brdf};
-pub use sampling::BsdfSample;
+pub use conductor::Conductor;
+pub use dielectric::Dielectric;
+pub use diffuse::Diffuse;
+pub use mirror::Mirror;
+pub use phong::Phong;
 
+use crate::geometry::Frame;
 use glam::Vec3;
-
-/// How a surface transmits light, for the materials that do.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Transmission {
-    /// Index of refraction of the inside relative to the outside (where the normal points).
-    pub ior: f32,
-    /// Colour filter applied to the transmitted light (1 = clear).
-    pub tint: Vec3,
-    /// `false`: the lecture's perfect refraction, all light is transmitted unless it reflects
-    /// totally. `true`: a real dielectric, the Fresnel reflectance F goes to the mirror
-    /// direction and 1 - F is transmitted.
-    pub fresnel: bool,
-}
 
 /// A surface material: how it scatters light, from which sides, and what it emits.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -73,78 +91,223 @@ impl Material {
     }
 }
 
-/// How a surface scatters light.
+/// How a surface scatters light: one variant per kind, each in its own file.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Bsdf {
-    /// Lambertian: f = R / π.
-    Diffuse { reflectance: Vec3 },
-    /// The normalised Phong model plus an optional perfect mirror term:
-    /// f = R / π + k_s (n + 2) / (2π) cos^n α, and `mirror` times the reflected radiance.
-    Phong {
-        diffuse: Vec3,
-        specular: Vec3,
-        exponent: f32,
-        mirror: Vec3,
-    },
-    /// A perfect mirror reflecting the fraction `reflectance` of the light.
-    Mirror { reflectance: Vec3 },
-    /// A smooth metal: the complex Fresnel reflectance of index `eta` + i `k` (per channel,
-    /// relative to the outside), times `specular`.
-    Conductor { eta: Vec3, k: Vec3, specular: Vec3 },
-    /// A smooth transparent object: glass, water.
-    Transparent(Transmission),
+    Diffuse(Diffuse),
+    Phong(Phong),
+    Mirror(Mirror),
+    Conductor(Conductor),
+    Dielectric(Dielectric),
+}
+
+/// A sampled direction.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BsdfSample {
+    pub wi: Vec3,
+    /// f cos θ / pdf (for delta lobes: the fraction of light carried).
+    pub weight: Vec3,
+    /// Solid-angle density (0 for delta lobes).
+    pub pdf: f32,
+    pub delta: bool,
+    /// The factor the weight holds for radiance crossing an interface, (η_1/η_2)^2: Russian
+    /// roulette divides it out so that it decides on energy, not on radiance compression.
+    pub radiance_scale: f32,
+}
+
+impl BsdfSample {
+    /// A sample of a delta lobe: direction `wi` carrying the fraction `weight`.
+    #[inline(always)]
+    pub fn delta(wi: Vec3, weight: Vec3, radiance_scale: f32) -> Option<BsdfSample> {
+        Some(BsdfSample {
+            wi,
+            weight,
+            pdf: 0.0,
+            delta: true,
+            radiance_scale,
+        })
+    }
+}
+
+/// Luminance weights of linear sRGB (ITU-R BT.709).
+#[inline]
+pub fn luminance(c: Vec3) -> f32 {
+    c.dot(Vec3::new(0.2126, 0.7152, 0.0722))
+}
+
+/// Whether ω_o and ω_i both lie on the side of the frame's normal: f is zero otherwise for the
+/// reflection-only lobes.
+#[inline(always)]
+pub(crate) fn same_side(frame: &Frame, wo: Vec3, wi: Vec3) -> bool {
+    wi.dot(frame.n) > 0.0 && wo.dot(frame.n) > 0.0
 }
 
 impl Bsdf {
-    /// The BRDF of the non-specular part (the part lit by point lights through shadow rays),
-    /// for unit directions `wo` (to the viewer) and `wi` (to the light) on the side of the unit
-    /// normal `n`.
+    /// Whether the BSDF has a non-delta part (the part lit by point lights through shadow
+    /// rays, and by next event estimation).
     #[inline]
-    pub fn brdf(&self, wo: Vec3, wi: Vec3, n: Vec3) -> Vec3 {
-        match *self {
-            Bsdf::Diffuse { reflectance } => diffuse_brdf(reflectance),
-            Bsdf::Phong {
-                diffuse,
-                specular,
-                exponent,
-                ..
-            } => diffuse_brdf(diffuse) + phong_brdf(specular, exponent, wo, wi, n),
-            Bsdf::Mirror { .. } | Bsdf::Conductor { .. } | Bsdf::Transparent(_) => Vec3::ZERO,
+    pub fn has_glossy(&self) -> bool {
+        match self {
+            Bsdf::Diffuse(_) | Bsdf::Phong(_) => true,
+            Bsdf::Mirror(_) | Bsdf::Conductor(_) | Bsdf::Dielectric(_) => false,
         }
     }
 
-    /// Whether point lights light this surface directly (it has a non-specular part).
-    pub fn has_glossy(&self) -> bool {
-        matches!(self, Bsdf::Diffuse { .. } | Bsdf::Phong { .. })
+    /// Whether every direction the BSDF scatters to is a single, delta direction.
+    #[inline]
+    pub fn is_delta(&self) -> bool {
+        !self.has_glossy()
     }
 
-    /// The diffuse reflectance R, which the ambient term multiplies.
+    /// f(ω_o, ω_i) of the non-delta part (zero for reflection unless both directions are on
+    /// the side of `frame`'s normal).
+    #[inline(always)]
+    pub fn eval(&self, frame: &Frame, wo: Vec3, wi: Vec3) -> Vec3 {
+        match self {
+            Bsdf::Diffuse(b) => b.eval(frame, wo, wi),
+            Bsdf::Phong(b) => b.eval(frame, wo, wi),
+            Bsdf::Mirror(_) | Bsdf::Conductor(_) | Bsdf::Dielectric(_) => Vec3::ZERO,
+        }
+    }
+
+    /// The solid-angle density with which `sample` picks ω_i (the non-delta lobes only: a
+    /// Phong material's mirror term is a delta lobe chosen with its own probability).
+    /// Always inlined into the path tracer's next event estimation, for the reason of
+    /// `Sampler::next_2d`.
+    #[inline(always)]
+    pub fn pdf(&self, frame: &Frame, wo: Vec3, wi: Vec3) -> f32 {
+        match self {
+            Bsdf::Diffuse(b) => b.pdf(frame, wo, wi),
+            Bsdf::Phong(b) => b.pdf(frame, wo, wi),
+            Bsdf::Mirror(_) | Bsdf::Conductor(_) | Bsdf::Dielectric(_) => 0.0,
+        }
+    }
+
+    /// Samples ω_i for ω_o. `front` tells whether ω_o is on the outside (the side the
+    /// surface's normal points to), which transparent materials need; `u` and `u_lobe` are
+    /// uniform numbers. `None` when the sample carries no light. Always inlined, so that the
+    /// sample stays in registers (see `Shapes::surface`).
+    #[inline(always)]
+    pub fn sample(
+        &self,
+        frame: &Frame,
+        wo: Vec3,
+        front: bool,
+        u: (f32, f32),
+        u_lobe: f32,
+    ) -> Option<BsdfSample> {
+        match self {
+            Bsdf::Diffuse(b) => b.sample(frame, wo, u),
+            Bsdf::Phong(b) => b.sample(frame, wo, u, u_lobe),
+            Bsdf::Mirror(b) => b.sample(frame, wo),
+            Bsdf::Conductor(b) => b.sample(frame, wo),
+            Bsdf::Dielectric(b) => b.sample(frame, wo, front, u_lobe),
+        }
+    }
+
+    /// The diffuse reflectance R, which the Whitted integrator's ambient term multiplies and
+    /// the albedo AOV shows.
     pub fn diffuse_reflectance(&self) -> Vec3 {
-        match *self {
-            Bsdf::Diffuse { reflectance } => reflectance,
-            Bsdf::Phong { diffuse, .. } => diffuse,
-            _ => Vec3::ZERO,
+        match self {
+            Bsdf::Diffuse(b) => b.reflectance,
+            Bsdf::Phong(b) => b.diffuse,
+            Bsdf::Mirror(_) | Bsdf::Conductor(_) | Bsdf::Dielectric(_) => Vec3::ZERO,
         }
     }
 
     /// The lecture's `hasSpecular()`: the fraction reflected into the mirror direction, for
     /// light arriving at cos θ = `cos_theta` from the normal.
     pub fn mirror_reflectance(&self, cos_theta: f32) -> Option<Vec3> {
-        match *self {
-            Bsdf::Mirror { reflectance } => Some(reflectance),
-            Bsdf::Conductor { eta, k, specular } => {
-                Some(specular * crate::optics::fresnel_conductor(cos_theta, eta, k))
-            }
-            Bsdf::Phong { mirror, .. } if mirror != Vec3::ZERO => Some(mirror),
-            _ => None,
+        match self {
+            Bsdf::Mirror(b) => Some(b.reflectance),
+            Bsdf::Conductor(b) => Some(b.reflectance(cos_theta)),
+            Bsdf::Phong(b) => b.mirror_reflectance(),
+            Bsdf::Diffuse(_) | Bsdf::Dielectric(_) => None,
         }
     }
 
-    /// The lecture's `hasTransmission()`.
-    pub fn transmission(&self) -> Option<Transmission> {
-        match *self {
-            Bsdf::Transparent(t) => Some(t),
+    /// The lecture's `hasTransmission()`: the interface a transparent material refracts at.
+    pub fn transmission(&self) -> Option<Dielectric> {
+        match self {
+            Bsdf::Dielectric(b) => Some(*b),
             _ => None,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sampling::SampleRng;
+
+    fn bsdfs() -> Vec<Bsdf> {
+        vec![
+            Bsdf::Diffuse(Diffuse {
+                reflectance: Vec3::splat(0.8),
+            }),
+            Bsdf::Phong(Phong {
+                diffuse: Vec3::splat(0.3),
+                specular: Vec3::splat(0.6),
+                exponent: 20.0,
+                mirror: Vec3::ZERO,
+            }),
+            Bsdf::Phong(Phong {
+                diffuse: Vec3::splat(0.0),
+                specular: Vec3::splat(0.9),
+                exponent: 3.0,
+                mirror: Vec3::ZERO,
+            }),
+            Bsdf::Phong(Phong {
+                diffuse: Vec3::splat(0.2),
+                specular: Vec3::splat(0.2),
+                exponent: 10.0,
+                mirror: Vec3::splat(0.5),
+            }),
+        ]
+    }
+
+    /// The energy check of peer-tests.md (pbrt-v4 `bsdfs_test.cpp`): for 10 random outgoing
+    /// directions, the mean of f |cos| / pdf over 16384 samples stays below 1.01; and each
+    /// non-delta sample's weight is f cos / pdf.
+    #[test]
+    fn sample_weights_are_f_cos_over_pdf_and_conserve_energy() {
+        let frame = Frame::new(Vec3::Z);
+        let mut rng = SampleRng::new(3, 0, 0, 0);
+        for bsdf in bsdfs() {
+            for _ in 0..10 {
+                let wo = crate::sampling::warp::cosine_hemisphere((rng.next_f32(), rng.next_f32()));
+                let mut sum = 0.0f64;
+                let count = 16384;
+                for _ in 0..count {
+                    let u = (rng.next_f32(), rng.next_f32());
+                    if let Some(s) = bsdf.sample(&frame, wo, true, u, rng.next_f32()) {
+                        if !s.delta {
+                            let expected = bsdf.eval(&frame, wo, s.wi) * s.wi.dot(frame.n) / s.pdf;
+                            assert!((s.weight - expected).abs().max_element() < 1e-4);
+                            assert_eq!(s.pdf, bsdf.pdf(&frame, wo, s.wi));
+                        }
+                        sum += s.weight.x as f64;
+                    }
+                }
+                let mean = sum / count as f64;
+                assert!(mean < 1.01, "{bsdf:?}: albedo {mean}");
+            }
+        }
+    }
+
+    /// Below the surface, or seen from below, the reflection-only lobes are zero.
+    #[test]
+    fn reflection_lobes_are_zero_across_the_surface() {
+        let frame = Frame::new(Vec3::Z);
+        let (up, down) = (
+            Vec3::new(0.3, 0.0, 0.95).normalize(),
+            Vec3::new(0.0, 0.3, -0.95).normalize(),
+        );
+        for bsdf in bsdfs() {
+            assert_ne!(bsdf.eval(&frame, up, up), Vec3::ZERO);
+            assert_eq!(bsdf.eval(&frame, up, down), Vec3::ZERO);
+            assert_eq!(bsdf.eval(&frame, down, up), Vec3::ZERO);
+            assert_eq!(bsdf.pdf(&frame, down, up), 0.0);
         }
     }
 }

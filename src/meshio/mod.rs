@@ -8,7 +8,7 @@
 pub mod obj;
 pub mod ply;
 
-use crate::geometry::{Triangle, TriangleMesh};
+use crate::shapes::{Triangle, TriangleMesh};
 use glam::Vec3;
 use std::path::{Path, PathBuf};
 
@@ -62,12 +62,10 @@ pub enum MeshError {
     UnknownFormat { file: PathBuf },
 }
 
-/// One mesh read from a file, with its optional per-vertex texture coordinates (empty when
-/// the file has none; `TriangleMesh` has no place for them yet).
+/// One mesh read from a file (with its texture coordinates where the file has them).
 #[derive(Clone, Debug, PartialEq)]
 pub struct LoadedMesh {
     pub mesh: TriangleMesh,
-    pub uvs: Vec<[f32; 2]>,
     /// For each triangle, the index of the file's face (polygon) it comes from: the
     /// primitive numbering of the file, which skipped degenerate triangles and fans shift.
     pub source_face: Vec<u32>,

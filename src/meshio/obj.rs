@@ -5,8 +5,8 @@
 //! than three vertices or an index out of range is reported with its line number.
 
 use super::{FaceSink, Loaded, LoadedMesh, MeshError};
-use crate::geometry::TriangleMesh;
-use glam::Vec3;
+use crate::shapes::TriangleMesh;
+use glam::{Vec2, Vec3};
 use std::path::Path;
 
 /// Checks every `f` line: at least 3 vertices, position indices (1-based, or negative =
@@ -116,7 +116,10 @@ pub fn load_obj(path: &Path, material: u32) -> Result<Loaded, MeshError> {
             Vec::new()
         };
         let uvs = if m.texcoords.len() / 2 == positions.len() {
-            m.texcoords.chunks_exact(2).map(|t| [t[0], t[1]]).collect()
+            m.texcoords
+                .chunks_exact(2)
+                .map(|t| Vec2::new(t[0], t[1]))
+                .collect()
         } else {
             Vec::new()
         };
@@ -125,9 +128,9 @@ pub fn load_obj(path: &Path, material: u32) -> Result<Loaded, MeshError> {
                 positions,
                 indices,
                 normals,
+                uvs,
                 material,
             },
-            uvs,
             source_face,
         });
     }

@@ -7,8 +7,8 @@
 //! properties are skipped.
 
 use super::{FaceSink, Loaded, LoadedMesh, MeshError};
-use crate::geometry::TriangleMesh;
-use glam::Vec3;
+use crate::shapes::TriangleMesh;
+use glam::{Vec2, Vec3};
 use ply_rs_bw::parser::{Parser, Reader};
 use ply_rs_bw::ply::{ElementDef, PropertyAccess, PropertyAccessResult, PropertyType, ScalarType};
 use std::path::Path;
@@ -266,7 +266,7 @@ pub fn load_ply(path: &Path, material: u32) -> Result<Loaded, MeshError> {
             normals.push(f(el.n).normalize_or_zero());
         }
         if let Some(k) = uv_slot {
-            uvs.push([el.uv[k][0] as f32, el.uv[k][1] as f32]);
+            uvs.push(Vec2::new(el.uv[k][0] as f32, el.uv[k][1] as f32));
         }
     }
     drop(verts);
@@ -314,9 +314,9 @@ pub fn load_ply(path: &Path, material: u32) -> Result<Loaded, MeshError> {
                 positions,
                 indices,
                 normals,
+                uvs,
                 material,
             },
-            uvs,
             source_face,
         }],
         degenerate,

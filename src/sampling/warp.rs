@@ -3,37 +3,10 @@
 //! (pbrt-v4, chapter A.5 "Sampling Multidimensional Functions"; the formulas are textbook).
 
 use super::sincos::{sin_cos_quarter, sin_cos_turns};
+#[cfg(test)]
+use crate::geometry::Frame;
 use glam::Vec3;
 use std::f32::consts::{FRAC_PI_4, PI, TAU};
-
-/// An orthonormal frame around a unit normal, without branches on the normal's direction:
-/// T. Duff et al., "Building an Orthonormal Basis, Revisited", JCGT 6(1), 2017.
-#[derive(Clone, Copy, Debug)]
-pub struct Frame {
-    pub s: Vec3,
-    pub t: Vec3,
-    pub n: Vec3,
-}
-
-impl Frame {
-    #[inline]
-    pub fn new(n: Vec3) -> Self {
-        let sign = 1.0f32.copysign(n.z);
-        let a = -1.0 / (sign + n.z);
-        let b = n.x * n.y * a;
-        Frame {
-            s: Vec3::new(1.0 + sign * n.x * n.x * a, sign * b, -sign * n.x),
-            t: Vec3::new(b, sign + n.y * n.y * a, -n.y),
-            n,
-        }
-    }
-
-    /// Local coordinates (x, y, z) with z along the normal, to world.
-    #[inline]
-    pub fn to_world(&self, v: Vec3) -> Vec3 {
-        v.x * self.s + v.y * self.t + v.z * self.n
-    }
-}
 
 /// A point of the unit disk with uniform density, by the concentric map of P. Shirley and
 /// K. Chiu, "A Low Distortion Map Between Disk and Square", JGT 2(3), 1997.

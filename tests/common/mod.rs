@@ -1,8 +1,8 @@
 //! Helpers shared by the tests: a seeded generator, random directions and points.
 #![allow(dead_code)]
 
-use snell::geometry::TriangleMesh;
 use snell::sampling::SampleRng;
+use snell::shapes::TriangleMesh;
 use snell::Vec3;
 
 /// A seeded stream of uniform numbers.
@@ -65,13 +65,16 @@ pub fn soup(tris: &[[Vec3; 3]], material: u32) -> TriangleMesh {
     TriangleMesh::soup(tris.iter().flatten().copied().collect(), material)
 }
 
-/// `scene` rendered on a pool of `threads` threads.
-pub fn render_on_threads(scene: &snell::scene::Scene, threads: usize) -> snell::film::Image {
+/// `loaded` rendered with its settings on a pool of `threads` threads.
+pub fn render_on_threads(
+    loaded: &snell::formats::LoadedScene,
+    threads: usize,
+) -> snell::film::Image {
     rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .unwrap()
-        .install(|| snell::render::render(scene, &|| {}).image)
+        .install(|| snell::render::render(&loaded.scene, &loaded.settings, &|| {}).image)
 }
 
 /// The bit patterns of every channel of every pixel, to compare images exactly.

@@ -6,13 +6,15 @@
 //! the value it is about: unknown keys, wrong types and missing fields by the TOML reader,
 //! invalid values (a radius <= 0, a NaN, an unknown material name, ...) by `Checker`.
 
-use super::{Diagnostic, ImageSettings, Scene, SceneError};
+use super::{Diagnostic, LoadedScene, SceneError};
 use crate::camera::{CameraFrame, FovAxis};
-use crate::geometry::{Plane, Shapes, Sphere, Triangle, TriangleMesh, WithMaterial};
 use crate::integrators::{Integrator, PathSettings, WhittedIntegrator};
 use crate::lights::PointLight;
-use crate::materials::{Bsdf, Material, Transmission};
+use crate::materials::{Bsdf, Dielectric, Diffuse, Material, Mirror, Phong};
 use crate::sampling::{PixelFilter, SamplerKind};
+use crate::scene::Scene;
+use crate::settings::{ImageSettings, RenderSettings};
+use crate::shapes::{Plane, Shapes, Sphere, Triangle, TriangleMesh};
 use glam::Vec3;
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -134,7 +136,7 @@ struct LightFile {
 
 /// Reads and loads the TOML scene file at `path`, with the warnings to show (degenerate
 /// triangles skipped in mesh files).
-pub fn load_toml_scene(path: &Path) -> Result<(Scene, Vec<String>), SceneError> {
+pub fn load_toml_scene(path: &Path) -> Result<LoadedScene, SceneError> {
     let source = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
         path: path.to_owned(),
         source,
@@ -143,14 +145,11 @@ pub fn load_toml_scene(path: &Path) -> Result<(Scene, Vec<String>), SceneError> 
 }
 
 /// Loads a scene from the TOML text `source`; `path` names it in error messages.
-pub fn parse_scene(path: &Path, source: &str) -> Result<Scene, SceneError> {
-    parse_scene_with_warnings(path, source).map(|(s, _)| s)
+pub fn parse_scene(path: &Path, source: &str) -> Result<LoadedScene, SceneError> {
+    parse_scene_with_warnings(path, source)
 }
 
-fn parse_scene_with_warnings(
-    path: &Path,
-    source: &str,
-) -> Result<(Scene, Vec<String>), SceneError> {
+fn parse_scene_with_warnings(path: &Path, source: &str) -> Result<LoadedScene, SceneError> {
     let checker = Checker {
         path,
         source,
@@ -160,8 +159,12 @@ fn parse_scene_with_warnings(
         let span = e.span().unwrap_or(0..0);
         checker.error(span, e.message().trim_end().to_owned())
     })?;
-    let scene = checker.scene(file)?;
-    Ok((scene, checker.warnings.into_inner()))
+    let (scene, settings) = checker.scene(file)?;
+    Ok(LoadedScene {
+        scene,
+        settings,
+        warnings: checker.warnings.into_inner(),
+    })
 }
 
 /// Turns a parsed file into a scene, checking every value.
@@ -285,7 +288,7 @@ impl Checker<'_> {
         Ok(())
     }
 
-    fn scene(&self, file: SceneFile) -> Result2<Scene> {
+    fn scene(&self, file: SceneFile) -> Result2<(Scene, RenderSettings)> {
         let image = self.image(file.image)?;
         let camera = self.camera(&file.camera)?;
         let integrator = match &file.integrator {
@@ -297,9 +300,9 @@ impl Checker<'_> {
             None => Vec3::ZERO,
         };
 
-        let mut materials = vec![Material::two_sided(Bsdf::Diffuse {
+        let mut materials = vec![Material::two_sided(Bsdf::Diffuse(Diffuse {
             reflectance: Vec3::splat(0.5),
-        })];
+        }))];
         let mut names = BTreeMap::new();
         for (name, m) in &file.materials {
             names.insert(name.get_ref().clone(), materials.len() as u32);
@@ -319,8 +322,9 @@ impl Checker<'_> {
             .iter()
             .map(|l| self.light(l.get_ref()))
             .collect::<Result2<Vec<_>>>()?;
-        Ok(Scene::new(
-            camera, image, integrator, background, materials, lights, shapes,
+        Ok((
+            Scene::new(camera, background, materials, lights, shapes),
+            RenderSettings { image, integrator },
         ))
     }
 
@@ -492,9 +496,9 @@ impl Checker<'_> {
         match kind.get_ref().as_str() {
             "diffuse" => {
                 self.only(kind, &given, &["reflectance"])?;
-                Ok(Bsdf::Diffuse {
+                Ok(Bsdf::Diffuse(Diffuse {
                     reflectance: or(&m.reflectance, "reflectance", Vec3::splat(0.5))?,
-                })
+                }))
             }
             "phong" => {
                 self.only(kind, &given, &["diffuse", "specular", "exponent", "mirror"])?;
@@ -514,18 +518,18 @@ impl Checker<'_> {
                     }
                     None => 20.0,
                 };
-                Ok(Bsdf::Phong {
+                Ok(Bsdf::Phong(Phong {
                     diffuse,
                     specular,
                     exponent,
                     mirror,
-                })
+                }))
             }
             "mirror" => {
                 self.only(kind, &given, &["reflectance"])?;
-                Ok(Bsdf::Mirror {
+                Ok(Bsdf::Mirror(Mirror {
                     reflectance: or(&m.reflectance, "reflectance", Vec3::ONE)?,
-                })
+                }))
             }
             "glass" | "dielectric" => {
                 self.only(kind, &given, &["ior", "tint"])?;
@@ -533,7 +537,7 @@ impl Checker<'_> {
                     Some(i) => self.positive(i, "ior")?,
                     None => 1.5,
                 };
-                Ok(Bsdf::Transparent(Transmission {
+                Ok(Bsdf::Dielectric(Dielectric {
                     ior,
                     tint: or(&m.tint, "tint", Vec3::ONE)?,
                     fresnel: kind.get_ref() == "dielectric",
@@ -595,19 +599,13 @@ impl Checker<'_> {
                 self.only(kind, &given, &["center", "radius"])?;
                 let center = self.vec3(self.required(&s.center, "center", kind)?, "center")?;
                 let radius = self.positive(self.required(&s.radius, "radius", kind)?, "radius")?;
-                shapes.spheres.push(WithMaterial {
-                    shape: Sphere::new(center, radius),
-                    material,
-                });
+                shapes.push(Sphere::new(center, radius), material);
             }
             "plane" => {
                 self.only(kind, &given, &["point", "normal"])?;
                 let point = self.vec3(self.required(&s.point, "point", kind)?, "point")?;
                 let normal = self.direction(self.required(&s.normal, "normal", kind)?, "normal")?;
-                shapes.planes.push(WithMaterial {
-                    shape: Plane::new(point, normal),
-                    material,
-                });
+                shapes.push(Plane::new(point, normal), material);
             }
             "triangle" => {
                 self.only(kind, &given, &["vertices"])?;
@@ -625,8 +623,8 @@ impl Checker<'_> {
                 shapes.meshes.push(TriangleMesh {
                     positions: vec![a, b, c],
                     indices: vec![[0, 1, 2]],
-                    normals: Vec::new(),
                     material,
+                    ..TriangleMesh::default()
                 });
             }
             "quad" => {
@@ -830,6 +828,7 @@ impl Checker<'_> {
             indices,
             normals,
             material,
+            ..TriangleMesh::default()
         })
     }
 

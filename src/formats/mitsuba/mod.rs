@@ -28,12 +28,14 @@ pub use spectrum::spectrum_to_rgb;
 use self::document::{read_document, Document, Element};
 use self::properties::Props;
 use crate::camera::{CameraFrame, FovAxis};
-use crate::geometry::{Shapes, Sphere, TriangleMesh, WithMaterial};
+use crate::formats::{LoadedScene, SceneError};
 use crate::integrators::{Integrator, PathSettings, WhittedIntegrator};
 use crate::lights::PointLight;
-use crate::materials::{Bsdf, Material, Transmission};
+use crate::materials::{Bsdf, Conductor, Dielectric, Diffuse, Material, Mirror, Phong};
 use crate::sampling::{PixelFilter, SamplerKind};
-use crate::scene::{ImageSettings, Scene, SceneError};
+use crate::scene::Scene;
+use crate::settings::{ImageSettings, RenderSettings};
+use crate::shapes::{Disk, Shapes, Sphere, TriangleMesh};
 use glam::{Mat3, Mat4, Vec3};
 use std::collections::HashMap;
 use std::path::Path;
@@ -50,7 +52,7 @@ pub struct MitsubaOptions {
 }
 
 /// Reads the Mitsuba 3 scene at `path`; returns it with the warnings to show.
-pub fn load_mitsuba(path: &Path, options: &MitsubaOptions) -> Result<(Scene, Vec<String>)> {
+pub fn load_mitsuba(path: &Path, options: &MitsubaOptions) -> Result<LoadedScene> {
     let doc = read_document(path, &options.defines)?;
     let mut b = Builder {
         doc: &doc,
@@ -100,16 +102,12 @@ pub fn load_mitsuba(path: &Path, options: &MitsubaOptions) -> Result<(Scene, Vec
         doc.sources
             .error(&doc.root.loc, "the scene needs a <sensor>")
     })?;
-    let scene = Scene::new(
-        camera,
-        image,
-        integrator,
-        b.environment,
-        b.materials,
-        b.lights,
-        b.shapes,
-    );
-    Ok((scene, b.warnings))
+    let scene = Scene::new(camera, b.environment, b.materials, b.lights, b.shapes);
+    Ok(LoadedScene {
+        scene,
+        settings: RenderSettings { image, integrator },
+        warnings: b.warnings,
+    })
 }
 
 struct Builder<'a> {
@@ -421,7 +419,7 @@ impl<'a> Builder<'a> {
                 let reflectance = p.color("reflectance")?.unwrap_or(Vec3::splat(0.5));
                 self.check_fraction(&p, reflectance, "reflectance")?;
                 p.finish(&["reflectance"], &mut self.warnings)?;
-                (Bsdf::Diffuse { reflectance }, false)
+                (Bsdf::Diffuse(Diffuse { reflectance }), false)
             }
             "twosided" => {
                 let inner = p.objects("bsdf")?;
@@ -441,10 +439,10 @@ impl<'a> Builder<'a> {
                 let k = p.color("k")?;
                 let specular = p.color("specular_reflectance")?.unwrap_or(Vec3::ONE);
                 let bsdf = match (eta, k) {
-                    (Some(eta), Some(k)) => Bsdf::Conductor { eta, k, specular },
+                    (Some(eta), Some(k)) => Bsdf::Conductor(Conductor { eta, k, specular }),
                     (None, None) => match material {
-                        None => Bsdf::Mirror { reflectance: specular },
-                        Some((m, _)) if m == "none" => Bsdf::Mirror { reflectance: specular },
+                        None => Bsdf::Mirror(Mirror { reflectance: specular }),
+                        Some((m, _)) if m == "none" => Bsdf::Mirror(Mirror { reflectance: specular }),
                         Some((m, loc)) => {
                             return Err(p.error(&loc, format!("named conductor `{m}` is not supported yet: give `eta` and `k` (or material=\"none\" for a perfect mirror)")))
                         }
@@ -474,7 +472,7 @@ impl<'a> Builder<'a> {
                     &mut self.warnings,
                 )?;
                 (
-                    Bsdf::Transparent(Transmission {
+                    Bsdf::Dielectric(Dielectric {
                         ior: int_ior / ext_ior,
                         tint,
                         fresnel: true,
@@ -493,12 +491,12 @@ impl<'a> Builder<'a> {
                     &mut self.warnings,
                 )?;
                 (
-                    Bsdf::Phong {
+                    Bsdf::Phong(Phong {
                         diffuse,
                         specular,
                         exponent,
                         mirror: Vec3::ZERO,
-                    },
+                    }),
                     false,
                 )
             }
@@ -558,9 +556,9 @@ impl<'a> Builder<'a> {
             Some(b) => self.material(b)?,
             None => {
                 // Mitsuba: a shape without a BSDF is diffuse with reflectance 0.5
-                self.add_material(Material::one_sided(Bsdf::Diffuse {
+                self.add_material(Material::one_sided(Bsdf::Diffuse(Diffuse {
                     reflectance: Vec3::splat(0.5),
-                }))
+                })))
             }
         };
         if let Some(em) = p.object("emitter")? {
@@ -659,20 +657,17 @@ impl<'a> Builder<'a> {
                         "a sphere's to_world must be a rotation, uniform scale and translation",
                     ));
                 }
-                self.shapes.spheres.push(WithMaterial {
-                    shape: Sphere::new(to_world.transform_point3(center), radius * scale),
+                self.shapes.push(
+                    Sphere::new(to_world.transform_point3(center), radius * scale),
                     material,
-                });
+                );
                 return Ok(());
             }
             "disk" => {
                 p.finish(&common, &mut self.warnings)?;
-                let disk = crate::geometry::Disk::new(&to_world, flip)
+                let disk = Disk::new(&to_world, flip)
                     .ok_or_else(|| p_error(self.doc, e, "the disk's to_world flattens it"))?;
-                self.shapes.disks.push(WithMaterial {
-                    shape: disk,
-                    material,
-                });
+                self.shapes.push(disk, material);
                 return Ok(());
             }
             other => {

@@ -5,7 +5,7 @@
 use super::document::{Document, Element, Loc};
 use super::spectrum::spectrum_to_rgb;
 use super::transform::parse_transform;
-use crate::scene::SceneError;
+use crate::formats::SceneError;
 use glam::{Mat4, Vec3};
 
 type Result<T> = std::result::Result<T, SceneError>;

@@ -1,8 +1,11 @@
 //! The disk: Mitsuba's `disk` shape, the unit disk in the z = 0 plane (normal +z) placed by an
 //! affine transform (which may make it an ellipse).
 
-use super::Ray;
-use glam::{Mat4, Vec3};
+use super::{ShapeSample, SurfacePoint};
+use crate::geometry::{Aabb, Ray};
+use crate::sampling::warp::uniform_disk;
+use glam::{Mat4, Vec2, Vec3};
+use std::f32::consts::TAU;
 
 /// The image of the unit disk {(x, y, 0): x^2 + y^2 <= 1} under an affine map.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -71,6 +74,49 @@ impl Disk {
         let n = self.w.normalize();
         p - (p - self.center).dot(n) * n
     }
+
+    /// The surface at the hit `t`: texture coordinates (r, φ / 2π) of the polar coordinates
+    /// in the disk's own plane, as Mitsuba's `disk` has them, and their derivatives.
+    #[inline(always)]
+    pub fn surface(&self, ray: &Ray, t: f32) -> SurfacePoint {
+        let point = self.hit_point(ray, t);
+        let q = point - self.center;
+        let (x, y) = (q.dot(self.du), q.dot(self.dv));
+        let r = (x * x + y * y).sqrt();
+        let mut phi = y.atan2(x);
+        if phi < 0.0 {
+            phi += TAU;
+        }
+        let (sin_phi, cos_phi) = if r > 0.0 { (y / r, x / r) } else { (0.0, 1.0) };
+        SurfacePoint {
+            point,
+            normal: self.normal,
+            uv: Vec2::new(r, phi / TAU),
+            dpdu: cos_phi * self.u + sin_phi * self.v,
+            dpdv: TAU * (x * self.v - y * self.u),
+        }
+    }
+
+    pub fn bounds(&self) -> Aabb {
+        // the extent of center + cos φ u + sin φ v along each axis is sqrt(u_i^2 + v_i^2)
+        let half = (self.u * self.u + self.v * self.v).powf(0.5);
+        Aabb {
+            min: self.center - half,
+            max: self.center + half,
+        }
+    }
+
+    /// A point uniform by area (the image of a uniform point of the unit disk: an affine map
+    /// keeps densities uniform).
+    #[inline(always)]
+    pub fn sample(&self, u: (f32, f32)) -> ShapeSample {
+        let (x, y) = uniform_disk(u);
+        ShapeSample::Area {
+            point: self.center + x * self.u + y * self.v,
+            normal: self.normal,
+            pdf: 1.0 / self.area(),
+        }
+    }
 }
 
 #[cfg(test)]
@@ -86,6 +132,21 @@ mod tests {
         assert_eq!(d.intersect(&down(0.8, 0.7)), None);
         assert_eq!(d.normal, Vec3::Z);
         assert_eq!(Disk::new(&Mat4::IDENTITY, true).unwrap().normal, -Vec3::Z);
+    }
+
+    #[test]
+    fn polar_texture_coordinates_and_bounds() {
+        let m =
+            Mat4::from_translation(Vec3::new(1.0, 2.0, 3.0)) * Mat4::from_scale(Vec3::splat(2.0));
+        let d = Disk::new(&m, false).unwrap();
+        let g = d.surface(&Ray::new(Vec3::new(1.0, 3.0, 5.0), -Vec3::Z), 2.0);
+        // (0, 1) of the disk's plane at radius 1 of 2: r = 0.5, φ = π/2
+        assert!((g.uv - Vec2::new(0.5, 0.25)).length() < 1e-6, "{}", g.uv);
+        assert!((g.dpdu - Vec3::new(0.0, 2.0, 0.0)).length() < 1e-5);
+        assert!((g.dpdv - TAU * Vec3::new(-1.0, 0.0, 0.0)).length() < 1e-4);
+        let b = d.bounds();
+        assert!((b.min - Vec3::new(-1.0, 0.0, 3.0)).length() < 1e-6);
+        assert!((b.max - Vec3::new(3.0, 4.0, 3.0)).length() < 1e-6);
     }
 
     #[test]

@@ -11,7 +11,7 @@
 //! also the front face of pbrt, Mitsuba and OBJ files ((p1 - p0) x (p2 - p0)).
 //! Rays hit both sides: the test does not cull back faces.
 
-use super::Ray;
+use crate::geometry::Ray;
 use glam::Vec3;
 
 /// A triangle (p_A, p_B, p_C).

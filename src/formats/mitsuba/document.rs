@@ -3,7 +3,7 @@
 //! every element and attribute, the file and byte range it came from, so that every later error
 //! can name file, line and column.
 
-use crate::scene::{Diagnostic, SceneError};
+use crate::formats::{Diagnostic, SceneError};
 use std::collections::HashMap;
 use std::ops::Range;
 use std::path::{Path, PathBuf};

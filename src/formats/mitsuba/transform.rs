@@ -7,7 +7,7 @@
 
 use super::document::{Document, Element};
 use super::properties::{split_list, xyz};
-use crate::scene::SceneError;
+use crate::formats::SceneError;
 use glam::{DMat4, DVec3, DVec4, Mat4};
 
 /// The matrix of a `<transform>` element.

@@ -1,7 +1,8 @@
 //! The infinite plane (lecture 4, "Infinite Plane Definition" and "Ray-Plane Intersection").
 
-use super::Ray;
-use glam::Vec3;
+use super::SurfacePoint;
+use crate::geometry::{Frame, Ray};
+use glam::{Vec2, Vec3};
 
 /// An infinite plane: all points p with (p - p0) . n = 0.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -42,6 +43,22 @@ impl Plane {
     pub fn hit_point(&self, ray: &Ray, t: f32) -> Vec3 {
         let p = ray.at(t);
         p - (p - self.point).dot(self.normal) * self.normal
+    }
+
+    /// The surface at the hit `t`: texture coordinates are the coordinates of the point in the
+    /// plane, along the tangents of the normal's frame, from `point`.
+    #[inline(always)]
+    pub fn surface(&self, ray: &Ray, t: f32) -> SurfacePoint {
+        let point = self.hit_point(ray, t);
+        let frame = Frame::new(self.normal);
+        let d = point - self.point;
+        SurfacePoint {
+            point,
+            normal: self.normal,
+            uv: Vec2::new(d.dot(frame.s), d.dot(frame.t)),
+            dpdu: frame.s,
+            dpdv: frame.t,
+        }
     }
 }
 
@@ -89,6 +106,16 @@ mod tests {
     fn hit_from_below_is_found_too() {
         let r = Ray::new(Vec3::new(0.0, -3.0, 0.0), Vec3::Y);
         assert_eq!(floor().intersect(&r), Some(2.0));
+    }
+
+    #[test]
+    fn texture_coordinates_are_in_plane_coordinates() {
+        let r = Ray::new(Vec3::new(0.5, 3.0, -2.0), -Vec3::Y);
+        let g = floor().surface(&r, 4.0);
+        assert_eq!(g.point, Vec3::new(0.5, -1.0, -2.0));
+        let expected = g.uv.x * g.dpdu + g.uv.y * g.dpdv;
+        assert!((expected - Vec3::new(0.5, 0.0, -2.0)).length() < 1e-6);
+        assert!(g.dpdu.dot(g.normal).abs() < 1e-6 && g.dpdv.dot(g.normal).abs() < 1e-6);
     }
 
     #[test]

@@ -1,0 +1,149 @@
+//! The area light: a shape or a triangle mesh whose material emits (Mitsuba's `area`
+//! emitter inside a `<shape>`, the TOML format's `emission`).
+//!
+//! A point of it is sampled the way its shape says ([`Shape::sample`]: by area, or by the
+//! cone of directions a sphere subtends), a mesh's uniformly by area ([`MeshSampler`]); the
+//! radiance and its sidedness come from the material.
+
+use super::EmitterSample;
+use crate::geometry::offset_ray_origin;
+use crate::materials::Material;
+use crate::shapes::{
+    MeshSampler, SampleDensity, Shape, ShapeSample, Shapes, SurfaceHit, TriangleMesh,
+};
+use glam::Vec3;
+
+/// What emits.
+#[derive(Clone, Debug, PartialEq)]
+pub enum AreaSource {
+    /// The analytic shape of this index.
+    Shape(u32),
+    /// The triangle mesh of this index, with its table for sampling by area.
+    Mesh { mesh: u32, sampler: MeshSampler },
+}
+
+/// An emissive surface.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AreaLight {
+    pub source: AreaSource,
+    /// The material whose emission it is.
+    pub material: u32,
+}
+
+/// The radiance that the area light of material `m` with normal `n_light` sends along `wi`
+/// (pointing from the receiver to the light): area lights emit from their front side only,
+/// unless the material says both.
+#[inline(always)]
+fn emitted(m: &Material, n_light: Vec3, wi: Vec3) -> Vec3 {
+    if n_light.dot(wi) < 0.0 || m.emission_two_sided {
+        m.emission
+    } else {
+        Vec3::ZERO
+    }
+}
+
+impl AreaLight {
+    /// The light of mesh `index` (not empty) of the scene.
+    pub fn mesh(index: u32, mesh: &TriangleMesh, material: u32) -> Self {
+        AreaLight {
+            source: AreaSource::Mesh {
+                mesh: index,
+                sampler: MeshSampler::new(mesh),
+            },
+            material,
+        }
+    }
+
+    /// The light of the analytic shape `index` of the scene.
+    pub fn shape(index: u32, material: u32) -> Self {
+        AreaLight {
+            source: AreaSource::Shape(index),
+            material,
+        }
+    }
+
+    /// Whether a shape can be an area light: it must have points to sample (an infinite
+    /// plane has none).
+    pub fn can_sample(shape: &Shape) -> bool {
+        shape.sample_density(Vec3::ZERO) != SampleDensity::None
+    }
+
+    /// Light arriving at `p` from a point of the surface, which was chosen with probability
+    /// `choice`; `u_rest` picks a mesh's triangle, `u` the point.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    pub fn sample(
+        &self,
+        choice: f32,
+        shapes: &Shapes,
+        materials: &[Material],
+        p: Vec3,
+        u_rest: f32,
+        u: (f32, f32),
+    ) -> Option<EmitterSample> {
+        let material = &materials[self.material as usize];
+        // a point `q` with normal `n_light`, sampled with area density `pdf_area`, and the
+        // conversion below (one copy of it, not a closure called from several branches,
+        // which LLVM kept out of line)
+        let (q, n_light, pdf_area) = match &self.source {
+            AreaSource::Mesh { mesh, sampler } => {
+                sampler.sample(&shapes.meshes[*mesh as usize], u_rest, u)
+            }
+            AreaSource::Shape(i) => match shapes.analytic[*i as usize].shape.sample(p, u)? {
+                ShapeSample::Area { point, normal, pdf } => (point, normal, pdf),
+                ShapeSample::SolidAngle {
+                    wi,
+                    point,
+                    normal,
+                    pdf,
+                } => {
+                    return Some(EmitterSample {
+                        wi,
+                        target: Some(offset_ray_origin(point, normal, p - point)),
+                        radiance: emitted(material, normal, wi),
+                        pdf: choice * pdf,
+                        choice,
+                    })
+                }
+            },
+        };
+        // from area to solid angle density: distance^2 / |cos|
+        let d = q - p;
+        let dist2 = d.length_squared();
+        if dist2 == 0.0 {
+            return None;
+        }
+        // one division, not one per component (glam divides each)
+        let wi = d * (1.0 / dist2.sqrt());
+        let cos = n_light.dot(wi).abs();
+        if cos == 0.0 {
+            return None;
+        }
+        Some(EmitterSample {
+            wi,
+            target: Some(offset_ray_origin(q, n_light, -d)),
+            radiance: emitted(material, n_light, wi),
+            pdf: choice * pdf_area * dist2 / cos,
+            choice,
+        })
+    }
+
+    /// The solid-angle density with which `sample` at `p`, chosen with probability `choice`,
+    /// picks the point `hit` of the light (found along the unit direction `wi`).
+    pub fn pdf(&self, choice: f32, shapes: &Shapes, p: Vec3, wi: Vec3, hit: &SurfaceHit) -> f32 {
+        let dist2 = (hit.point - p).length_squared();
+        let cos = hit.geo_normal.dot(wi).abs();
+        if cos == 0.0 {
+            return 0.0;
+        }
+        let density = match &self.source {
+            AreaSource::Mesh { sampler, .. } => SampleDensity::PerArea(sampler.area),
+            AreaSource::Shape(i) => shapes.analytic[*i as usize].shape.sample_density(p),
+        };
+        match density {
+            SampleDensity::PerArea(area) => choice * dist2 / (cos * area),
+            SampleDensity::PerSolidAngle(pdf) => choice * pdf,
+            SampleDensity::None => 0.0,
+        }
+    }
+}

@@ -1,0 +1,21 @@
+//! The perfect mirror (lecture 4, "Perfect Reflection"; the TOML format's `mirror`, Mitsuba's
+//! `conductor` with `material="none"`): all light leaves along ω_r = 2 (ω_o . n) n - ω_o,
+//! scaled by the reflectance.
+
+use super::BsdfSample;
+use crate::geometry::Frame;
+use crate::optics::reflect;
+use glam::Vec3;
+
+/// A mirror reflecting the fraction `reflectance` of the light.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Mirror {
+    pub reflectance: Vec3,
+}
+
+impl Mirror {
+    #[inline(always)]
+    pub fn sample(&self, frame: &Frame, wo: Vec3) -> Option<BsdfSample> {
+        BsdfSample::delta(reflect(wo, frame.n), self.reflectance, 1.0)
+    }
+}

@@ -1,0 +1,59 @@
+//! Render settings: how to render a scene, kept apart from the scene itself. The scene
+//! formats return them beside the [`crate::scene::Scene`], and the command line overrides
+//! them (`--spp`, `--integrator`, ...).
+
+use crate::camera::PinholeCamera;
+use crate::integrators::Integrator;
+use crate::sampling::{PixelFilter, SamplerKind};
+use crate::scene::Scene;
+
+/// The image to render.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ImageSettings {
+    pub width: u32,
+    pub height: u32,
+    /// Samples per pixel.
+    pub spp: u32,
+    pub seed: u64,
+    /// The pixel reconstruction filter.
+    pub filter: PixelFilter,
+    /// How the samples of a pixel are placed.
+    pub sampler: SamplerKind,
+    /// Render only this window of the image: x, y of its top-left pixel, width, height.
+    pub crop: Option<[u32; 4]>,
+}
+
+impl Default for ImageSettings {
+    fn default() -> Self {
+        ImageSettings {
+            width: 640,
+            height: 480,
+            spp: 1,
+            seed: 0,
+            filter: PixelFilter::Box,
+            sampler: SamplerKind::Stratified,
+            crop: None,
+        }
+    }
+}
+
+impl ImageSettings {
+    /// The window that is rendered: the crop window, or the whole image.
+    pub fn window(&self) -> [u32; 4] {
+        self.crop.unwrap_or([0, 0, self.width, self.height])
+    }
+}
+
+/// Everything about a render that is not the scene.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RenderSettings {
+    pub image: ImageSettings,
+    pub integrator: Integrator,
+}
+
+impl RenderSettings {
+    /// The scene's camera for this image's size.
+    pub fn camera(&self, scene: &Scene) -> PinholeCamera {
+        PinholeCamera::new(&scene.camera, self.image.width, self.image.height)
+    }
+}
