@@ -338,8 +338,11 @@ impl Binner {
         let top = (self.bins - 1) as f32;
         let x = if x > 0.0 { x } else { 0.0 };
         let x = if x < top { x } else { top };
-        // SAFETY: 0 <= x <= bins - 1 < 2^31 and x is not NaN (a NaN fails `x > 0.0` and
-        // becomes 0), so the truncation is representable.
+        // SAFETY: `to_int_unchecked` needs x finite and its truncation within i32. Here x is
+        // not NaN (a NaN fails `x > 0.0` and becomes 0) and 0 <= x <= top = bins - 1, where
+        // 9 <= bins <= 16: `find_split`, the one maker of a `Binner`, passes `BINS.min(len)`
+        // and is called only for ranges of more than 8 primitives. So the truncation is
+        // representable (and non-negative, so the `as usize` keeps it).
         unsafe { x.to_int_unchecked::<i32>() as usize }
     }
 }

@@ -65,9 +65,14 @@ pub fn intersect8(bvh: &Bvh, rays: &[Ray; PACKET], active: u32) -> [Option<BvhHi
     }
     #[cfg(target_arch = "x86_64")]
     if packet_pays(bvh, rays, active) {
-        // SAFETY: `simd` names only features the CPU has (`Simd::detect` at build time).
+        // `simd` names only features the CPU has: it is `Simd::detect` at build time
+        // (`is_x86_feature_detected!`), the field is private to the crate, and only tests
+        // set it, to levels at or below the detected one.
         match bvh.simd {
+            // SAFETY: `Avx512` means the CPU has avx2, fma, avx512f and avx512vl (see
+            // above), the features `intersect8_avx512` is compiled for.
             Simd::Avx512 => return unsafe { intersect8_avx512(bvh, rays, active) },
+            // SAFETY: `Avx2` means the CPU has avx2 and fma, those of `intersect8_avx2`.
             Simd::Avx2 => return unsafe { intersect8_avx2(bvh, rays, active) },
             Simd::Portable => {}
         }
@@ -132,9 +137,12 @@ pub fn occluded8(bvh: &Bvh, rays: &[Ray; PACKET], active: u32) -> u32 {
     }
     #[cfg(target_arch = "x86_64")]
     if all_end(rays, active) || packet_pays(bvh, rays, active) {
-        // SAFETY: as in `intersect8`.
+        // `simd` names only features the CPU has (see `intersect8`).
         match bvh.simd {
+            // SAFETY: `Avx512` means the CPU has avx2, fma, avx512f and avx512vl, the
+            // features `occluded8_avx512` is compiled for.
             Simd::Avx512 => return unsafe { occluded8_avx512(bvh, rays, active) },
+            // SAFETY: `Avx2` means the CPU has avx2 and fma, those of `occluded8_avx2`.
             Simd::Avx2 => return unsafe { occluded8_avx2(bvh, rays, active) },
             Simd::Portable => {}
         }
@@ -157,35 +165,65 @@ mod avx {
 
     const _: () = assert!(PACKET == 8 && WIDTH == 8 && LANES == 4);
 
+    // The functions of this module are `unsafe` for one reason: they use AVX, AVX2 and FMA
+    // intrinsics without being `#[target_feature]` functions themselves, so that they inline
+    // into the copies of `packet_copy!`, compiled with those features. Their one
+    // obligation, stated in each `# Safety`, is that the CPU has the features; the copies'
+    // callers check it (`bvh.simd`, from `Simd::detect`).
+
     /// Lane bits 1, 2, 4, ..., 128, to turn a lane mask into a vector mask.
+    ///
+    /// # Safety
+    /// The CPU must have AVX.
     #[inline(always)]
     unsafe fn lane_bits() -> __m256i {
-        _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128)
+        // SAFETY: AVX by the caller's guarantee (this function's contract); registers only.
+        unsafe { _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128) }
     }
 
     /// The vector mask (all ones in the lanes) of the lane bits `m`.
+    ///
+    /// # Safety
+    /// The CPU must have AVX2.
     #[inline(always)]
     unsafe fn mask_vector(m: u32) -> __m256 {
-        let bits = lane_bits();
-        _mm256_castsi256_ps(_mm256_cmpeq_epi32(
-            _mm256_and_si256(_mm256_set1_epi32(m as i32), bits),
-            bits,
-        ))
+        // SAFETY: AVX2 (which implies AVX, all `lane_bits` needs) by the caller's guarantee
+        // (this function's contract); registers only.
+        unsafe {
+            let bits = lane_bits();
+            _mm256_castsi256_ps(_mm256_cmpeq_epi32(
+                _mm256_and_si256(_mm256_set1_epi32(m as i32), bits),
+                bits,
+            ))
+        }
     }
 
+    /// The eight f32 of `a` in a register.
+    ///
+    /// # Safety
+    /// The CPU must have AVX.
     #[inline(always)]
     unsafe fn load(a: &[f32; PACKET]) -> __m256 {
-        _mm256_loadu_ps(a.as_ptr())
+        // SAFETY: AVX by the caller's guarantee; `a` is a reference to `PACKET` = 8 f32, so
+        // the unaligned load of 8 f32 from its start is in bounds.
+        unsafe { _mm256_loadu_ps(a.as_ptr()) }
     }
 
     /// The smallest lane of `x` (+inf where `m` is clear).
+    ///
+    /// # Safety
+    /// The CPU must have AVX.
     #[inline(always)]
     unsafe fn min_lane(x: __m256, m: __m256) -> f32 {
-        let x = _mm256_blendv_ps(_mm256_set1_ps(f32::INFINITY), x, m);
-        let h = _mm_min_ps(_mm256_castps256_ps128(x), _mm256_extractf128_ps::<1>(x));
-        let h = _mm_min_ps(h, _mm_movehl_ps(h, h));
-        let h = _mm_min_ss(h, _mm_shuffle_ps::<1>(h, h));
-        _mm_cvtss_f32(h)
+        // SAFETY: AVX (and SSE, part of the x86_64 baseline) by the caller's guarantee;
+        // registers only.
+        unsafe {
+            let x = _mm256_blendv_ps(_mm256_set1_ps(f32::INFINITY), x, m);
+            let h = _mm_min_ps(_mm256_castps256_ps128(x), _mm256_extractf128_ps::<1>(x));
+            let h = _mm_min_ps(h, _mm_movehl_ps(h, h));
+            let h = _mm_min_ss(h, _mm_shuffle_ps::<1>(h, h));
+            _mm_cvtss_f32(h)
+        }
     }
 
     /// The per-lane constants of the packet: each lane's `BoxRay` and `WatertightRay` in
@@ -214,6 +252,9 @@ mod avx {
         /// computed as `BoxRay::new` and `WatertightRay::new` compute them, lane by lane the
         /// same operations; and the mask of the lanes that the packet leaves to the one-ray
         /// traversal: a direction with a component of (nearly) 0, or `t_min` below +0.
+        ///
+        /// # Safety
+        /// The CPU must have AVX2 and FMA.
         #[inline(always)]
         pub(super) unsafe fn new(rays: &[Ray; PACKET], lanes: u32) -> (Packet, u32) {
             let first = lanes.trailing_zeros() as usize;
@@ -232,101 +273,110 @@ mod avx {
                 }
                 t_min[l] = r.t_min;
             }
-            let o = [load(&o[0]), load(&o[1]), load(&o[2])];
-            let d = [load(&d[0]), load(&d[1]), load(&d[2])];
-            let sign = _mm256_set1_ps(-0.0);
-            let one = _mm256_set1_ps(1.0);
-            macro_rules! abs {
-                ($x:expr) => {
-                    _mm256_andnot_ps(sign, $x)
+            // SAFETY: the caller guarantees AVX2 and FMA (this function's contract), all that
+            // these intrinsics and `load` need; `load` reads the local arrays `o`, `d`, `t_min`
+            // through references, and the rest works on registers only.
+            unsafe {
+                let o = [load(&o[0]), load(&o[1]), load(&o[2])];
+                let d = [load(&d[0]), load(&d[1]), load(&d[2])];
+                let sign = _mm256_set1_ps(-0.0);
+                let one = _mm256_set1_ps(1.0);
+                macro_rules! abs {
+                    ($x:expr) => {
+                        _mm256_andnot_ps(sign, $x)
+                    };
+                }
+                // `BoxRay::new`: a direction component below 1e-18 becomes 1e-18 with its sign
+                let tiny = _mm256_set1_ps(1e-18);
+                let small = [
+                    _mm256_cmp_ps::<_CMP_LT_OQ>(abs!(d[0]), tiny),
+                    _mm256_cmp_ps::<_CMP_LT_OQ>(abs!(d[1]), tiny),
+                    _mm256_cmp_ps::<_CMP_LT_OQ>(abs!(d[2]), tiny),
+                ];
+                // rays parallel to an axis, and rays whose interval starts below +0 (the integer
+                // box test is for t_min >= +0, see `BoxRay::general`): one at a time
+                let t_min = load(&t_min);
+                let t_min_bits = _mm256_castps_si256(t_min);
+                let below_zero =
+                    _mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_setzero_si256(), t_min_bits));
+                let nan = _mm256_cmp_ps::<_CMP_UNORD_Q>(t_min, t_min);
+                let single = _mm256_movemask_ps(_mm256_or_ps(
+                    _mm256_or_ps(_mm256_or_ps(small[0], small[1]), small[2]),
+                    _mm256_or_ps(below_zero, nan),
+                )) as u32;
+                let mut inv = [one; 3];
+                let mut inv_far = [one; 3];
+                let mut c_near = [one; 3];
+                let mut c_far = [one; 3];
+                let mut neg = [one; 3];
+                let slack = _mm256_set1_ps(2.0 * f32::EPSILON);
+                let robust = _mm256_set1_ps(bvh_traverse::ROBUST);
+                for a in 0..3 {
+                    let clamped = _mm256_or_ps(_mm256_and_ps(d[a], sign), tiny);
+                    inv[a] = _mm256_div_ps(one, _mm256_blendv_ps(d[a], clamped, small[a]));
+                    // all ones where the sign bit of 1/d is set (the near slab is the max)
+                    neg[a] =
+                        _mm256_castsi256_ps(_mm256_srai_epi32::<31>(_mm256_castps_si256(inv[a])));
+                    inv_far[a] = _mm256_mul_ps(inv[a], robust);
+                    let c = _mm256_mul_ps(o[a], inv[a]);
+                    let cf = _mm256_mul_ps(o[a], inv_far[a]);
+                    c_near[a] = _mm256_add_ps(c, _mm256_mul_ps(abs!(c), slack));
+                    c_far[a] = _mm256_sub_ps(cf, _mm256_mul_ps(abs!(cf), slack));
+                }
+                // `WatertightRay::new`: kz the largest |d| (ties as there), kx and ky following
+                // it cyclically, swapped where d[kz] < 0
+                let (ax, ay, az) = (abs!(d[0]), abs!(d[1]), abs!(d[2]));
+                let x_over_y = _mm256_cmp_ps::<_CMP_GT_OQ>(ax, ay);
+                let kz0 = _mm256_and_ps(x_over_y, _mm256_cmp_ps::<_CMP_GT_OQ>(ax, az));
+                let kz1 = _mm256_andnot_ps(x_over_y, _mm256_cmp_ps::<_CMP_GT_OQ>(ay, az));
+                let kz2 = _mm256_andnot_ps(
+                    _mm256_or_ps(kz0, kz1),
+                    _mm256_castsi256_ps(_mm256_set1_epi32(-1)),
+                );
+                macro_rules! sel {
+                    ($v:expr, $is1:expr, $is2:expr) => {
+                        _mm256_blendv_ps(_mm256_blendv_ps($v[0], $v[1], $is1), $v[2], $is2)
+                    };
+                }
+                let d_kz = sel!(d, kz1, kz2);
+                let swap = _mm256_cmp_ps::<_CMP_LT_OQ>(d_kz, _mm256_setzero_ps());
+                macro_rules! either {
+                    ($a:expr, $b:expr) => {
+                        _mm256_or_ps(_mm256_andnot_ps(swap, $a), _mm256_and_ps(swap, $b))
+                    };
+                }
+                // before the swap (kx, ky) is (1, 2) for kz = 0, (2, 0) for 1, (0, 1) for 2
+                let kx1 = either!(kz0, kz2);
+                let kx2 = either!(kz1, kz0);
+                let ky1 = either!(kz2, kz0);
+                let ky2 = either!(kz0, kz1);
+                let d_kx = sel!(d, kx1, kx2);
+                let d_ky = sel!(d, ky1, ky2);
+                let sz = _mm256_div_ps(one, d_kz);
+                let packet = Packet {
+                    inv,
+                    inv_far,
+                    c_near,
+                    c_far,
+                    neg,
+                    t_min,
+                    origin: [sel!(o, kx1, kx2), sel!(o, ky1, ky2), sel!(o, kz1, kz2)],
+                    is1: [kx1, ky1, kz1],
+                    is2: [kx2, ky2, kz2],
+                    sx: _mm256_div_ps(d_kx, d_kz),
+                    sy: _mm256_div_ps(d_ky, d_kz),
+                    sz,
+                    abs_sz: abs!(sz),
                 };
+                (packet, single)
             }
-            // `BoxRay::new`: a direction component below 1e-18 becomes 1e-18 with its sign
-            let tiny = _mm256_set1_ps(1e-18);
-            let small = [
-                _mm256_cmp_ps::<_CMP_LT_OQ>(abs!(d[0]), tiny),
-                _mm256_cmp_ps::<_CMP_LT_OQ>(abs!(d[1]), tiny),
-                _mm256_cmp_ps::<_CMP_LT_OQ>(abs!(d[2]), tiny),
-            ];
-            // rays parallel to an axis, and rays whose interval starts below +0 (the integer
-            // box test is for t_min >= +0, see `BoxRay::general`): one at a time
-            let t_min = load(&t_min);
-            let t_min_bits = _mm256_castps_si256(t_min);
-            let below_zero =
-                _mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_setzero_si256(), t_min_bits));
-            let nan = _mm256_cmp_ps::<_CMP_UNORD_Q>(t_min, t_min);
-            let single = _mm256_movemask_ps(_mm256_or_ps(
-                _mm256_or_ps(_mm256_or_ps(small[0], small[1]), small[2]),
-                _mm256_or_ps(below_zero, nan),
-            )) as u32;
-            let mut inv = [one; 3];
-            let mut inv_far = [one; 3];
-            let mut c_near = [one; 3];
-            let mut c_far = [one; 3];
-            let mut neg = [one; 3];
-            let slack = _mm256_set1_ps(2.0 * f32::EPSILON);
-            let robust = _mm256_set1_ps(bvh_traverse::ROBUST);
-            for a in 0..3 {
-                let clamped = _mm256_or_ps(_mm256_and_ps(d[a], sign), tiny);
-                inv[a] = _mm256_div_ps(one, _mm256_blendv_ps(d[a], clamped, small[a]));
-                // all ones where the sign bit of 1/d is set (the near slab is the max)
-                neg[a] = _mm256_castsi256_ps(_mm256_srai_epi32::<31>(_mm256_castps_si256(inv[a])));
-                inv_far[a] = _mm256_mul_ps(inv[a], robust);
-                let c = _mm256_mul_ps(o[a], inv[a]);
-                let cf = _mm256_mul_ps(o[a], inv_far[a]);
-                c_near[a] = _mm256_add_ps(c, _mm256_mul_ps(abs!(c), slack));
-                c_far[a] = _mm256_sub_ps(cf, _mm256_mul_ps(abs!(cf), slack));
-            }
-            // `WatertightRay::new`: kz the largest |d| (ties as there), kx and ky following
-            // it cyclically, swapped where d[kz] < 0
-            let (ax, ay, az) = (abs!(d[0]), abs!(d[1]), abs!(d[2]));
-            let x_over_y = _mm256_cmp_ps::<_CMP_GT_OQ>(ax, ay);
-            let kz0 = _mm256_and_ps(x_over_y, _mm256_cmp_ps::<_CMP_GT_OQ>(ax, az));
-            let kz1 = _mm256_andnot_ps(x_over_y, _mm256_cmp_ps::<_CMP_GT_OQ>(ay, az));
-            let kz2 = _mm256_andnot_ps(
-                _mm256_or_ps(kz0, kz1),
-                _mm256_castsi256_ps(_mm256_set1_epi32(-1)),
-            );
-            macro_rules! sel {
-                ($v:expr, $is1:expr, $is2:expr) => {
-                    _mm256_blendv_ps(_mm256_blendv_ps($v[0], $v[1], $is1), $v[2], $is2)
-                };
-            }
-            let d_kz = sel!(d, kz1, kz2);
-            let swap = _mm256_cmp_ps::<_CMP_LT_OQ>(d_kz, _mm256_setzero_ps());
-            macro_rules! either {
-                ($a:expr, $b:expr) => {
-                    _mm256_or_ps(_mm256_andnot_ps(swap, $a), _mm256_and_ps(swap, $b))
-                };
-            }
-            // before the swap (kx, ky) is (1, 2) for kz = 0, (2, 0) for 1, (0, 1) for 2
-            let kx1 = either!(kz0, kz2);
-            let kx2 = either!(kz1, kz0);
-            let ky1 = either!(kz2, kz0);
-            let ky2 = either!(kz0, kz1);
-            let d_kx = sel!(d, kx1, kx2);
-            let d_ky = sel!(d, ky1, ky2);
-            let sz = _mm256_div_ps(one, d_kz);
-            let packet = Packet {
-                inv,
-                inv_far,
-                c_near,
-                c_far,
-                neg,
-                t_min,
-                origin: [sel!(o, kx1, kx2), sel!(o, ky1, ky2), sel!(o, kz1, kz2)],
-                is1: [kx1, ky1, kz1],
-                is2: [kx2, ky2, kz2],
-                sx: _mm256_div_ps(d_kx, d_kz),
-                sy: _mm256_div_ps(d_ky, d_kz),
-                sz,
-                abs_sz: abs!(sz),
-            };
-            (packet, single)
         }
 
         /// The lanes of `act` that enter child `i` of `node` before their `t_max`, and their
         /// entry distances: `BoxRay::hit_avx` per lane.
+        ///
+        /// # Safety
+        /// The CPU must have AVX2 and FMA.
         #[inline(always)]
         unsafe fn child(
             &self,
@@ -350,27 +400,35 @@ mod avx {
                     )
                 }};
             }
-            let (x0, x1) = slabs!(0);
-            let (y0, y1) = slabs!(1);
-            let (z0, z1) = slabs!(2);
-            // on the bits as signed integers, as `BoxRay::hit_avx` (the lanes for which that
-            // would be wrong are not in the packet: see `Packet::new`)
-            let i = _mm256_castps_si256;
-            let t0 = _mm256_max_epi32(
-                _mm256_max_epi32(i(x0), i(y0)),
-                _mm256_max_epi32(i(z0), i(self.t_min)),
-            );
-            let t1 = _mm256_min_epi32(
-                _mm256_min_epi32(i(x1), i(y1)),
-                _mm256_min_epi32(i(z1), i(t_max)),
-            );
-            let missed = _mm256_castsi256_ps(_mm256_cmpgt_epi32(t0, t1));
-            (_mm256_andnot_ps(missed, act), _mm256_castsi256_ps(t0))
+            // SAFETY: the caller guarantees AVX2 and FMA (this function's contract), all that
+            // these intrinsics need. `slabs!` reads the bounds through references
+            // (`&b[plane][i]`, indices checked); the rest works on registers only.
+            unsafe {
+                let (x0, x1) = slabs!(0);
+                let (y0, y1) = slabs!(1);
+                let (z0, z1) = slabs!(2);
+                // on the bits as signed integers, as `BoxRay::hit_avx` (the lanes for which that
+                // would be wrong are not in the packet: see `Packet::new`)
+                let i = _mm256_castps_si256;
+                let t0 = _mm256_max_epi32(
+                    _mm256_max_epi32(i(x0), i(y0)),
+                    _mm256_max_epi32(i(z0), i(self.t_min)),
+                );
+                let t1 = _mm256_min_epi32(
+                    _mm256_min_epi32(i(x1), i(y1)),
+                    _mm256_min_epi32(i(z1), i(t_max)),
+                );
+                let missed = _mm256_castsi256_ps(_mm256_cmpgt_epi32(t0, t1));
+                (_mm256_andnot_ps(missed, act), _mm256_castsi256_ps(t0))
+            }
         }
 
         /// The watertight test of triangle `l` of block `b` for every lane: the hit mask and
         /// (t, V, W, det) as `triangles8_avx` computes them for each lane's ray (both end in
         /// `bvh_traverse::watertight8`).
+        ///
+        /// # Safety
+        /// The CPU must have AVX.
         #[inline(always)]
         unsafe fn triangle(
             &self,
@@ -406,16 +464,22 @@ mod avx {
                     (x, y, z)
                 }};
             }
-            let (ax, ay, az) = vert!(0);
-            let (bx, by, bz) = vert!(1);
-            let (cx, cy, cz) = vert!(2);
-            let ray = RayLanes8 {
-                sz: self.sz,
-                abs_sz: self.abs_sz,
-                t_min: self.t_min,
-                t_max,
-            };
-            watertight8([ax, ay, az], [bx, by, bz], [cx, cy, cz], &ray, act)
+            // SAFETY: the caller guarantees AVX (this function's contract), all that these
+            // intrinsics and `watertight8` (whose contract is AVX) need.
+            // `vert!` reads the vertices through references (`&b.v[vertex][axis][l]`, indices
+            // checked); the rest works on registers only.
+            unsafe {
+                let (ax, ay, az) = vert!(0);
+                let (bx, by, bz) = vert!(1);
+                let (cx, cy, cz) = vert!(2);
+                let ray = RayLanes8 {
+                    sz: self.sz,
+                    abs_sz: self.abs_sz,
+                    t_min: self.t_min,
+                    t_max,
+                };
+                watertight8([ax, ay, az], [bx, by, bz], [cx, cy, cz], &ray, act)
+            }
         }
     }
 
@@ -440,6 +504,10 @@ mod avx {
     }
 
     impl Best {
+        /// The lanes in arrays.
+        ///
+        /// # Safety
+        /// The CPU must have AVX.
         #[inline(always)]
         unsafe fn store(&self) -> BestLanes {
             let mut b = BestLanes {
@@ -449,40 +517,63 @@ mod avx {
                 det: [0.0; PACKET],
                 id: [0; PACKET],
             };
-            _mm256_storeu_ps(b.t.as_mut_ptr(), self.t);
-            _mm256_storeu_ps(b.ev.as_mut_ptr(), self.ev);
-            _mm256_storeu_ps(b.ew.as_mut_ptr(), self.ew);
-            _mm256_storeu_ps(b.det.as_mut_ptr(), self.det);
-            _mm256_storeu_si256(b.id.as_mut_ptr().cast(), self.id);
+            // SAFETY: AVX by the caller's guarantee (this function's contract); unaligned
+            // stores of 8 lanes of 4 bytes each into `b.t`, `b.ev`, `b.ew`, `b.det`
+            // ([f32; 8]) and `b.id` ([u32; 8], 32 bytes, written as one __m256i).
+            unsafe {
+                _mm256_storeu_ps(b.t.as_mut_ptr(), self.t);
+                _mm256_storeu_ps(b.ev.as_mut_ptr(), self.ev);
+                _mm256_storeu_ps(b.ew.as_mut_ptr(), self.ew);
+                _mm256_storeu_ps(b.det.as_mut_ptr(), self.det);
+                _mm256_storeu_si256(b.id.as_mut_ptr().cast(), self.id);
+            }
             b
         }
 
+        /// The lanes from arrays.
+        ///
+        /// # Safety
+        /// The CPU must have AVX.
         #[inline(always)]
         unsafe fn load(&mut self, b: &BestLanes) {
-            self.t = _mm256_loadu_ps(b.t.as_ptr());
-            self.ev = _mm256_loadu_ps(b.ev.as_ptr());
-            self.ew = _mm256_loadu_ps(b.ew.as_ptr());
-            self.det = _mm256_loadu_ps(b.det.as_ptr());
-            self.id = _mm256_loadu_si256(b.id.as_ptr().cast());
+            // SAFETY: AVX by the caller's guarantee; unaligned loads of 32 bytes each from
+            // `b.t`, `b.ev`, `b.ew`, `b.det` ([f32; 8]) and `b.id` ([u32; 8]), borrowed whole.
+            unsafe {
+                self.t = _mm256_loadu_ps(b.t.as_ptr());
+                self.ev = _mm256_loadu_ps(b.ev.as_ptr());
+                self.ew = _mm256_loadu_ps(b.ew.as_ptr());
+                self.det = _mm256_loadu_ps(b.det.as_ptr());
+                self.id = _mm256_loadu_si256(b.id.as_ptr().cast());
+            }
         }
 
+        /// The hit of lane `l` so far.
+        ///
+        /// # Safety
+        /// The CPU must have AVX.
         #[inline(always)]
         unsafe fn get(&self, l: usize) -> Option<BvhHit> {
-            self.store().hit(l)
+            // SAFETY: AVX, all `store` needs, by the caller's guarantee.
+            unsafe { self.store() }.hit(l)
         }
 
         /// Lane `l` set to the hit `h` (whose u, v are kept as V = u, W = v, det = 1, which
         /// divide back to the same bits), or its t_max to `t_max` without a hit.
+        ///
+        /// # Safety
+        /// The CPU must have AVX.
         #[inline(always)]
         unsafe fn set(&mut self, l: usize, h: Option<BvhHit>, t_max: f32) {
-            let mut b = self.store();
+            // SAFETY: AVX, all `store` needs, by the caller's guarantee.
+            let mut b = unsafe { self.store() };
             match h {
                 Some(h) => {
                     (b.t[l], b.ev[l], b.ew[l], b.det[l], b.id[l]) = (h.t, h.u, h.v, 1.0, h.id)
                 }
                 None => b.t[l] = t_max,
             }
-            self.load(&b);
+            // SAFETY: AVX, all `load` needs, by the caller's guarantee.
+            unsafe { self.load(&b) };
         }
     }
 
@@ -510,6 +601,9 @@ mod avx {
     }
 
     /// The closest hits of the packet (see [`super::intersect8`]).
+    ///
+    /// # Safety
+    /// The CPU must have AVX2 and FMA.
     #[inline(always)]
     pub(super) unsafe fn intersect8_impl(
         bvh: &Bvh,
@@ -517,7 +611,9 @@ mod avx {
         active: u32,
     ) -> [Option<BvhHit>; PACKET] {
         let mut out = [None; PACKET];
-        let (p, single) = Packet::new(rays, active);
+        // SAFETY: the caller guarantees AVX2 and FMA (this function's contract), what
+        // `Packet::new` needs.
+        let (p, single) = unsafe { Packet::new(rays, active) };
         // rays parallel to an axis or starting below +0: one at a time (see `Packet::new`)
         let mut m = active & single;
         while m != 0 {
@@ -530,12 +626,16 @@ mod avx {
             return out;
         }
         let t_init: [f32; PACKET] = std::array::from_fn(|l| rays[l].t_max);
-        let mut best = Best {
-            t: load(&t_init),
-            ev: _mm256_setzero_ps(),
-            ew: _mm256_setzero_ps(),
-            det: _mm256_set1_ps(1.0),
-            id: _mm256_set1_epi32(INVALID as i32),
+        // SAFETY: AVX by this function's contract (AVX2 and FMA), all that `load` and these
+        // intrinsics need; `load` reads the local `t_init` through a reference.
+        let mut best = unsafe {
+            Best {
+                t: load(&t_init),
+                ev: _mm256_setzero_ps(),
+                ew: _mm256_setzero_ps(),
+                det: _mm256_set1_ps(1.0),
+                id: _mm256_set1_epi32(INVALID as i32),
+            }
         };
         // entries: the child, its lanes, their entry distances and the nearest of those
         let mut stack = Stack::<(NodeRef, u32, __m256, f32)>::new();
@@ -549,14 +649,20 @@ mod avx {
                     let l = m.trailing_zeros() as usize;
                     m &= m - 1;
                     let mut t = [0.0f32; 8];
-                    _mm256_storeu_ps(t.as_mut_ptr(), best.t);
+                    // SAFETY: AVX by this function's contract; an unaligned store of 8 f32
+                    // into `t`, a local array of 8 f32.
+                    unsafe { _mm256_storeu_ps(t.as_mut_ptr(), best.t) };
                     let ray = shortened(&rays[l], t[l]);
-                    let h = bvh_traverse::intersect_from::<true>(bvh, &ray, cur, best.get(l));
-                    best.set(l, h, t[l]);
+                    // SAFETY: AVX by this function's contract, all `Best::get` needs.
+                    let start = unsafe { best.get(l) };
+                    let h = bvh_traverse::intersect_from::<true>(bvh, &ray, cur, start);
+                    // SAFETY: AVX by this function's contract, all `Best::set` needs.
+                    unsafe { best.set(l, h, t[l]) };
                 }
             } else if cur & LEAF_BIT == 0 {
                 let node = node(bvh, cur);
-                let act = mask_vector(mask);
+                // SAFETY: AVX2 by this function's contract, all `mask_vector` needs.
+                let act = unsafe { mask_vector(mask) };
                 // the children entered, nearest (by the packet's nearest entry) on top
                 let base = sp;
                 for i in 0..WIDTH {
@@ -564,13 +670,18 @@ mod avx {
                     if c == EMPTY {
                         continue;
                     }
-                    let (hit, t0) = p.child(node, i, best.t, act);
-                    let m = _mm256_movemask_ps(hit) as u32;
+                    // SAFETY: AVX2 and FMA by this function's contract, what `Packet::child`
+                    // and `_mm256_movemask_ps` (AVX) need.
+                    let (hit, t0, m) = unsafe {
+                        let (hit, t0) = p.child(node, i, best.t, act);
+                        (hit, t0, _mm256_movemask_ps(hit) as u32)
+                    };
                     if m == 0 {
                         continue;
                     }
                     prefetch(bvh, c);
-                    let e = (c, m, t0, min_lane(t0, hit));
+                    // SAFETY: AVX by this function's contract, all `min_lane` needs.
+                    let e = (c, m, t0, unsafe { min_lane(t0, hit) });
                     let mut j = sp;
                     while j > base && stack.get(j - 1).3 < e.3 {
                         stack.set(j, stack.get(j - 1));
@@ -580,12 +691,15 @@ mod avx {
                     sp += 1;
                 }
             } else {
-                leaf_closest8(bvh, &p, rays, cur, mask, &mut best);
+                // SAFETY: AVX2 and FMA by this function's contract, what `leaf_closest8`
+                // needs.
+                unsafe { leaf_closest8(bvh, &p, rays, cur, mask, &mut best) };
             }
             // the next subtree that a lane may still find something closer in
             loop {
                 if sp == 0 {
-                    let all = best.store();
+                    // SAFETY: AVX by this function's contract, all `Best::store` needs.
+                    let all = unsafe { best.store() };
                     for l in super::lanes(lanes) {
                         out[l] = all.hit(l);
                     }
@@ -594,7 +708,10 @@ mod avx {
                 sp -= 1;
                 // the lanes whose hits so far are not nearer than their entry
                 let (r, m, t0, _) = stack.get(sp);
-                let live = m & _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(t0, best.t)) as u32;
+                // SAFETY: AVX by this function's contract; registers only.
+                let entered =
+                    unsafe { _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(t0, best.t)) };
+                let live = m & entered as u32;
                 if live != 0 {
                     (cur, mask) = (r, live);
                     break;
@@ -604,6 +721,9 @@ mod avx {
     }
 
     /// Tests the leaf `r` for the lanes `mask`, recording closer hits in `best`.
+    ///
+    /// # Safety
+    /// The CPU must have AVX2 and FMA.
     #[inline(always)]
     unsafe fn leaf_closest8(
         bvh: &Bvh,
@@ -614,27 +734,35 @@ mod avx {
         best: &mut Best,
     ) {
         let (first, nt, ns) = leaf_parts(r);
-        let act = mask_vector(mask);
+        // SAFETY: the caller guarantees AVX2 and FMA (this function's contract), and
+        // `mask_vector` needs AVX2.
+        let act = unsafe { mask_vector(mask) };
         // every triangle against the lanes' t_max before the leaf, then the hits kept in
         // order where t <= t_max (as `closest_of` does): the tests do not wait for each
         // other's outcome, only the short merge does
         let t_max = best.t;
         for b in &bvh.blocks[first..first + nt] {
             for l in 0..LANES {
-                let (m, t, ev, ew, det) = p.triangle(b, l, t_max, act);
+                // SAFETY: AVX by this function's contract, all `Packet::triangle` needs.
+                let (m, t, ev, ew, det) = unsafe { p.triangle(b, l, t_max, act) };
                 if m == 0 {
                     continue;
                 }
-                let keep = _mm256_and_ps(mask_vector(m), _mm256_cmp_ps::<_CMP_LE_OQ>(t, best.t));
-                best.t = _mm256_blendv_ps(best.t, t, keep);
-                best.ev = _mm256_blendv_ps(best.ev, ev, keep);
-                best.ew = _mm256_blendv_ps(best.ew, ew, keep);
-                best.det = _mm256_blendv_ps(best.det, det, keep);
-                best.id = _mm256_castps_si256(_mm256_blendv_ps(
-                    _mm256_castsi256_ps(best.id),
-                    _mm256_castsi256_ps(_mm256_set1_epi32(b.ids[l] as i32)),
-                    keep,
-                ));
+                // SAFETY: AVX2 by this function's contract, what `mask_vector` and these
+                // intrinsics need; registers only.
+                unsafe {
+                    let keep =
+                        _mm256_and_ps(mask_vector(m), _mm256_cmp_ps::<_CMP_LE_OQ>(t, best.t));
+                    best.t = _mm256_blendv_ps(best.t, t, keep);
+                    best.ev = _mm256_blendv_ps(best.ev, ev, keep);
+                    best.ew = _mm256_blendv_ps(best.ew, ew, keep);
+                    best.det = _mm256_blendv_ps(best.det, det, keep);
+                    best.id = _mm256_castps_si256(_mm256_blendv_ps(
+                        _mm256_castsi256_ps(best.id),
+                        _mm256_castsi256_ps(_mm256_set1_epi32(b.ids[l] as i32)),
+                        keep,
+                    ));
+                }
             }
         }
         if ns > 0 {
@@ -644,7 +772,9 @@ mod avx {
                 m &= m - 1;
                 for b in &bvh.blocks[first + nt..first + nt + ns] {
                     let mut t = [0.0f32; 8];
-                    _mm256_storeu_ps(t.as_mut_ptr(), best.t);
+                    // SAFETY: AVX by this function's contract; an unaligned store of 8 f32
+                    // into `t`, a local array of 8 f32.
+                    unsafe { _mm256_storeu_ps(t.as_mut_ptr(), best.t) };
                     if let Some((t, id)) = spheres4(b, &rays[l], t[l]) {
                         let h = BvhHit {
                             t,
@@ -652,7 +782,8 @@ mod avx {
                             v: 0.0,
                             id,
                         };
-                        best.set(l, Some(h), t);
+                        // SAFETY: AVX by this function's contract, all `Best::set` needs.
+                        unsafe { best.set(l, Some(h), t) };
                     }
                 }
             }
@@ -660,10 +791,15 @@ mod avx {
     }
 
     /// The occluded lanes of the packet (see [`super::occluded8`]).
+    ///
+    /// # Safety
+    /// The CPU must have AVX2 and FMA.
     #[inline(always)]
     pub(super) unsafe fn occluded8_impl(bvh: &Bvh, rays: &[Ray; PACKET], active: u32) -> u32 {
         let mut done = 0u32;
-        let (p, single) = Packet::new(rays, active);
+        // SAFETY: the caller guarantees AVX2 and FMA (this function's contract), what
+        // `Packet::new` needs.
+        let (p, single) = unsafe { Packet::new(rays, active) };
         let mut m = active & single;
         while m != 0 {
             let l = m.trailing_zeros() as usize;
@@ -677,7 +813,9 @@ mod avx {
             return done;
         }
         let t_max: [f32; PACKET] = std::array::from_fn(|l| rays[l].t_max);
-        let t_max = load(&t_max);
+        // SAFETY: AVX by this function's contract, all `load` needs; it reads the local
+        // array `t_max` through a reference.
+        let t_max = unsafe { load(&t_max) };
         let mut stack = Stack::<(NodeRef, u32)>::new();
         let mut sp = 0usize;
         let (mut cur, mut mask) = (bvh.root, lanes);
@@ -694,14 +832,19 @@ mod avx {
             } else if cur & LEAF_BIT == 0 {
                 // in the node's order, as the one-ray any-hit traversal
                 let node = node(bvh, cur);
-                let act = mask_vector(mask);
+                // SAFETY: AVX2 by this function's contract, all `mask_vector` needs.
+                let act = unsafe { mask_vector(mask) };
                 for i in (0..WIDTH).rev() {
                     let c = node.child[i];
                     if c == EMPTY {
                         continue;
                     }
-                    let (hit, _) = p.child(node, i, t_max, act);
-                    let m = _mm256_movemask_ps(hit) as u32;
+                    // SAFETY: AVX2 and FMA by this function's contract, what `Packet::child`
+                    // and `_mm256_movemask_ps` (AVX) need.
+                    let m = unsafe {
+                        let (hit, _) = p.child(node, i, t_max, act);
+                        _mm256_movemask_ps(hit) as u32
+                    };
                     if m != 0 {
                         prefetch(bvh, c);
                         stack.set(sp, (c, m));
@@ -709,7 +852,8 @@ mod avx {
                     }
                 }
             } else {
-                done |= leaf_any8(bvh, &p, rays, cur, mask, t_max);
+                // SAFETY: AVX2 and FMA by this function's contract, what `leaf_any8` needs.
+                done |= unsafe { leaf_any8(bvh, &p, rays, cur, mask, t_max) };
             }
             if done == lanes {
                 return done;
@@ -730,6 +874,9 @@ mod avx {
     }
 
     /// The lanes of `mask` that something in the leaf `r` blocks.
+    ///
+    /// # Safety
+    /// The CPU must have AVX2 and FMA.
     #[inline(always)]
     unsafe fn leaf_any8(
         bvh: &Bvh,
@@ -743,11 +890,15 @@ mod avx {
         let mut left = mask;
         for b in &bvh.blocks[first..first + nt] {
             // the four triangles independently (unused lanes have NaN vertices: no hit)
-            let act = mask_vector(left);
-            let m = p.triangle(b, 0, t_max, act).0
-                | p.triangle(b, 1, t_max, act).0
-                | p.triangle(b, 2, t_max, act).0
-                | p.triangle(b, 3, t_max, act).0;
+            // SAFETY: the caller guarantees AVX2 and FMA (this function's contract), and
+            // `mask_vector` needs AVX2, `Packet::triangle` AVX.
+            let m = unsafe {
+                let act = mask_vector(left);
+                p.triangle(b, 0, t_max, act).0
+                    | p.triangle(b, 1, t_max, act).0
+                    | p.triangle(b, 2, t_max, act).0
+                    | p.triangle(b, 3, t_max, act).0
+            };
             left &= !m;
             if left == 0 {
                 return mask;
@@ -774,6 +925,12 @@ mod avx {
 /// A copy of the packet traversal compiled for a target feature set.
 macro_rules! packet_copy {
     ($features:literal, $intersect:ident, $occluded:ident) => {
+        /// The packet's closest hits (`avx::intersect8_impl`) compiled with the target
+        /// features of this copy.
+        ///
+        /// # Safety
+        /// The CPU must have every feature the copy is compiled for (its `target_feature`
+        /// list: avx2 and fma, and avx512f and avx512vl for the AVX-512 copy).
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = $features)]
         unsafe fn $intersect(
@@ -781,13 +938,22 @@ macro_rules! packet_copy {
             rays: &[Ray; PACKET],
             active: u32,
         ) -> [Option<BvhHit>; PACKET] {
-            avx::intersect8_impl(bvh, rays, active)
+            // SAFETY: every copy's features include avx2 and fma, and the caller guarantees
+            // the CPU has them (this function's contract): what `intersect8_impl` needs.
+            unsafe { avx::intersect8_impl(bvh, rays, active) }
         }
 
+        /// The packet's occluded lanes (`avx::occluded8_impl`) compiled with the target
+        /// features of this copy.
+        ///
+        /// # Safety
+        /// As for the closest-hit copy: the CPU must have every feature it is compiled for.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = $features)]
         unsafe fn $occluded(bvh: &Bvh, rays: &[Ray; PACKET], active: u32) -> u32 {
-            avx::occluded8_impl(bvh, rays, active)
+            // SAFETY: as in the closest-hit copy: avx2 and fma, which the caller guarantees,
+            // are what `occluded8_impl` needs.
+            unsafe { avx::occluded8_impl(bvh, rays, active) }
         }
     };
 }

@@ -66,7 +66,12 @@ impl<T: Copy> Stack<T> {
     /// Out of bounds. Reading a slot never written would be undefined: callers never do.
     #[inline(always)]
     pub(super) fn get(&self, i: usize) -> T {
-        // SAFETY: the traversal reads only slots below its stack pointer, all written.
+        // SAFETY: `self.slots[i]` is bounds-checked. The traversals (`intersect_from`,
+        // `occluded_from`, and `intersect8_impl` and `occluded8_impl` in `bvh_packet`) read
+        // only slots below their stack pointer `sp`, and every slot below `sp` has been
+        // written: a push is `set(sp, ..)` then `sp += 1`, and the insertion sorts read slots
+        // below `sp` and write slots up to `sp` before that increment. So slot `i` holds an
+        // initialised `T`. `get` is a safe function: this rests on those callers, unchecked.
         unsafe { self.slots[i].assume_init() }
     }
 }
@@ -180,36 +185,49 @@ impl BoxRay {
         use std::arch::x86_64::*;
         const _: () = assert!(WIDTH == 8, "the AVX slab test is for 8-wide nodes");
         let b = &node.bounds;
-        // SAFETY: each bounds row is 8 f32 at a 32-byte aligned address (WideNode is
-        // align(32) and a row is 32 bytes).
-        let nx = _mm256_load_ps(b[self.near[0]].as_ptr());
-        let ny = _mm256_load_ps(b[self.near[1]].as_ptr());
-        let nz = _mm256_load_ps(b[self.near[2]].as_ptr());
-        let fx = _mm256_load_ps(b[self.far[0]].as_ptr());
-        let fy = _mm256_load_ps(b[self.far[1]].as_ptr());
-        let fz = _mm256_load_ps(b[self.far[2]].as_ptr());
-        let s = _mm256_set1_ps;
-        let x0 = _mm256_fmsub_ps(nx, s(self.inv.x), s(self.c_near.x));
-        let y0 = _mm256_fmsub_ps(ny, s(self.inv.y), s(self.c_near.y));
-        let z0 = _mm256_fmsub_ps(nz, s(self.inv.z), s(self.c_near.z));
-        let x1 = _mm256_fmsub_ps(fx, s(self.inv_far.x), s(self.c_far.x));
-        let y1 = _mm256_fmsub_ps(fy, s(self.inv_far.y), s(self.c_far.y));
-        let z1 = _mm256_fmsub_ps(fz, s(self.inv_far.z), s(self.c_far.z));
-        // the maxima, minima and the comparison on the distances' bits as signed integers
-        // (see `BoxRay::general`): one cycle each instead of four on the chain of dependent
-        // steps from a node to the next
-        let i = _mm256_castps_si256;
-        let t0 = _mm256_max_epi32(
-            _mm256_max_epi32(i(x0), i(y0)),
-            _mm256_max_epi32(i(z0), _mm256_set1_epi32(self.t_min.to_bits() as i32)),
-        );
-        let t1 = _mm256_min_epi32(
-            _mm256_min_epi32(i(x1), i(y1)),
-            _mm256_min_epi32(i(z1), _mm256_set1_epi32(t_max.to_bits() as i32)),
-        );
-        let missed = _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(t0, t1))) as u32;
+        // SAFETY: the caller guarantees AVX (this function's contract), which the loads need.
+        // Each row `b[p]` (p = `near[a]` or `far[a]`, all < 6; the index is checked) is 8 f32
+        // at a 32-byte aligned address: `WideNode` is `repr(C, align(32))` with `bounds`
+        // first, and a row is 32 bytes. So every aligned 256-bit load is in bounds.
+        let (nx, ny, nz, fx, fy, fz) = unsafe {
+            (
+                _mm256_load_ps(b[self.near[0]].as_ptr()),
+                _mm256_load_ps(b[self.near[1]].as_ptr()),
+                _mm256_load_ps(b[self.near[2]].as_ptr()),
+                _mm256_load_ps(b[self.far[0]].as_ptr()),
+                _mm256_load_ps(b[self.far[1]].as_ptr()),
+                _mm256_load_ps(b[self.far[2]].as_ptr()),
+            )
+        };
+        // SAFETY: the caller guarantees AVX2 and FMA (this function's contract), all that
+        // these intrinsics need; they work on registers only.
+        let (missed, t0) = unsafe {
+            let s = _mm256_set1_ps;
+            let x0 = _mm256_fmsub_ps(nx, s(self.inv.x), s(self.c_near.x));
+            let y0 = _mm256_fmsub_ps(ny, s(self.inv.y), s(self.c_near.y));
+            let z0 = _mm256_fmsub_ps(nz, s(self.inv.z), s(self.c_near.z));
+            let x1 = _mm256_fmsub_ps(fx, s(self.inv_far.x), s(self.c_far.x));
+            let y1 = _mm256_fmsub_ps(fy, s(self.inv_far.y), s(self.c_far.y));
+            let z1 = _mm256_fmsub_ps(fz, s(self.inv_far.z), s(self.c_far.z));
+            // the maxima, minima and the comparison on the distances' bits as signed integers
+            // (see `BoxRay::general`): one cycle each instead of four on the chain of
+            // dependent steps from a node to the next
+            let i = _mm256_castps_si256;
+            let t0 = _mm256_max_epi32(
+                _mm256_max_epi32(i(x0), i(y0)),
+                _mm256_max_epi32(i(z0), _mm256_set1_epi32(self.t_min.to_bits() as i32)),
+            );
+            let t1 = _mm256_min_epi32(
+                _mm256_min_epi32(i(x1), i(y1)),
+                _mm256_min_epi32(i(z1), _mm256_set1_epi32(t_max.to_bits() as i32)),
+            );
+            let missed = _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(t0, t1))) as u32;
+            (missed, t0)
+        };
         let mut t_near = [0.0f32; WIDTH];
-        _mm256_storeu_ps(t_near.as_mut_ptr(), _mm256_castsi256_ps(t0));
+        // SAFETY: AVX by the caller's guarantee; an unaligned store of 8 f32 into `t_near`,
+        // a local array of `WIDTH` = 8 f32.
+        unsafe { _mm256_storeu_ps(t_near.as_mut_ptr(), _mm256_castsi256_ps(t0)) };
         (!missed & 0xff, t_near)
     }
 
@@ -222,8 +240,12 @@ impl BoxRay {
         }
         #[cfg(target_arch = "x86_64")]
         if AVX {
-            // SAFETY: AVX is true only in the copies of the traversal compiled for, and
-            // selected on, CPUs with AVX2 (see `intersect`).
+            // SAFETY: `hit_avx` needs AVX2 and FMA. `AVX` is true only in the traversal
+            // inlined into the `#[target_feature(enable = "avx2,fma", ..)]` copies
+            // (`intersect_avx2` and the others of `traversal_copy!`, and those of
+            // `bvh_packet`'s `packet_copy!`), which `closest`, `any`, `intersect8` and
+            // `occluded8` call only where `bvh.simd` is `Avx2` or `Avx512`, that is where
+            // `Simd::detect` found avx2 and fma with `is_x86_feature_detected!`.
             return unsafe { self.hit_avx(node, t_max) };
         }
         self.hit(node, t_max)
@@ -300,9 +322,14 @@ impl BoxRay {
 #[inline(always)]
 pub(super) fn node(bvh: &Bvh, r: NodeRef) -> &WideNode {
     debug_assert!(node_index(r) < bvh.nodes.len());
-    // SAFETY: every inner reference in a tree is `node_ref` of one of its nodes: the builder
-    // makes no other, and the fields are private to the crate, which changes them nowhere
-    // else. So the address is a node's, in bounds and aligned.
+    // SAFETY: the callers pass only `bvh.root` or a child reference read from one of
+    // `bvh`'s nodes, and only with `LEAF_BIT` clear, and every inner reference in a tree is
+    // `node_ref(i)` of one of its nodes i < `nodes.len()`: the builder makes no other, and
+    // the fields are private to the crate, which changes them nowhere else. So the byte
+    // offset `NODE_REF_SCALE r` is `i * size_of::<WideNode>()`, and the pointer, inside the
+    // nodes' allocation (`add` stays in bounds), is node i's, aligned and initialised, and
+    // borrowed from `bvh` for the returned lifetime. (`node` is a safe function: an arbitrary
+    // `r` would be undefined behaviour; this rests on its callers, as the debug_assert says.)
     unsafe {
         &*(bvh.nodes.as_ptr() as *const u8)
             .add(r as usize * NODE_REF_SCALE)
@@ -337,7 +364,10 @@ pub(super) fn prefetch(bvh: &Bvh, r: NodeRef) {
                 std::mem::size_of::<WideNode>(),
             )
         };
-        // SAFETY: a prefetch is only a hint; it never faults, whatever the address.
+        // SAFETY: `_mm_prefetch` needs SSE, part of the x86_64 baseline. A prefetch is only
+        // a hint: it never faults and reads nothing for the program, whatever the address;
+        // the addresses are made with `wrapping_add` (no in-bounds requirement) and are
+        // never dereferenced.
         unsafe {
             _mm_prefetch::<_MM_HINT_T0>(p);
             _mm_prefetch::<_MM_HINT_T0>(p.wrapping_add(64));
@@ -456,9 +486,12 @@ fn triangles4_portable(b: &Block, wr: &WatertightRay) -> Lanes {
 fn triangles4_sse(b: &Block, wr: &WatertightRay) -> Lanes {
     use std::arch::x86_64::*;
     const _: () = assert!(LANES == 4, "the SSE triangle test is for blocks of four");
-    // SAFETY: SSE and SSE2 are part of x86_64; every row `b.v[vertex][axis]` is four f32 at a
-    // 16-byte aligned address (Block is align(16), rows are 16 bytes at multiples of 16), and
-    // the stores go to local arrays of four f32.
+    // SAFETY: SSE and SSE2, all these intrinsics need, are part of the x86_64 baseline. Each
+    // aligned load reads a row `b.v[vertex][axis]` (indices < 3: `kx`, `ky`, `kz` are a
+    // permutation of 0, 1, 2; the indexing is checked anyway), four f32 at a 16-byte aligned
+    // address: `Block` is `repr(C, align(16))` with `v` first and rows of 16 bytes. The
+    // unaligned stores write four f32 each into `out.t`, `out.ev`, `out.ew`, `out.det`,
+    // local arrays of `LANES` = 4 f32.
     unsafe {
         let (kx, ky, kz) = (wr.kx, wr.ky, wr.kz);
         let ox = _mm_set1_ps(wr.origin[kx]);
@@ -598,7 +631,8 @@ fn edges_f64_lanes(
     use std::arch::x86_64::*;
     let arr = |x: __m128| {
         let mut o = [0.0f32; 4];
-        // SAFETY: an unaligned store of four f32 into a local array of four.
+        // SAFETY: SSE is part of the x86_64 baseline; an unaligned store of four f32 into
+        // `o`, a local array of four f32.
         unsafe { _mm_storeu_ps(o.as_mut_ptr(), x) };
         o
     };
@@ -609,7 +643,8 @@ fn edges_f64_lanes(
             [eu[l], ev[l], ew[l]] = edges_f64([ax[l], ay[l]], [bx[l], by[l]], [cx[l], cy[l]]);
         }
     }
-    // SAFETY: unaligned loads of four f32 from local arrays of four.
+    // SAFETY: SSE is part of the x86_64 baseline; unaligned loads of four f32 each from
+    // `eu`, `ev`, `ew`, local arrays of four f32.
     unsafe {
         (
             _mm_loadu_ps(eu.as_ptr()),
@@ -653,22 +688,31 @@ pub(super) unsafe fn watertight8(
     std::arch::x86_64::__m256,
 ) {
     use std::arch::x86_64::*;
-    let mut eu = _mm256_sub_ps(_mm256_mul_ps(cx, by), _mm256_mul_ps(cy, bx));
-    let mut ev = _mm256_sub_ps(_mm256_mul_ps(ax, cy), _mm256_mul_ps(ay, cx));
-    let mut ew = _mm256_sub_ps(_mm256_mul_ps(bx, ay), _mm256_mul_ps(by, ax));
-    let zero = _mm256_setzero_ps();
+    // SAFETY: the caller guarantees AVX (this function's contract), all that these
+    // intrinsics need; they work on registers only.
+    let (mut eu, mut ev, mut ew, zero) = unsafe {
+        (
+            _mm256_sub_ps(_mm256_mul_ps(cx, by), _mm256_mul_ps(cy, bx)),
+            _mm256_sub_ps(_mm256_mul_ps(ax, cy), _mm256_mul_ps(ay, cx)),
+            _mm256_sub_ps(_mm256_mul_ps(bx, ay), _mm256_mul_ps(by, ax)),
+            _mm256_setzero_ps(),
+        )
+    };
     macro_rules! cmp0 {
         ($op:ident, $x:expr) => {
             _mm256_cmp_ps::<$op>($x, zero)
         };
     }
-    let zero_mask = _mm256_movemask_ps(_mm256_and_ps(
-        _mm256_or_ps(
-            _mm256_or_ps(cmp0!(_CMP_EQ_OQ, eu), cmp0!(_CMP_EQ_OQ, ev)),
-            cmp0!(_CMP_EQ_OQ, ew),
-        ),
-        act,
-    ));
+    // SAFETY: AVX by the caller's guarantee; registers only.
+    let zero_mask = unsafe {
+        _mm256_movemask_ps(_mm256_and_ps(
+            _mm256_or_ps(
+                _mm256_or_ps(cmp0!(_CMP_EQ_OQ, eu), cmp0!(_CMP_EQ_OQ, ev)),
+                cmp0!(_CMP_EQ_OQ, ew),
+            ),
+            act,
+        ))
+    };
     if zero_mask != 0 {
         macro_rules! arr {
             ($x:expr) => {{
@@ -677,92 +721,100 @@ pub(super) unsafe fn watertight8(
                 o
             }};
         }
-        let (mut u, mut v, mut w) = (arr!(eu), arr!(ev), arr!(ew));
-        patch_edges(
-            zero_mask as u32,
-            [arr!(ax), arr!(ay), arr!(bx), arr!(by), arr!(cx), arr!(cy)],
-            [&mut u, &mut v, &mut w],
-        );
-        eu = _mm256_loadu_ps(u.as_ptr());
-        ev = _mm256_loadu_ps(v.as_ptr());
-        ew = _mm256_loadu_ps(w.as_ptr());
+        // SAFETY: AVX by the caller's guarantee. Each `arr!` stores 8 f32 unaligned into its
+        // local `o: [f32; 8]`, and the loads read 8 f32 each from `u`, `v`, `w`, local arrays
+        // of 8 f32.
+        unsafe {
+            let (mut u, mut v, mut w) = (arr!(eu), arr!(ev), arr!(ew));
+            patch_edges(
+                zero_mask as u32,
+                [arr!(ax), arr!(ay), arr!(bx), arr!(by), arr!(cx), arr!(cy)],
+                [&mut u, &mut v, &mut w],
+            );
+            eu = _mm256_loadu_ps(u.as_ptr());
+            ev = _mm256_loadu_ps(v.as_ptr());
+            ew = _mm256_loadu_ps(w.as_ptr());
+        }
     }
-    let neg = _mm256_or_ps(
-        _mm256_or_ps(cmp0!(_CMP_LT_OQ, eu), cmp0!(_CMP_LT_OQ, ev)),
-        cmp0!(_CMP_LT_OQ, ew),
-    );
-    let pos = _mm256_or_ps(
-        _mm256_or_ps(cmp0!(_CMP_GT_OQ, eu), cmp0!(_CMP_GT_OQ, ev)),
-        cmp0!(_CMP_GT_OQ, ew),
-    );
-    let det = _mm256_add_ps(_mm256_add_ps(eu, ev), ew);
-    let sum = _mm256_add_ps(
-        _mm256_add_ps(_mm256_mul_ps(eu, az), _mm256_mul_ps(ev, bz)),
-        _mm256_mul_ps(ew, cz),
-    );
-    // t |det| and |det| (see `triangles4_sse`)
-    let sign = _mm256_set1_ps(-0.0);
-    let det_sign = _mm256_and_ps(det, sign);
-    let abs_det = _mm256_andnot_ps(sign, det);
-    let t_s = _mm256_xor_ps(_mm256_mul_ps(ray.sz, sum), det_sign);
-    // NEQ_UQ is true for NaN, as `!=` is; NaN lanes then fail the range test
-    let ok = _mm256_andnot_ps(
-        _mm256_and_ps(neg, pos),
-        _mm256_and_ps(
-            _mm256_and_ps(_mm256_cmp_ps::<_CMP_NEQ_UQ>(det, zero), act),
+    // SAFETY: AVX by the caller's guarantee; registers only.
+    unsafe {
+        let neg = _mm256_or_ps(
+            _mm256_or_ps(cmp0!(_CMP_LT_OQ, eu), cmp0!(_CMP_LT_OQ, ev)),
+            cmp0!(_CMP_LT_OQ, ew),
+        );
+        let pos = _mm256_or_ps(
+            _mm256_or_ps(cmp0!(_CMP_GT_OQ, eu), cmp0!(_CMP_GT_OQ, ev)),
+            cmp0!(_CMP_GT_OQ, ew),
+        );
+        let det = _mm256_add_ps(_mm256_add_ps(eu, ev), ew);
+        let sum = _mm256_add_ps(
+            _mm256_add_ps(_mm256_mul_ps(eu, az), _mm256_mul_ps(ev, bz)),
+            _mm256_mul_ps(ew, cz),
+        );
+        // t |det| and |det| (see `triangles4_sse`)
+        let sign = _mm256_set1_ps(-0.0);
+        let det_sign = _mm256_and_ps(det, sign);
+        let abs_det = _mm256_andnot_ps(sign, det);
+        let t_s = _mm256_xor_ps(_mm256_mul_ps(ray.sz, sum), det_sign);
+        // NEQ_UQ is true for NaN, as `!=` is; NaN lanes then fail the range test
+        let ok = _mm256_andnot_ps(
+            _mm256_and_ps(neg, pos),
             _mm256_and_ps(
-                _mm256_cmp_ps::<_CMP_GT_OQ>(t_s, _mm256_mul_ps(ray.t_min, abs_det)),
-                _mm256_cmp_ps::<_CMP_LE_OQ>(t_s, _mm256_mul_ps(ray.t_max, abs_det)),
-            ),
-        ),
-    );
-    let mut mask = _mm256_movemask_ps(ok) as u32;
-    let mut t = zero;
-    if mask != 0 {
-        macro_rules! abs {
-            ($x:expr) => {
-                _mm256_andnot_ps(sign, $x)
-            };
-        }
-        macro_rules! max3 {
-            ($a:expr, $b:expr, $c:expr) => {
-                _mm256_max_ps(_mm256_max_ps(abs!($a), abs!($b)), abs!($c))
-            };
-        }
-        let max_x = max3!(ax, bx, cx);
-        let max_y = max3!(ay, by, cy);
-        let max_z = _mm256_mul_ps(max3!(az, bz, cz), ray.abs_sz);
-        let (g2, g3, g5) = (
-            _mm256_set1_ps(gamma(2)),
-            _mm256_set1_ps(gamma(3)),
-            _mm256_set1_ps(gamma(5)),
-        );
-        let delta_z = _mm256_mul_ps(g3, max_z);
-        let delta_x = _mm256_mul_ps(g5, _mm256_add_ps(max_x, max_z));
-        let delta_y = _mm256_mul_ps(g5, _mm256_add_ps(max_y, max_z));
-        let delta_e = _mm256_mul_ps(
-            _mm256_set1_ps(2.0),
-            _mm256_add_ps(
-                _mm256_add_ps(
-                    _mm256_mul_ps(_mm256_mul_ps(g2, max_x), max_y),
-                    _mm256_mul_ps(delta_y, max_x),
+                _mm256_and_ps(_mm256_cmp_ps::<_CMP_NEQ_UQ>(det, zero), act),
+                _mm256_and_ps(
+                    _mm256_cmp_ps::<_CMP_GT_OQ>(t_s, _mm256_mul_ps(ray.t_min, abs_det)),
+                    _mm256_cmp_ps::<_CMP_LE_OQ>(t_s, _mm256_mul_ps(ray.t_max, abs_det)),
                 ),
-                _mm256_mul_ps(delta_x, max_y),
             ),
         );
-        let max_e = max3!(eu, ev, ew);
-        let num = _mm256_add_ps(
-            _mm256_add_ps(
-                _mm256_mul_ps(_mm256_mul_ps(g3, max_e), max_z),
-                _mm256_mul_ps(delta_e, max_z),
-            ),
-            _mm256_mul_ps(delta_z, max_e),
-        );
-        let dt = _mm256_mul_ps(_mm256_set1_ps(3.0), num);
-        mask &= _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_GT_OQ>(t_s, dt)) as u32;
-        t = _mm256_div_ps(t_s, abs_det);
+        let mut mask = _mm256_movemask_ps(ok) as u32;
+        let mut t = zero;
+        if mask != 0 {
+            macro_rules! abs {
+                ($x:expr) => {
+                    _mm256_andnot_ps(sign, $x)
+                };
+            }
+            macro_rules! max3 {
+                ($a:expr, $b:expr, $c:expr) => {
+                    _mm256_max_ps(_mm256_max_ps(abs!($a), abs!($b)), abs!($c))
+                };
+            }
+            let max_x = max3!(ax, bx, cx);
+            let max_y = max3!(ay, by, cy);
+            let max_z = _mm256_mul_ps(max3!(az, bz, cz), ray.abs_sz);
+            let (g2, g3, g5) = (
+                _mm256_set1_ps(gamma(2)),
+                _mm256_set1_ps(gamma(3)),
+                _mm256_set1_ps(gamma(5)),
+            );
+            let delta_z = _mm256_mul_ps(g3, max_z);
+            let delta_x = _mm256_mul_ps(g5, _mm256_add_ps(max_x, max_z));
+            let delta_y = _mm256_mul_ps(g5, _mm256_add_ps(max_y, max_z));
+            let delta_e = _mm256_mul_ps(
+                _mm256_set1_ps(2.0),
+                _mm256_add_ps(
+                    _mm256_add_ps(
+                        _mm256_mul_ps(_mm256_mul_ps(g2, max_x), max_y),
+                        _mm256_mul_ps(delta_y, max_x),
+                    ),
+                    _mm256_mul_ps(delta_x, max_y),
+                ),
+            );
+            let max_e = max3!(eu, ev, ew);
+            let num = _mm256_add_ps(
+                _mm256_add_ps(
+                    _mm256_mul_ps(_mm256_mul_ps(g3, max_e), max_z),
+                    _mm256_mul_ps(delta_e, max_z),
+                ),
+                _mm256_mul_ps(delta_z, max_e),
+            );
+            let dt = _mm256_mul_ps(_mm256_set1_ps(3.0), num);
+            mask &= _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_GT_OQ>(t_s, dt)) as u32;
+            t = _mm256_div_ps(t_s, abs_det);
+        }
+        (mask, t, ev, ew, det)
     }
-    (mask, t, ev, ew, det)
 }
 
 /// The watertight test of the eight triangles of two blocks at once with AVX (lanes 0..4 the
@@ -779,8 +831,6 @@ unsafe fn triangles8_avx(b0: &Block, b1: &Block, wr: &WatertightRay) -> Lanes<8>
     use std::arch::x86_64::*;
     const _: () = assert!(LANES == 4, "the AVX triangle test joins two blocks of four");
     let (kx, ky, kz) = (wr.kx, wr.ky, wr.kz);
-    // SAFETY (all loads): every row `b.v[vertex][axis]` is four f32 at a 16-byte aligned
-    // address (Block is align(16), rows are 16 bytes at multiples of 16).
     // macros, not closures: a closure is a function of its own, compiled without AVX
     // (passing 256-bit values through memory) where LLVM does not inline it
     macro_rules! row {
@@ -791,34 +841,41 @@ unsafe fn triangles8_avx(b0: &Block, b1: &Block, wr: &WatertightRay) -> Lanes<8>
             )
         };
     }
-    let ox = _mm256_set1_ps(wr.origin[kx]);
-    let oy = _mm256_set1_ps(wr.origin[ky]);
-    let oz = _mm256_set1_ps(wr.origin[kz]);
-    let sx = _mm256_set1_ps(wr.sx);
-    let sy = _mm256_set1_ps(wr.sy);
-    macro_rules! vert {
-        ($vi:expr) => {{
-            let z = _mm256_sub_ps(row!($vi, kz), oz);
-            let x = _mm256_sub_ps(_mm256_sub_ps(row!($vi, kx), ox), _mm256_mul_ps(sx, z));
-            let y = _mm256_sub_ps(_mm256_sub_ps(row!($vi, ky), oy), _mm256_mul_ps(sy, z));
-            (x, y, z)
-        }};
-    }
-    let (ax, ay, az) = vert!(0);
-    let (bx, by, bz) = vert!(1);
-    let (cx, cy, cz) = vert!(2);
-    let (mask, t, ev, ew, det) = watertight8(
-        [ax, ay, az],
-        [bx, by, bz],
-        [cx, cy, cz],
-        &RayLanes8 {
-            sz: _mm256_set1_ps(wr.sz),
-            abs_sz: _mm256_set1_ps(wr.sz.abs()),
-            t_min: _mm256_set1_ps(wr.t_min),
-            t_max: _mm256_set1_ps(wr.t_max),
-        },
-        _mm256_castsi256_ps(_mm256_set1_epi32(-1)),
-    );
+    // SAFETY: the caller guarantees AVX (this function's contract), which these intrinsics
+    // and `watertight8` (whose contract is AVX) need. The only memory they read is `row!`'s
+    // aligned loads: every row `b0.v[vertex][axis]`, `b1.v[vertex][axis]` (indices checked)
+    // is four f32 at a 16-byte aligned address (`Block` is `repr(C, align(16))` with `v`
+    // first, rows of 16 bytes).
+    let (mask, t, ev, ew, det) = unsafe {
+        let ox = _mm256_set1_ps(wr.origin[kx]);
+        let oy = _mm256_set1_ps(wr.origin[ky]);
+        let oz = _mm256_set1_ps(wr.origin[kz]);
+        let sx = _mm256_set1_ps(wr.sx);
+        let sy = _mm256_set1_ps(wr.sy);
+        macro_rules! vert {
+            ($vi:expr) => {{
+                let z = _mm256_sub_ps(row!($vi, kz), oz);
+                let x = _mm256_sub_ps(_mm256_sub_ps(row!($vi, kx), ox), _mm256_mul_ps(sx, z));
+                let y = _mm256_sub_ps(_mm256_sub_ps(row!($vi, ky), oy), _mm256_mul_ps(sy, z));
+                (x, y, z)
+            }};
+        }
+        let (ax, ay, az) = vert!(0);
+        let (bx, by, bz) = vert!(1);
+        let (cx, cy, cz) = vert!(2);
+        watertight8(
+            [ax, ay, az],
+            [bx, by, bz],
+            [cx, cy, cz],
+            &RayLanes8 {
+                sz: _mm256_set1_ps(wr.sz),
+                abs_sz: _mm256_set1_ps(wr.sz.abs()),
+                t_min: _mm256_set1_ps(wr.t_min),
+                t_max: _mm256_set1_ps(wr.t_max),
+            },
+            _mm256_castsi256_ps(_mm256_set1_epi32(-1)),
+        )
+    };
     let mut out = Lanes {
         mask,
         t: [0.0; 8],
@@ -826,10 +883,14 @@ unsafe fn triangles8_avx(b0: &Block, b1: &Block, wr: &WatertightRay) -> Lanes<8>
         ew: [0.0; 8],
         det: [0.0; 8],
     };
-    _mm256_storeu_ps(out.t.as_mut_ptr(), t);
-    _mm256_storeu_ps(out.ev.as_mut_ptr(), ev);
-    _mm256_storeu_ps(out.ew.as_mut_ptr(), ew);
-    _mm256_storeu_ps(out.det.as_mut_ptr(), det);
+    // SAFETY: AVX by the caller's guarantee; unaligned stores of 8 f32 each into `out.t`,
+    // `out.ev`, `out.ew`, `out.det`, arrays of 8 f32.
+    unsafe {
+        _mm256_storeu_ps(out.t.as_mut_ptr(), t);
+        _mm256_storeu_ps(out.ev.as_mut_ptr(), ev);
+        _mm256_storeu_ps(out.ew.as_mut_ptr(), ew);
+        _mm256_storeu_ps(out.det.as_mut_ptr(), det);
+    }
     out
 }
 
@@ -936,8 +997,10 @@ pub(super) fn leaf_closest<const AVX: bool>(
     let tris = &bvh.blocks[first..first + nt];
     #[cfg(target_arch = "x86_64")]
     if AVX && nt >= 2 {
-        // SAFETY: AVX is true only in the copies of the traversal compiled for, and
-        // selected on, CPUs with AVX2 (see `intersect`).
+        // SAFETY: `triangles8_avx` needs AVX. `AVX` is true only in the traversal inlined
+        // into the `#[target_feature]` copies of `traversal_copy!` and `bvh_packet`'s
+        // `packet_copy!`, which run only where `bvh.simd` says `Simd::detect` found avx2 and
+        // fma (see `BoxRay::hit_with`); AVX2 implies AVX. `tris` has `nt >= 2` blocks.
         let h = unsafe { triangles8_avx(&tris[0], &tris[1], wr) };
         closest_of(&h, tris, wr, best);
         if nt == 3 {
@@ -976,7 +1039,8 @@ pub(super) fn leaf_any<const AVX: bool>(
     let tris = &bvh.blocks[first..first + nt];
     #[cfg(target_arch = "x86_64")]
     if AVX && nt >= 2 {
-        // SAFETY: as in `leaf_closest`.
+        // SAFETY: as in `leaf_closest`: `AVX` is true only where the CPU has AVX2, and so
+        // AVX, which is what `triangles8_avx` needs.
         if unsafe { triangles8_avx(&tris[0], &tris[1], wr) }.mask != 0 {
             return true;
         }
@@ -1165,12 +1229,21 @@ pub(super) fn occluded_from<const AVX: bool>(bvh: &Bvh, ray: &Ray, start: NodeRe
 /// A copy of the traversal compiled for a target feature set (see [`Simd`]).
 macro_rules! traversal_copy {
     ($features:literal, $intersect:ident, $occluded:ident) => {
+        /// [`intersect_impl`] compiled with the target features of this copy.
+        ///
+        /// # Safety
+        /// The CPU must have every feature the copy is compiled for (its `target_feature`
+        /// list: avx2 and fma, and avx512f and avx512vl for the AVX-512 copy).
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = $features)]
         unsafe fn $intersect(bvh: &Bvh, ray: &Ray) -> Option<BvhHit> {
             intersect_impl::<true>(bvh, ray)
         }
 
+        /// [`occluded_impl`] compiled with the target features of this copy.
+        ///
+        /// # Safety
+        /// As for the closest-hit copy: the CPU must have every feature it is compiled for.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = $features)]
         unsafe fn $occluded(bvh: &Bvh, ray: &Ray) -> bool {
@@ -1213,10 +1286,15 @@ pub(super) fn closest(bvh: &Bvh, ray: &Ray) -> Option<BvhHit> {
     if bvh.root == super::bvh::EMPTY {
         return None;
     }
-    // SAFETY: `simd` names only features the CPU has (`Simd::detect` when the tree is built).
+    // `simd` names only features the CPU has: it is `Simd::detect` when the tree is built
+    // (`is_x86_feature_detected!`), the field is private to the crate, and only tests set it,
+    // to levels at or below the detected one.
     #[cfg(target_arch = "x86_64")]
     match bvh.simd {
+        // SAFETY: `Avx512` means the CPU has avx2, fma, avx512f and avx512vl (see above),
+        // the features `intersect_avx512` is compiled for.
         Simd::Avx512 => return unsafe { intersect_avx512(bvh, ray) },
+        // SAFETY: `Avx2` means the CPU has avx2 and fma, the features of `intersect_avx2`.
         Simd::Avx2 => return unsafe { intersect_avx2(bvh, ray) },
         Simd::Portable => {}
     }
@@ -1235,10 +1313,13 @@ pub(super) fn any(bvh: &Bvh, ray: &Ray) -> bool {
     if bvh.root == super::bvh::EMPTY {
         return false;
     }
-    // SAFETY: as in `intersect`.
+    // `simd` names only features the CPU has (see `closest`).
     #[cfg(target_arch = "x86_64")]
     match bvh.simd {
+        // SAFETY: `Avx512` means the CPU has avx2, fma, avx512f and avx512vl, the features
+        // `occluded_avx512` is compiled for.
         Simd::Avx512 => return unsafe { occluded_avx512(bvh, ray) },
+        // SAFETY: `Avx2` means the CPU has avx2 and fma, the features of `occluded_avx2`.
         Simd::Avx2 => return unsafe { occluded_avx2(bvh, ray) },
         Simd::Portable => {}
     }
@@ -1298,7 +1379,8 @@ mod tests {
                 // the block beside an empty one, in either place
                 let pairs = [(&b, &Block::EMPTY, 0), (&Block::EMPTY, &b, LANES)];
                 for (b0, b1, at) in pairs {
-                    // SAFETY: the CPU has AVX (checked above).
+                    // SAFETY: `triangles8_avx` needs AVX, which the CPU has
+                    // (`is_x86_feature_detected!("avx")` above).
                     let w = unsafe { triangles8_avx(b0, b1, &wr) };
                     assert_eq!(p.mask << at, w.mask, "case {case}");
                     for l in 0..LANES {
@@ -1371,7 +1453,8 @@ mod tests {
                     continue;
                 }
                 let (fm, ft) = br.hit(&node, ray.t_max);
-                // SAFETY: the CPU has AVX2 and FMA (checked above).
+                // SAFETY: `hit_avx` needs AVX2 and FMA, which the CPU has (checked with
+                // `is_x86_feature_detected!` at the top of the test).
                 let (im, it) = unsafe { br.hit_avx(&node, ray.t_max) };
                 for i in 0..WIDTH {
                     let (f, n) = (fm >> i & 1 != 0, im >> i & 1 != 0);

@@ -34,8 +34,11 @@ fn advise_huge_pages(address: usize, bytes: usize) -> bool {
     if bytes >= HUGE_PAGE {
         let start = address.next_multiple_of(4096);
         let end = (address + bytes) & !4095;
-        // SAFETY: the range lies inside an allocation of the caller's, whole pages only;
-        // MADV_HUGEPAGE changes how pages are backed, never their contents.
+        // SAFETY: `madvise` reads and writes no memory of ours: MADV_HUGEPAGE changes how
+        // pages are backed, never their contents, and a range that is not mapped only gets
+        // an error back. The range is whole pages (start rounded up, end down) inside
+        // `[address, address + bytes)`, which `vec_with_huge_pages` takes from the `Vec`'s
+        // own fresh allocation (`as_ptr()`, `capacity * size_of::<T>()` bytes).
         return end > start
             && unsafe {
                 libc::madvise(start as *mut libc::c_void, end - start, libc::MADV_HUGEPAGE)
