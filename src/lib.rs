@@ -10,7 +10,7 @@
 //! | module | concept |
 //! | --- | --- |
 //! | [`geometry`] | rays, bounding boxes, local frames, ray offsets |
-//! | [`shapes`] | sphere, plane, disk, triangle, mesh: intersection and the surface at a hit |
+//! | [`shapes`] | sphere, plane, disk, triangle, mesh: intersection, the surface at a hit, OBJ and PLY files |
 //! | [`accel`] | the set of shapes a ray is traced against: brute force and the BVH |
 //! | [`optics`] | reflection, refraction, Fresnel |
 //! | [`materials`] | how surfaces scatter light: one BSDF per file |
@@ -21,8 +21,8 @@
 //! | [`film`] | the image and its output as PNG and EXR |
 //! | [`scene`] | the scene as data |
 //! | [`settings`] | how to render it: integrator, samples, seed, resolution |
-//! | [`formats`] | the TOML and Mitsuba XML scene formats, and their errors |
-//! | [`meshio`] | OBJ and PLY files |
+//! | [`params`] | the one parameter layer: typed, located values that every kind builds itself from |
+//! | [`formats`] | the TOML and Mitsuba XML scene formats |
 //! | [`render`] | tiles in parallel, deterministically |
 //!
 //! The small public API: [`formats::load_scene`], [`render::render`], [`film::write_image`].
@@ -42,8 +42,8 @@ pub mod geometry;
 pub mod integrators;
 pub mod lights;
 pub mod materials;
-pub mod meshio;
 pub mod optics;
+pub mod params;
 pub mod render;
 pub mod sampling;
 pub mod scene;

@@ -141,7 +141,7 @@ fn unknown_key() {
         "radius = 1\nradus = 2\n",
         23,
         1,
-        "unknown field `radus`",
+        "unsupported parameter `radus` of the shape type `sphere` (supported: center, radius,",
     );
 }
 
@@ -152,8 +152,8 @@ fn key_of_another_shape_type() {
         "radius = 1\n",
         "radius = 1\nnormal = [0, 1, 0]\n",
         23,
-        10,
-        "`normal` is not a parameter of a sphere",
+        1,
+        "unsupported parameter `normal` of the shape type `sphere`",
     );
 }
 
@@ -165,19 +165,20 @@ fn wrong_type() {
         "radius = \"big\"",
         22,
         10,
-        "invalid type: string \"big\", expected f32",
+        "`radius` must be a number, not a string",
     );
 }
 
 #[test]
 fn missing_field() {
+    // a sphere's radius has a default (1, as in Mitsuba); a triangle's vertices have none
     check(
         "missing-field",
-        "radius = 1\n",
+        "vertices = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]\n",
         "",
-        20,
+        26,
         8,
-        "a sphere needs the parameter `radius`",
+        "a triangle needs the parameter `vertices`",
     );
 }
 
@@ -310,7 +311,7 @@ fn wrong_vector_length() {
         "center = [0, 0]",
         21,
         10,
-        "expected an array of length 3",
+        "`center` must be three numbers [x, y, z], not 2",
     );
 }
 

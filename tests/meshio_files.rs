@@ -1,7 +1,7 @@
 //! Mesh files: PLY (ascii, binary little and big endian) and OBJ, the good cases and every
 //! bad one, each from a small file written here into a temporary directory.
 
-use snell::meshio::{load_mesh, MeshError};
+use snell::shapes::meshio::{load_mesh, MeshError};
 use snell::Vec3;
 use std::path::PathBuf;
 

@@ -79,7 +79,7 @@ fn unknown_plugin() {
     let xml = "<scene version=\"3.0.0\">\n    SENSOR\n    <shape type=\"torus\"/>\n</scene>\n";
     assert_eq!(
         error("plugin", &[("s.xml", xml)]),
-        "s.xml:7:18: unknown shape plugin `torus` (supported: obj, ply, rectangle, cube, sphere, disk)"
+        "s.xml:7:18: unknown shape plugin `torus` (supported: sphere, plane, disk, rectangle, cube, triangle, quad, box, mesh, obj, ply)"
     );
 }
 
@@ -114,7 +114,7 @@ fn unknown_parameter_is_an_error_unless_lenient() {
     let xml = "<scene version=\"3.0.0\">\n    SENSOR\n    <shape type=\"sphere\">\n        <float name=\"radiu\" value=\"1\"/>\n    </shape>\n</scene>\n";
     assert_eq!(
         error("param", &[("s.xml", xml)]),
-        "s.xml:8:9: unsupported parameter `radiu` in <shape type=\"sphere\"> (supported: to_world, flip_normals, <bsdf>, <emitter>, center, radius)"
+        "s.xml:8:9: unsupported parameter `radiu` of the shape plugin `sphere` (supported: <bsdf>, <emitter>, center, radius, to_world (or transform), flip_normals)"
     );
     let lenient = MitsubaOptions {
         lenient: true,

@@ -89,5 +89,13 @@ fn bad_mesh_shapes() {
         "type = \"mesh\"\nfile = \"m/square.obj\"\nindices = [[0, 1, 2]]\n",
     )
     .unwrap_err();
-    assert!(e.contains("s.toml:8:11: `indices` is not a parameter of a mesh (it takes: file, transform, shading)"), "{e}");
+    assert!(
+        e.contains("s.toml:8:11: `indices` cannot be given with a file"),
+        "{e}"
+    );
+    let e = load("sphere-shading", "type = \"sphere\"\nshading = \"flat\"\n").unwrap_err();
+    assert!(
+        e.contains("s.toml:7:1: unsupported parameter `shading` of the shape type `sphere` (supported: center, radius, to_world (or transform), flip_normals)"),
+        "{e}"
+    );
 }

@@ -3,7 +3,7 @@
 
 use clap::{Args, Subcommand, ValueEnum};
 use snell::bench::{self, rays, Setup};
-use snell::meshio::load_mesh;
+use snell::shapes::meshio::load_mesh;
 use snell::shapes::Shapes;
 use std::path::PathBuf;
 

@@ -1,13 +1,12 @@
 //! Scene formats: Snell's TOML format ([`toml`], documented in `docs/scene-format.md`) and
 //! Mitsuba 3 XML ([`mitsuba`]). Each reads its own syntax and returns a [`LoadedScene`]: the
 //! scene, the render settings the file asks for, and the warnings to show. Errors name the
-//! file, line and column ([`error`]).
+//! file, line and column (`params::error`).
 
-pub mod error;
 pub mod mitsuba;
 pub mod toml;
 
-pub use error::{Diagnostic, SceneError};
+pub use crate::params::{Diagnostic, SceneError};
 pub use mitsuba::{load_mitsuba, MitsubaOptions};
 pub use toml::{load_toml_scene, parse_scene};
 

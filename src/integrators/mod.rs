@@ -7,6 +7,9 @@ pub mod whitted;
 pub use path::PathIntegrator;
 pub use whitted::WhittedIntegrator;
 
+use crate::params::{Params, SceneError};
+use glam::Vec3;
+
 /// How many rays of each kind a render traced.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct RayCounts {
@@ -64,7 +67,62 @@ pub enum Integrator {
     Direct { hide_emitters: bool },
 }
 
+/// A whole number of `p` in [min, max], `default` if not given.
+fn integer_in(
+    p: &mut Params,
+    name: &str,
+    default: i64,
+    min: i64,
+    max: i64,
+) -> Result<i64, SceneError> {
+    let loc = p.loc_of(&[name]);
+    let v = p.integer(&[name])?.unwrap_or(default);
+    if v < min || v > max {
+        return Err(p.error(
+            &loc.expect("a default lies in the range"),
+            format!("{name} must lie between {min} and {max}, not {v}"),
+        ));
+    }
+    Ok(v)
+}
+
 impl Integrator {
+    /// The names of the kinds, as both scene formats write them.
+    pub const KINDS: &'static [&'static str] = &["whitted", "path", "direct"];
+
+    /// The integrator of the kind `p` names, built from its parameters: `whitted`
+    /// (`max_depth` 8, `ambient` 0), `path` (Mitsuba's: `max_depth` -1 = unlimited,
+    /// `rr_depth` 5, `hide_emitters`), `direct` (Mitsuba's, with one emitter and one BSDF
+    /// sample: `emitter_samples`, `bsdf_samples`, `shading_samples` may only be 1;
+    /// `hide_emitters`).
+    pub fn from_params(p: &mut Params) -> Result<Self, SceneError> {
+        Ok(match p.kind.as_str() {
+            "whitted" => Integrator::Whitted(WhittedIntegrator {
+                max_depth: integer_in(p, "max_depth", 8, 0, u32::MAX as i64)? as u32,
+                ambient: p.color_or(&["ambient"], Vec3::ZERO)?,
+            }),
+            "path" => Integrator::Path(PathSettings {
+                max_depth: integer_in(p, "max_depth", -1, -1, i32::MAX as i64)? as i32,
+                rr_depth: integer_in(p, "rr_depth", 5, 0, u32::MAX as i64)? as u32,
+                hide_emitters: p.boolean_or(&["hide_emitters"], false)?,
+            }),
+            "direct" => {
+                for name in ["emitter_samples", "bsdf_samples", "shading_samples"] {
+                    let loc = p.loc_of(&[name]);
+                    if let Some(n) = p.integer(&[name])? {
+                        if n != 1 {
+                            return Err(p.error(&loc.expect("given"), format!("{name} = {n} is not supported: Snell's direct integrator takes one emitter and one BSDF sample")));
+                        }
+                    }
+                }
+                Integrator::Direct {
+                    hide_emitters: p.boolean_or(&["hide_emitters"], false)?,
+                }
+            }
+            _ => return Err(p.unknown_kind(Self::KINDS)),
+        })
+    }
+
     /// The integrator called `name` with its default settings (`--integrator`), and
     /// `max_depth` if given (`--max-depth`).
     pub fn by_name(name: &str, max_depth: Option<i32>) -> Option<Self> {

@@ -8,6 +8,7 @@
 use super::EmitterSample;
 use crate::geometry::offset_ray_origin;
 use crate::materials::Material;
+use crate::params::{Params, SceneError};
 use crate::shapes::{
     MeshSampler, SampleDensity, Shape, ShapeSample, Shapes, SurfaceHit, TriangleMesh,
 };
@@ -43,6 +44,11 @@ fn emitted(m: &Material, n_light: Vec3, wi: Vec3) -> Vec3 {
 }
 
 impl AreaLight {
+    /// The radiance of an area emitter: `radiance` (default 1).
+    pub fn radiance_from_params(p: &mut Params) -> Result<Vec3, SceneError> {
+        p.color_or(&["radiance"], Vec3::ONE)
+    }
+
     /// The light of mesh `index` (not empty) of the scene.
     pub fn mesh(index: u32, mesh: &TriangleMesh, material: u32) -> Self {
         AreaLight {

@@ -3,6 +3,7 @@
 //! sphere of directions.
 
 use super::EmitterSample;
+use crate::params::{Params, SceneError};
 use crate::sampling::warp::{uniform_sphere, UNIFORM_SPHERE_PDF};
 use glam::Vec3;
 
@@ -18,6 +19,13 @@ impl ConstantEnvironment {
 
     pub fn new(radiance: Vec3) -> Self {
         ConstantEnvironment { radiance }
+    }
+
+    /// `radiance` (default 1).
+    pub fn from_params(p: &mut Params) -> Result<Self, SceneError> {
+        Ok(ConstantEnvironment::new(
+            p.color_or(&["radiance"], Vec3::ONE)?,
+        ))
     }
 
     /// A uniform direction; the shadow ray towards it is unbounded.

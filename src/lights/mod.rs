@@ -26,6 +26,7 @@ pub use environment::ConstantEnvironment;
 pub use point::PointLight;
 
 use crate::materials::Material;
+use crate::params::{Params, SceneError};
 use crate::shapes::{PrimitiveId, Shapes, SurfaceHit};
 use glam::Vec3;
 
@@ -35,6 +36,31 @@ pub enum Emitter {
     Point(PointLight),
     Area(AreaLight),
     Environment(ConstantEnvironment),
+}
+
+/// The names of the light kinds, as both scene formats write them.
+pub const KINDS: &[&str] = &["point", "constant", "area"];
+
+/// A light that a scene names on its own: every kind but the area light, which belongs to the
+/// shape that emits.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SceneLight {
+    Point(PointLight),
+    Environment(ConstantEnvironment),
+}
+
+/// The light of the kind `p` names, built from its parameters.
+pub fn light_from_params(p: &mut Params) -> Result<SceneLight, SceneError> {
+    Ok(match p.kind.as_str() {
+        "point" => SceneLight::Point(PointLight::from_params(p)?),
+        "constant" => SceneLight::Environment(ConstantEnvironment::from_params(p)?),
+        "area" => {
+            return Err(p.error_at_kind(
+                "an area light belongs to the shape that emits: an <emitter> inside its <shape> (Mitsuba), a material's `emission` (TOML)",
+            ))
+        }
+        _ => return Err(p.unknown_kind(KINDS)),
+    })
 }
 
 /// Light arriving at a point from a sampled point of an emitter.

@@ -2,6 +2,7 @@
 //! sources"; Mitsuba's `point`).
 
 use super::EmitterSample;
+use crate::params::{Params, SceneError};
 use glam::Vec3;
 
 /// An isotropic point light of radiant intensity `intensity` (W/sr per RGB channel).
@@ -24,6 +25,23 @@ pub struct LightSample {
 }
 
 impl PointLight {
+    /// `position` or `to_world` (not both; default the origin) and `intensity` (default 1).
+    pub fn from_params(p: &mut Params) -> Result<Self, SceneError> {
+        let position = match (p.has(&["position"]), p.has(&["to_world"])) {
+            (true, true) => {
+                return Err(
+                    p.error_at_kind("give a point light either a position or a to_world, not both")
+                )
+            }
+            (_, true) => p.to_world()?.transform_point3(Vec3::ZERO),
+            _ => p.vector(&["position"])?.unwrap_or(Vec3::ZERO),
+        };
+        Ok(PointLight {
+            position,
+            intensity: p.color_or(&["intensity"], Vec3::ONE)?,
+        })
+    }
+
     /// The inverse-square law: a point light of intensity I at distance r gives the irradiance
     /// E = I cos θ / r^2 on a surface whose normal makes the angle θ with the light; this
     /// returns the I / r^2 part and the direction, the caller takes the cosine with its normal.

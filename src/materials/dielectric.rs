@@ -5,7 +5,9 @@
 
 use super::BsdfSample;
 use crate::geometry::Frame;
+use crate::optics::ior::{named_ior, NAMED_IORS};
 use crate::optics::{fresnel_dielectric, reflect, refract};
+use crate::params::{Params, SceneError, Value};
 use glam::Vec3;
 
 /// A smooth transparent object: glass, water.
@@ -21,7 +23,68 @@ pub struct Dielectric {
     pub fresnel: bool,
 }
 
+/// An index of refraction: a number or a name of Mitsuba's table; `default` if not given.
+fn ior(p: &mut Params, name: &str, default: f32) -> Result<f32, SceneError> {
+    let Some(param) = p.take(&[name])? else {
+        return Ok(default);
+    };
+    let v = match &param.value {
+        Value::Float(x) => Some(*x),
+        Value::Integer(i) => Some(*i as f32),
+        Value::String(s) => named_ior(&s.to_ascii_lowercase()),
+        _ => None,
+    };
+    match v {
+        Some(v) if v > 0.0 && v.is_finite() => Ok(v),
+        _ => Err(p.error(
+            &param.loc,
+            format!("`{name}` must be a positive number or one of: {NAMED_IORS}"),
+        )),
+    }
+}
+
 impl Dielectric {
+    /// Mitsuba's `dielectric`: `int_ior` and `ext_ior` (numbers or Mitsuba's names; default
+    /// `bk7` in `air`), or Snell's `ior`, the relative index directly; `specular_transmittance`
+    /// (or `tint`, default 1). `specular_reflectance` other than 1 is not supported.
+    pub fn from_params(p: &mut Params) -> Result<Self, SceneError> {
+        let relative = if p.has(&["ior"]) {
+            if p.has(&["int_ior"]) || p.has(&["ext_ior"]) {
+                return Err(p.error_at_kind(
+                    "give either `ior` (relative to the outside) or `int_ior` and `ext_ior`",
+                ));
+            }
+            p.positive_or(&["ior"], 1.5)?
+        } else {
+            let int_ior = ior(p, "int_ior", 1.5046)?;
+            let ext_ior = ior(p, "ext_ior", 1.000277)?;
+            int_ior / ext_ior
+        };
+        if let Some(loc) = p.loc_of(&["specular_reflectance"]) {
+            if p.color(&["specular_reflectance"])? != Some(Vec3::ONE) {
+                return Err(p.error(
+                    &loc,
+                    "specular_reflectance other than 1 is not supported on dielectrics",
+                ));
+            }
+        }
+        Ok(Dielectric {
+            ior: relative,
+            tint: p.fraction_or(&["specular_transmittance", "tint"], Vec3::ONE)?,
+            fresnel: true,
+        })
+    }
+
+    /// The TOML format's `glass`, the lecture's perfect refraction: `ior` (default 1.5) and
+    /// `tint` (default 1).
+    pub fn glass_from_params(p: &mut Params) -> Result<Self, SceneError> {
+        Ok(Dielectric {
+            ior: p.positive_or(&["ior"], 1.5)?,
+            tint: p.fraction_or(&["tint", "specular_transmittance"], Vec3::ONE)?,
+            fresnel: false,
+        })
+    }
+
     /// Reflection with probability F, refraction with 1 - F, chosen by `u_lobe`: each lobe's
     /// weight is then its colour alone. `front` tells whether ω_o is outside.
     #[inline(always)]

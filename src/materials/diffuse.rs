@@ -3,6 +3,7 @@
 
 use super::{same_side, BsdfSample};
 use crate::geometry::Frame;
+use crate::params::{Params, SceneError};
 use crate::sampling::warp::{cosine_hemisphere, cosine_hemisphere_pdf};
 use glam::Vec3;
 use std::f32::consts::PI;
@@ -21,6 +22,13 @@ pub fn diffuse_brdf(reflectance: Vec3) -> Vec3 {
 }
 
 impl Diffuse {
+    /// `reflectance` (default 0.5).
+    pub fn from_params(p: &mut Params) -> Result<Self, SceneError> {
+        Ok(Diffuse {
+            reflectance: p.fraction_or(&["reflectance"], Vec3::splat(0.5))?,
+        })
+    }
+
     #[inline(always)]
     pub fn eval(&self, frame: &Frame, wo: Vec3, wi: Vec3) -> Vec3 {
         if !same_side(frame, wo, wi) {

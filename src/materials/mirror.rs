@@ -5,6 +5,7 @@
 use super::BsdfSample;
 use crate::geometry::Frame;
 use crate::optics::reflect;
+use crate::params::{Params, SceneError};
 use glam::Vec3;
 
 /// A mirror reflecting the fraction `reflectance` of the light.
@@ -14,6 +15,13 @@ pub struct Mirror {
 }
 
 impl Mirror {
+    /// `reflectance` (default 1).
+    pub fn from_params(p: &mut Params) -> Result<Self, SceneError> {
+        Ok(Mirror {
+            reflectance: p.fraction_or(&["reflectance"], Vec3::ONE)?,
+        })
+    }
+
     #[inline(always)]
     pub fn sample(&self, frame: &Frame, wo: Vec3) -> Option<BsdfSample> {
         BsdfSample::delta(reflect(wo, frame.n), self.reflectance, 1.0)

@@ -24,7 +24,10 @@
 //! | normalised Phong (+ mirror term) | [`phong`] | `phong` |
 //! | perfect mirror | [`mirror`] | TOML `mirror`; Mitsuba `conductor` with `material="none"` |
 //! | smooth conductor | [`conductor`] | `conductor` with `eta`, `k` |
-//! | smooth dielectric, the lecture's glass | [`dielectric`] | `dielectric`; TOML `glass` |
+//! | smooth dielectric, the lecture's glass | [`dielectric`] | `dielectric`; `glass` |
+//!
+//! Each kind builds itself from the scene's parameters (`from_params`, through
+//! [`crate::params`]), the same for both formats; [`Bsdf::from_params`] knows the names.
 //!
 //! All quantities are physical: reflectances are fractions in [0, 1] per RGB channel and the
 //! glossy part is a BRDF in 1/sr, so that a surface never reflects more than it receives.
@@ -45,6 +48,7 @@ pub use mirror::Mirror;
 pub use phong::Phong;
 
 use crate::geometry::Frame;
+use crate::params::{Params, SceneError};
 use glam::Vec3;
 
 /// A surface material: how it scatters light, from which sides, and what it emits.
@@ -143,6 +147,29 @@ pub(crate) fn same_side(frame: &Frame, wo: Vec3, wi: Vec3) -> bool {
 }
 
 impl Bsdf {
+    /// The names of the kinds, as both scene formats write them.
+    pub const KINDS: &'static [&'static str] = &[
+        "diffuse",
+        "phong",
+        "mirror",
+        "conductor",
+        "dielectric",
+        "glass",
+    ];
+
+    /// The BSDF of the kind `p` names, built from its parameters.
+    pub fn from_params(p: &mut Params) -> Result<Bsdf, SceneError> {
+        Ok(match p.kind.as_str() {
+            "diffuse" => Bsdf::Diffuse(Diffuse::from_params(p)?),
+            "phong" => Bsdf::Phong(Phong::from_params(p)?),
+            "mirror" => Bsdf::Mirror(Mirror::from_params(p)?),
+            "conductor" => Conductor::bsdf_from_params(p)?,
+            "dielectric" => Bsdf::Dielectric(Dielectric::from_params(p)?),
+            "glass" => Bsdf::Dielectric(Dielectric::glass_from_params(p)?),
+            _ => return Err(p.unknown_kind(Self::KINDS)),
+        })
+    }
+
     /// Whether the BSDF has a non-delta part (the part lit by point lights through shadow
     /// rays, and by next event estimation).
     #[inline]

@@ -7,6 +7,7 @@ use super::diffuse::diffuse_brdf;
 use super::{luminance, same_side, BsdfSample};
 use crate::geometry::Frame;
 use crate::optics::reflect;
+use crate::params::{Params, SceneError};
 use crate::sampling::sincos::sin_cos_turns;
 use crate::sampling::warp::{cosine_hemisphere, cosine_hemisphere_pdf};
 use glam::Vec3;
@@ -40,6 +41,18 @@ pub fn phong_brdf(specular: Vec3, exponent: f32, wo: Vec3, wi: Vec3, n: Vec3) ->
 }
 
 impl Phong {
+    /// `diffuse_reflectance` (or `diffuse`, default 0.5), `specular_reflectance` (or
+    /// `specular`, default 0.2), `exponent` (default 30; Mitsuba 0.6's `phong`), and Snell's
+    /// `mirror` (default 0).
+    pub fn from_params(p: &mut Params) -> Result<Self, SceneError> {
+        Ok(Phong {
+            diffuse: p.fraction_or(&["diffuse_reflectance", "diffuse"], Vec3::splat(0.5))?,
+            specular: p.fraction_or(&["specular_reflectance", "specular"], Vec3::splat(0.2))?,
+            exponent: p.non_negative_or(&["exponent"], 30.0)?,
+            mirror: p.fraction_or(&["mirror"], Vec3::ZERO)?,
+        })
+    }
+
     /// The probability of choosing the Phong lobe over the diffuse one.
     fn lobe_probability(&self) -> f32 {
         let (d, s) = (luminance(self.diffuse), luminance(self.specular));

@@ -1,11 +1,13 @@
 //! Optics at a smooth interface: perfect specular reflection, perfect refraction by Snell's
-//! law with total internal reflection, and the Fresnel equations that split light between them.
+//! law with total internal reflection, the Fresnel equations that split light between them, and
+//! the indices of refraction of named materials ([`ior`]).
 //!
 //! Direction conventions (lecture 4): every direction points *away* from the surface. ω_o
 //! points towards the viewer, ω_r is the reflected direction, ω_i points back along the
 //! incident ray, ω_t is the transmitted direction and leaves on the other side.
 
 pub mod fresnel;
+pub mod ior;
 pub mod reflect;
 pub mod refract;
 

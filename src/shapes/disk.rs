@@ -3,6 +3,7 @@
 
 use super::{ShapeSample, SurfacePoint};
 use crate::geometry::{Aabb, Ray};
+use crate::params::{Params, SceneError};
 use crate::sampling::warp::uniform_disk;
 use glam::{Mat4, Vec2, Vec3};
 use std::f32::consts::TAU;
@@ -44,6 +45,14 @@ impl Disk {
             u,
             v,
         })
+    }
+
+    /// Mitsuba's `disk`: the unit disk placed by `to_world`, its normal flipped by
+    /// `flip_normals`.
+    pub fn from_params(p: &mut Params) -> Result<Self, SceneError> {
+        let to_world = p.to_world()?;
+        let flip = p.boolean_or(&["flip_normals"], false)?;
+        Disk::new(&to_world, flip).ok_or_else(|| p.error_at_kind("the disk's to_world flattens it"))
     }
 
     /// The plane of the disk (as for `Plane::intersect`), then whether the point lies within

@@ -1,11 +1,235 @@
-//! Triangle meshes with shared, indexed vertices (OBJ and PLY files, Mitsuba's `rectangle`
-//! and `cube`, the TOML format's triangles, quads, boxes and inline meshes): their surface
-//! at a hit, and their sampling by area as area lights ([`MeshSampler`]).
+//! Triangle meshes with shared, indexed vertices: the shape kinds `obj`, `ply` and `mesh`
+//! (a file, or positions and indices written in the scene), Mitsuba's `rectangle` and `cube`,
+//! and Snell's `quad` and `box` ([`meshes_from_params`]); their surface at a hit, and their
+//! sampling by area as area lights ([`MeshSampler`]).
 
 use super::{PrimitiveId, SurfaceHit, Triangle};
 use crate::geometry::Aabb;
+use crate::params::{Loc, Params, SceneError};
 use crate::sampling::warp::uniform_triangle;
-use glam::{Vec2, Vec3};
+use glam::{Mat3, Mat4, Vec2, Vec3};
+
+type Result<T> = std::result::Result<T, SceneError>;
+
+/// The shape kinds whose geometry is a triangle mesh, of `material`: `rectangle` ([-1, 1]^2 in
+/// z = 0, normal +z) and `cube` ([-1, 1]^3, outward faces) as Mitsuba has them; `quad`
+/// (`corner`, `edge1`, `edge2`) and `box` (`min`, `max`); `obj`, `ply` and `mesh` (a
+/// `filename`, or for `mesh` `positions`, `indices` and optional `normals`). Every one is
+/// placed by `to_world` and turned inside out by `flip_normals`; mesh files take
+/// `face_normals`, `flip_tex_coords` (default true, as Mitsuba: v becomes 1 - v) and
+/// Snell's `shading` (`file`, `flat` or `smooth`). Degenerate triangles of files are skipped
+/// with a warning added to `warnings`.
+pub fn meshes_from_params(
+    p: &mut Params,
+    material: u32,
+    warnings: &mut Vec<String>,
+) -> Result<Vec<TriangleMesh>> {
+    let mut meshes = match p.kind.as_str() {
+        "rectangle" => vec![TriangleMesh::quad(
+            Vec3::new(-1.0, -1.0, 0.0),
+            2.0 * Vec3::X,
+            2.0 * Vec3::Y,
+            material,
+        )],
+        "cube" => vec![TriangleMesh::aabox(Vec3::splat(-1.0), Vec3::ONE, material)],
+        "quad" => {
+            let corner = p.vector(&["corner"])?;
+            let corner = p.required(corner, "corner")?;
+            let e1 = p.direction(&["edge1"])?;
+            let e1 = p.required(e1, "edge1")?;
+            let e2_loc = p.loc_of(&["edge2"]);
+            let e2 = p.direction(&["edge2"])?;
+            let e2 = p.required(e2, "edge2")?;
+            if e1.cross(e2).length_squared() == 0.0 {
+                return Err(p.error(
+                    &e2_loc.expect("given"),
+                    "degenerate quad: edge2 is parallel to edge1",
+                ));
+            }
+            vec![TriangleMesh::quad(corner, e1, e2, material)]
+        }
+        "box" => {
+            let min = p.vector(&["min"])?;
+            let min = p.required(min, "min")?;
+            let max_loc = p.loc_of(&["max"]);
+            let max = p.vector(&["max"])?;
+            let max = p.required(max, "max")?;
+            if !max.cmpgt(min).all() {
+                return Err(p.error(
+                    &max_loc.expect("given"),
+                    "every coordinate of max must be greater than min's",
+                ));
+            }
+            vec![TriangleMesh::aabox(min, max, material)]
+        }
+        "triangle" => vec![Triangle::mesh_from_params(p, material)?],
+        "obj" | "ply" | "mesh" => mesh_files_from_params(p, material, warnings)?,
+        _ => return Err(p.unknown_kind(super::KINDS)),
+    };
+    let to_world = p.to_world()?;
+    let flip = p.boolean_or(&["flip_normals"], false)?;
+    for mesh in &mut meshes {
+        mesh.place(&to_world, flip);
+        if mesh.positions.iter().any(|v| !v.is_finite()) {
+            return Err(p.error_at_kind("the shape's vertices are not finite after its to_world"));
+        }
+    }
+    // after the placement: smooth normals are those of the placed mesh
+    if p.kind == "obj" || p.kind == "ply" || p.kind == "mesh" {
+        shading_from_params(p, &mut meshes)?;
+    }
+    Ok(meshes)
+}
+
+/// The meshes of a file, or of positions and indices written in the scene (`mesh` only).
+fn mesh_files_from_params(
+    p: &mut Params,
+    material: u32,
+    warnings: &mut Vec<String>,
+) -> Result<Vec<TriangleMesh>> {
+    let flip_v = p.boolean_or(&["flip_tex_coords"], true)?;
+    let mut meshes = match p.string(&["filename", "file"])? {
+        Some((name, loc)) => {
+            for inline in ["positions", "indices", "normals"] {
+                if let Some(at) = p.loc_of(&[inline]) {
+                    return Err(p.error(
+                        &at,
+                        format!("`{inline}` cannot be given with a file: a mesh is read from its file, or written as positions and indices"),
+                    ));
+                }
+            }
+            let path = p.sources.dir_of(&loc).join(&name);
+            let loaded = super::meshio::load_mesh(&path, material)
+                .map_err(|err| p.error(&loc, err.to_string()))?;
+            if loaded.degenerate > 0 {
+                warnings.push(format!(
+                    "warning: {}: skipped {} degenerate triangles",
+                    path.display(),
+                    loaded.degenerate
+                ));
+            }
+            loaded.meshes.into_iter().map(|m| m.mesh).collect()
+        }
+        None if p.kind == "mesh" => vec![inline_mesh_from_params(p, material)?],
+        None => return Err(p.error_at_kind(format!("a {} shape needs a filename", p.kind))),
+    };
+    if flip_v {
+        for uv in meshes.iter_mut().flat_map(|m| &mut m.uvs) {
+            uv.y = 1.0 - uv.y;
+        }
+    }
+    Ok(meshes)
+}
+
+/// `face_normals` (Mitsuba) and `shading` (Snell's: the file's normals, none, or smooth
+/// ones computed from the placed triangles).
+fn shading_from_params(p: &mut Params, meshes: &mut [TriangleMesh]) -> Result<()> {
+    let face_normals = p.boolean_or(&["face_normals"], false)?;
+    let shading = p.string(&["shading"])?;
+    match shading.as_ref().map(|(s, loc)| (s.as_str(), loc)) {
+        None | Some(("file", _)) => {}
+        Some(("flat", _)) => meshes.iter_mut().for_each(|m| m.normals.clear()),
+        Some(("smooth", _)) => meshes.iter_mut().for_each(|m| m.compute_smooth_normals()),
+        Some((other, loc)) => {
+            return Err(p.error(
+                loc,
+                format!("unknown shading `{other}` (expected \"file\", \"flat\" or \"smooth\")"),
+            ))
+        }
+    }
+    if face_normals {
+        meshes.iter_mut().for_each(|m| m.normals.clear());
+    }
+    Ok(())
+}
+
+/// Rows of three numbers as points, or the error at `loc` naming the first that is not
+/// finite.
+fn points(p: &Params, rows: &[Vec<f64>], loc: &Loc, what: &str) -> Result<Vec<Vec3>> {
+    let v: Vec<Vec3> = rows
+        .iter()
+        .map(|r| Vec3::new(r[0] as f32, r[1] as f32, r[2] as f32))
+        .collect();
+    if let Some(i) = v.iter().position(|q| !q.is_finite()) {
+        return Err(p.error(
+            loc,
+            format!("{what} {i} is not finite: {:?}", v[i].to_array()),
+        ));
+    }
+    Ok(v)
+}
+
+/// A mesh written in the scene: `positions`, `indices` (three a triangle, anticlockwise
+/// seen from the front) and optional unit `normals`, one a position.
+fn inline_mesh_from_params(p: &mut Params, material: u32) -> Result<TriangleMesh> {
+    let ps = p.rows(&["positions"], 3)?;
+    let (ps, ps_loc) = p.required(ps, "positions")?;
+    let positions = points(p, &ps, &ps_loc, "position")?;
+    let is = p.rows(&["indices"], 3)?;
+    let (is, is_loc) = p.required(is, "indices")?;
+    let mut indices = Vec::with_capacity(is.len());
+    for (t, row) in is.iter().enumerate() {
+        let mut tri = [0u32; 3];
+        for (k, &i) in row.iter().enumerate() {
+            if !(i >= 0.0 && i.fract() == 0.0 && i <= u32::MAX as f64) {
+                return Err(p.error(
+                    &is_loc,
+                    format!("triangle {t}: vertex indices must be whole numbers from 0, not {i}"),
+                ));
+            }
+            tri[k] = i as u32;
+        }
+        if let Some(&bad) = tri.iter().find(|&&i| i as usize >= positions.len()) {
+            return Err(p.error(
+                &is_loc,
+                format!(
+                    "triangle {t} uses vertex {bad}, but there are only {} positions",
+                    positions.len()
+                ),
+            ));
+        }
+        let [a, b, c] = tri.map(|i| positions[i as usize]);
+        if Triangle::new(a, b, c).is_degenerate() {
+            return Err(p.error(
+                &is_loc,
+                format!(
+                    "triangle {t} ({tri:?}) is degenerate: its vertices are collinear or coincide"
+                ),
+            ));
+        }
+        indices.push(tri);
+    }
+    let normals = match p.rows(&["normals"], 3)? {
+        None => Vec::new(),
+        Some((ns, loc)) => {
+            if ns.len() != positions.len() {
+                return Err(p.error(
+                    &loc,
+                    format!(
+                        "normals must have one entry per position ({}), not {}",
+                        positions.len(),
+                        ns.len()
+                    ),
+                ));
+            }
+            let normals: Vec<Vec3> = ns
+                .iter()
+                .map(|r| Vec3::new(r[0] as f32, r[1] as f32, r[2] as f32).normalize_or_zero())
+                .collect();
+            if normals.iter().any(|n| *n == Vec3::ZERO || !n.is_finite()) {
+                return Err(p.error(&loc, "normals must be finite, non-zero vectors"));
+            }
+            normals
+        }
+    };
+    Ok(TriangleMesh {
+        positions,
+        indices,
+        normals,
+        material,
+        ..TriangleMesh::default()
+    })
+}
 
 /// A mesh of triangles over shared vertices, with one material.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -110,6 +334,26 @@ impl TriangleMesh {
         let dpdu = (d2.y * e1 - d1.y * e2) * inv;
         let dpdv = (d1.x * e2 - d2.x * e1) * inv;
         (uv, dpdu, dpdv)
+    }
+
+    /// Moves the mesh by `to_world` (normals by its inverse transpose), and turns it inside
+    /// out if `flip` (the winding reversed, the normals negated).
+    pub fn place(&mut self, to_world: &Mat4, flip: bool) {
+        let normal_matrix = Mat3::from_mat4(*to_world).inverse().transpose();
+        for v in &mut self.positions {
+            *v = to_world.transform_point3(*v);
+        }
+        for n in &mut self.normals {
+            *n = (normal_matrix * *n).normalize_or_zero();
+        }
+        if flip {
+            for t in &mut self.indices {
+                t.swap(1, 2);
+            }
+            for n in &mut self.normals {
+                *n = -*n;
+            }
+        }
     }
 
     /// Replaces the vertex normals by smooth ones: each vertex gets the sum of the (area

@@ -24,6 +24,7 @@
 
 pub mod disk;
 pub mod mesh;
+pub mod meshio;
 pub mod plane;
 pub mod sphere;
 pub mod triangle;
@@ -35,7 +36,23 @@ pub use sphere::Sphere;
 pub use triangle::Triangle;
 
 use crate::geometry::{Aabb, Frame, Ray};
+use crate::params::{Params, SceneError};
 use glam::{Vec2, Vec3};
+
+/// The names of the shape kinds, as both scene formats write them.
+pub const KINDS: &[&str] = &[
+    "sphere",
+    "plane",
+    "disk",
+    "rectangle",
+    "cube",
+    "triangle",
+    "quad",
+    "box",
+    "mesh",
+    "obj",
+    "ply",
+];
 
 /// An analytic shape (all but triangle meshes).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -239,6 +256,29 @@ pub struct Shapes {
 }
 
 impl Shapes {
+    /// Adds the shape of the kind `p` names, built from its parameters, with `material`;
+    /// warnings about mesh files go to `warnings`.
+    pub fn add_from_params(
+        &mut self,
+        p: &mut Params,
+        material: u32,
+        warnings: &mut Vec<String>,
+    ) -> Result<(), SceneError> {
+        let shape: Shape = match p.kind.as_str() {
+            "sphere" => Sphere::from_params(p)?.into(),
+            "plane" => Plane::from_params(p)?.into(),
+            "disk" => Disk::from_params(p)?.into(),
+            kind if KINDS.contains(&kind) => {
+                let meshes = mesh::meshes_from_params(p, material, warnings)?;
+                self.meshes.extend(meshes);
+                return Ok(());
+            }
+            _ => return Err(p.unknown_kind(KINDS)),
+        };
+        self.push(shape, material);
+        Ok(())
+    }
+
     /// Adds an analytic shape.
     pub fn push(&mut self, shape: impl Into<Shape>, material: u32) {
         self.analytic.push(WithMaterial {

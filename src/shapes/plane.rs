@@ -2,6 +2,7 @@
 
 use super::SurfacePoint;
 use crate::geometry::{Frame, Ray};
+use crate::params::{Params, SceneError};
 use glam::{Vec2, Vec3};
 
 /// An infinite plane: all points p with (p - p0) . n = 0.
@@ -19,6 +20,15 @@ impl Plane {
             point,
             normal: normal.normalize(),
         }
+    }
+
+    /// Snell's `plane`: a `point` on it and its `normal` (both needed).
+    pub fn from_params(p: &mut Params) -> Result<Self, SceneError> {
+        let point = p.vector(&["point"])?;
+        let point = p.required(point, "point")?;
+        let normal = p.direction(&["normal"])?;
+        let normal = p.required(normal, "normal")?;
+        Ok(Plane::new(point, normal))
     }
 
     /// The ray-plane intersection of the slides:

@@ -4,6 +4,7 @@
 
 use super::{SampleDensity, ShapeSample, SurfacePoint};
 use crate::geometry::{Aabb, Frame, Ray};
+use crate::params::{Params, SceneError};
 use crate::sampling::warp::{uniform_cone, uniform_cone_pdf, uniform_sphere};
 use glam::{Vec2, Vec3};
 use std::f32::consts::{PI, TAU};
@@ -18,6 +19,34 @@ pub struct Sphere {
 impl Sphere {
     pub fn new(center: Vec3, radius: f32) -> Self {
         Sphere { center, radius }
+    }
+
+    /// `center` (default the origin), `radius` (default 1), placed by `to_world` as Mitsuba
+    /// places it: to_world * translate(center) * scale(radius). Only a rotation, a uniform
+    /// scale and a translation keep a sphere a sphere; `flip_normals` is not supported.
+    pub fn from_params(p: &mut Params) -> Result<Self, SceneError> {
+        let center = p.vector(&["center"])?.unwrap_or(Vec3::ZERO);
+        let radius = p.positive_or(&["radius"], 1.0)?;
+        let to_world = p.to_world()?;
+        if p.boolean_or(&["flip_normals"], false)? {
+            return Err(p.error_at_kind("flip_normals is not supported on spheres"));
+        }
+        let lin = glam::Mat3::from_mat4(to_world);
+        let scale = lin.x_axis.length();
+        let similar = (lin.transpose() * lin
+            - glam::Mat3::from_diagonal(Vec3::splat(scale * scale)))
+        .to_cols_array()
+        .iter()
+        .all(|v| v.abs() <= 1e-4 * scale * scale);
+        if !similar {
+            return Err(p.error_at_kind(
+                "a sphere's to_world must be a rotation, uniform scale and translation",
+            ));
+        }
+        Ok(Sphere::new(
+            to_world.transform_point3(center),
+            radius * scale,
+        ))
     }
 
     /// The first t in the ray's interval with |o + t d - c| = r.

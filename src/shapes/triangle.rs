@@ -11,7 +11,9 @@
 //! also the front face of pbrt, Mitsuba and OBJ files ((p1 - p0) x (p2 - p0)).
 //! Rays hit both sides: the test does not cull back faces.
 
+use super::TriangleMesh;
 use crate::geometry::Ray;
+use crate::params::{Params, SceneError};
 use glam::Vec3;
 
 /// A triangle (p_A, p_B, p_C).
@@ -34,6 +36,34 @@ pub struct TriangleHit {
 impl Triangle {
     pub fn new(a: Vec3, b: Vec3, c: Vec3) -> Self {
         Triangle { a, b, c }
+    }
+
+    /// Snell's `triangle`: its three `vertices`, as a mesh of one triangle of `material`.
+    pub fn mesh_from_params(p: &mut Params, material: u32) -> Result<TriangleMesh, SceneError> {
+        let rows = p.rows(&["vertices"], 3)?;
+        let (rows, loc) = p.required(rows, "vertices")?;
+        if rows.len() != 3 {
+            return Err(p.error(&loc, "vertices must be three points [[x, y, z], ...]"));
+        }
+        let v: Vec<Vec3> = rows
+            .iter()
+            .map(|r| Vec3::new(r[0] as f32, r[1] as f32, r[2] as f32))
+            .collect();
+        if v.iter().any(|p| !p.is_finite()) {
+            return Err(p.error(&loc, "vertices must be finite numbers"));
+        }
+        if Triangle::new(v[0], v[1], v[2]).is_degenerate() {
+            return Err(p.error(
+                &loc,
+                "degenerate triangle: its vertices are collinear or coincide",
+            ));
+        }
+        Ok(TriangleMesh {
+            positions: v,
+            indices: vec![[0, 1, 2]],
+            material,
+            ..TriangleMesh::default()
+        })
     }
 
     /// The unnormalised front normal n = v_AB x v_AC (see the module notes on the slides'

@@ -3,17 +3,10 @@
 //! every element and attribute, the file and byte range it came from, so that every later error
 //! can name file, line and column.
 
-use crate::formats::{Diagnostic, SceneError};
+use crate::params::SceneError;
+pub use crate::params::{Loc, Sources};
 use std::collections::HashMap;
-use std::ops::Range;
 use std::path::{Path, PathBuf};
-
-/// Where something is: a file of [`Sources`] and a byte range in it.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Loc {
-    pub file: usize,
-    pub span: Range<usize>,
-}
 
 /// An attribute with its (substituted) value and where the value is written.
 #[derive(Clone, Debug)]
@@ -36,34 +29,6 @@ pub struct Element {
 impl Element {
     pub fn attr(&self, name: &str) -> Option<&Attr> {
         self.attrs.iter().find(|a| a.name == name)
-    }
-}
-
-/// The text of every file read, for error messages.
-#[derive(Debug, Default)]
-pub struct Sources {
-    pub files: Vec<(PathBuf, String)>,
-}
-
-impl Sources {
-    /// A located error.
-    pub fn error(&self, loc: &Loc, message: impl Into<String>) -> SceneError {
-        let (path, text) = &self.files[loc.file];
-        SceneError::Invalid(Box::new(Diagnostic::at(
-            path,
-            text,
-            loc.span.clone(),
-            message,
-        )))
-    }
-
-    /// The folder of the file `loc` is in: paths in it resolve from there.
-    pub fn dir_of(&self, loc: &Loc) -> PathBuf {
-        self.files[loc.file]
-            .0
-            .parent()
-            .map(Path::to_path_buf)
-            .unwrap_or_default()
     }
 }
 

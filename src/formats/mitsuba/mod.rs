@@ -18,7 +18,6 @@
 //! | `<integrator>` | `path`, `direct`, `whitted` (extension) |
 
 mod document;
-mod ior;
 mod properties;
 mod spectrum;
 mod transform;
@@ -26,17 +25,18 @@ mod transform;
 pub use spectrum::spectrum_to_rgb;
 
 use self::document::{read_document, Document, Element};
-use self::properties::Props;
+use self::properties::{plugin_params, Props};
 use crate::camera::{CameraFrame, FovAxis};
 use crate::formats::{LoadedScene, SceneError};
-use crate::integrators::{Integrator, PathSettings, WhittedIntegrator};
-use crate::lights::PointLight;
-use crate::materials::{Bsdf, Conductor, Dielectric, Diffuse, Material, Mirror, Phong};
+use crate::integrators::{Integrator, PathSettings};
+use crate::lights::{light_from_params, AreaLight, PointLight, SceneLight};
+use crate::materials::{Bsdf, Diffuse, Material};
+use crate::params::Params;
 use crate::sampling::{PixelFilter, SamplerKind};
 use crate::scene::Scene;
 use crate::settings::{ImageSettings, RenderSettings};
-use crate::shapes::{Disk, Shapes, Sphere, TriangleMesh};
-use glam::{Mat3, Mat4, Vec3};
+use crate::shapes::Shapes;
+use glam::{Mat4, Vec3};
 use std::collections::HashMap;
 use std::path::Path;
 
@@ -138,63 +138,44 @@ impl<'a> Builder<'a> {
         )
     }
 
+    /// The parameters of the plugin `e` of `family`, one of `kinds`, with no nested objects
+    /// allowed.
+    fn plugin(
+        &mut self,
+        e: &'a Element,
+        family: &'static str,
+        kinds: &[&str],
+    ) -> Result<Params<'a>> {
+        let (p, objects) = plugin_params(self.doc, e, family)?;
+        if !kinds.contains(&p.kind.as_str()) {
+            return Err(p.unknown_kind(kinds));
+        }
+        for o in objects {
+            self.unsupported_object(e, o)?;
+        }
+        Ok(p)
+    }
+
+    /// A nested object that `e` does not take: an error, or a warning when lenient.
+    fn unsupported_object(&mut self, e: &Element, o: &Element) -> Result<()> {
+        let kind = e.attr("type").map_or("", |a| a.value.as_str());
+        let err = self.doc.sources.error(
+            &o.loc,
+            format!("unsupported <{}> in <{} type=\"{kind}\">", o.tag, e.tag),
+        );
+        if self.lenient {
+            self.warnings
+                .push(format!("warning: {err} (ignored: --lenient)"));
+            Ok(())
+        } else {
+            Err(err)
+        }
+    }
+
     fn integrator(&mut self, e: &'a Element) -> Result<Integrator> {
-        let mut p = self.props(e);
-        let kind = p.plugin_type()?;
-        let integrator = match kind {
-            "path" => {
-                let max_depth = p.integer("max_depth")?.unwrap_or(-1);
-                let rr_depth = p.integer("rr_depth")?.unwrap_or(5);
-                if max_depth < -1 || rr_depth < 0 {
-                    return Err(p.error(
-                        &e.loc,
-                        "max_depth must be -1 or more and rr_depth 0 or more",
-                    ));
-                }
-                let hide_emitters = p.boolean("hide_emitters")?.unwrap_or(false);
-                p.finish(
-                    &["max_depth", "rr_depth", "hide_emitters"],
-                    &mut self.warnings,
-                )?;
-                Integrator::Path(PathSettings {
-                    max_depth: max_depth as i32,
-                    rr_depth: rr_depth as u32,
-                    hide_emitters,
-                })
-            }
-            "direct" => {
-                for name in ["emitter_samples", "bsdf_samples", "shading_samples"] {
-                    if let Some(n) = p.integer(name)? {
-                        if n != 1 {
-                            return Err(p.error(&e.loc, format!("{name} = {n} is not supported: Snell's direct integrator takes one emitter and one BSDF sample")));
-                        }
-                    }
-                }
-                let hide_emitters = p.boolean("hide_emitters")?.unwrap_or(false);
-                p.finish(
-                    &[
-                        "emitter_samples",
-                        "bsdf_samples",
-                        "shading_samples",
-                        "hide_emitters",
-                    ],
-                    &mut self.warnings,
-                )?;
-                Integrator::Direct { hide_emitters }
-            }
-            "whitted" => {
-                let mut w = WhittedIntegrator::default();
-                if let Some(d) = p.integer("max_depth")? {
-                    w.max_depth = d.max(0) as u32;
-                }
-                if let Some(a) = p.color("ambient")? {
-                    w.ambient = a;
-                }
-                p.finish(&["max_depth", "ambient"], &mut self.warnings)?;
-                Integrator::Whitted(w)
-            }
-            other => return Err(self.unknown_plugin(&p, other, "path, direct, whitted")),
-        };
+        let mut p = self.plugin(e, "integrator", Integrator::KINDS)?;
+        let integrator = Integrator::from_params(&mut p)?;
+        p.finish(self.lenient, &mut self.warnings)?;
         Ok(integrator)
     }
 
@@ -411,352 +392,89 @@ impl<'a> Builder<'a> {
         (self.materials.len() - 1) as u32
     }
 
+    /// A BSDF and whether it scatters on both sides: `twosided` around another (Mitsuba's
+    /// wrapper, read here), or a kind of [`Bsdf`] (one-sided, but for the transparent ones).
     fn bsdf(&mut self, e: &'a Element) -> Result<(Bsdf, bool)> {
-        let mut p = self.props(e);
-        let kind = p.plugin_type()?;
-        let out = match kind {
-            "diffuse" => {
-                let reflectance = p.color("reflectance")?.unwrap_or(Vec3::splat(0.5));
-                self.check_fraction(&p, reflectance, "reflectance")?;
-                p.finish(&["reflectance"], &mut self.warnings)?;
-                (Bsdf::Diffuse(Diffuse { reflectance }), false)
+        let (mut p, objects) = plugin_params(self.doc, e, "bsdf")?;
+        if p.kind == "twosided" {
+            let inner: Vec<&Element> = objects
+                .iter()
+                .copied()
+                .filter(|o| o.tag == "bsdf")
+                .collect();
+            if inner.len() != 1 {
+                return Err(p.error(&e.loc, "twosided needs exactly one nested <bsdf> (different front and back BSDFs are not supported)"));
             }
-            "twosided" => {
-                let inner = p.objects("bsdf")?;
-                if inner.len() != 1 {
-                    return Err(p.error(&e.loc, "twosided needs exactly one nested <bsdf> (different front and back BSDFs are not supported)"));
-                }
-                let (bsdf, _) = self.bsdf(inner[0])?;
-                if bsdf.transmission().is_some() {
-                    return Err(p.error(&inner[0].loc, "twosided cannot wrap a transmissive BSDF"));
-                }
-                p.finish(&["<bsdf>"], &mut self.warnings)?;
-                (bsdf, true)
+            for o in objects.iter().filter(|o| o.tag != "bsdf") {
+                self.unsupported_object(e, o)?;
             }
-            "conductor" => {
-                let material = p.string("material")?;
-                let eta = p.color("eta")?;
-                let k = p.color("k")?;
-                let specular = p.color("specular_reflectance")?.unwrap_or(Vec3::ONE);
-                let bsdf = match (eta, k) {
-                    (Some(eta), Some(k)) => Bsdf::Conductor(Conductor { eta, k, specular }),
-                    (None, None) => match material {
-                        None => Bsdf::Mirror(Mirror { reflectance: specular }),
-                        Some((m, _)) if m == "none" => Bsdf::Mirror(Mirror { reflectance: specular }),
-                        Some((m, loc)) => {
-                            return Err(p.error(&loc, format!("named conductor `{m}` is not supported yet: give `eta` and `k` (or material=\"none\" for a perfect mirror)")))
-                        }
-                    },
-                    _ => return Err(p.error(&e.loc, "a conductor needs both `eta` and `k`, or neither")),
-                };
-                p.finish(
-                    &["material (\"none\")", "eta", "k", "specular_reflectance"],
-                    &mut self.warnings,
-                )?;
-                (bsdf, false)
+            let (bsdf, _) = self.bsdf(inner[0])?;
+            if bsdf.transmission().is_some() {
+                return Err(p.error(&inner[0].loc, "twosided cannot wrap a transmissive BSDF"));
             }
-            "dielectric" => {
-                let int_ior = self.ior(&mut p, "int_ior", 1.5046)?;
-                let ext_ior = self.ior(&mut p, "ext_ior", 1.000277)?;
-                if let Some(r) = p.color("specular_reflectance")? {
-                    if r != Vec3::ONE {
-                        return Err(p.error(
-                            &e.loc,
-                            "specular_reflectance other than 1 is not supported on dielectrics",
-                        ));
-                    }
-                }
-                let tint = p.color("specular_transmittance")?.unwrap_or(Vec3::ONE);
-                p.finish(
-                    &["int_ior", "ext_ior", "specular_transmittance"],
-                    &mut self.warnings,
-                )?;
-                (
-                    Bsdf::Dielectric(Dielectric {
-                        ior: int_ior / ext_ior,
-                        tint,
-                        fresnel: true,
-                    }),
-                    true,
-                )
-            }
-            "phong" => {
-                let diffuse = p.color("diffuse_reflectance")?.unwrap_or(Vec3::splat(0.5));
-                let specular = p.color("specular_reflectance")?.unwrap_or(Vec3::splat(0.2));
-                let exponent = p.float_or("exponent", 30.0)?;
-                self.check_fraction(&p, diffuse, "diffuse_reflectance")?;
-                self.check_fraction(&p, specular, "specular_reflectance")?;
-                p.finish(
-                    &["diffuse_reflectance", "specular_reflectance", "exponent"],
-                    &mut self.warnings,
-                )?;
-                (
-                    Bsdf::Phong(Phong {
-                        diffuse,
-                        specular,
-                        exponent,
-                        mirror: Vec3::ZERO,
-                    }),
-                    false,
-                )
-            }
-            other => {
-                return Err(self.unknown_plugin(
-                    &p,
-                    other,
-                    "diffuse, twosided, conductor, dielectric, phong",
-                ))
-            }
-        };
-        Ok(out)
-    }
-
-    fn check_fraction(&self, p: &Props, c: Vec3, name: &str) -> Result<()> {
-        if !c.is_finite() || c.min_element() < 0.0 || c.max_element() > 1.0 {
-            return Err(p.error(
-                &p.elem.loc,
-                format!("{name} must lie in [0, 1], not {:?}", c.to_array()),
-            ));
+            p.finish(self.lenient, &mut self.warnings)?;
+            return Ok((bsdf, true));
         }
-        Ok(())
-    }
-
-    /// An index of refraction: a number or a name from Mitsuba's table.
-    fn ior(&self, p: &mut Props, name: &str, default: f32) -> Result<f32> {
-        let Some(e) = p.find(name) else {
-            return Ok(default);
-        };
-        let a = e
-            .attr("value")
-            .ok_or_else(|| p.error(&e.loc, format!("`{name}` needs a value")))?;
-        let v = match e.tag.as_str() {
-            "float" => properties::parse_number(&a.value),
-            "string" => ior::named_ior(&a.value.to_ascii_lowercase()),
-            _ => None,
-        };
-        match v {
-            Some(v) if v > 0.0 && v.is_finite() => Ok(v),
-            _ => Err(p.error(
-                &a.loc,
-                format!(
-                    "`{name}` must be a positive number or one of: {}; not `{}`",
-                    ior::NAMED_IORS,
-                    a.value
-                ),
-            )),
+        if !Bsdf::KINDS.contains(&p.kind.as_str()) {
+            return Err(p.unknown_kind(&[Bsdf::KINDS, &["twosided"]].concat()));
         }
+        for o in objects {
+            self.unsupported_object(e, o)?;
+        }
+        let bsdf = Bsdf::from_params(&mut p)?;
+        p.finish(self.lenient, &mut self.warnings)?;
+        let two_sided = bsdf.transmission().is_some();
+        Ok((bsdf, two_sided))
     }
 
     fn shape(&mut self, e: &'a Element) -> Result<()> {
-        let mut p = self.props(e);
-        let kind = p.plugin_type()?;
-        let to_world = p.transform("to_world")?.unwrap_or(Mat4::IDENTITY);
-        let flip = p.boolean("flip_normals")?.unwrap_or(false);
-        let mut material = match p.object("bsdf")? {
+        let (mut p, objects) = plugin_params(self.doc, e, "shape")?;
+        if !crate::shapes::KINDS.contains(&p.kind.as_str()) {
+            return Err(p.unknown_kind(crate::shapes::KINDS));
+        }
+        p.also_takes("<bsdf>");
+        p.also_takes("<emitter>");
+        let (mut bsdf, mut emitter) = (None, None);
+        for o in objects {
+            let slot = match o.tag.as_str() {
+                "bsdf" => &mut bsdf,
+                "emitter" => &mut emitter,
+                _ => {
+                    self.unsupported_object(e, o)?;
+                    continue;
+                }
+            };
+            if slot.is_some() {
+                return Err(p.error(&o.loc, format!("only one <{}> is allowed here", o.tag)));
+            }
+            *slot = Some(o);
+        }
+        let mut material = match bsdf {
             Some(b) => self.material(b)?,
-            None => {
-                // Mitsuba: a shape without a BSDF is diffuse with reflectance 0.5
-                self.add_material(Material::one_sided(Bsdf::Diffuse(Diffuse {
-                    reflectance: Vec3::splat(0.5),
-                })))
-            }
+            // Mitsuba: a shape without a BSDF is diffuse with reflectance 0.5
+            None => self.add_material(Material::one_sided(Bsdf::Diffuse(Diffuse {
+                reflectance: Vec3::splat(0.5),
+            }))),
         };
-        if let Some(em) = p.object("emitter")? {
-            let mut ep = self.props(em);
-            let ekind = ep.plugin_type()?;
-            if ekind != "area" {
-                return Err(self.unknown_plugin(&ep, ekind, "area (inside a shape)"));
-            }
-            let radiance = ep.color("radiance")?.unwrap_or(Vec3::ONE);
-            if !radiance.is_finite() || radiance.min_element() < 0.0 {
-                return Err(ep.error(&em.loc, "radiance must be finite and not negative"));
-            }
-            ep.finish(&["radiance"], &mut self.warnings)?;
+        if let Some(em) = emitter {
+            let mut ep = self.plugin(em, "emitter", &["area"])?;
+            let radiance = AreaLight::radiance_from_params(&mut ep)?;
+            ep.finish(self.lenient, &mut self.warnings)?;
             let mut m = self.materials[material as usize];
             m.emission = radiance;
             material = self.add_material(m);
         }
-        let common = ["to_world", "flip_normals", "<bsdf>", "<emitter>"];
-        let mut meshes: Vec<TriangleMesh> = Vec::new();
-        match kind {
-            "obj" | "ply" => {
-                let (file, loc) = p
-                    .string("filename")?
-                    .ok_or_else(|| p.error(&e.loc, format!("a {kind} shape needs a filename")))?;
-                let face_normals = p.boolean("face_normals")?.unwrap_or(false);
-                // texture coordinates are read by no supported plugin: flipping them changes nothing
-                p.boolean("flip_tex_coords")?;
-                let path = self.doc.sources.dir_of(&e.loc).join(&file);
-                let loaded = crate::meshio::load_mesh(&path, material)
-                    .map_err(|err| p.error(&loc, err.to_string()))?;
-                if loaded.degenerate > 0 {
-                    self.warnings.push(format!(
-                        "warning: {}: skipped {} degenerate triangles",
-                        path.display(),
-                        loaded.degenerate
-                    ));
-                }
-                for m in loaded.meshes {
-                    let mut mesh = m.mesh;
-                    if face_normals {
-                        mesh.normals.clear();
-                    }
-                    meshes.push(mesh);
-                }
-                p.finish(
-                    &[
-                        &common[..],
-                        &["filename", "face_normals", "flip_tex_coords"],
-                    ]
-                    .concat(),
-                    &mut self.warnings,
-                )?;
-            }
-            "rectangle" => {
-                p.finish(&common, &mut self.warnings)?;
-                meshes.push(TriangleMesh::quad(
-                    Vec3::new(-1.0, -1.0, 0.0),
-                    2.0 * Vec3::X,
-                    2.0 * Vec3::Y,
-                    material,
-                ));
-            }
-            "cube" => {
-                p.finish(&common, &mut self.warnings)?;
-                meshes.push(TriangleMesh::aabox(Vec3::splat(-1.0), Vec3::ONE, material));
-            }
-            "sphere" => {
-                let center = p.point("center")?.unwrap_or(Vec3::ZERO);
-                let radius = p.float_or("radius", 1.0)?;
-                if radius.is_nan() || radius <= 0.0 || !radius.is_finite() {
-                    return Err(p.error(
-                        &e.loc,
-                        format!("radius must be greater than 0, not {radius}"),
-                    ));
-                }
-                if flip {
-                    return Err(p.error(&e.loc, "flip_normals is not supported on spheres"));
-                }
-                p.finish(
-                    &[&common[..], &["center", "radius"]].concat(),
-                    &mut self.warnings,
-                )?;
-                // Mitsuba: to_world * translate(center) * scale(radius); only similarity
-                // transforms keep a sphere a sphere
-                let lin = Mat3::from_mat4(to_world);
-                let scale = lin.x_axis.length();
-                let similar = (lin.transpose() * lin
-                    - Mat3::from_diagonal(Vec3::splat(scale * scale)))
-                .to_cols_array()
-                .iter()
-                .all(|v| v.abs() <= 1e-4 * scale * scale);
-                if !similar {
-                    return Err(p_error(
-                        self.doc,
-                        e,
-                        "a sphere's to_world must be a rotation, uniform scale and translation",
-                    ));
-                }
-                self.shapes.push(
-                    Sphere::new(to_world.transform_point3(center), radius * scale),
-                    material,
-                );
-                return Ok(());
-            }
-            "disk" => {
-                p.finish(&common, &mut self.warnings)?;
-                let disk = Disk::new(&to_world, flip)
-                    .ok_or_else(|| p_error(self.doc, e, "the disk's to_world flattens it"))?;
-                self.shapes.push(disk, material);
-                return Ok(());
-            }
-            other => {
-                return Err(self.unknown_plugin(
-                    &p,
-                    other,
-                    "obj, ply, rectangle, cube, sphere, disk",
-                ))
-            }
-        }
-        let normal_matrix = Mat3::from_mat4(to_world).inverse().transpose();
-        for mut mesh in meshes {
-            for v in &mut mesh.positions {
-                *v = to_world.transform_point3(*v);
-            }
-            for n in &mut mesh.normals {
-                *n = (normal_matrix * *n).normalize_or_zero();
-            }
-            if flip {
-                for t in &mut mesh.indices {
-                    t.swap(1, 2);
-                }
-                for n in &mut mesh.normals {
-                    *n = -*n;
-                }
-            }
-            if mesh.positions.iter().any(|v| !v.is_finite()) {
-                return Err(p_error(
-                    self.doc,
-                    e,
-                    "the shape's vertices are not finite after its to_world",
-                ));
-            }
-            self.shapes.meshes.push(mesh);
-        }
-        Ok(())
+        self.shapes
+            .add_from_params(&mut p, material, &mut self.warnings)?;
+        p.finish(self.lenient, &mut self.warnings)
     }
 
     fn emitter(&mut self, e: &'a Element) -> Result<()> {
-        let mut p = self.props(e);
-        match p.plugin_type()? {
-            "point" => {
-                let position = match (p.point("position")?, p.transform("to_world")?) {
-                    (Some(pos), None) => pos,
-                    (None, Some(m)) => m.transform_point3(Vec3::ZERO),
-                    (None, None) => Vec3::ZERO,
-                    (Some(_), Some(_)) => {
-                        return Err(p.error(
-                            &e.loc,
-                            "give a point light either a position or a to_world, not both",
-                        ))
-                    }
-                };
-                let intensity = p.color("intensity")?.unwrap_or(Vec3::ONE);
-                if !intensity.is_finite() || intensity.min_element() < 0.0 {
-                    return Err(p.error(&e.loc, "intensity must be finite and not negative"));
-                }
-                p.finish(&["position", "to_world", "intensity"], &mut self.warnings)?;
-                self.lights.push(PointLight {
-                    position,
-                    intensity,
-                });
-            }
-            "constant" => {
-                let radiance = p.color("radiance")?.unwrap_or(Vec3::ONE);
-                if !radiance.is_finite() || radiance.min_element() < 0.0 {
-                    return Err(p.error(&e.loc, "radiance must be finite and not negative"));
-                }
-                p.finish(&["radiance"], &mut self.warnings)?;
-                self.environment += radiance;
-            }
-            "area" => {
-                return Err(p.error(
-                    &e.loc,
-                    "an area emitter must be inside the <shape> that emits",
-                ))
-            }
-            other => {
-                return Err(self.unknown_plugin(
-                    &p,
-                    other,
-                    "point, constant, area (inside a shape)",
-                ))
-            }
+        let mut p = self.plugin(e, "emitter", crate::lights::KINDS)?;
+        match light_from_params(&mut p)? {
+            SceneLight::Point(l) => self.lights.push(l),
+            SceneLight::Environment(env) => self.environment += env.radiance,
         }
-        Ok(())
+        p.finish(self.lenient, &mut self.warnings)
     }
-}
-
-fn p_error(doc: &Document, e: &Element, message: &str) -> SceneError {
-    doc.sources.error(&e.loc, message)
 }

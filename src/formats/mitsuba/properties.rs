@@ -1,11 +1,15 @@
-//! The parameters of one plugin (`<float name=... value=.../>` and friends), read by name,
-//! typed, and checked off: whatever a plugin does not read is reported, so that nothing in a
-//! scene is ignored silently.
+//! The parameters of one plugin (`<float name=... value=.../>` and friends): as the values of
+//! the parameter layer ([`plugin_params`], for the plugins that build themselves from
+//! [`crate::params`]: shapes, BSDFs, emitters, integrators), or read by name here
+//! ([`Props`], for the sensor, its film, filter and sampler, which are Mitsuba's own). Either
+//! way, whatever a plugin does not read is reported, so that nothing in a scene is ignored
+//! silently.
 
 use super::document::{Document, Element, Loc};
 use super::spectrum::spectrum_to_rgb;
 use super::transform::parse_transform;
 use crate::formats::SceneError;
+use crate::params::{Param, Params, Value};
 use glam::{Mat4, Vec3};
 
 type Result<T> = std::result::Result<T, SceneError>;
@@ -168,59 +172,6 @@ impl<'a> Props<'a> {
         Ok(Some((a.value.clone(), a.loc.clone())))
     }
 
-    /// A `<point>` or `<vector>`: `value="x, y, z"` or `x=`, `y=`, `z=` attributes.
-    pub fn point(&mut self, name: &str) -> Result<Option<Vec3>> {
-        let Some(e) = self.find(name) else {
-            return Ok(None);
-        };
-        self.expect_tag(e, &["point", "vector"], name)?;
-        xyz(self.doc, e, 0.0).map(Some)
-    }
-
-    /// A colour: `<rgb>`, a `<float>` used as grey, or a `<spectrum>` (one value, or
-    /// wavelength:value pairs).
-    pub fn color(&mut self, name: &str) -> Result<Option<Vec3>> {
-        let Some(e) = self.find(name) else {
-            return Ok(None);
-        };
-        self.expect_tag(e, &["rgb", "float", "spectrum"], name)?;
-        let a = self.value_attr(e)?;
-        let bad = || {
-            self.error(
-                &a.loc,
-                format!("`{name}` must be a colour, not `{}`", a.value),
-            )
-        };
-        match e.tag.as_str() {
-            "spectrum" if a.value.contains(':') => {
-                let mut pairs = Vec::new();
-                for item in split_list(&a.value) {
-                    let (l, v) = item.split_once(':').ok_or_else(bad)?;
-                    let (l, v) = (
-                        parse_number(l).ok_or_else(bad)?,
-                        parse_number(v).ok_or_else(bad)?,
-                    );
-                    pairs.push((l, v));
-                }
-                if pairs.len() < 2 || pairs.windows(2).any(|w| w[1].0 <= w[0].0) {
-                    return Err(self.error(
-                        &a.loc,
-                        "a spectrum needs at least two wavelength:value pairs in increasing wavelength",
-                    ));
-                }
-                Ok(Some(spectrum_to_rgb(&pairs)))
-            }
-            _ => {
-                let v: Option<Vec<f32>> = split_list(&a.value).map(parse_number).collect();
-                match v.as_deref() {
-                    Some([g]) => Ok(Some(Vec3::splat(*g))),
-                    Some([r, g, b]) if e.tag == "rgb" => Ok(Some(Vec3::new(*r, *g, *b))),
-                    _ => Err(bad()),
-                }
-            }
-        }
-    }
-
     /// A `<transform name=...>`, composed in document order.
     pub fn transform(&mut self, name: &str) -> Result<Option<Mat4>> {
         let Some(e) = self.find(name) else {
@@ -298,6 +249,154 @@ impl<'a> Props<'a> {
             }
         }
         Ok(())
+    }
+}
+
+/// The property children of the plugin element `e` as the parameters of the parameter layer
+/// (names in snake_case, each value typed by its tag), and its other children: nested objects,
+/// with `<ref>`s resolved to the elements they name.
+pub fn plugin_params<'a>(
+    doc: &'a Document,
+    e: &'a Element,
+    family: &'static str,
+) -> Result<(Params<'a>, Vec<&'a Element>)> {
+    let kind = e.attr("type").ok_or_else(|| {
+        doc.sources
+            .error(&e.loc, format!("<{}> needs a type attribute", e.tag))
+    })?;
+    let mut params = Vec::new();
+    let mut objects = Vec::new();
+    for c in &e.children {
+        if c.tag == "ref" {
+            let id = c
+                .attr("id")
+                .ok_or_else(|| doc.sources.error(&c.loc, "<ref> needs an id attribute"))?;
+            let target = doc.ids.get(&id.value).ok_or_else(|| {
+                doc.sources.error(
+                    &id.loc,
+                    format!(
+                        "<ref id=\"{}\"> refers to no element with that id",
+                        id.value
+                    ),
+                )
+            })?;
+            objects.push(target);
+            continue;
+        }
+        if !PROPERTY_TAGS.contains(&c.tag.as_str()) {
+            objects.push(c);
+            continue;
+        }
+        let name = c.attr("name").ok_or_else(|| {
+            doc.sources
+                .error(&c.loc, format!("<{}> needs a name attribute", c.tag))
+        })?;
+        let name = canonical_name(&name.value);
+        let (value, loc) = property_value(doc, c, &name)?;
+        params.push(Param {
+            name,
+            value,
+            loc,
+            name_loc: c.loc.clone(),
+        });
+    }
+    let p = Params::new(
+        &doc.sources,
+        family,
+        "plugin",
+        kind.value.clone(),
+        kind.loc.clone(),
+        params,
+    );
+    Ok((p, objects))
+}
+
+/// The value of the property element `e` (called `name`), typed by its tag, and where it is
+/// written.
+fn property_value(doc: &Document, e: &Element, name: &str) -> Result<(Value, Loc)> {
+    let value_attr = || {
+        e.attr("value").ok_or_else(|| {
+            doc.sources
+                .error(&e.loc, format!("<{}> needs a value attribute", e.tag))
+        })
+    };
+    let bad = |a: &super::document::Attr, what: &str| {
+        doc.sources.error(
+            &a.loc,
+            format!("`{name}` must be {what}, not `{}`", a.value),
+        )
+    };
+    let value = match e.tag.as_str() {
+        "point" | "vector" => return Ok((Value::Vector(xyz(doc, e, 0.0)?), e.loc.clone())),
+        "transform" => return Ok((Value::Transform(parse_transform(doc, e)?), e.loc.clone())),
+        "float" => {
+            let a = value_attr()?;
+            let v = parse_number(&a.value).ok_or_else(|| bad(a, "a number"))?;
+            (Value::Float(v), a.loc.clone())
+        }
+        "integer" => {
+            let a = value_attr()?;
+            let v = a
+                .value
+                .trim()
+                .parse::<i64>()
+                .map_err(|_| bad(a, "a whole number"))?;
+            (Value::Integer(v), a.loc.clone())
+        }
+        "boolean" => {
+            let a = value_attr()?;
+            let v = match a.value.trim() {
+                "true" => true,
+                "false" => false,
+                _ => return Err(bad(a, "true or false")),
+            };
+            (Value::Bool(v), a.loc.clone())
+        }
+        "string" => {
+            let a = value_attr()?;
+            (Value::String(a.value.clone()), a.loc.clone())
+        }
+        "rgb" | "spectrum" => {
+            let a = value_attr()?;
+            (Value::Color(color_value(doc, e, a, name)?), a.loc.clone())
+        }
+        other => unreachable!("not a property tag: {other}"),
+    };
+    Ok(value)
+}
+
+/// An `<rgb>` (one number for grey, or three) or `<spectrum>` (one number, or
+/// wavelength:value pairs) as RGB.
+fn color_value(doc: &Document, e: &Element, a: &super::document::Attr, name: &str) -> Result<Vec3> {
+    let bad = || {
+        doc.sources.error(
+            &a.loc,
+            format!("`{name}` must be a colour, not `{}`", a.value),
+        )
+    };
+    if e.tag == "spectrum" && a.value.contains(':') {
+        let mut pairs = Vec::new();
+        for item in split_list(&a.value) {
+            let (l, v) = item.split_once(':').ok_or_else(bad)?;
+            let (l, v) = (
+                parse_number(l).ok_or_else(bad)?,
+                parse_number(v).ok_or_else(bad)?,
+            );
+            pairs.push((l, v));
+        }
+        if pairs.len() < 2 || pairs.windows(2).any(|w| w[1].0 <= w[0].0) {
+            return Err(doc.sources.error(
+                &a.loc,
+                "a spectrum needs at least two wavelength:value pairs in increasing wavelength",
+            ));
+        }
+        return Ok(spectrum_to_rgb(&pairs));
+    }
+    let v: Option<Vec<f32>> = split_list(&a.value).map(parse_number).collect();
+    match v.as_deref() {
+        Some([g]) => Ok(Vec3::splat(*g)),
+        Some([r, g, b]) if e.tag == "rgb" => Ok(Vec3::new(*r, *g, *b)),
+        _ => Err(bad()),
     }
 }
 

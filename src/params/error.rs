@@ -1,5 +1,6 @@
 //! Errors in scene files: where (file, line, column) and what was expected, with the line
-//! quoted and a caret under the offending value, in the style of rustc.
+//! quoted and a caret under the offending value, in the style of rustc; and the sources they
+//! quote.
 
 use std::fmt;
 use std::ops::Range;
@@ -65,6 +66,48 @@ impl fmt::Display for Diagnostic {
             " ".repeat(self.column - 1),
             "^".repeat(self.width)
         )
+    }
+}
+
+/// Where something is written: bytes `span` of file `file` of the [`Sources`].
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Loc {
+    pub file: usize,
+    pub span: Range<usize>,
+}
+
+/// The text of every file a scene was read from, for error messages.
+#[derive(Debug, Default)]
+pub struct Sources {
+    pub files: Vec<(PathBuf, String)>,
+}
+
+impl Sources {
+    /// The sources of one file.
+    pub fn one(path: &Path, text: &str) -> Self {
+        Sources {
+            files: vec![(path.to_owned(), text.to_owned())],
+        }
+    }
+
+    /// A located error.
+    pub fn error(&self, loc: &Loc, message: impl Into<String>) -> SceneError {
+        let (path, text) = &self.files[loc.file];
+        SceneError::Invalid(Box::new(Diagnostic::at(
+            path,
+            text,
+            loc.span.clone(),
+            message,
+        )))
+    }
+
+    /// The folder of the file `loc` is in: paths in it resolve from there.
+    pub fn dir_of(&self, loc: &Loc) -> PathBuf {
+        self.files[loc.file]
+            .0
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_default()
     }
 }
 
