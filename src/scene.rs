@@ -7,7 +7,7 @@ use crate::accel::recording::{RayLog, Recording};
 use crate::accel::{Accel, PACKET};
 use crate::camera::CameraFrame;
 use crate::geometry::Ray;
-use crate::lights::{Emitters, PointLight};
+use crate::lights::{Emitter, Emitters};
 use crate::materials::Material;
 use crate::shapes::{PrimitiveHit, Shapes, SurfaceHit};
 use glam::Vec3;
@@ -17,12 +17,11 @@ use std::sync::{Arc, Mutex};
 #[derive(Clone, Debug)]
 pub struct Scene {
     pub camera: CameraFrame,
-    /// Radiance of rays that hit nothing.
+    /// Radiance of rays that hit nothing: the sum of the environment lights.
     pub background: Vec3,
     pub materials: Vec<Material>,
-    pub lights: Vec<PointLight>,
     pub shapes: Shapes,
-    /// Every light source, for next event estimation.
+    /// Every light source: the scene's lights and the emissive shapes.
     pub emitters: Emitters,
     /// Seconds spent building the acceleration structure.
     pub build_seconds: f64,
@@ -30,17 +29,20 @@ pub struct Scene {
 }
 
 impl Scene {
-    /// A scene over `shapes`; builds the acceleration structure.
+    /// A scene over `shapes` lit by `lights` (and by the shapes whose material emits); builds
+    /// the acceleration structure.
     pub fn new(
         camera: CameraFrame,
-        background: Vec3,
         materials: Vec<Material>,
-        lights: Vec<PointLight>,
+        lights: Vec<Emitter>,
         shapes: Shapes,
     ) -> Self {
         let start = std::time::Instant::now();
         let accel = Accel::build(&shapes);
         let build_seconds = start.elapsed().as_secs_f64();
+        let background = lights
+            .iter()
+            .fold(Vec3::ZERO, |sum, l| sum + l.environment_radiance());
         let emitters = Emitters::new(&shapes, &materials, &lights, background);
         Scene {
             emitters,
@@ -48,7 +50,6 @@ impl Scene {
             camera,
             background,
             materials,
-            lights,
             shapes,
             accel,
         }

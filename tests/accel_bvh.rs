@@ -395,11 +395,7 @@ fn pathological_scales_keep_the_depth_bounded() {
     };
     let accel = Accel::build(&shapes);
     match &accel {
-        Accel::Bvh(b) => assert!(
-            b.depth() <= snell::accel::bvh_build::MAX_DEPTH,
-            "depth {}",
-            b.depth()
-        ),
+        Accel::Bvh(b) => assert!(b.depth() <= snell::accel::MAX_DEPTH, "depth {}", b.depth()),
         _ => panic!("expected a BVH"),
     }
     let mut rng = Rng::new(5);

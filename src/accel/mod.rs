@@ -3,27 +3,29 @@
 //! * [`linear`] tests every primitive: the readable reference, and the ground truth that the
 //!   faster structure is tested against.
 //! * [`bvh`] is a wide bounding volume hierarchy over the triangles and spheres (built by
-//!   [`bvh_build`], traversed by [`bvh_traverse`]), with the watertight triangle test of
+//!   `bvh_build`, traversed by `bvh_traverse`), with the watertight triangle test of
 //!   [`watertight`]. The other analytic shapes (infinite planes have no bounds, disks are
-//!   rare) are tested beside it (`Shapes::intersect_listed`). [`bvh_packet`] traverses it with eight rays
-//!   at once, for rays that travel together (a pixel's samples).
+//!   rare) are tested beside it (`Shapes::intersect_listed`). `bvh_packet` traverses it with
+//!   eight rays at once, for rays that travel together (a pixel's samples).
 //! * [`recording`] answers through another structure and writes every query down, so that
 //!   a render's rays can be traced again alone (`snell bench render --floor`).
 
 pub mod bvh;
-pub mod bvh_build;
-pub mod bvh_packet;
-pub mod bvh_stats;
-pub mod bvh_traverse;
+pub(crate) mod bvh_build;
+pub(crate) mod bvh_packet;
+pub(crate) mod bvh_stats;
+pub(crate) mod bvh_traverse;
 pub mod linear;
-pub mod memory;
+pub(crate) mod memory;
 pub mod recording;
 pub mod watertight;
 
 use crate::geometry::Ray;
 use crate::shapes::{PrimitiveHit, Shapes};
 use bvh::Bvh;
+pub use bvh_build::MAX_DEPTH;
 pub use bvh_packet::{lanes, PACKET};
+pub use bvh_stats::TreeStats;
 use recording::Recording;
 use std::sync::Arc;
 

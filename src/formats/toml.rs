@@ -15,7 +15,7 @@
 use super::{Diagnostic, LoadedScene, SceneError};
 use crate::camera::{CameraFrame, FovAxis};
 use crate::integrators::Integrator;
-use crate::lights::{light_from_params, SceneLight};
+use crate::lights::{light_from_params, ConstantEnvironment, Emitter};
 use crate::materials::{Bsdf, Diffuse, Material};
 use crate::params::{Loc, Param, Params, Sources, Value};
 use crate::sampling::{PixelFilter, SamplerKind};
@@ -271,19 +271,18 @@ impl Checker<'_> {
             }
             None => Integrator::default(),
         };
-        let mut background = match &file.background {
-            Some(b) => {
-                let c = self.vec3(b, "background")?;
-                if c.min_element() < 0.0 {
-                    return Err(self.error(
-                        b.span(),
-                        format!("background must not be negative, not {:?}", c.to_array()),
-                    ));
-                }
-                c
+        // the background is a constant environment light
+        let mut lights = Vec::new();
+        if let Some(b) = &file.background {
+            let c = self.vec3(b, "background")?;
+            if c.min_element() < 0.0 {
+                return Err(self.error(
+                    b.span(),
+                    format!("background must not be negative, not {:?}", c.to_array()),
+                ));
             }
-            None => Vec3::ZERO,
-        };
+            lights.push(Emitter::Environment(ConstantEnvironment::new(c)));
+        }
 
         // material 0: what shapes without a material get
         let mut materials = vec![Material::two_sided(Bsdf::Diffuse(Diffuse {
@@ -314,18 +313,14 @@ impl Checker<'_> {
             shapes.add_from_params(&mut p, material, &mut warnings)?;
             p.finish(false, &mut warnings)?;
         }
-        let mut lights = Vec::new();
         for table in &file.lights {
             let mut p = self.params("light", table, &[], None)?;
-            match light_from_params(&mut p)? {
-                SceneLight::Point(l) => lights.push(l),
-                SceneLight::Environment(e) => background += e.radiance,
-            }
+            lights.push(light_from_params(&mut p)?);
             p.finish(false, &mut warnings)?;
         }
         self.warnings.extend(warnings);
         Ok(LoadedScene {
-            scene: Scene::new(camera, background, materials, lights, shapes),
+            scene: Scene::new(camera, materials, lights, shapes),
             settings: RenderSettings { image, integrator },
             warnings: self.warnings,
         })

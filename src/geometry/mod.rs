@@ -2,10 +2,10 @@
 //! frames, and the offsets that keep a secondary ray from hitting the surface it leaves.
 //! The shapes themselves are in [`crate::shapes`].
 
-pub mod bounds;
-pub mod frame;
-pub mod offset;
-pub mod ray;
+pub(crate) mod bounds;
+pub(crate) mod frame;
+pub(crate) mod offset;
+pub(crate) mod ray;
 
 pub use bounds::Aabb;
 pub use frame::Frame;

@@ -1,6 +1,6 @@
 //! Integrators: the colour a ray brings back (the lecture's COMPUTECOLOR).
 
-pub mod mis;
+pub(crate) mod mis;
 pub mod path;
 pub mod whitted;
 

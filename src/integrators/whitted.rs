@@ -90,7 +90,8 @@ impl WhittedIntegrator {
     }
 
     /// Σ over point lights of f(ω_o, ω_i) (I / r^2) cos θ, for the lights a shadow ray reaches;
-    /// and, beyond the lecture, one sampled point of each area light, f L cos θ / pdf.
+    /// and, beyond the lecture, one sampled point of each area light, f L cos θ / pdf. (The
+    /// environment is not sampled: the Whitted integrator sees it only along its rays.)
     #[allow(clippy::too_many_arguments)]
     fn direct_light(
         &self,
@@ -105,20 +106,32 @@ impl WhittedIntegrator {
     ) -> Vec3 {
         let n = frame.n;
         let mut sum = Vec3::ZERO;
-        for light in &scene.lights {
-            let s = light.sample(hit.point);
-            let cos_theta = n.dot(s.wi);
-            // a light behind the surface (by either normal) does not light this side
-            if cos_theta <= 0.0 || n_geo.dot(s.wi) <= 0.0 {
-                continue;
-            }
-            counts.shadow += 1;
-            if scene.occluded(&spawn_ray_to(hit.point, n_geo, light.position)) {
-                continue;
-            }
-            sum += bsdf.eval(frame, wo, s.wi) * s.irradiance * cos_theta;
-        }
         for e in &scene.emitters.list {
+            if e.is_delta() {
+                // the lecture's point lights: no random numbers, the light I / r^2 itself
+                let Some(s) = e.sample(
+                    1.0,
+                    &scene.shapes,
+                    &scene.materials,
+                    hit.point,
+                    0.0,
+                    (0.0, 0.0),
+                ) else {
+                    continue;
+                };
+                let cos_theta = n.dot(s.wi);
+                // a light behind the surface (by either normal) does not light this side
+                if cos_theta <= 0.0 || n_geo.dot(s.wi) <= 0.0 {
+                    continue;
+                }
+                let Some(target) = s.target else { continue };
+                counts.shadow += 1;
+                if scene.occluded(&spawn_ray_to(hit.point, n_geo, target)) {
+                    continue;
+                }
+                sum += bsdf.eval(frame, wo, s.wi) * s.radiance * cos_theta;
+                continue;
+            }
             if !e.is_area() {
                 continue;
             }

@@ -41,19 +41,12 @@ pub enum Emitter {
 /// The names of the light kinds, as both scene formats write them.
 pub const KINDS: &[&str] = &["point", "constant", "area"];
 
-/// A light that a scene names on its own: every kind but the area light, which belongs to the
-/// shape that emits.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum SceneLight {
-    Point(PointLight),
-    Environment(ConstantEnvironment),
-}
-
-/// The light of the kind `p` names, built from its parameters.
-pub fn light_from_params(p: &mut Params) -> Result<SceneLight, SceneError> {
+/// The light of the kind `p` names, built from its parameters: every kind but the area light,
+/// which belongs to the shape that emits (and is made from it by [`Emitters::new`]).
+pub fn light_from_params(p: &mut Params) -> Result<Emitter, SceneError> {
     Ok(match p.kind.as_str() {
-        "point" => SceneLight::Point(PointLight::from_params(p)?),
-        "constant" => SceneLight::Environment(ConstantEnvironment::from_params(p)?),
+        "point" => Emitter::Point(PointLight::from_params(p)?),
+        "constant" => Emitter::Environment(ConstantEnvironment::from_params(p)?),
         "area" => {
             return Err(p.error_at_kind(
                 "an area light belongs to the shape that emits: an <emitter> inside its <shape> (Mitsuba), a material's `emission` (TOML)",
@@ -102,10 +95,26 @@ impl Emitter {
         }
     }
 
-    /// Whether the emitter is a surface (an area light), which only `sample` reaches from
-    /// the Whitted integrator's shading points.
+    /// Whether the emitter is a surface (an area light).
     pub fn is_area(&self) -> bool {
         matches!(self, Emitter::Area(_))
+    }
+
+    /// Whether the light comes from a single point or direction (a delta light), which only
+    /// next event estimation and shadow rays reach.
+    pub fn is_delta(&self) -> bool {
+        match self {
+            Emitter::Point(_) => true,
+            Emitter::Area(_) | Emitter::Environment(_) => false,
+        }
+    }
+
+    /// The radiance of a constant environment (zero for the other kinds).
+    pub fn environment_radiance(&self) -> Vec3 {
+        match self {
+            Emitter::Environment(e) => e.radiance,
+            Emitter::Point(_) | Emitter::Area(_) => Vec3::ZERO,
+        }
     }
 }
 
@@ -119,16 +128,18 @@ pub struct Emitters {
 }
 
 impl Emitters {
-    /// Collects the point lights, the shapes whose material emits (meshes first, then the
-    /// analytic shapes in the scene's order), and the environment.
+    /// Collects the delta lights of `lights` in their order, the shapes whose material emits
+    /// (meshes first, then the analytic shapes in the scene's order), and the environment
+    /// (`environment`, the sum of the environments of `lights`), as one emitter.
     pub fn new(
         shapes: &Shapes,
         materials: &[Material],
-        lights: &[PointLight],
+        lights: &[Emitter],
         environment: Vec3,
     ) -> Self {
         let mut e = Emitters::default();
-        e.list.extend(lights.iter().map(|l| Emitter::Point(*l)));
+        e.list
+            .extend(lights.iter().filter(|l| l.is_delta()).cloned());
         let emits = |m: u32| materials[m as usize].emission != Vec3::ZERO;
         for (i, m) in shapes.meshes.iter().enumerate() {
             let slot = (emits(m.material) && !m.is_empty()).then(|| {

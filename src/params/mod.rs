@@ -14,7 +14,7 @@
 //! A parameter may have aliases: `&["diffuse_reflectance", "diffuse"]` reads Mitsuba's name or
 //! the TOML format's short one (giving both is an error).
 
-pub mod error;
+pub(crate) mod error;
 
 pub use error::{Diagnostic, Loc, SceneError, Sources};
 

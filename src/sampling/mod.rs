@@ -4,10 +4,10 @@
 //! never from a shared generator, so an image does not depend on how many threads rendered it
 //! or in which order.
 
-pub mod pixel;
-pub mod rng;
-pub mod sampler;
-pub mod sincos;
+pub(crate) mod pixel;
+pub(crate) mod rng;
+pub(crate) mod sampler;
+pub(crate) mod sincos;
 pub mod sobol;
 pub mod warp;
 

@@ -29,7 +29,7 @@ use self::properties::{plugin_params, Props};
 use crate::camera::{CameraFrame, FovAxis};
 use crate::formats::{LoadedScene, SceneError};
 use crate::integrators::{Integrator, PathSettings};
-use crate::lights::{light_from_params, AreaLight, PointLight, SceneLight};
+use crate::lights::{light_from_params, AreaLight, Emitter};
 use crate::materials::{Bsdf, Diffuse, Material};
 use crate::params::Params;
 use crate::sampling::{PixelFilter, SamplerKind};
@@ -62,7 +62,6 @@ pub fn load_mitsuba(path: &Path, options: &MitsubaOptions) -> Result<LoadedScene
         material_of: HashMap::new(),
         shapes: Shapes::default(),
         lights: Vec::new(),
-        environment: Vec3::ZERO,
     };
     let mut camera = None;
     let mut image = ImageSettings {
@@ -102,7 +101,7 @@ pub fn load_mitsuba(path: &Path, options: &MitsubaOptions) -> Result<LoadedScene
         doc.sources
             .error(&doc.root.loc, "the scene needs a <sensor>")
     })?;
-    let scene = Scene::new(camera, b.environment, b.materials, b.lights, b.shapes);
+    let scene = Scene::new(camera, b.materials, b.lights, b.shapes);
     Ok(LoadedScene {
         scene,
         settings: RenderSettings { image, integrator },
@@ -118,8 +117,8 @@ struct Builder<'a> {
     /// Material index of each BSDF element already built, by its position.
     material_of: HashMap<(usize, usize), u32>,
     shapes: Shapes,
-    lights: Vec<PointLight>,
-    environment: Vec3,
+    /// The lights that are not shapes, in the document's order.
+    lights: Vec<Emitter>,
 }
 
 impl<'a> Builder<'a> {
@@ -471,10 +470,7 @@ impl<'a> Builder<'a> {
 
     fn emitter(&mut self, e: &'a Element) -> Result<()> {
         let mut p = self.plugin(e, "emitter", crate::lights::KINDS)?;
-        match light_from_params(&mut p)? {
-            SceneLight::Point(l) => self.lights.push(l),
-            SceneLight::Environment(env) => self.environment += env.radiance,
-        }
+        self.lights.push(light_from_params(&mut p)?);
         p.finish(self.lenient, &mut self.warnings)
     }
 }
