@@ -251,3 +251,41 @@ fn command_line_exit_status_and_no_output() {
     );
     assert!(!Path::new(&d.join("out.exr")).exists());
 }
+
+/// Whole numbers are checked against their range before they are cut to 32 bits: a film 2^32
+/// wide and a sample count of 2^32 are errors, not a film 0 wide and no samples.
+#[test]
+fn integers_beyond_32_bits() {
+    let with = |film: &str, sampler: &str| {
+        format!(
+            "<scene version=\"3.0.0\">\n    <sensor type=\"perspective\">\n        <film type=\"hdrfilm\">{film}</film>\n        <sampler type=\"independent\">{sampler}</sampler>\n    </sensor>\n</scene>\n"
+        )
+    };
+    assert_eq!(
+        error(
+            "wide",
+            &[(
+                "s.xml",
+                &with(r#"<integer name="width" value="4294967296"/>"#, "")
+            )]
+        ),
+        "s.xml:3:59: width must lie between 0 and 4294967295, not 4294967296"
+    );
+    assert_eq!(
+        error(
+            "spp",
+            &[(
+                "s.xml",
+                &with("", r#"<integer name="sample_count" value="4294967296"/>"#)
+            )]
+        ),
+        "s.xml:4:73: sample_count must lie between 1 and 4294967295, not 4294967296"
+    );
+    assert_eq!(
+        error(
+            "seed",
+            &[("s.xml", &with("", r#"<integer name="seed" value="-1"/>"#))]
+        ),
+        "s.xml:4:65: seed must lie between 0 and 9223372036854775807, not -1"
+    );
+}

@@ -1,4 +1,10 @@
 //! Integrators: the colour a ray brings back (the lecture's COMPUTECOLOR).
+//!
+//! [`Integrator`] is the render setting that names one and its parameters (built from either
+//! scene format by [`Integrator::from_params`]); [`whitted`] is the lecture's recursive ray
+//! tracer, [`path`] the path tracer (also the `direct` integrator, cut at two segments).
+//! Both read the scene through the same interfaces: `Scene::intersect` and `occluded`, the
+//! `Bsdf`'s `eval`, `pdf` and `sample` in the shading frame, and the `Emitter`s' `sample`.
 
 pub(crate) mod mis;
 pub mod path;

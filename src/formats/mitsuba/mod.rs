@@ -9,13 +9,18 @@
 //! not implement is an error with file, line and column that names what is supported, unless
 //! `lenient` turns it into a warning.
 //!
+//! Shapes, BSDFs, emitters and integrators are read into the parameters of [`crate::params`]
+//! (`properties::plugin_params`) and build themselves from them, as from a TOML scene; what is
+//! read here is Mitsuba's own: the nesting of `<bsdf>` and `<emitter>` in `<shape>`, `<ref>`,
+//! the `twosided` wrapper, and the sensor with its film, filter and sampler.
+//!
 //! | element | plugins |
 //! | --- | --- |
-//! | `<shape>` | `obj`, `ply`, `rectangle`, `cube`, `sphere`, `disk` |
-//! | `<bsdf>` | `diffuse`, `twosided`, `conductor`, `dielectric`, `phong` (extension) |
+//! | `<shape>` | `obj`, `ply`, `rectangle`, `cube`, `sphere`, `disk`; Snell's `plane`, `triangle`, `quad`, `box`, `mesh` |
+//! | `<bsdf>` | `diffuse`, `twosided`, `conductor`, `dielectric`; Snell's `phong`, `mirror`, `glass` |
 //! | `<emitter>` | `point`, `area` (inside a shape), `constant` |
 //! | `<sensor>` | `perspective`, with `<film type="hdrfilm">`, `<rfilter>` `box`/`tent`/`gaussian`, `<sampler>` `independent`/`stratified`/`ldsampler` (as `sobol`) |
-//! | `<integrator>` | `path`, `direct`, `whitted` (extension) |
+//! | `<integrator>` | `path`, `direct`; Snell's `whitted` |
 
 mod document;
 mod properties;
@@ -25,7 +30,7 @@ mod transform;
 pub use spectrum::spectrum_to_rgb;
 
 use self::document::{read_document, Document, Element};
-use self::properties::{plugin_params, Props};
+use self::properties::plugin_params;
 use crate::camera::{CameraFrame, FovAxis};
 use crate::formats::{LoadedScene, SceneError};
 use crate::integrators::{Integrator, PathSettings};
@@ -122,21 +127,6 @@ struct Builder<'a> {
 }
 
 impl<'a> Builder<'a> {
-    fn props(&self, e: &'a Element) -> Props<'a> {
-        Props::new(self.doc, e, self.lenient)
-    }
-
-    fn unknown_plugin(&self, p: &Props, kind: &str, supported: &str) -> SceneError {
-        let loc = p.elem.attr("type").map_or(&p.elem.loc, |a| &a.loc);
-        p.error(
-            loc,
-            format!(
-                "unknown {} plugin `{kind}` (supported: {supported})",
-                p.elem.tag
-            ),
-        )
-    }
-
     /// The parameters of the plugin `e` of `family`, one of `kinds`, with no nested objects
     /// allowed.
     fn plugin(
@@ -178,21 +168,59 @@ impl<'a> Builder<'a> {
         Ok(integrator)
     }
 
-    fn sensor(&mut self, e: &'a Element, image: &mut ImageSettings) -> Result<CameraFrame> {
-        let mut p = self.props(e);
-        let kind = p.plugin_type()?;
-        if kind != "perspective" {
-            return Err(self.unknown_plugin(&p, kind, "perspective"));
+    /// The nested objects of `e` by tag: at most one of each of `tags` (the others are not
+    /// taken).
+    fn nested(
+        &mut self,
+        e: &'a Element,
+        p: &mut Params,
+        objects: Vec<&'a Element>,
+        tags: &[&str],
+    ) -> Result<HashMap<String, &'a Element>> {
+        let mut found = HashMap::new();
+        for tag in tags {
+            p.also_takes(&format!("<{tag}>"));
         }
+        for o in objects {
+            if !tags.contains(&o.tag.as_str()) {
+                self.unsupported_object(e, o)?;
+                continue;
+            }
+            if found.insert(o.tag.clone(), o).is_some() {
+                return Err(p.error(&o.loc, format!("only one <{}> is allowed here", o.tag)));
+            }
+        }
+        Ok(found)
+    }
+
+    /// A whole number of `p` in [0, max], `default` if not given.
+    fn count(p: &mut Params, name: &str, default: i64, max: i64) -> Result<i64> {
+        let loc = p.loc_of(&[name]);
+        let v = p.integer(&[name])?.unwrap_or(default);
+        if v < 0 || v > max {
+            return Err(p.error(
+                &loc.unwrap_or_else(|| p.kind_loc.clone()),
+                format!("{name} must lie between 0 and {max}, not {v}"),
+            ));
+        }
+        Ok(v)
+    }
+
+    fn sensor(&mut self, e: &'a Element, image: &mut ImageSettings) -> Result<CameraFrame> {
+        let (mut p, objects) = plugin_params(self.doc, e, "sensor")?;
+        if p.kind != "perspective" {
+            return Err(p.unknown_kind(&["perspective"]));
+        }
+        let nested = self.nested(e, &mut p, objects, &["film", "sampler"])?;
         // Mitsuba's default: a 50 mm lens on a 36 mm wide film
-        let fov = p.float("fov")?.unwrap_or(39.597755);
+        let fov = p.float_or(&["fov"], 39.597755)?;
         if !(fov > 0.0 && fov < 180.0) {
             return Err(p.error(
                 &e.loc,
                 format!("fov must be between 0 and 180 degrees, not {fov}"),
             ));
         }
-        let fov_axis = match p.string("fov_axis")? {
+        let fov_axis = match p.string(&["fov_axis"])? {
             None => FovAxis::X,
             Some((axis, loc)) => match axis.as_str() {
                 "x" => FovAxis::X,
@@ -200,46 +228,33 @@ impl<'a> Builder<'a> {
                 "diagonal" => FovAxis::Diagonal,
                 "smaller" => FovAxis::Smaller,
                 "larger" => FovAxis::Larger,
-                other => {
-                    return Err(p.error(
-                        &loc,
-                        format!(
+                other => return Err(p.error(
+                    &loc,
+                    format!(
                         "unknown fov_axis `{other}` (supported: x, y, diagonal, smaller, larger)"
                     ),
-                    ))
-                }
+                )),
             },
         };
-        let near_clip = p.float_or("near_clip", 0.01)?;
-        let far_clip = p.float_or("far_clip", 1e4)?;
+        let near_clip = p.float_or(&["near_clip"], 0.01)?;
+        let far_clip = p.float_or(&["far_clip"], 1e4)?;
         if !(near_clip >= 0.0 && far_clip > near_clip) {
             return Err(p.error(&e.loc, "the clip planes need 0 <= near_clip < far_clip"));
         }
-        let m = p.transform("to_world")?.unwrap_or(Mat4::IDENTITY);
+        let m = p.transform(&["to_world"])?.unwrap_or(Mat4::IDENTITY);
         let left = m.x_axis.truncate().normalize_or_zero();
         let up = m.y_axis.truncate().normalize_or_zero();
         let forward = m.z_axis.truncate().normalize_or_zero();
         if left == Vec3::ZERO || up == Vec3::ZERO || forward == Vec3::ZERO {
             return Err(p.error(&e.loc, "the sensor's to_world is degenerate"));
         }
-        if let Some(film) = p.object("film")? {
+        if let Some(film) = nested.get("film") {
             self.film(film, image)?;
         }
-        if let Some(sampler) = p.object("sampler")? {
+        if let Some(sampler) = nested.get("sampler") {
             self.sampler(sampler, image)?;
         }
-        p.finish(
-            &[
-                "fov",
-                "fov_axis",
-                "near_clip",
-                "far_clip",
-                "to_world",
-                "<film>",
-                "<sampler>",
-            ],
-            &mut self.warnings,
-        )?;
+        p.finish(self.lenient, &mut self.warnings)?;
         Ok(CameraFrame {
             eye: m.w_axis.truncate(),
             forward,
@@ -254,29 +269,23 @@ impl<'a> Builder<'a> {
     }
 
     fn film(&mut self, e: &'a Element, image: &mut ImageSettings) -> Result<()> {
-        let mut p = self.props(e);
-        let kind = p.plugin_type()?;
-        if kind != "hdrfilm" {
-            return Err(self.unknown_plugin(&p, kind, "hdrfilm"));
+        let (mut p, objects) = plugin_params(self.doc, e, "film")?;
+        if p.kind != "hdrfilm" {
+            return Err(p.unknown_kind(&["hdrfilm"]));
         }
-        let dim = |p: &mut Props, name: &str, default: i64| -> Result<i64> {
-            let v = p.integer(name)?.unwrap_or(default);
-            if v < 0 {
-                return Err(p.error(&e.loc, format!("{name} must not be negative, not {v}")));
-            }
-            Ok(v)
-        };
-        let width = dim(&mut p, "width", 768)?;
-        let height = dim(&mut p, "height", 576)?;
+        let nested = self.nested(e, &mut p, objects, &["rfilter"])?;
+        let max = u32::MAX as i64;
+        let width = Self::count(&mut p, "width", 768, max)?;
+        let height = Self::count(&mut p, "height", 576, max)?;
         if width == 0 || height == 0 {
             return Err(p.error(&e.loc, "the film needs a width and height of at least 1"));
         }
         image.width = width as u32;
         image.height = height as u32;
-        let cx = dim(&mut p, "crop_offset_x", 0)?;
-        let cy = dim(&mut p, "crop_offset_y", 0)?;
-        let cw = dim(&mut p, "crop_width", width - cx)?;
-        let ch = dim(&mut p, "crop_height", height - cy)?;
+        let cx = Self::count(&mut p, "crop_offset_x", 0, max)?;
+        let cy = Self::count(&mut p, "crop_offset_y", 0, max)?;
+        let cw = Self::count(&mut p, "crop_width", (width - cx).max(0), max)?;
+        let ch = Self::count(&mut p, "crop_height", (height - cy).max(0), max)?;
         if cw == 0 || ch == 0 || cx + cw > width || cy + ch > height {
             return Err(p.error(
                 &e.loc,
@@ -288,59 +297,35 @@ impl<'a> Builder<'a> {
         // The output format is chosen by the output file's extension; these describe Mitsuba's
         // own file and change no pixel value.
         for name in ["pixel_format", "component_format", "file_format"] {
-            p.string(name)?;
+            p.string(&[name])?;
         }
-        image.filter = PixelFilter::Gaussian { stddev: 0.5 };
-        if let Some(f) = p.object("rfilter")? {
-            image.filter = self.rfilter(f)?;
-        }
-        p.finish(
-            &[
-                "width",
-                "height",
-                "crop_offset_x",
-                "crop_offset_y",
-                "crop_width",
-                "crop_height",
-                "pixel_format",
-                "component_format",
-                "file_format",
-                "<rfilter>",
-            ],
-            &mut self.warnings,
-        )
+        image.filter = match nested.get("rfilter") {
+            Some(f) => self.rfilter(f)?,
+            None => PixelFilter::Gaussian { stddev: 0.5 },
+        };
+        p.finish(self.lenient, &mut self.warnings)
     }
 
     fn rfilter(&mut self, e: &'a Element) -> Result<PixelFilter> {
-        let mut p = self.props(e);
-        let filter = match p.plugin_type()? {
-            "box" => PixelFilter::Box,
+        let mut p = self.plugin(e, "rfilter", &["box", "tent", "gaussian"])?;
+        let filter = match p.kind.as_str() {
             "tent" => PixelFilter::Tent {
-                radius: p.float_or("radius", 1.0)?,
+                radius: p.positive_or(&["radius"], 1.0)?,
             },
             "gaussian" => PixelFilter::Gaussian {
-                stddev: p.float_or("stddev", 0.5)?,
+                stddev: p.positive_or(&["stddev"], 0.5)?,
             },
-            other => return Err(self.unknown_plugin(&p, other, "box, tent, gaussian")),
+            _ => PixelFilter::Box,
         };
-        let ok = match filter {
-            PixelFilter::Box => true,
-            PixelFilter::Tent { radius } => radius > 0.0,
-            PixelFilter::Gaussian { stddev } => stddev > 0.0,
-        };
-        if !ok {
-            return Err(p.error(&e.loc, "the filter's size must be greater than 0"));
-        }
-        p.finish(&["radius (tent)", "stddev (gaussian)"], &mut self.warnings)?;
+        p.finish(self.lenient, &mut self.warnings)?;
         Ok(filter)
     }
 
     fn sampler(&mut self, e: &'a Element, image: &mut ImageSettings) -> Result<()> {
-        let mut p = self.props(e);
-        image.sampler = match p.plugin_type()? {
-            "independent" => SamplerKind::Independent,
+        let mut p = self.plugin(e, "sampler", &["independent", "stratified", "ldsampler"])?;
+        image.sampler = match p.kind.as_str() {
             "stratified" => {
-                if p.boolean("jitter")? == Some(false) {
+                if p.boolean(&["jitter"])? == Some(false) {
                     return Err(p.error(
                         &e.loc,
                         "stratified sampling without jitter is not supported",
@@ -350,23 +335,22 @@ impl<'a> Builder<'a> {
             }
             // a scrambled (0,2)-sequence, as Mitsuba's own is
             "ldsampler" => SamplerKind::Sobol,
-            other => {
-                return Err(self.unknown_plugin(&p, other, "independent, stratified, ldsampler"))
-            }
+            _ => SamplerKind::Independent,
         };
-        let spp = p.integer("sample_count")?.unwrap_or(4);
-        if spp < 1 {
+        let loc = p.loc_of(&["sample_count"]);
+        let spp = p.integer(&["sample_count"])?.unwrap_or(4);
+        if !(1..=u32::MAX as i64).contains(&spp) {
             return Err(p.error(
-                &e.loc,
-                format!("sample_count must be at least 1, not {spp}"),
+                &loc.unwrap_or_else(|| e.loc.clone()),
+                format!(
+                    "sample_count must lie between 1 and {}, not {spp}",
+                    u32::MAX
+                ),
             ));
         }
         image.spp = spp as u32;
-        image.seed = p.integer("seed")?.unwrap_or(0) as u64;
-        p.finish(
-            &["sample_count", "seed", "jitter (stratified)"],
-            &mut self.warnings,
-        )
+        image.seed = Self::count(&mut p, "seed", 0, i64::MAX)? as u64;
+        p.finish(self.lenient, &mut self.warnings)
     }
 
     /// The material of a BSDF element (cached, so shapes that share a BSDF share it).
