@@ -124,9 +124,13 @@ impl WhittedIntegrator {
                 if cos_theta <= 0.0 || n_geo.dot(s.wi) <= 0.0 {
                     continue;
                 }
-                let Some(target) = s.target else { continue };
                 counts.shadow += 1;
-                if scene.occluded(&spawn_ray_to(hit.point, n_geo, target)) {
+                let shadow = match s.target {
+                    Some(target) => spawn_ray_to(hit.point, n_geo, target),
+                    // a light at infinity (a direction): the shadow ray is unbounded
+                    None => spawn_ray(hit.point, n_geo, s.wi, 0),
+                };
+                if scene.occluded(&shadow) {
                     continue;
                 }
                 sum += bsdf.eval(frame, wo, s.wi) * s.radiance * cos_theta;

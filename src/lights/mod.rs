@@ -128,9 +128,10 @@ pub struct Emitters {
 }
 
 impl Emitters {
-    /// Collects the delta lights of `lights` in their order, the shapes whose material emits
-    /// (meshes first, then the analytic shapes in the scene's order), and the environment
-    /// (`environment`, the sum of the environments of `lights`), as one emitter.
+    /// Collects the lights of `lights` in their order (but the constant environments), the
+    /// shapes whose material emits (meshes first, then the analytic shapes in the scene's
+    /// order), and the constant environment (`environment`, the sum of those of `lights`), as
+    /// one emitter.
     pub fn new(
         shapes: &Shapes,
         materials: &[Material],
@@ -138,8 +139,12 @@ impl Emitters {
         environment: Vec3,
     ) -> Self {
         let mut e = Emitters::default();
-        e.list
-            .extend(lights.iter().filter(|l| l.is_delta()).cloned());
+        e.list.extend(
+            lights
+                .iter()
+                .filter(|l| !matches!(l, Emitter::Environment(_)))
+                .cloned(),
+        );
         let emits = |m: u32| materials[m as usize].emission != Vec3::ZERO;
         for (i, m) in shapes.meshes.iter().enumerate() {
             let slot = (emits(m.material) && !m.is_empty()).then(|| {

@@ -228,12 +228,14 @@ impl<'a> Builder<'a> {
                 "diagonal" => FovAxis::Diagonal,
                 "smaller" => FovAxis::Smaller,
                 "larger" => FovAxis::Larger,
-                other => return Err(p.error(
-                    &loc,
-                    format!(
+                other => {
+                    return Err(p.error(
+                        &loc,
+                        format!(
                         "unknown fov_axis `{other}` (supported: x, y, diagonal, smaller, larger)"
                     ),
-                )),
+                    ))
+                }
             },
         };
         let near_clip = p.float_or(&["near_clip"], 0.01)?;
