@@ -25,6 +25,8 @@ pub struct Scene {
     pub emitters: Emitters,
     /// Seconds spent building the acceleration structure.
     pub build_seconds: f64,
+    /// Whether a material reads texture coordinates: hits compute them only then.
+    pub needs_uv: bool,
     accel: Accel,
 }
 
@@ -44,7 +46,9 @@ impl Scene {
             .iter()
             .fold(Vec3::ZERO, |sum, l| sum + l.environment_radiance());
         let emitters = Emitters::new(&shapes, &materials, &lights, background);
+        let needs_uv = materials.iter().any(|m| m.bsdf.needs_uv());
         Scene {
+            needs_uv,
             emitters,
             build_seconds,
             camera,
@@ -56,10 +60,14 @@ impl Scene {
     }
 
     /// The closest surface along `ray`, if any.
-    #[inline]
+    ///
+    /// Always inlined, for the reason of `Shapes::surface`: called, it returned the hit
+    /// through the stack, and the Whitted integrator's loads of its fields waited for the
+    /// stores (7.7% of a render of `scenes/lecture.toml` on one load).
+    #[inline(always)]
     pub fn intersect(&self, ray: &Ray) -> Option<SurfaceHit> {
         let hit = self.accel.intersect(&self.shapes, ray)?;
-        Some(self.shapes.surface(ray, &hit))
+        Some(self.shapes.surface(ray, &hit, self.needs_uv))
     }
 
     /// The acceleration structure the scene's rays are traced through.
@@ -89,7 +97,7 @@ impl Scene {
     /// The local geometry at the hit `hit` of `ray`.
     #[inline(always)]
     pub fn surface(&self, ray: &Ray, hit: &PrimitiveHit) -> SurfaceHit {
-        self.shapes.surface(ray, hit)
+        self.shapes.surface(ray, hit, self.needs_uv)
     }
 
     /// The mask of the rays of `rays` in `active` that something blocks within their

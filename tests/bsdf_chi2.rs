@@ -5,7 +5,7 @@
 //! cases are the Lambertian and normalised Phong lobes (the GGX cases of the peer list do not
 //! apply).
 
-use snell::geometry::Frame;
+use snell::geometry::ShadingFrame;
 use snell::materials::{Bsdf, Diffuse, Phong};
 use snell::sampling::SampleRng;
 use snell::Vec3;
@@ -96,7 +96,7 @@ fn chi2_p_value_against(sampled: &Bsdf, claimed: &Bsdf, wo: Vec3, seed: u64) -> 
         |rng| {
             sampled
                 .sample(
-                    &Frame::new(Vec3::Z),
+                    &ShadingFrame::new(Vec3::Z),
                     wo,
                     true,
                     (rng.next_f32(), rng.next_f32()),
@@ -104,7 +104,7 @@ fn chi2_p_value_against(sampled: &Bsdf, claimed: &Bsdf, wo: Vec3, seed: u64) -> 
                 )
                 .map(|s| s.wi)
         },
-        |wi| claimed.pdf(&Frame::new(Vec3::Z), wo, wi),
+        |wi| claimed.pdf(&ShadingFrame::new(Vec3::Z), wo, wi),
         seed,
     )
 }

@@ -23,8 +23,8 @@
 //!   and so the fixed traversal stack, on any input.
 
 use super::bvh::{
-    leaf_ref, node_ref, Block, Bvh, NodeRef, Simd, WideNode, EMPTY, FIRST_MASK, LANES, LEAF_BIT,
-    WIDTH,
+    leaf_ref, node_ref, Block, Bvh, NodeRef, Outside, Simd, WideNode, EMPTY, FIRST_MASK, LANES,
+    LEAF_BIT, WIDTH,
 };
 use super::memory;
 use crate::geometry::Aabb;
@@ -152,7 +152,7 @@ fn blocks(n: usize) -> f32 {
     n.div_ceil(LANES) as f32
 }
 
-/// Builds the tree over `shapes`' triangles and spheres; the other analytic shapes are listed
+/// Builds the tree over `shapes`' triangles and spheres; the other analytic shapes are kept
 /// in [`Bvh::outside`], to be tested beside it.
 pub fn build(shapes: &Shapes) -> Bvh {
     let mut tri_offsets = Vec::with_capacity(shapes.meshes.len() + 1);
@@ -197,10 +197,9 @@ pub fn build(shapes: &Shapes) -> Bvh {
     }
     let triangles = prims.len();
     // a sphere's id is n_tri + its index among the analytic shapes
-    let mut outside = Vec::new();
+    let outside = Outside::new(shapes, |s| matches!(s, Shape::Sphere(_)));
     for (i, s) in shapes.analytic.iter().enumerate() {
         let Shape::Sphere(s) = s.shape else {
-            outside.push(i as u32);
             continue;
         };
         let r = Vec3::splat(s.radius.abs());

@@ -61,7 +61,7 @@ impl Accel {
             Accel::Bvh(bvh) if bvh.outside.is_empty() => bvh.intersect(shapes, ray),
             Accel::Bvh(bvh) => {
                 let mut ray = *ray;
-                let best = shapes.intersect_listed(&bvh.outside, &mut ray);
+                let best = bvh.outside.intersect(shapes, &mut ray);
                 bvh.intersect(shapes, &ray).or(best)
             }
         }
@@ -72,9 +72,7 @@ impl Accel {
     pub fn occluded(&self, shapes: &Shapes, ray: &Ray) -> bool {
         match self {
             Accel::Linear => linear::occluded(shapes, ray),
-            Accel::Bvh(bvh) => {
-                shapes.occluded_listed(&bvh.outside, ray) || bvh.occluded(shapes, ray)
-            }
+            Accel::Bvh(bvh) => bvh.outside.occluded(shapes, ray) || bvh.occluded(shapes, ray),
             Accel::Recording(r) => r.occluded(shapes, ray),
         }
     }
@@ -107,9 +105,8 @@ impl Accel {
                     return bvh.intersect8(rays, active);
                 }
                 let mut shortened = *rays;
-                let unbounded = in_lanes(active, |l| {
-                    shapes.intersect_listed(&bvh.outside, &mut shortened[l])
-                });
+                let unbounded =
+                    in_lanes(active, |l| bvh.outside.intersect(shapes, &mut shortened[l]));
                 let tree = bvh.intersect8(&shortened, active);
                 std::array::from_fn(|l| tree[l].or(unbounded[l]))
             }
@@ -128,7 +125,7 @@ impl Accel {
         };
         let mut blocked = 0u32;
         if !bvh.outside.is_empty() {
-            blocked = lanes_where(active, |l| shapes.occluded_listed(&bvh.outside, &rays[l]));
+            blocked = lanes_where(active, |l| bvh.outside.occluded(shapes, &rays[l]));
         }
         blocked | bvh.occluded8(rays, active & !blocked)
     }

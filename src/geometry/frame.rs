@@ -37,6 +37,41 @@ impl Frame {
     }
 }
 
+/// The local shading frame at a surface point: z along the shading normal `n` (turned to the
+/// side of ω_o), the frame in which BSDFs are evaluated. The tangents are made when a BSDF
+/// asks for local coordinates ([`ShadingFrame::to_world`], [`ShadingFrame::to_local`]): the
+/// lecture's BSDFs need the normal alone, and making the tangents at every hit of a Whitted
+/// render cost it 2.5% (`scenes/lecture.toml`, `bench/ab.py render`).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ShadingFrame {
+    pub n: Vec3,
+}
+
+impl ShadingFrame {
+    #[inline(always)]
+    pub fn new(n: Vec3) -> Self {
+        ShadingFrame { n }
+    }
+
+    /// The orthonormal frame around the normal.
+    #[inline(always)]
+    pub fn frame(&self) -> Frame {
+        Frame::new(self.n)
+    }
+
+    /// Local coordinates (z along the normal) to world.
+    #[inline(always)]
+    pub fn to_world(&self, v: Vec3) -> Vec3 {
+        self.frame().to_world(v)
+    }
+
+    /// World coordinates to local ones.
+    #[inline(always)]
+    pub fn to_local(&self, v: Vec3) -> Vec3 {
+        self.frame().to_local(v)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -8,6 +8,6 @@ pub(crate) mod offset;
 pub(crate) mod ray;
 
 pub use bounds::Aabb;
-pub use frame::Frame;
+pub use frame::{Frame, ShadingFrame};
 pub use offset::{offset_ray_origin, spawn_ray, spawn_ray_to};
 pub use ray::Ray;

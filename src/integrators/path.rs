@@ -23,7 +23,7 @@
 use super::mis::power_heuristic;
 use super::{PathSettings, RayCounts};
 use crate::accel::{lanes, PACKET};
-use crate::geometry::{spawn_ray, spawn_ray_to, Frame, Ray};
+use crate::geometry::{spawn_ray, spawn_ray_to, Ray, ShadingFrame};
 use crate::sampling::Sampler;
 use crate::scene::Scene;
 use crate::shapes::SurfaceHit;
@@ -87,7 +87,7 @@ struct Vertex {
     /// Whether the ray arrived at the front side.
     front: bool,
     /// The shading frame and the geometric normal on the side of `wo`.
-    frame: Frame,
+    frame: ShadingFrame,
     n_geo: Vec3,
 }
 
@@ -301,7 +301,7 @@ impl PathIntegrator {
             material: hit.material,
             wo,
             front,
-            frame: Frame::new(n),
+            frame: ShadingFrame::new(n),
             n_geo,
         };
         true

@@ -14,7 +14,7 @@
 //! further rays.
 
 use super::RayCounts;
-use crate::geometry::{spawn_ray, spawn_ray_to, Frame, Ray};
+use crate::geometry::{spawn_ray, spawn_ray_to, Ray, ShadingFrame};
 use crate::materials::{Bsdf, Dielectric};
 use crate::optics::{fresnel_dielectric, reflect, refract_at_interface, Refraction};
 use crate::sampling::Sampler;
@@ -74,7 +74,7 @@ impl WhittedIntegrator {
         let (n, n_geo) = hit.normals_on_side(front);
         if bsdf.has_glossy() {
             color += self.ambient * bsdf.diffuse_reflectance();
-            let frame = Frame::new(n);
+            let frame = ShadingFrame::new(n);
             color += self.direct_light(scene, bsdf, &hit, wo, &frame, n_geo, rng, counts);
         }
         if ray.depth >= self.max_depth {
@@ -99,7 +99,7 @@ impl WhittedIntegrator {
         bsdf: &Bsdf,
         hit: &SurfaceHit,
         wo: Vec3,
-        frame: &Frame,
+        frame: &ShadingFrame,
         n_geo: Vec3,
         rng: &mut Sampler,
         counts: &mut RayCounts,

@@ -2,7 +2,7 @@
 //! is the complex Fresnel reflectance of the metal (`optics::fresnel_conductor`).
 
 use super::{Bsdf, BsdfSample, Mirror};
-use crate::geometry::Frame;
+use crate::geometry::ShadingFrame;
 use crate::optics::{fresnel_conductor, reflect};
 use crate::params::{Params, SceneError};
 use glam::Vec3;
@@ -47,7 +47,7 @@ impl Conductor {
     }
 
     #[inline(always)]
-    pub fn sample(&self, frame: &Frame, wo: Vec3) -> Option<BsdfSample> {
+    pub fn sample(&self, frame: &ShadingFrame, wo: Vec3) -> Option<BsdfSample> {
         BsdfSample::delta(reflect(wo, frame.n), self.reflectance(wo.dot(frame.n)), 1.0)
     }
 }

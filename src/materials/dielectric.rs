@@ -4,7 +4,7 @@
 //! reflection.
 
 use super::BsdfSample;
-use crate::geometry::Frame;
+use crate::geometry::ShadingFrame;
 use crate::optics::ior::{named_ior, NAMED_IORS};
 use crate::optics::{fresnel_dielectric, reflect, refract};
 use crate::params::{Params, SceneError, Value};
@@ -88,7 +88,13 @@ impl Dielectric {
     /// Reflection with probability F, refraction with 1 - F, chosen by `u_lobe`: each lobe's
     /// weight is then its colour alone. `front` tells whether ω_o is outside.
     #[inline(always)]
-    pub fn sample(&self, frame: &Frame, wo: Vec3, front: bool, u_lobe: f32) -> Option<BsdfSample> {
+    pub fn sample(
+        &self,
+        frame: &ShadingFrame,
+        wo: Vec3,
+        front: bool,
+        u_lobe: f32,
+    ) -> Option<BsdfSample> {
         let n = frame.n;
         let (eta_i, eta_t) = if front {
             (1.0, self.ior)
@@ -123,7 +129,7 @@ mod tests {
             tint: Vec3::ONE,
             fresnel: true,
         };
-        let frame = Frame::new(Vec3::Z);
+        let frame = ShadingFrame::new(Vec3::Z);
         let wo = Vec3::new(45f32.to_radians().sin(), 0.0, 45f32.to_radians().cos());
         let mut reflected = 0;
         let count = 100_000;

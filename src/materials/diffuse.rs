@@ -2,7 +2,7 @@
 //! sampled by the cosine-weighted hemisphere.
 
 use super::{same_side, BsdfSample};
-use crate::geometry::Frame;
+use crate::geometry::ShadingFrame;
 use crate::params::{Params, SceneError};
 use crate::sampling::warp::{cosine_hemisphere, cosine_hemisphere_pdf};
 use glam::Vec3;
@@ -30,7 +30,7 @@ impl Diffuse {
     }
 
     #[inline(always)]
-    pub fn eval(&self, frame: &Frame, wo: Vec3, wi: Vec3) -> Vec3 {
+    pub fn eval(&self, frame: &ShadingFrame, wo: Vec3, wi: Vec3) -> Vec3 {
         if !same_side(frame, wo, wi) {
             return Vec3::ZERO;
         }
@@ -39,7 +39,7 @@ impl Diffuse {
 
     /// cos θ / π.
     #[inline(always)]
-    pub fn pdf(&self, frame: &Frame, wo: Vec3, wi: Vec3) -> f32 {
+    pub fn pdf(&self, frame: &ShadingFrame, wo: Vec3, wi: Vec3) -> f32 {
         if !same_side(frame, wo, wi) {
             return 0.0;
         }
@@ -47,7 +47,7 @@ impl Diffuse {
     }
 
     #[inline(always)]
-    pub fn sample(&self, frame: &Frame, wo: Vec3, u: (f32, f32)) -> Option<BsdfSample> {
+    pub fn sample(&self, frame: &ShadingFrame, wo: Vec3, u: (f32, f32)) -> Option<BsdfSample> {
         // f cos / pdf = (R / π) cos / (cos / π) = R: the weight without the arithmetic (as
         // Mitsuba's `diffuse` returns it), and no division
         let wi = frame.to_world(cosine_hemisphere(u));
@@ -76,7 +76,7 @@ mod tests {
         let d = Diffuse {
             reflectance: Vec3::splat(0.5),
         };
-        let f = Frame::new(Vec3::Z);
+        let f = ShadingFrame::new(Vec3::Z);
         assert_relative_eq!(d.eval(&f, Vec3::Z, Vec3::Z).x, 0.5 / PI);
         assert_relative_eq!(d.pdf(&f, Vec3::Z, Vec3::Z), 1.0 / PI);
     }

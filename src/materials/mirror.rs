@@ -3,7 +3,7 @@
 //! scaled by the reflectance.
 
 use super::BsdfSample;
-use crate::geometry::Frame;
+use crate::geometry::ShadingFrame;
 use crate::optics::reflect;
 use crate::params::{Params, SceneError};
 use glam::Vec3;
@@ -23,7 +23,7 @@ impl Mirror {
     }
 
     #[inline(always)]
-    pub fn sample(&self, frame: &Frame, wo: Vec3) -> Option<BsdfSample> {
+    pub fn sample(&self, frame: &ShadingFrame, wo: Vec3) -> Option<BsdfSample> {
         BsdfSample::delta(reflect(wo, frame.n), self.reflectance, 1.0)
     }
 }

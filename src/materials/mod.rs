@@ -12,7 +12,7 @@
 //!   recursion ([`Bsdf::mirror_reflectance`], [`Bsdf::transmission`]).
 //!
 //! Directions point away from the surface and are given in world space together with the
-//! local shading frame ([`Frame`]), whose z axis is the shading normal turned to the side of
+//! local shading frame ([`ShadingFrame`]), whose z axis is the shading normal turned to the side of
 //! ω_o (the integrator decides whether a one-sided surface scatters at all). The lecture's
 //! BSDFs are written with that normal, as the slides write them; kinds with tangent-dependent
 //! lobes take `frame.to_local`. Delta BSDFs (mirror, conductor, glass) have no density: their
@@ -47,7 +47,7 @@ pub use diffuse::Diffuse;
 pub use mirror::Mirror;
 pub use phong::Phong;
 
-use crate::geometry::Frame;
+use crate::geometry::ShadingFrame;
 use crate::params::{Params, SceneError};
 use glam::Vec3;
 
@@ -142,7 +142,7 @@ pub fn luminance(c: Vec3) -> f32 {
 /// Whether ω_o and ω_i both lie on the side of the frame's normal: f is zero otherwise for the
 /// reflection-only lobes.
 #[inline(always)]
-pub(crate) fn same_side(frame: &Frame, wo: Vec3, wi: Vec3) -> bool {
+pub(crate) fn same_side(frame: &ShadingFrame, wo: Vec3, wi: Vec3) -> bool {
     wi.dot(frame.n) > 0.0 && wo.dot(frame.n) > 0.0
 }
 
@@ -180,6 +180,19 @@ impl Bsdf {
         }
     }
 
+    /// Whether the BSDF reads the surface's texture coordinates (a textured parameter): a
+    /// scene computes them at its hits only if one does. No kind does yet.
+    #[inline]
+    pub fn needs_uv(&self) -> bool {
+        match self {
+            Bsdf::Diffuse(_)
+            | Bsdf::Phong(_)
+            | Bsdf::Mirror(_)
+            | Bsdf::Conductor(_)
+            | Bsdf::Dielectric(_) => false,
+        }
+    }
+
     /// Whether every direction the BSDF scatters to is a single, delta direction.
     #[inline]
     pub fn is_delta(&self) -> bool {
@@ -189,7 +202,7 @@ impl Bsdf {
     /// f(ω_o, ω_i) of the non-delta part (zero for reflection unless both directions are on
     /// the side of `frame`'s normal).
     #[inline(always)]
-    pub fn eval(&self, frame: &Frame, wo: Vec3, wi: Vec3) -> Vec3 {
+    pub fn eval(&self, frame: &ShadingFrame, wo: Vec3, wi: Vec3) -> Vec3 {
         match self {
             Bsdf::Diffuse(b) => b.eval(frame, wo, wi),
             Bsdf::Phong(b) => b.eval(frame, wo, wi),
@@ -202,7 +215,7 @@ impl Bsdf {
     /// Always inlined into the path tracer's next event estimation, for the reason of
     /// `Sampler::next_2d`.
     #[inline(always)]
-    pub fn pdf(&self, frame: &Frame, wo: Vec3, wi: Vec3) -> f32 {
+    pub fn pdf(&self, frame: &ShadingFrame, wo: Vec3, wi: Vec3) -> f32 {
         match self {
             Bsdf::Diffuse(b) => b.pdf(frame, wo, wi),
             Bsdf::Phong(b) => b.pdf(frame, wo, wi),
@@ -217,7 +230,7 @@ impl Bsdf {
     #[inline(always)]
     pub fn sample(
         &self,
-        frame: &Frame,
+        frame: &ShadingFrame,
         wo: Vec3,
         front: bool,
         u: (f32, f32),
@@ -298,7 +311,7 @@ mod tests {
     /// non-delta sample's weight is f cos / pdf.
     #[test]
     fn sample_weights_are_f_cos_over_pdf_and_conserve_energy() {
-        let frame = Frame::new(Vec3::Z);
+        let frame = ShadingFrame::new(Vec3::Z);
         let mut rng = SampleRng::new(3, 0, 0, 0);
         for bsdf in bsdfs() {
             for _ in 0..10 {
@@ -325,7 +338,7 @@ mod tests {
     /// Below the surface, or seen from below, the reflection-only lobes are zero.
     #[test]
     fn reflection_lobes_are_zero_across_the_surface() {
-        let frame = Frame::new(Vec3::Z);
+        let frame = ShadingFrame::new(Vec3::Z);
         let (up, down) = (
             Vec3::new(0.3, 0.0, 0.95).normalize(),
             Vec3::new(0.0, 0.3, -0.95).normalize(),

@@ -5,7 +5,7 @@
 
 use super::diffuse::diffuse_brdf;
 use super::{luminance, same_side, BsdfSample};
-use crate::geometry::Frame;
+use crate::geometry::{Frame, ShadingFrame};
 use crate::optics::reflect;
 use crate::params::{Params, SceneError};
 use crate::sampling::sincos::sin_cos_turns;
@@ -83,7 +83,7 @@ impl Phong {
 
     /// f(ω_o, ω_i): the diffuse part and the lobe (the mirror term is a delta lobe).
     #[inline(always)]
-    pub fn eval(&self, frame: &Frame, wo: Vec3, wi: Vec3) -> Vec3 {
+    pub fn eval(&self, frame: &ShadingFrame, wo: Vec3, wi: Vec3) -> Vec3 {
         if !same_side(frame, wo, wi) {
             return Vec3::ZERO;
         }
@@ -93,7 +93,7 @@ impl Phong {
     /// The density of `sample`'s non-delta directions: the mixture of the cosine-weighted
     /// hemisphere and the cos^n α lobe around the mirror direction of ω_o.
     #[inline(always)]
-    pub fn pdf(&self, frame: &Frame, wo: Vec3, wi: Vec3) -> f32 {
+    pub fn pdf(&self, frame: &ShadingFrame, wo: Vec3, wi: Vec3) -> f32 {
         if !same_side(frame, wo, wi) {
             return 0.0;
         }
@@ -109,7 +109,7 @@ impl Phong {
     #[inline(always)]
     pub fn sample(
         &self,
-        frame: &Frame,
+        frame: &ShadingFrame,
         wo: Vec3,
         u: (f32, f32),
         u_lobe: f32,
@@ -165,7 +165,7 @@ mod tests {
             exponent: 10.0,
             mirror: Vec3::splat(0.5),
         };
-        let frame = Frame::new(Vec3::Z);
+        let frame = ShadingFrame::new(Vec3::Z);
         let n = Vec3::Z;
         let mut rng = SampleRng::new(8, 0, 0, 0);
         let (count, mut sum, mut mirrored) = (100_000, 0.0f64, 0);

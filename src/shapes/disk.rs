@@ -84,11 +84,15 @@ impl Disk {
         p - (p - self.center).dot(n) * n
     }
 
-    /// The surface at the hit `t`: texture coordinates (r, φ / 2π) of the polar coordinates
-    /// in the disk's own plane, as Mitsuba's `disk` has them, and their derivatives.
+    /// The surface at the hit `t`, and if `uv`, texture coordinates (r, φ / 2π) of the polar
+    /// coordinates in the disk's own plane, as Mitsuba's `disk` has them, and their
+    /// derivatives.
     #[inline(always)]
-    pub fn surface(&self, ray: &Ray, t: f32) -> SurfacePoint {
+    pub fn surface(&self, ray: &Ray, t: f32, uv: bool) -> SurfacePoint {
         let point = self.hit_point(ray, t);
+        if !uv {
+            return SurfacePoint::without_uv(point, self.normal);
+        }
         let q = point - self.center;
         let (x, y) = (q.dot(self.du), q.dot(self.dv));
         let r = (x * x + y * y).sqrt();
@@ -148,7 +152,7 @@ mod tests {
         let m =
             Mat4::from_translation(Vec3::new(1.0, 2.0, 3.0)) * Mat4::from_scale(Vec3::splat(2.0));
         let d = Disk::new(&m, false).unwrap();
-        let g = d.surface(&Ray::new(Vec3::new(1.0, 3.0, 5.0), -Vec3::Z), 2.0);
+        let g = d.surface(&Ray::new(Vec3::new(1.0, 3.0, 5.0), -Vec3::Z), 2.0, true);
         // (0, 1) of the disk's plane at radius 1 of 2: r = 0.5, φ = π/2
         assert!((g.uv - Vec2::new(0.5, 0.25)).length() < 1e-6, "{}", g.uv);
         assert!((g.dpdu - Vec3::new(0.0, 2.0, 0.0)).length() < 1e-5);

@@ -291,12 +291,24 @@ impl TriangleMesh {
     }
 
     /// The surface at the hit (t, barycentrics u, v) of triangle `i` of this mesh, which is
-    /// mesh `mesh` of the scene.
+    /// mesh `mesh` of the scene; its texture coordinates and their derivatives if `with_uv`.
     #[inline(always)]
-    pub fn surface(&self, i: usize, t: f32, u: f32, v: f32, mesh: u32) -> SurfaceHit {
+    pub fn surface(
+        &self,
+        i: usize,
+        t: f32,
+        u: f32,
+        v: f32,
+        mesh: u32,
+        with_uv: bool,
+    ) -> SurfaceHit {
         let tri = self.triangle(i);
         let n = tri.normal().normalize();
-        let (uv, dpdu, dpdv) = self.parametrisation(i, &tri, u, v);
+        let (uv, dpdu, dpdv) = if with_uv {
+            self.parametrisation(i, &tri, u, v)
+        } else {
+            (Vec2::ZERO, Vec3::ZERO, Vec3::ZERO)
+        };
         SurfaceHit {
             t,
             point: tri.point_at(u, v),
@@ -512,7 +524,7 @@ mod tests {
     #[test]
     fn texture_coordinates_and_their_derivatives() {
         let mut m = TriangleMesh::quad(Vec3::ZERO, 2.0 * Vec3::X, 3.0 * Vec3::Y, 0);
-        let h = m.surface(0, 1.0, 0.25, 0.5, 0);
+        let h = m.surface(0, 1.0, 0.25, 0.5, 0, true);
         assert_eq!(h.uv, Vec2::new(0.25, 0.5));
         assert_eq!((h.dpdu, h.dpdv), (2.0 * Vec3::X, Vec3::new(2.0, 3.0, 0.0)));
         m.uvs = vec![
@@ -522,7 +534,7 @@ mod tests {
             Vec2::new(0.0, 1.0),
         ];
         for i in 0..2 {
-            let h = m.surface(i, 1.0, 0.2, 0.3, 0);
+            let h = m.surface(i, 1.0, 0.2, 0.3, 0, true);
             assert!((h.dpdu - 2.0 * Vec3::X).length() < 1e-6, "{}", h.dpdu);
             assert!((h.dpdv - 3.0 * Vec3::Y).length() < 1e-6, "{}", h.dpdv);
             assert!((h.point - Vec3::new(2.0 * h.uv.x, 3.0 * h.uv.y, 0.0)).length() < 1e-6);

@@ -35,7 +35,7 @@ pub use plane::Plane;
 pub use sphere::Sphere;
 pub use triangle::Triangle;
 
-use crate::geometry::{Aabb, Frame, Ray};
+use crate::geometry::{Aabb, Ray, ShadingFrame};
 use crate::params::{Params, SceneError};
 use glam::{Vec2, Vec3};
 
@@ -74,6 +74,21 @@ pub struct SurfacePoint {
     /// Derivatives of the point with respect to u and v.
     pub dpdu: Vec3,
     pub dpdv: Vec3,
+}
+
+impl SurfacePoint {
+    /// The point and normal alone: texture coordinates and derivatives zero, for scenes
+    /// whose materials read none.
+    #[inline(always)]
+    pub fn without_uv(point: Vec3, normal: Vec3) -> Self {
+        SurfacePoint {
+            point,
+            normal,
+            uv: Vec2::ZERO,
+            dpdu: Vec3::ZERO,
+            dpdv: Vec3::ZERO,
+        }
+    }
 }
 
 /// A point sampled on a shape for a receiver at `p` (area lights).
@@ -122,13 +137,14 @@ impl Shape {
         }
     }
 
-    /// The surface at the hit `t` of `ray`.
+    /// The surface at the hit `t` of `ray`, with texture coordinates and their derivatives
+    /// if `uv` (else zero).
     #[inline(always)]
-    pub fn surface(&self, ray: &Ray, t: f32) -> SurfacePoint {
+    pub fn surface(&self, ray: &Ray, t: f32, uv: bool) -> SurfacePoint {
         match self {
-            Shape::Sphere(s) => s.surface(ray, t),
-            Shape::Plane(s) => s.surface(ray, t),
-            Shape::Disk(s) => s.surface(ray, t),
+            Shape::Sphere(s) => s.surface(ray, t, uv),
+            Shape::Plane(s) => s.surface(ray, t, uv),
+            Shape::Disk(s) => s.surface(ray, t, uv),
         }
     }
 
@@ -203,10 +219,11 @@ pub struct SurfaceHit {
     /// Unit shading normal (interpolated vertex normals for meshes; else the geometric normal),
     /// on the same side as `geo_normal`.
     pub shading_normal: Vec3,
-    /// Texture coordinates (a mesh's own, else the shape's parametrisation).
+    /// Texture coordinates (a mesh's own, else the shape's parametrisation); zero unless the
+    /// scene's materials read them (`Scene::needs_uv`).
     pub uv: Vec2,
     /// Derivatives of the point with respect to the texture coordinates, for textures,
-    /// tangents and normal maps.
+    /// tangents and normal maps (zero as `uv`).
     pub dpdu: Vec3,
     pub dpdv: Vec3,
     /// Index of the surface's material in the scene.
@@ -235,8 +252,8 @@ impl SurfaceHit {
     /// The local shading frame on the side the ray arrived at: z along the shading normal
     /// turned to that side, the frame in which BSDFs are evaluated.
     #[inline(always)]
-    pub fn shading_frame(&self, front: bool) -> Frame {
-        Frame::new(self.normals_on_side(front).0)
+    pub fn shading_frame(&self, front: bool) -> ShadingFrame {
+        ShadingFrame::new(self.normals_on_side(front).0)
     }
 }
 
@@ -329,12 +346,15 @@ impl Shapes {
     /// that the integrator does not read are never computed): with `Emitters::sample` and
     /// `Bsdf::sample` inlined too, and the path's vertex and next ray written in place,
     /// Cornell box renders +13%, the dragon's +6% (`bench/ab.py render 5`).
+    ///
+    /// Texture coordinates and their derivatives are computed only if `uv` (a scene asks for
+    /// them when a material reads them: [`crate::materials::Bsdf::needs_uv`]).
     #[inline(always)]
-    pub fn surface(&self, ray: &Ray, hit: &PrimitiveHit) -> SurfaceHit {
+    pub fn surface(&self, ray: &Ray, hit: &PrimitiveHit, uv: bool) -> SurfaceHit {
         match hit.prim {
             PrimitiveId::Shape(i) => {
                 let s = &self.analytic[i as usize];
-                let g = s.shape.surface(ray, hit.t);
+                let g = s.shape.surface(ray, hit.t, uv);
                 SurfaceHit {
                     t: hit.t,
                     point: g.point,
@@ -349,7 +369,7 @@ impl Shapes {
             }
             PrimitiveId::Triangle { mesh, index } => {
                 let m = &self.meshes[mesh as usize];
-                m.surface(index as usize, hit.t, hit.u, hit.v, mesh)
+                m.surface(index as usize, hit.t, hit.u, hit.v, mesh, uv)
             }
         }
     }

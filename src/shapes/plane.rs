@@ -55,11 +55,14 @@ impl Plane {
         p - (p - self.point).dot(self.normal) * self.normal
     }
 
-    /// The surface at the hit `t`: texture coordinates are the coordinates of the point in the
-    /// plane, along the tangents of the normal's frame, from `point`.
+    /// The surface at the hit `t`, and if `uv`, texture coordinates: the coordinates of the
+    /// point in the plane, along the tangents of the normal's frame, from `point`.
     #[inline(always)]
-    pub fn surface(&self, ray: &Ray, t: f32) -> SurfacePoint {
+    pub fn surface(&self, ray: &Ray, t: f32, uv: bool) -> SurfacePoint {
         let point = self.hit_point(ray, t);
+        if !uv {
+            return SurfacePoint::without_uv(point, self.normal);
+        }
         let frame = Frame::new(self.normal);
         let d = point - self.point;
         SurfacePoint {
@@ -121,7 +124,7 @@ mod tests {
     #[test]
     fn texture_coordinates_are_in_plane_coordinates() {
         let r = Ray::new(Vec3::new(0.5, 3.0, -2.0), -Vec3::Y);
-        let g = floor().surface(&r, 4.0);
+        let g = floor().surface(&r, 4.0, true);
         assert_eq!(g.point, Vec3::new(0.5, -1.0, -2.0));
         let expected = g.uv.x * g.dpdu + g.uv.y * g.dpdv;
         assert!((expected - Vec3::new(0.5, 0.0, -2.0)).length() < 1e-6);

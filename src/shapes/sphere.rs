@@ -102,11 +102,15 @@ impl Sphere {
         (self.center + self.radius * n, n)
     }
 
-    /// The surface at the hit `t`: texture coordinates u = φ / 2π, v = θ / π of the spherical
-    /// angles about +z (Mitsuba's `sphere`), and their derivatives.
+    /// The surface at the hit `t`, and if `uv`, texture coordinates u = φ / 2π, v = θ / π of
+    /// the spherical angles about +z (Mitsuba's `sphere`) and their derivatives (else zero:
+    /// the two inverse trigonometric functions cost a sixth of a Whitted render of spheres).
     #[inline(always)]
-    pub fn surface(&self, ray: &Ray, t: f32) -> SurfacePoint {
+    pub fn surface(&self, ray: &Ray, t: f32, uv: bool) -> SurfacePoint {
         let (point, n) = self.hit_point_and_normal(ray, t);
+        if !uv {
+            return SurfacePoint::without_uv(point, n);
+        }
         let mut phi = n.y.atan2(n.x);
         if phi < 0.0 {
             phi += TAU;
@@ -249,7 +253,7 @@ mod tests {
     #[test]
     fn texture_coordinates_and_derivatives() {
         let s = Sphere::new(Vec3::ZERO, 2.0);
-        let at = |o: Vec3| s.surface(&Ray::new(o, -o), 1.0 - 2.0 / o.length());
+        let at = |o: Vec3| s.surface(&Ray::new(o, -o), 1.0 - 2.0 / o.length(), true);
         let g = at(Vec3::new(4.0, 0.0, 0.0));
         assert!((g.uv - Vec2::new(0.0, 0.5)).length() < 1e-6);
         assert!((g.dpdu - Vec3::new(0.0, 4.0 * PI, 0.0)).length() < 1e-4);
