@@ -294,15 +294,14 @@ impl PathIntegrator {
             path.alive = false;
             return false;
         }
-        let (n, n_geo) = hit.normals_on_side(front);
         *vertex = Vertex {
             point: hit.point,
             geo_normal: hit.geo_normal,
             material: hit.material,
             wo,
             front,
-            frame: ShadingFrame::new(n),
-            n_geo,
+            frame: hit.shading_frame(front),
+            n_geo: hit.normals_on_side(front).1,
         };
         true
     }

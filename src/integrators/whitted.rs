@@ -74,7 +74,7 @@ impl WhittedIntegrator {
         let (n, n_geo) = hit.normals_on_side(front);
         if bsdf.has_glossy() {
             color += self.ambient * bsdf.diffuse_reflectance();
-            let frame = ShadingFrame::new(n);
+            let frame = hit.shading_frame(front);
             color += self.direct_light(scene, bsdf, &hit, wo, &frame, n_geo, rng, counts);
         }
         if ray.depth >= self.max_depth {

@@ -118,15 +118,6 @@ pub enum SampleDensity {
 }
 
 impl Shape {
-    /// The name of the kind, for messages.
-    pub fn name(&self) -> &'static str {
-        match self {
-            Shape::Sphere(_) => "sphere",
-            Shape::Plane(_) => "plane",
-            Shape::Disk(_) => "disk",
-        }
-    }
-
     /// The first `t` in the ray's interval where it meets the surface.
     #[inline(always)]
     pub fn intersect(&self, ray: &Ray) -> Option<f32> {
