@@ -1,9 +1,9 @@
 //! The chi-square test of each BSDF's sampling routine against its density (pbrt-v4
 //! `bsdfs_test.cpp`, Mitsuba `chi2.py`; peer-tests.md): 80 (θ) x 160 (φ) bins, 1e6 samples,
 //! expected counts by integrating the pdf over each cell, cells expecting fewer than 5 pooled,
-//! significance 0.01 Sidak-corrected over the runs. Snell has no microfacet BSDFs yet, so the
-//! cases are the Lambertian and normalised Phong lobes (the GGX cases of the peer list do not
-//! apply).
+//! significance 0.01 Sidak-corrected over the runs. Snell has no microfacet BSDFs yet: the
+//! cases are the Lambertian and normalised Phong lobes, and the microfacet distributions'
+//! sampling of normals at the peer list's GGX roughnesses.
 
 use snell::geometry::ShadingFrame;
 use snell::materials::{Bsdf, Diffuse, Phong};
@@ -207,6 +207,45 @@ fn bsdf_sampling_matches_its_pdf() {
             assert!(p > alpha, "{bsdf:?} at {wo:?}: p = {p:e} < {alpha:e}");
         }
     }
+}
+
+/// The microfacet normals (issue #17's distributions, before any rough BSDF uses them): the
+/// peer list's GGX roughnesses (0.5, 0.5) and (0.3, 0.15), visible normals and the whole
+/// distribution, and Beckmann's whole distribution, each against its density.
+#[test]
+fn microfacet_sampling_matches_its_pdf() {
+    use snell::materials::microfacet::{Microfacet, MicrofacetKind::*};
+    let cases = [
+        Microfacet::new(Ggx, 0.5, 0.5, true),
+        Microfacet::new(Ggx, 0.3, 0.15, true),
+        Microfacet::new(Ggx, 0.3, 0.15, false),
+        Microfacet::new(Beckmann, 0.5, 0.5, false),
+        Microfacet::new(Beckmann, 0.3, 0.15, false),
+    ];
+    let directions = [Vec3::new(0.0, 0.0, 1.0), Vec3::new(0.8, 0.0, 0.6)];
+    let runs = (cases.len() * directions.len()) as f64;
+    let alpha = 1.0 - (1.0f64 - 0.01).powf(1.0 / runs);
+    let mut seed = 100;
+    for d in &cases {
+        for wi in directions {
+            let p = chi2(
+                |rng| Some(d.sample(wi, (rng.next_f32(), rng.next_f32())).0),
+                |m| d.pdf(wi, m),
+                seed,
+            );
+            seed += 1;
+            assert!(p > alpha, "{d:?} at {wi:?}: p = {p:e} < {alpha:e}");
+        }
+    }
+    // and it can fail: GGX's visible normals against the whole distribution's density
+    let (visible, full) = (cases[1], cases[2]);
+    let wi = directions[1];
+    let p = chi2(
+        |rng| Some(visible.sample(wi, (rng.next_f32(), rng.next_f32())).0),
+        |m| full.pdf(wi, m),
+        7,
+    );
+    assert!(p < 1e-6, "p = {p}");
 }
 
 /// The test can fail: sampling a Phong lobe of exponent 20 against the density of exponent 25

@@ -26,6 +26,8 @@
 //! | smooth conductor | [`conductor`] | `conductor` with `eta`, `k` |
 //! | smooth dielectric, the lecture's glass | [`dielectric`] | `dielectric`; `glass` |
 //!
+//! [`microfacet`] holds the GGX and Beckmann distributions that rough kinds will share.
+//!
 //! Each kind builds itself from the scene's parameters (`from_params`, through
 //! [`crate::params`]), the same for both formats; [`Bsdf::from_params`] knows the names.
 //!
@@ -38,6 +40,7 @@
 pub mod conductor;
 pub mod dielectric;
 pub mod diffuse;
+pub mod microfacet;
 pub mod mirror;
 pub mod phong;
 
