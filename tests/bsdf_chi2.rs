@@ -209,6 +209,38 @@ fn bsdf_sampling_matches_its_pdf() {
     }
 }
 
+/// The rough conductor of peer-tests.md: GGX, eta 2, k 4, roughness (0.5, 0.5) and
+/// (0.3, 0.15), sampling visible normals and the whole distribution; and Beckmann.
+#[test]
+fn rough_conductor_sampling_matches_its_pdf() {
+    use snell::materials::microfacet::{Microfacet, MicrofacetKind::*};
+    use snell::materials::RoughConductor;
+    let rough = |kind, au, av, visible| {
+        Bsdf::RoughConductor(RoughConductor {
+            distribution: Microfacet::new(kind, au, av, visible),
+            eta_k: Some((Vec3::splat(2.0), Vec3::splat(4.0))),
+            specular: Vec3::ONE,
+        })
+    };
+    let bsdfs = [
+        rough(Ggx, 0.5, 0.5, true),
+        rough(Ggx, 0.3, 0.15, true),
+        rough(Ggx, 0.3, 0.15, false),
+        rough(Beckmann, 0.4, 0.4, false),
+    ];
+    let directions = [Vec3::new(0.0, 0.0, 1.0), Vec3::new(0.6, 0.0, 0.8)];
+    let runs = (bsdfs.len() * directions.len()) as f64;
+    let alpha = 1.0 - (1.0f64 - 0.01).powf(1.0 / runs);
+    let mut seed = 200;
+    for bsdf in &bsdfs {
+        for wo in directions {
+            let p = chi2_p_value(bsdf, wo, seed);
+            seed += 1;
+            assert!(p > alpha, "{bsdf:?} at {wo:?}: p = {p:e} < {alpha:e}");
+        }
+    }
+}
+
 /// The microfacet normals (issue #17's distributions, before any rough BSDF uses them): the
 /// peer list's GGX roughnesses (0.5, 0.5) and (0.3, 0.15), visible normals and the whole
 /// distribution, and Beckmann's whole distribution, each against its density.

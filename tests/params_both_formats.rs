@@ -91,6 +91,14 @@ fn the_same_material_from_both_formats() {
             ("glass", "ior = 1.33"),
             r#"<bsdf type="glass"><float name="ior" value="1.33"/></bsdf>"#,
         ),
+        (
+            (
+                "roughconductor",
+                "distribution = \"ggx\"\nalpha_u = 0.1\nalpha_v = 0.3\neta = [0.2, 0.9, 1.1]\nk = [3.9, 2.4, 2.2]",
+            ),
+            r#"<bsdf type="roughconductor"><string name="distribution" value="ggx"/><float name="alpha_u" value="0.1"/><float name="alpha_v" value="0.3"/><rgb name="eta" value="0.2, 0.9, 1.1"/><rgb name="k" value="3.9, 2.4, 2.2"/></bsdf>"#,
+        ),
+        (("roughconductor", ""), r#"<bsdf type="roughconductor"/>"#),
     ];
     for (i, ((kind, toml), xml_bsdf)) in cases.iter().enumerate() {
         let from_toml = bsdf_of(&toml_material(kind, toml).unwrap_or_else(|e| panic!("{e}")));

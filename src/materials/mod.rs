@@ -25,6 +25,7 @@
 //! | perfect mirror | [`mirror`] | TOML `mirror`; Mitsuba `conductor` with `material="none"` |
 //! | smooth conductor | [`conductor`] | `conductor` with `eta`, `k` |
 //! | smooth dielectric, the lecture's glass | [`dielectric`] | `dielectric`; `glass` |
+//! | rough conductor (GGX or Beckmann microfacets) | [`roughconductor`] | `roughconductor` |
 //!
 //! [`microfacet`] holds the GGX and Beckmann distributions that rough kinds will share.
 //!
@@ -43,12 +44,14 @@ pub mod diffuse;
 pub mod microfacet;
 pub mod mirror;
 pub mod phong;
+pub mod roughconductor;
 
 pub use conductor::Conductor;
 pub use dielectric::Dielectric;
 pub use diffuse::Diffuse;
 pub use mirror::Mirror;
 pub use phong::Phong;
+pub use roughconductor::RoughConductor;
 
 use crate::geometry::ShadingFrame;
 use crate::params::{Params, SceneError};
@@ -106,6 +109,7 @@ pub enum Bsdf {
     Mirror(Mirror),
     Conductor(Conductor),
     Dielectric(Dielectric),
+    RoughConductor(RoughConductor),
 }
 
 /// A sampled direction.
@@ -158,6 +162,7 @@ impl Bsdf {
         "conductor",
         "dielectric",
         "glass",
+        "roughconductor",
     ];
 
     /// The BSDF of the kind `p` names, built from its parameters.
@@ -169,6 +174,7 @@ impl Bsdf {
             "conductor" => Conductor::bsdf_from_params(p)?,
             "dielectric" => Bsdf::Dielectric(Dielectric::from_params(p)?),
             "glass" => Bsdf::Dielectric(Dielectric::glass_from_params(p)?),
+            "roughconductor" => Bsdf::RoughConductor(RoughConductor::from_params(p)?),
             _ => return Err(p.unknown_kind(Self::KINDS)),
         })
     }
@@ -178,7 +184,7 @@ impl Bsdf {
     #[inline]
     pub fn has_glossy(&self) -> bool {
         match self {
-            Bsdf::Diffuse(_) | Bsdf::Phong(_) => true,
+            Bsdf::Diffuse(_) | Bsdf::Phong(_) | Bsdf::RoughConductor(_) => true,
             Bsdf::Mirror(_) | Bsdf::Conductor(_) | Bsdf::Dielectric(_) => false,
         }
     }
@@ -192,7 +198,8 @@ impl Bsdf {
             | Bsdf::Phong(_)
             | Bsdf::Mirror(_)
             | Bsdf::Conductor(_)
-            | Bsdf::Dielectric(_) => false,
+            | Bsdf::Dielectric(_)
+            | Bsdf::RoughConductor(_) => false,
         }
     }
 
@@ -209,6 +216,7 @@ impl Bsdf {
         match self {
             Bsdf::Diffuse(b) => b.eval(frame, wo, wi),
             Bsdf::Phong(b) => b.eval(frame, wo, wi),
+            Bsdf::RoughConductor(b) => b.eval(frame, wo, wi),
             Bsdf::Mirror(_) | Bsdf::Conductor(_) | Bsdf::Dielectric(_) => Vec3::ZERO,
         }
     }
@@ -222,6 +230,7 @@ impl Bsdf {
         match self {
             Bsdf::Diffuse(b) => b.pdf(frame, wo, wi),
             Bsdf::Phong(b) => b.pdf(frame, wo, wi),
+            Bsdf::RoughConductor(b) => b.pdf(frame, wo, wi),
             Bsdf::Mirror(_) | Bsdf::Conductor(_) | Bsdf::Dielectric(_) => 0.0,
         }
     }
@@ -245,6 +254,7 @@ impl Bsdf {
             Bsdf::Mirror(b) => b.sample(frame, wo),
             Bsdf::Conductor(b) => b.sample(frame, wo),
             Bsdf::Dielectric(b) => b.sample(frame, wo, front, u_lobe),
+            Bsdf::RoughConductor(b) => b.sample(frame, wo, u),
         }
     }
 
@@ -254,7 +264,10 @@ impl Bsdf {
         match self {
             Bsdf::Diffuse(b) => b.reflectance,
             Bsdf::Phong(b) => b.diffuse,
-            Bsdf::Mirror(_) | Bsdf::Conductor(_) | Bsdf::Dielectric(_) => Vec3::ZERO,
+            Bsdf::Mirror(_)
+            | Bsdf::Conductor(_)
+            | Bsdf::Dielectric(_)
+            | Bsdf::RoughConductor(_) => Vec3::ZERO,
         }
     }
 
@@ -265,7 +278,7 @@ impl Bsdf {
             Bsdf::Mirror(b) => Some(b.reflectance),
             Bsdf::Conductor(b) => Some(b.reflectance(cos_theta)),
             Bsdf::Phong(b) => b.mirror_reflectance(),
-            Bsdf::Diffuse(_) | Bsdf::Dielectric(_) => None,
+            Bsdf::Diffuse(_) | Bsdf::Dielectric(_) | Bsdf::RoughConductor(_) => None,
         }
     }
 
@@ -306,7 +319,19 @@ mod tests {
                 exponent: 10.0,
                 mirror: Vec3::splat(0.5),
             }),
+            rough(microfacet::MicrofacetKind::Ggx, 0.3, 0.15, true),
+            rough(microfacet::MicrofacetKind::Ggx, 0.5, 0.5, false),
+            rough(microfacet::MicrofacetKind::Beckmann, 0.3, 0.3, true),
         ]
+    }
+
+    /// A rough conductor of eta 2, k 4 (peer-tests.md's case).
+    fn rough(kind: microfacet::MicrofacetKind, au: f32, av: f32, visible: bool) -> Bsdf {
+        Bsdf::RoughConductor(RoughConductor {
+            distribution: microfacet::Microfacet::new(kind, au, av, visible),
+            eta_k: Some((Vec3::splat(2.0), Vec3::splat(4.0))),
+            specular: Vec3::ONE,
+        })
     }
 
     /// The energy check of peer-tests.md (pbrt-v4 `bsdfs_test.cpp`): for 10 random outgoing
@@ -326,8 +351,16 @@ mod tests {
                     if let Some(s) = bsdf.sample(&frame, wo, true, u, rng.next_f32()) {
                         if !s.delta {
                             let expected = bsdf.eval(&frame, wo, s.wi) * s.wi.dot(frame.n) / s.pdf;
-                            assert!((s.weight - expected).abs().max_element() < 1e-4);
-                            assert_eq!(s.pdf, bsdf.pdf(&frame, wo, s.wi));
+                            let close = |a: f32, b: f32| (a - b).abs() <= 1e-4 * b.abs().max(1.0);
+                            assert!(
+                                (0..3).all(|c| close(s.weight[c], expected[c])),
+                                "{bsdf:?}: weight {} against {expected}",
+                                s.weight
+                            );
+                            // a microfacet BSDF's density from the half vector of ω_o and
+                            // ω_i, not the sampled normal: equal but for rounding
+                            let pdf = bsdf.pdf(&frame, wo, s.wi);
+                            assert!((s.pdf - pdf).abs() <= 1e-4 * pdf, "{bsdf:?}");
                         }
                         sum += s.weight.x as f64;
                     }
