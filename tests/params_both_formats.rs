@@ -99,6 +99,15 @@ fn the_same_material_from_both_formats() {
             r#"<bsdf type="roughconductor"><string name="distribution" value="ggx"/><float name="alpha_u" value="0.1"/><float name="alpha_v" value="0.3"/><rgb name="eta" value="0.2, 0.9, 1.1"/><rgb name="k" value="3.9, 2.4, 2.2"/></bsdf>"#,
         ),
         (("roughconductor", ""), r#"<bsdf type="roughconductor"/>"#),
+        // Mitsuba's named metals, in both
+        (
+            ("conductor", "material = \"Cu\""),
+            r#"<bsdf type="conductor"><string name="material" value="Cu"/></bsdf>"#,
+        ),
+        (
+            ("roughconductor", "material = \"Au\"\nalpha = 0.05"),
+            r#"<bsdf type="roughconductor"><string name="material" value="Au"/><float name="alpha" value="0.05"/></bsdf>"#,
+        ),
     ];
     for (i, ((kind, toml), xml_bsdf)) in cases.iter().enumerate() {
         let from_toml = bsdf_of(&toml_material(kind, toml).unwrap_or_else(|e| panic!("{e}")));

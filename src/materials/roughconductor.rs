@@ -25,8 +25,8 @@ pub struct RoughConductor {
 impl RoughConductor {
     /// Mitsuba's parameters: `distribution` (`beckmann`, the default, or `ggx`), `alpha`
     /// (default 0.1) or `alpha_u` and `alpha_v`, `sample_visible` (default true), `eta` and
-    /// `k` (both or neither; neither with `material="none"`, the default, reflects all), and
-    /// `specular_reflectance` (default 1). Named metals are not in yet.
+    /// `k` or one of Mitsuba's named metals as `material` (neither, or `material="none"`,
+    /// the default, reflects all), and `specular_reflectance` (default 1).
     pub fn from_params(p: &mut Params) -> Result<Self, SceneError> {
         let kind = match p.string(&["distribution"])? {
             None => MicrofacetKind::Beckmann,
@@ -45,22 +45,7 @@ impl RoughConductor {
         let alpha_u = p.positive_or(&["alpha_u"], alpha)?;
         let alpha_v = p.positive_or(&["alpha_v"], alpha)?;
         let sample_visible = p.boolean_or(&["sample_visible"], true)?;
-        let material = p.string(&["material"])?;
-        let eta = p.color(&["eta"])?;
-        let k = p.color(&["k"])?;
-        let eta_k = match (eta, k) {
-            (Some(eta), Some(k)) => Some((eta, k)),
-            (None, None) => match material {
-                Some((m, loc)) if m != "none" => {
-                    return Err(p.error(
-                        &loc,
-                        format!("named conductor `{m}` is not supported yet: give `eta` and `k` (or material=\"none\")"),
-                    ))
-                }
-                _ => None,
-            },
-            _ => return Err(p.error_at_kind("a conductor needs both `eta` and `k`, or neither")),
-        };
+        let eta_k = super::conductor::eta_k_from_params(p)?;
         Ok(RoughConductor {
             distribution: Microfacet::new(kind, alpha_u, alpha_v, sample_visible),
             eta_k,
