@@ -172,6 +172,26 @@ fn chi2(
     gamma_q((dof - 1) as f64 / 2.0, chi2 / 2.0)
 }
 
+/// The significance of each of `runs` tests for 0.01 over all of them (Sidak correction:
+/// 1 - (1 - 0.01)^(1/runs)).
+fn sidak_alpha(runs: usize) -> f64 {
+    1.0 - (1.0f64 - 0.01).powf(1.0 / runs as f64)
+}
+
+/// Every BSDF of `bsdfs` passes the test for every outgoing direction of `directions`, with
+/// seeds from `first_seed` on.
+fn all_pass(bsdfs: &[Bsdf], directions: &[Vec3], first_seed: u64) {
+    let alpha = sidak_alpha(bsdfs.len() * directions.len());
+    let mut seed = first_seed;
+    for bsdf in bsdfs {
+        for &wo in directions {
+            let p = chi2_p_value(bsdf, wo, seed);
+            seed += 1;
+            assert!(p > alpha, "{bsdf:?} at {wo:?}: p = {p:e} < {alpha:e}");
+        }
+    }
+}
+
 #[test]
 fn bsdf_sampling_matches_its_pdf() {
     let bsdfs = [
@@ -196,17 +216,7 @@ fn bsdf_sampling_matches_its_pdf() {
         Vec3::new(0.6, 0.0, 0.8),
         Vec3::new(-0.3, 0.9, 0.3).normalize(),
     ];
-    let runs = (bsdfs.len() * directions.len()) as f64;
-    // Sidak correction: each run at 1 - (1 - 0.01)^(1/runs)
-    let alpha = 1.0 - (1.0f64 - 0.01).powf(1.0 / runs);
-    let mut seed = 1;
-    for bsdf in &bsdfs {
-        for wo in directions {
-            let p = chi2_p_value(bsdf, wo, seed);
-            seed += 1;
-            assert!(p > alpha, "{bsdf:?} at {wo:?}: p = {p:e} < {alpha:e}");
-        }
-    }
+    all_pass(&bsdfs, &directions, 1);
 }
 
 /// The rough conductor of peer-tests.md: GGX, eta 2, k 4, roughness (0.5, 0.5) and
@@ -228,17 +238,11 @@ fn rough_conductor_sampling_matches_its_pdf() {
         rough(Ggx, 0.3, 0.15, false),
         rough(Beckmann, 0.4, 0.4, false),
     ];
-    let directions = [Vec3::new(0.0, 0.0, 1.0), Vec3::new(0.6, 0.0, 0.8)];
-    let runs = (bsdfs.len() * directions.len()) as f64;
-    let alpha = 1.0 - (1.0f64 - 0.01).powf(1.0 / runs);
-    let mut seed = 200;
-    for bsdf in &bsdfs {
-        for wo in directions {
-            let p = chi2_p_value(bsdf, wo, seed);
-            seed += 1;
-            assert!(p > alpha, "{bsdf:?} at {wo:?}: p = {p:e} < {alpha:e}");
-        }
-    }
+    all_pass(
+        &bsdfs,
+        &[Vec3::new(0.0, 0.0, 1.0), Vec3::new(0.6, 0.0, 0.8)],
+        200,
+    );
 }
 
 /// The microfacet normals (issue #17's distributions, before any rough BSDF uses them): the
@@ -255,8 +259,7 @@ fn microfacet_sampling_matches_its_pdf() {
         Microfacet::new(Beckmann, 0.3, 0.15, false),
     ];
     let directions = [Vec3::new(0.0, 0.0, 1.0), Vec3::new(0.8, 0.0, 0.6)];
-    let runs = (cases.len() * directions.len()) as f64;
-    let alpha = 1.0 - (1.0f64 - 0.01).powf(1.0 / runs);
+    let alpha = sidak_alpha(cases.len() * directions.len());
     let mut seed = 100;
     for d in &cases {
         for wi in directions {

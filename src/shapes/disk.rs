@@ -2,7 +2,7 @@
 //! affine transform (which may make it an ellipse).
 
 use super::{ShapeSample, SurfacePoint};
-use crate::geometry::{Aabb, Ray};
+use crate::geometry::Ray;
 use crate::params::{Params, SceneError};
 use crate::sampling::warp::uniform_disk;
 use glam::{Mat4, Vec2, Vec3};
@@ -110,15 +110,6 @@ impl Disk {
         }
     }
 
-    pub fn bounds(&self) -> Aabb {
-        // the extent of center + cos φ u + sin φ v along each axis is sqrt(u_i^2 + v_i^2)
-        let half = (self.u * self.u + self.v * self.v).powf(0.5);
-        Aabb {
-            min: self.center - half,
-            max: self.center + half,
-        }
-    }
-
     /// A point uniform by area (the image of a uniform point of the unit disk: an affine map
     /// keeps densities uniform).
     #[inline(always)]
@@ -148,7 +139,7 @@ mod tests {
     }
 
     #[test]
-    fn polar_texture_coordinates_and_bounds() {
+    fn polar_texture_coordinates() {
         let m =
             Mat4::from_translation(Vec3::new(1.0, 2.0, 3.0)) * Mat4::from_scale(Vec3::splat(2.0));
         let d = Disk::new(&m, false).unwrap();
@@ -157,9 +148,6 @@ mod tests {
         assert!((g.uv - Vec2::new(0.5, 0.25)).length() < 1e-6, "{}", g.uv);
         assert!((g.dpdu - Vec3::new(0.0, 2.0, 0.0)).length() < 1e-5);
         assert!((g.dpdv - TAU * Vec3::new(-1.0, 0.0, 0.0)).length() < 1e-4);
-        let b = d.bounds();
-        assert!((b.min - Vec3::new(-1.0, 0.0, 3.0)).length() < 1e-6);
-        assert!((b.max - Vec3::new(3.0, 4.0, 3.0)).length() < 1e-6);
     }
 
     #[test]

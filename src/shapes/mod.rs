@@ -10,6 +10,8 @@
 //! * for area lights: its area, a point sampled on it as seen from a receiver, and the density
 //!   of that sampling ([`ShapeSample`], [`SampleDensity`]).
 //!
+//! The acceleration structure knows the bounds of the kinds it holds (`accel::bvh_build`).
+//!
 //! | kind | file | in the BVH |
 //! | --- | --- | --- |
 //! | sphere | [`sphere`] | yes (SIMD sphere blocks) |
@@ -35,7 +37,7 @@ pub use plane::Plane;
 pub use sphere::Sphere;
 pub use triangle::Triangle;
 
-use crate::geometry::{Aabb, Ray, ShadingFrame};
+use crate::geometry::{Ray, ShadingFrame};
 use crate::params::{Params, SceneError};
 use glam::{Vec2, Vec3};
 
@@ -136,24 +138,6 @@ impl Shape {
             Shape::Sphere(s) => s.surface(ray, t, uv),
             Shape::Plane(s) => s.surface(ray, t, uv),
             Shape::Disk(s) => s.surface(ray, t, uv),
-        }
-    }
-
-    /// The bounding box, `None` for an unbounded shape.
-    pub fn bounds(&self) -> Option<Aabb> {
-        match self {
-            Shape::Sphere(s) => Some(s.bounds()),
-            Shape::Plane(_) => None,
-            Shape::Disk(s) => Some(s.bounds()),
-        }
-    }
-
-    /// The surface area (infinite for a plane).
-    pub fn area(&self) -> f32 {
-        match self {
-            Shape::Sphere(s) => s.area(),
-            Shape::Plane(_) => f32::INFINITY,
-            Shape::Disk(s) => s.area(),
         }
     }
 

@@ -3,7 +3,7 @@
 //! it subtends (as an area light).
 
 use super::{SampleDensity, ShapeSample, SurfacePoint};
-use crate::geometry::{Aabb, Frame, Ray};
+use crate::geometry::{Frame, Ray};
 use crate::params::{Params, SceneError};
 use crate::sampling::warp::{uniform_cone, uniform_cone_pdf, uniform_sphere};
 use glam::{Vec2, Vec3};
@@ -126,18 +126,6 @@ impl Sphere {
             dpdu: TAU * r * Vec3::new(-n.y, n.x, 0.0),
             dpdv: PI * r * Vec3::new(cos_theta * cos_phi, cos_theta * sin_phi, -sin_theta),
         }
-    }
-
-    pub fn bounds(&self) -> Aabb {
-        Aabb {
-            min: self.center - Vec3::splat(self.radius),
-            max: self.center + Vec3::splat(self.radius),
-        }
-    }
-
-    /// 4 π r^2.
-    pub fn area(&self) -> f32 {
-        4.0 * PI * self.radius * self.radius
     }
 
     /// Whether `p` is inside the sphere or on it (with a margin for rounding): then it is
