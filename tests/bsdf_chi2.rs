@@ -104,7 +104,7 @@ fn chi2_p_value_against(sampled: &Bsdf, claimed: &Bsdf, wo: Vec3, seed: u64) -> 
                 )
                 .map(|s| s.wi)
         },
-        |wi| claimed.pdf(&ShadingFrame::new(Vec3::Z), wo, wi),
+        |wi| claimed.pdf(&ShadingFrame::new(Vec3::Z), wo, wi, true),
         seed,
     )
 }

@@ -328,7 +328,7 @@ impl PathIntegrator {
             .emitters
             .sample(&scene.shapes, &scene.materials, v.point, u_choice, u)?;
         let cos = ls.wi.dot(frame.n);
-        let f = bsdf.eval(frame, wo, ls.wi);
+        let f = bsdf.eval(frame, wo, ls.wi, v.front);
         if !(cos > 0.0 && n_geo.dot(ls.wi) > 0.0 && f != Vec3::ZERO && ls.radiance != Vec3::ZERO) {
             return None;
         }
@@ -341,7 +341,7 @@ impl PathIntegrator {
             // a point light: delta, only this strategy reaches it
             f * cos * ls.radiance / ls.choice
         } else {
-            let w = power_heuristic(ls.pdf, bsdf.pdf(frame, wo, ls.wi));
+            let w = power_heuristic(ls.pdf, bsdf.pdf(frame, wo, ls.wi, v.front));
             f * cos * ls.radiance * (w / ls.pdf)
         };
         Some((shadow, path.beta * contribution))

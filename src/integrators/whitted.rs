@@ -133,7 +133,7 @@ impl WhittedIntegrator {
                 if scene.occluded(&shadow) {
                     continue;
                 }
-                sum += bsdf.eval(frame, wo, s.wi) * s.radiance * cos_theta;
+                sum += bsdf.eval(frame, wo, s.wi, true) * s.radiance * cos_theta;
                 continue;
             }
             if !e.is_area() {
@@ -155,7 +155,7 @@ impl WhittedIntegrator {
             let Some(target) = ls.target else { continue };
             counts.shadow += 1;
             if !scene.occluded(&spawn_ray_to(hit.point, n_geo, target)) {
-                sum += bsdf.eval(frame, wo, ls.wi) * ls.radiance * (cos_theta / ls.pdf);
+                sum += bsdf.eval(frame, wo, ls.wi, true) * ls.radiance * (cos_theta / ls.pdf);
             }
         }
         sum

@@ -47,6 +47,17 @@ pub struct Conductor {
 }
 
 impl Conductor {
+    /// The parameters a scene may texture (slots of [`Conductor::set_textured`]).
+    pub const TEXTURED: &'static [&'static str] = &["specular_reflectance"];
+
+    /// Sets textured parameter `slot` to its value at a hit.
+    #[inline]
+    pub fn set_textured(&mut self, slot: usize, value: Vec3) {
+        if slot == 0 {
+            self.specular = value;
+        }
+    }
+
     /// Mitsuba's `conductor`: `eta` and `k`, or a named `material` (see
     /// `eta_k_from_params`), and `specular_reflectance` (default 1). Without either it is
     /// a perfect mirror.

@@ -24,7 +24,7 @@ pub struct Dielectric {
 }
 
 /// An index of refraction: a number or a name of Mitsuba's table; `default` if not given.
-fn ior(p: &mut Params, name: &str, default: f32) -> Result<f32, SceneError> {
+pub(crate) fn ior(p: &mut Params, name: &str, default: f32) -> Result<f32, SceneError> {
     let Some(param) = p.take(&[name])? else {
         return Ok(default);
     };
@@ -44,6 +44,17 @@ fn ior(p: &mut Params, name: &str, default: f32) -> Result<f32, SceneError> {
 }
 
 impl Dielectric {
+    /// The parameters a scene may texture (slots of [`Dielectric::set_textured`]).
+    pub const TEXTURED: &'static [&'static str] = &["specular_transmittance"];
+
+    /// Sets textured parameter `slot` to its value at a hit.
+    #[inline]
+    pub fn set_textured(&mut self, slot: usize, value: Vec3) {
+        if slot == 0 {
+            self.tint = value;
+        }
+    }
+
     /// Mitsuba's `dielectric`: `int_ior` and `ext_ior` (numbers or Mitsuba's names; default
     /// `bk7` in `air`), or Snell's `ior`, the relative index directly; `specular_transmittance`
     /// (or `tint`, default 1). `specular_reflectance` other than 1 is not supported.

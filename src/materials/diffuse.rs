@@ -22,6 +22,17 @@ pub fn diffuse_brdf(reflectance: Vec3) -> Vec3 {
 }
 
 impl Diffuse {
+    /// The parameters a scene may texture (slots of [`Diffuse::set_textured`]).
+    pub const TEXTURED: &'static [&'static str] = &["reflectance"];
+
+    /// Sets textured parameter `slot` to its value at a hit.
+    #[inline]
+    pub fn set_textured(&mut self, slot: usize, value: Vec3) {
+        if slot == 0 {
+            self.reflectance = value;
+        }
+    }
+
     /// `reflectance` (default 0.5).
     pub fn from_params(p: &mut Params) -> Result<Self, SceneError> {
         Ok(Diffuse {

@@ -179,6 +179,32 @@ impl Bsdf {
         })
     }
 
+    /// The parameters of the kind `kind` that a scene may give as textures, in the order of
+    /// their slots for [`Bsdf::set_textured`]: each kind declares its own (`TEXTURED`, as
+    /// Mitsuba lets them be textured).
+    pub fn textured_params(kind: &str) -> &'static [&'static str] {
+        match kind {
+            "diffuse" => Diffuse::TEXTURED,
+            "roughconductor" => RoughConductor::TEXTURED,
+            "conductor" => Conductor::TEXTURED,
+            "dielectric" => Dielectric::TEXTURED,
+            _ => &[],
+        }
+    }
+
+    /// Sets the textured parameter `slot` (an index into the kind's `TEXTURED`) to the
+    /// texture's value at a hit; a float parameter takes `value.x`.
+    #[inline]
+    pub fn set_textured(&mut self, slot: usize, value: Vec3) {
+        match self {
+            Bsdf::Diffuse(b) => b.set_textured(slot, value),
+            Bsdf::RoughConductor(b) => b.set_textured(slot, value),
+            Bsdf::Conductor(b) => b.set_textured(slot, value),
+            Bsdf::Dielectric(b) => b.set_textured(slot, value),
+            Bsdf::Phong(_) | Bsdf::Mirror(_) => {}
+        }
+    }
+
     /// Whether the BSDF has a non-delta part (the part lit by point lights through shadow
     /// rays, and by next event estimation).
     #[inline]
@@ -210,9 +236,11 @@ impl Bsdf {
     }
 
     /// f(ω_o, ω_i) of the non-delta part (zero for reflection unless both directions are on
-    /// the side of `frame`'s normal).
+    /// the side of `frame`'s normal). `front` tells whether ω_o is on the outside, as for
+    /// `sample` (a rough dielectric's relative index depends on it).
     #[inline(always)]
-    pub fn eval(&self, frame: &ShadingFrame, wo: Vec3, wi: Vec3) -> Vec3 {
+    pub fn eval(&self, frame: &ShadingFrame, wo: Vec3, wi: Vec3, front: bool) -> Vec3 {
+        let _ = front;
         match self {
             Bsdf::Diffuse(b) => b.eval(frame, wo, wi),
             Bsdf::Phong(b) => b.eval(frame, wo, wi),
@@ -226,7 +254,8 @@ impl Bsdf {
     /// Always inlined into the path tracer's next event estimation, for the reason of
     /// `Sampler::next_2d`.
     #[inline(always)]
-    pub fn pdf(&self, frame: &ShadingFrame, wo: Vec3, wi: Vec3) -> f32 {
+    pub fn pdf(&self, frame: &ShadingFrame, wo: Vec3, wi: Vec3, front: bool) -> f32 {
+        let _ = front;
         match self {
             Bsdf::Diffuse(b) => b.pdf(frame, wo, wi),
             Bsdf::Phong(b) => b.pdf(frame, wo, wi),
@@ -350,7 +379,8 @@ mod tests {
                     let u = (rng.next_f32(), rng.next_f32());
                     if let Some(s) = bsdf.sample(&frame, wo, true, u, rng.next_f32()) {
                         if !s.delta {
-                            let expected = bsdf.eval(&frame, wo, s.wi) * s.wi.dot(frame.n) / s.pdf;
+                            let expected =
+                                bsdf.eval(&frame, wo, s.wi, true) * s.wi.dot(frame.n) / s.pdf;
                             let close = |a: f32, b: f32| (a - b).abs() <= 1e-4 * b.abs().max(1.0);
                             assert!(
                                 (0..3).all(|c| close(s.weight[c], expected[c])),
@@ -359,7 +389,7 @@ mod tests {
                             );
                             // a microfacet BSDF's density from the half vector of ω_o and
                             // ω_i, not the sampled normal: equal but for rounding
-                            let pdf = bsdf.pdf(&frame, wo, s.wi);
+                            let pdf = bsdf.pdf(&frame, wo, s.wi, true);
                             assert!((s.pdf - pdf).abs() <= 1e-4 * pdf, "{bsdf:?}");
                         }
                         sum += s.weight.x as f64;
@@ -380,10 +410,10 @@ mod tests {
             Vec3::new(0.0, 0.3, -0.95).normalize(),
         );
         for bsdf in bsdfs() {
-            assert_ne!(bsdf.eval(&frame, up, up), Vec3::ZERO);
-            assert_eq!(bsdf.eval(&frame, up, down), Vec3::ZERO);
-            assert_eq!(bsdf.eval(&frame, down, up), Vec3::ZERO);
-            assert_eq!(bsdf.pdf(&frame, down, up), 0.0);
+            assert_ne!(bsdf.eval(&frame, up, up, true), Vec3::ZERO);
+            assert_eq!(bsdf.eval(&frame, up, down, true), Vec3::ZERO);
+            assert_eq!(bsdf.eval(&frame, down, up, true), Vec3::ZERO);
+            assert_eq!(bsdf.pdf(&frame, down, up, true), 0.0);
         }
     }
 }

@@ -23,6 +23,27 @@ pub struct RoughConductor {
 }
 
 impl RoughConductor {
+    /// The parameters a scene may texture (slots of [`RoughConductor::set_textured`]).
+    pub const TEXTURED: &'static [&'static str] =
+        &["alpha", "alpha_u", "alpha_v", "specular_reflectance"];
+
+    /// Sets textured parameter `slot` to its value at a hit (a roughness map's value is
+    /// kept above the distribution's lower limit).
+    #[inline]
+    pub fn set_textured(&mut self, slot: usize, value: Vec3) {
+        let d = &self.distribution;
+        let (au, av) = match slot {
+            0 => (value.x, value.x),
+            1 => (value.x, d.alpha_v),
+            2 => (d.alpha_u, value.x),
+            _ => {
+                self.specular = value;
+                return;
+            }
+        };
+        self.distribution = Microfacet::new(d.kind, au, av, d.sample_visible);
+    }
+
     /// Mitsuba's parameters: `distribution` (`beckmann`, the default, or `ggx`), `alpha`
     /// (default 0.1) or `alpha_u` and `alpha_v`, `sample_visible` (default true), `eta` and
     /// `k` or one of Mitsuba's named metals as `material` (neither, or `material="none"`,

@@ -85,3 +85,96 @@ pub fn bits(image: &snell::film::Image) -> Vec<u32> {
         .flat_map(|p| p.to_array().map(f32::to_bits))
         .collect()
 }
+
+/// The agreement check of issue #17 for one of `../shared/scenes/mitsuba/features/`: Snell
+/// renders the scene at 64 spp (two independent halves of 32, seeds 1 and 2) and, against
+/// Mitsuba 3.9.1's reference (`refs/<name>.exr`, its halves for its own noise):
+/// * no sample is NaN or infinite;
+/// * every channel mean is within 1% of the reference's;
+/// * no 16x16 tile's channel mean is off by more than 5 standard errors, the standard error
+///   estimated per tile from the differences of the two halves (ours and the reference's),
+///   pixel by pixel;
+/// * the relative MSE is no larger than `mitsuba_64spp_relmse` in `refs/<name>.json`.
+///
+/// Returns the figures, for the closing note: (mean ratio per channel, worst tile in
+/// standard errors, relative MSE, Mitsuba's relative MSE).
+pub fn check_feature_scene(name: &str) -> (Vec3, f64, f64, f64) {
+    use snell::film::{compare, read_exr};
+    let dir =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/scenes/mitsuba/features");
+    let json = std::fs::read_to_string(dir.join(format!("refs/{name}.json"))).unwrap();
+    let key = "\"mitsuba_64spp_relmse\":";
+    let at = json.find(key).expect("mitsuba_64spp_relmse") + key.len();
+    let limit: f64 = json[at..]
+        .trim_start()
+        .split(|c: char| c == ',' || c == '\n' || c == '}')
+        .next()
+        .unwrap()
+        .trim()
+        .parse()
+        .unwrap();
+    let loaded = snell::formats::load_scene(&dir.join(format!("{name}.xml"))).unwrap();
+    let half = |seed: u64| {
+        let mut settings = loaded.settings.clone();
+        settings.image.spp = 32;
+        settings.image.seed = seed;
+        snell::render::render(&loaded.scene, &settings, &|| {}).image
+    };
+    let (a, b) = (half(1), half(2));
+    let reference = read_exr(&dir.join(format!("refs/{name}.exr"))).unwrap();
+    let ref_a = read_exr(&dir.join(format!("refs/{name}_halfA.exr"))).unwrap();
+    let ref_b = read_exr(&dir.join(format!("refs/{name}_halfB.exr"))).unwrap();
+    let mut ours = a.clone();
+    for (o, (&x, &y)) in ours.pixels.iter_mut().zip(a.pixels.iter().zip(&b.pixels)) {
+        assert!(
+            x.is_finite() && y.is_finite(),
+            "{name}: a NaN or infinite pixel"
+        );
+        *o = (x + y) * 0.5;
+    }
+    let c = compare(&ours, &reference, 16);
+    let ratio = (c.mean / c.reference_mean).as_vec3();
+    // the worst tile, in standard errors
+    let mut worst = 0.0f64;
+    let tile = 16;
+    for ty in 0..ours.height.div_ceil(tile) {
+        for tx in 0..ours.width.div_ceil(tile) {
+            let (mut d, mut var, mut n) = (glam::DVec3::ZERO, glam::DVec3::ZERO, 0.0);
+            for y in ty * tile..((ty + 1) * tile).min(ours.height) {
+                for x in tx * tile..((tx + 1) * tile).min(ours.width) {
+                    d += (ours.get(x, y) - reference.get(x, y)).as_dvec3();
+                    // the mean of two halves has variance (A - B)^2 / 4, per pixel
+                    let h = (a.get(x, y) - b.get(x, y)).as_dvec3();
+                    let r = (ref_a.get(x, y) - ref_b.get(x, y)).as_dvec3();
+                    var += (h * h + r * r) / 4.0;
+                    n += 1.0;
+                }
+            }
+            let (d, se) = (d / n, (var / (n * n)).powf(0.5));
+            for k in 0..3 {
+                let z = d[k].abs() / se[k].max(1e-6 * reference.mean().max_element() as f64);
+                worst = worst.max(z);
+            }
+        }
+    }
+    eprintln!(
+        "{name}: means {ratio} of Mitsuba's, worst tile {worst:.2} SE, relative MSE {:.4} (Mitsuba's own at 64 spp: {limit:.4})",
+        c.relative_mse
+    );
+    for k in 0..3 {
+        assert!(
+            (ratio[k] - 1.0).abs() <= 0.01,
+            "{name}: channel means {ratio} of the reference's"
+        );
+    }
+    assert!(
+        worst <= 5.0,
+        "{name}: a tile {worst:.2} standard errors off"
+    );
+    assert!(
+        c.relative_mse <= limit,
+        "{name}: relative MSE {} above Mitsuba's {limit}",
+        c.relative_mse
+    );
+    (ratio, worst, c.relative_mse, limit)
+}
