@@ -107,7 +107,7 @@ pub fn check_feature_scene(name: &str) -> (Vec3, f64, f64, f64) {
     let at = json.find(key).expect("mitsuba_64spp_relmse") + key.len();
     let limit: f64 = json[at..]
         .trim_start()
-        .split(|c: char| c == ',' || c == '\n' || c == '}')
+        .split([',', '\n', '}'])
         .next()
         .unwrap()
         .trim()
@@ -115,7 +115,7 @@ pub fn check_feature_scene(name: &str) -> (Vec3, f64, f64, f64) {
         .unwrap();
     let loaded = snell::formats::load_scene(&dir.join(format!("{name}.xml"))).unwrap();
     let half = |seed: u64| {
-        let mut settings = loaded.settings.clone();
+        let mut settings = loaded.settings;
         settings.image.spp = 32;
         settings.image.seed = seed;
         snell::render::render(&loaded.scene, &settings, &|| {}).image
