@@ -1,6 +1,8 @@
 //! Helpers shared by the tests: a seeded generator, random directions and points.
 #![allow(dead_code)]
 
+pub mod chi2;
+
 use snell::sampling::SampleRng;
 use snell::shapes::TriangleMesh;
 use snell::Vec3;
