@@ -109,6 +109,12 @@ impl Sources {
             .map(Path::to_path_buf)
             .unwrap_or_default()
     }
+
+    /// The file a scene names as `name` at `loc` (a mesh, a texture): resolved from the
+    /// folder of the file it is written in.
+    pub fn resolve(&self, loc: &Loc, name: &str) -> PathBuf {
+        self.dir_of(loc).join(name)
+    }
 }
 
 /// Why a scene could not be loaded.

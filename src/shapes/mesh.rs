@@ -98,7 +98,7 @@ fn mesh_files_from_params(
                     ));
                 }
             }
-            let path = p.sources.dir_of(&loc).join(&name);
+            let path = p.sources.resolve(&loc, &name);
             let loaded = super::meshio::load_mesh(&path, material)
                 .map_err(|err| p.error(&loc, err.to_string()))?;
             if loaded.degenerate > 0 {
