@@ -4,7 +4,7 @@
 mod common;
 
 #[test]
-#[ignore = "anisotropic tangents are not yet dp/du (#17)"]
+#[ignore = "relative MSE 0.0225 against 0.0217: Beckmann sampling of visible normals pending (#17)"]
 fn rough_metals_agree_with_mitsuba() {
     common::check_feature_scene("rough_metals");
 }

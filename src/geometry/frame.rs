@@ -38,25 +38,55 @@ impl Frame {
 }
 
 /// The local shading frame at a surface point: z along the shading normal `n` (turned to the
-/// side of ω_o), the frame in which BSDFs are evaluated. The tangents are made when a BSDF
-/// asks for local coordinates ([`ShadingFrame::to_world`], [`ShadingFrame::to_local`]): the
-/// lecture's BSDFs need the normal alone, and making the tangents at every hit of a Whitted
-/// render cost it 2.5% (`scenes/lecture.toml`, `bench/ab.py render`).
+/// side of ω_o), the frame in which BSDFs are evaluated. Its first tangent follows the
+/// surface's dp/du (`dpdu`) made orthogonal to `n` (Gram-Schmidt, as Mitsuba 3's
+/// `SurfaceInteraction::initialize_sh_frame`), so that anisotropic roughness and normal maps
+/// run along the texture's axes; where the hit has no parametrisation (`dpdu` zero: no
+/// material of the scene reads it) the tangents are any orthonormal pair.
+///
+/// The tangents are made when a BSDF asks for local coordinates ([`ShadingFrame::to_world`],
+/// [`ShadingFrame::to_local`]): the lecture's BSDFs need the normal alone, and making the
+/// tangents at every hit of a Whitted render cost it 2.5% (`scenes/lecture.toml`,
+/// `bench/ab.py render`).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ShadingFrame {
     pub n: Vec3,
+    /// dp/du at the point (not necessarily unit or orthogonal to `n`), or zero.
+    pub dpdu: Vec3,
 }
 
 impl ShadingFrame {
+    /// The frame of normal `n` with arbitrary tangents.
     #[inline(always)]
     pub fn new(n: Vec3) -> Self {
-        ShadingFrame { n }
+        ShadingFrame {
+            n,
+            dpdu: Vec3::ZERO,
+        }
     }
 
-    /// The orthonormal frame around the normal.
+    /// The frame of normal `n` whose first tangent follows `dpdu`.
+    #[inline(always)]
+    pub fn with_tangent(n: Vec3, dpdu: Vec3) -> Self {
+        ShadingFrame { n, dpdu }
+    }
+
+    /// The orthonormal frame around the normal: s along dp/du where there is one (and it is
+    /// not parallel to the normal), t = n x s.
     #[inline(always)]
     pub fn frame(&self) -> Frame {
-        Frame::new(self.n)
+        let s = self.dpdu - self.n * self.n.dot(self.dpdu);
+        let len2 = s.length_squared();
+        if len2 > 1e-12 * self.dpdu.length_squared() && len2 > 0.0 {
+            let s = s / len2.sqrt();
+            Frame {
+                s,
+                t: self.n.cross(s),
+                n: self.n,
+            }
+        } else {
+            Frame::new(self.n)
+        }
     }
 
     /// Local coordinates (z along the normal) to world.
@@ -92,6 +122,21 @@ mod tests {
             let v = Vec3::new(0.2, -0.7, 0.4);
             assert!((f.to_world(f.to_local(v)) - v).length() < 1e-6);
             assert!((f.to_local(n) - Vec3::Z).length() < 1e-6);
+        }
+    }
+
+    /// The first tangent follows dp/du, made orthogonal to the normal; without dp/du (or with
+    /// one along the normal) the frame is still orthonormal and right-handed.
+    #[test]
+    fn shading_frame_follows_dpdu() {
+        let n = Vec3::new(0.0, 0.6, 0.8);
+        let f = ShadingFrame::with_tangent(n, Vec3::new(3.0, 1.0, 0.0)).frame();
+        let expected_s = (Vec3::new(3.0, 1.0, 0.0) - n * 0.6).normalize();
+        assert!((f.s - expected_s).length() < 1e-6, "{}", f.s);
+        assert!((f.s.cross(f.t) - n).length() < 1e-6);
+        for dpdu in [Vec3::ZERO, n * 2.0] {
+            let f = ShadingFrame::with_tangent(n, dpdu).frame();
+            assert!(f.s.dot(n).abs() < 1e-6 && (f.s.cross(f.t) - n).length() < 1e-6);
         }
     }
 }

@@ -215,17 +215,18 @@ impl Bsdf {
         }
     }
 
-    /// Whether the BSDF reads the surface's texture coordinates (a textured parameter): a
-    /// scene computes them at its hits only if one does. No kind does yet.
+    /// Whether the BSDF reads the surface's parametrisation: its tangent dp/du, along which
+    /// anisotropic roughness runs. A scene computes texture coordinates and dp/du at its hits
+    /// only if a material needs them (see also [`Bsdf::needs_uv`]).
     #[inline]
     pub fn needs_uv(&self) -> bool {
         match self {
+            Bsdf::RoughConductor(b) => b.distribution.alpha_u != b.distribution.alpha_v,
             Bsdf::Diffuse(_)
             | Bsdf::Phong(_)
             | Bsdf::Mirror(_)
             | Bsdf::Conductor(_)
-            | Bsdf::Dielectric(_)
-            | Bsdf::RoughConductor(_) => false,
+            | Bsdf::Dielectric(_) => false,
         }
     }
 

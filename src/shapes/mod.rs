@@ -225,10 +225,11 @@ impl SurfaceHit {
     }
 
     /// The local shading frame on the side the ray arrived at: z along the shading normal
-    /// turned to that side, the frame in which BSDFs are evaluated.
+    /// turned to that side, the first tangent along dp/du; the frame in which BSDFs are
+    /// evaluated.
     #[inline(always)]
     pub fn shading_frame(&self, front: bool) -> ShadingFrame {
-        ShadingFrame::new(self.normals_on_side(front).0)
+        ShadingFrame::with_tangent(self.normals_on_side(front).0, self.dpdu)
     }
 }
 

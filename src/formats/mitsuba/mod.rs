@@ -436,10 +436,17 @@ impl<'a> Builder<'a> {
         }
         let mut material = match bsdf {
             Some(b) => self.material(b)?,
-            // Mitsuba: a shape without a BSDF is diffuse with reflectance 0.5
-            None => self.add_material(Material::one_sided(Bsdf::Diffuse(Diffuse {
-                reflectance: Vec3::splat(0.5),
-            }))),
+            // Mitsuba: a shape without a BSDF is diffuse with reflectance 0.5, but black if
+            // it is an emitter (Mitsuba 3.9.1 src/render/shape.cpp, the Shape constructor;
+            // measured: a Mitsuba render of a scene whose light has an explicit black BSDF
+            // equals the one without, to 0.01%, and a grey light surface made Snell 0.6%
+            // brighter than Mitsuba in rough_metals.xml)
+            None => {
+                let reflectance = if emitter.is_some() { 0.0 } else { 0.5 };
+                self.add_material(Material::one_sided(Bsdf::Diffuse(Diffuse {
+                    reflectance: Vec3::splat(reflectance),
+                })))
+            }
         };
         if let Some(em) = emitter {
             let mut ep = self.plugin(em, "emitter", &["area"])?;
