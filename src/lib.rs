@@ -49,5 +49,6 @@ pub mod sampling;
 pub mod scene;
 pub mod settings;
 pub mod shapes;
+pub mod textures;
 
 pub use glam::Vec3;

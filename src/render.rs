@@ -315,9 +315,12 @@ pub fn render_aov(scene: &Scene, settings: &RenderSettings, aov: Aov) -> Image {
                 Aov::Normal => hit.geo_normal,
                 Aov::Distance => Vec3::splat((hit.point - ray.origin).length()),
                 Aov::Depth => Vec3::splat((hit.point - ray.origin).dot(forward)),
-                Aov::Albedo => scene.materials[hit.material as usize]
-                    .bsdf
-                    .diffuse_reflectance(),
+                Aov::Albedo => {
+                    let front = hit.front_facing(ray.dir);
+                    let wo = -ray.dir.normalize();
+                    let (bsdf, _) = scene.materials[hit.material as usize].at(&hit, front, wo);
+                    bsdf.diffuse_reflectance()
+                }
             }
         },
     )

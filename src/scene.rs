@@ -6,7 +6,7 @@
 use crate::accel::recording::{RayLog, Recording};
 use crate::accel::{Accel, PACKET};
 use crate::camera::CameraFrame;
-use crate::geometry::Ray;
+use crate::geometry::{offset_ray_origin, Ray};
 use crate::lights::{Emitter, Emitters};
 use crate::materials::Material;
 use crate::shapes::{PrimitiveHit, Shapes, SurfaceHit};
@@ -27,6 +27,9 @@ pub struct Scene {
     pub build_seconds: f64,
     /// Whether a material reads texture coordinates: hits compute them only then.
     pub needs_uv: bool,
+    /// Whether a material is masked (Mitsuba's `mask`): rays then pass through where its
+    /// surface is not ([`Scene::intersect`], [`Scene::occluded`] and their packets).
+    pub has_masks: bool,
     accel: Accel,
 }
 
@@ -46,9 +49,11 @@ impl Scene {
             .iter()
             .fold(Vec3::ZERO, |sum, l| sum + l.environment_radiance());
         let emitters = Emitters::new(&shapes, &materials, &lights, background);
-        let needs_uv = materials.iter().any(|m| m.bsdf.needs_uv());
+        let needs_uv = materials.iter().any(|m| m.needs_uv());
+        let has_masks = materials.iter().any(|m| m.opacity.is_some());
         Scene {
             needs_uv,
+            has_masks,
             emitters,
             build_seconds,
             camera,
@@ -66,8 +71,41 @@ impl Scene {
     /// stores (7.7% of a render of `scenes/lecture.toml` on one load).
     #[inline(always)]
     pub fn intersect(&self, ray: &Ray) -> Option<SurfaceHit> {
-        let hit = self.accel.intersect(&self.shapes, ray)?;
+        let mut hit = self.accel.intersect(&self.shapes, ray)?;
+        if self.has_masks {
+            hit = self.through_masks(ray, hit)?;
+        }
         Some(self.shapes.surface(ray, &hit, self.needs_uv))
+    }
+
+    /// The first surface along `ray` from its hit `hit` on that is there: a masked surface
+    /// lets the ray through with probability 1 - opacity (decided by a number hashed from
+    /// the point and direction, `Material::blocks`), and the ray goes on from just past it.
+    /// `None` if nothing further is hit (or after `MASK_LAYERS` masked surfaces in a row).
+    #[inline(never)]
+    fn through_masks(&self, ray: &Ray, mut hit: PrimitiveHit) -> Option<PrimitiveHit> {
+        /// The most masked surfaces one ray passes.
+        const MASK_LAYERS: usize = 256;
+        let mut r = *ray;
+        // how far along `ray` the origin of `r` is
+        let mut t_start = 0.0;
+        for _ in 0..MASK_LAYERS {
+            let s = self.shapes.surface(&r, &hit, true);
+            if self.materials[s.material as usize].blocks(&s, ray.dir) {
+                hit.t += t_start;
+                return Some(hit);
+            }
+            let origin = offset_ray_origin(s.point, s.geo_normal, r.dir);
+            let dt = (origin - r.origin).dot(r.dir) / r.dir.length_squared();
+            t_start += dt;
+            r.origin = origin;
+            r.t_max -= dt;
+            if r.t_max <= 0.0 {
+                return None;
+            }
+            hit = self.accel.intersect(&self.shapes, &r)?;
+        }
+        None
     }
 
     /// The acceleration structure the scene's rays are traced through.
@@ -91,7 +129,15 @@ impl Scene {
     /// what [`Scene::intersect`] finds before [`Scene::surface`] describes the surface there.
     #[inline]
     pub fn intersect8(&self, rays: &[Ray; PACKET], active: u32) -> [Option<PrimitiveHit>; PACKET] {
-        self.accel.intersect8(&self.shapes, rays, active)
+        let mut hits = self.accel.intersect8(&self.shapes, rays, active);
+        if self.has_masks {
+            for (hit, ray) in hits.iter_mut().zip(rays) {
+                if let Some(h) = *hit {
+                    *hit = self.through_masks(ray, h);
+                }
+            }
+        }
+        hits
     }
 
     /// The local geometry at the hit `hit` of `ray`.
@@ -104,12 +150,27 @@ impl Scene {
     /// intervals, traced as a packet.
     #[inline]
     pub fn occluded8(&self, rays: &[Ray; PACKET], active: u32) -> u32 {
+        if self.has_masks {
+            let mut blocked = 0;
+            for (l, ray) in rays.iter().enumerate() {
+                if active & (1 << l) != 0 && self.occluded(ray) {
+                    blocked |= 1 << l;
+                }
+            }
+            return blocked;
+        }
         self.accel.occluded8(&self.shapes, rays, active)
     }
 
     /// Whether anything lies on `ray` within its interval.
     #[inline]
     pub fn occluded(&self, ray: &Ray) -> bool {
+        if self.has_masks {
+            return match self.accel.intersect(&self.shapes, ray) {
+                Some(hit) => self.through_masks(ray, hit).is_some(),
+                None => false,
+            };
+        }
         self.accel.occluded(&self.shapes, ray)
     }
 }

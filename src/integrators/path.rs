@@ -24,6 +24,7 @@ use super::mis::power_heuristic;
 use super::{PathSettings, RayCounts};
 use crate::accel::{lanes, PACKET};
 use crate::geometry::{spawn_ray, spawn_ray_to, Ray, ShadingFrame};
+use crate::materials::Bsdf;
 use crate::sampling::Sampler;
 use crate::scene::Scene;
 use crate::shapes::SurfaceHit;
@@ -81,7 +82,8 @@ struct Vertex {
     point: Vec3,
     /// The surface's geometric normal as the shape has it (not turned).
     geo_normal: Vec3,
-    material: u32,
+    /// The BSDF there (made at the hit for textured and composite materials).
+    bsdf: Bsdf,
     /// Unit direction back along the arriving ray.
     wo: Vec3,
     /// Whether the ray arrived at the front side.
@@ -151,7 +153,7 @@ impl PathIntegrator {
                 break;
             }
             let shadow_test = self.next_event(scene, &path, &vertex, rng, counts);
-            self.scatter(scene, &mut path, &vertex, rng, counts, &mut ray);
+            self.scatter(&mut path, &vertex, rng, counts, &mut ray);
             if let Some((shadow, light)) = shadow_test {
                 if !scene.occluded(&shadow) {
                     path.radiance += light;
@@ -226,7 +228,7 @@ impl PathIntegrator {
                         tested += 1;
                     }
                     let slot = &mut next[next_alive / PACKET][next_alive % PACKET];
-                    self.scatter(scene, path, &vertex, rng, counts, slot);
+                    self.scatter(path, &vertex, rng, counts, slot);
                     if path.alive {
                         next_owner[next_alive] = i as u8;
                         next_alive += 1;
@@ -294,13 +296,14 @@ impl PathIntegrator {
             path.alive = false;
             return false;
         }
+        let (bsdf, frame) = material.at(&hit, front, wo);
         *vertex = Vertex {
             point: hit.point,
             geo_normal: hit.geo_normal,
-            material: hit.material,
+            bsdf,
             wo,
             front,
-            frame: hit.shading_frame(front),
+            frame,
             n_geo: hit.normals_on_side(front).1,
         };
         true
@@ -317,7 +320,7 @@ impl PathIntegrator {
         rng: &mut Sampler,
         counts: &mut RayCounts,
     ) -> Option<ShadowTest> {
-        let bsdf = &scene.materials[v.material as usize].bsdf;
+        let bsdf = &v.bsdf;
         if bsdf.is_delta() {
             return None;
         }
@@ -329,9 +332,16 @@ impl PathIntegrator {
             .sample(&scene.shapes, &scene.materials, v.point, u_choice, u)?;
         let cos = ls.wi.dot(frame.n);
         let f = bsdf.eval(frame, wo, ls.wi, v.front);
-        if !(cos > 0.0 && n_geo.dot(ls.wi) > 0.0 && f != Vec3::ZERO && ls.radiance != Vec3::ZERO) {
+        // the light on the same side of the shading and the geometric normal (above for
+        // reflection, below for transmission: see `scatter`), and something to carry
+        if (cos > 0.0) != (n_geo.dot(ls.wi) > 0.0)
+            || cos == 0.0
+            || f == Vec3::ZERO
+            || ls.radiance == Vec3::ZERO
+        {
             return None;
         }
+        let cos = cos.abs();
         let shadow = match ls.target {
             Some(target) => spawn_ray_to(v.point, n_geo, target),
             None => spawn_ray(v.point, n_geo, ls.wi, 0),
@@ -352,20 +362,25 @@ impl PathIntegrator {
     #[inline(always)]
     fn scatter(
         &self,
-        scene: &Scene,
         path: &mut PathState,
         v: &Vertex,
         rng: &mut Sampler,
         counts: &mut RayCounts,
         ray: &mut Ray,
     ) {
-        let bsdf = &scene.materials[v.material as usize].bsdf;
+        let bsdf = &v.bsdf;
         path.alive = false;
         let u = rng.next_2d();
         let u_lobe = rng.next_1d();
         let Some(bs) = bsdf.sample(&v.frame, v.wo, v.front, u, u_lobe) else {
             return;
         };
+        // a direction on one side of the shading normal and the other of the geometric one
+        // (shading normals, normal and bump maps) would carry light through the surface, or
+        // reflect it off its inside: such samples carry none (Veach 1996, section 5.3)
+        if (bs.wi.dot(v.n_geo) > 0.0) != (bs.wi.dot(v.frame.n) > 0.0) {
+            return;
+        }
         path.beta *= bs.weight;
         path.rr_factor /= bs.radiance_scale;
         if path.beta == Vec3::ZERO || !path.beta.is_finite() {

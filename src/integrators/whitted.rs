@@ -56,9 +56,10 @@ impl WhittedIntegrator {
             return scene.background;
         };
         let material = &scene.materials[hit.material as usize];
-        let bsdf = &material.bsdf;
         let wo = -ray.dir.normalize();
         let front = hit.front_facing(ray.dir);
+        let (bsdf, frame) = material.at(&hit, front, wo);
+        let bsdf = &bsdf;
         // An area light emits from its front side only.
         let mut color = if front || material.emission_two_sided {
             material.emission
@@ -71,10 +72,9 @@ impl WhittedIntegrator {
         if !material.scatters_on(front) {
             return color;
         }
-        let (n, n_geo) = hit.normals_on_side(front);
+        let (n, n_geo) = (frame.n, hit.normals_on_side(front).1);
         if bsdf.has_glossy() {
             color += self.ambient * bsdf.diffuse_reflectance();
-            let frame = hit.shading_frame(front);
             color += self.direct_light(scene, bsdf, &hit, wo, &frame, n_geo, rng, counts);
         }
         if ray.depth >= self.max_depth {

@@ -38,6 +38,7 @@
 //! A new kind is one new file and one line in [`Bsdf`] (and in each `match` of its one
 //! delegating `impl`).
 
+pub mod composite;
 pub mod conductor;
 pub mod dielectric;
 pub mod diffuse;
@@ -46,6 +47,7 @@ pub mod mirror;
 pub mod phong;
 pub mod roughconductor;
 
+pub use composite::Surface;
 pub use conductor::Conductor;
 pub use dielectric::Dielectric;
 pub use diffuse::Diffuse;
@@ -55,12 +57,20 @@ pub use roughconductor::RoughConductor;
 
 use crate::geometry::ShadingFrame;
 use crate::params::{Params, SceneError};
+use crate::shapes::SurfaceHit;
 use glam::Vec3;
 
 /// A surface material: how it scatters light, from which sides, and what it emits.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Material {
+    /// The BSDF, when it is one constant kind (the usual case); else the first one inside
+    /// `surface`, which makes the BSDF at each hit.
     pub bsdf: Bsdf,
+    /// Textures and wrappers (`composite`): the BSDF made at each hit, or `None`.
+    pub surface: Option<Box<Surface>>,
+    /// Mitsuba's `mask`: the surface is there with this probability (a texture of opacity),
+    /// decided where rays meet it ([`crate::scene::Scene`]).
+    pub opacity: Option<crate::textures::Texture>,
     /// Whether an opaque surface scatters on both sides. One-sided surfaces (Mitsuba's
     /// `diffuse` and `conductor` without `twosided`) are black seen from the back; the lecture's
     /// surfaces (and Snell's TOML materials) are two-sided. Transparent materials are two-sided
@@ -78,6 +88,8 @@ impl Material {
     pub fn two_sided(bsdf: Bsdf) -> Self {
         Material {
             bsdf,
+            surface: None,
+            opacity: None,
             two_sided: true,
             emission: Vec3::ZERO,
             emission_two_sided: true,
@@ -87,10 +99,9 @@ impl Material {
     /// A one-sided, non-emissive material.
     pub fn one_sided(bsdf: Bsdf) -> Self {
         Material {
-            bsdf,
             two_sided: false,
-            emission: Vec3::ZERO,
             emission_two_sided: false,
+            ..Material::two_sided(bsdf)
         }
     }
 
@@ -98,6 +109,37 @@ impl Material {
     #[inline]
     pub fn scatters_on(&self, front: bool) -> bool {
         front || self.two_sided || self.bsdf.transmission().is_some()
+    }
+
+    /// The BSDF at `hit` seen from the side `front` along `wo`, and the frame to evaluate it
+    /// in: the material's own BSDF and the hit's shading frame, unless textures or wrappers
+    /// make them at the hit.
+    #[inline(always)]
+    pub fn at(&self, hit: &SurfaceHit, front: bool, wo: Vec3) -> (Bsdf, ShadingFrame) {
+        let frame = hit.shading_frame(front);
+        match &self.surface {
+            None => (self.bsdf, frame),
+            Some(s) => s.at(hit, front, frame, composite::hash_to_unit(hit.point, wo)),
+        }
+    }
+
+    /// Whether hits compute texture coordinates and dp/du for this material.
+    pub fn needs_uv(&self) -> bool {
+        self.bsdf.needs_uv()
+            || self.surface.as_ref().is_some_and(|s| s.needs_uv())
+            || self.opacity.is_some()
+    }
+
+    /// Whether the surface is there for the ray along `dir` at `hit` (always, unless masked).
+    #[inline]
+    pub fn blocks(&self, hit: &SurfaceHit, dir: Vec3) -> bool {
+        match &self.opacity {
+            None => true,
+            Some(t) => {
+                let alpha = t.eval_1(hit.uv);
+                alpha >= 1.0 || (alpha > 0.0 && composite::hash_to_unit(hit.point, dir) < alpha)
+            }
+        }
     }
 }
 
@@ -110,6 +152,15 @@ pub enum Bsdf {
     Conductor(Conductor),
     Dielectric(Dielectric),
     RoughConductor(RoughConductor),
+}
+
+impl Default for Bsdf {
+    /// Black: a placeholder that scatters nothing.
+    fn default() -> Self {
+        Bsdf::Diffuse(Diffuse {
+            reflectance: Vec3::ZERO,
+        })
+    }
 }
 
 /// A sampled direction.

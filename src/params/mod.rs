@@ -36,6 +36,8 @@ pub enum Value {
     Transform(Mat4),
     /// Rows of numbers: a TOML array of arrays (a mesh's positions, a triangle's vertices).
     Rows(Vec<Vec<f64>>),
+    /// A texture: Mitsuba's nested `<texture name=...>`, a TOML table with a `texture` kind.
+    Texture(crate::textures::Texture),
 }
 
 impl Value {
@@ -50,6 +52,7 @@ impl Value {
             Value::Color(_) => "a colour",
             Value::Transform(_) => "a transform",
             Value::Rows(_) => "a list of lists",
+            Value::Texture(_) => "a texture",
         }
     }
 }
@@ -161,6 +164,44 @@ impl<'a> Params<'a> {
             self.used[i] = true;
         }
         Ok(found)
+    }
+
+    /// The parameter called by one of `names` if it is a texture (marked as read); a plain
+    /// value stays for the kind's own accessor to read.
+    pub fn take_texture(
+        &mut self,
+        names: &[&str],
+    ) -> Result<Option<(crate::textures::Texture, Loc)>> {
+        let is_texture = self
+            .params
+            .iter()
+            .any(|p| names.contains(&p.name.as_str()) && matches!(p.value, Value::Texture(_)));
+        if !is_texture {
+            return Ok(None);
+        }
+        let i = self.take_index(names)?.expect("found above");
+        // taken out, so that the kind's own accessor for the name finds no value
+        let param = self.params.remove(i);
+        self.used.remove(i);
+        match param.value {
+            Value::Texture(t) => Ok(Some((t, param.loc))),
+            _ => unreachable!("checked above"),
+        }
+    }
+
+    /// The names of the texture-valued parameters.
+    pub fn texture_names(&self) -> Vec<String> {
+        self.params
+            .iter()
+            .filter(|p| matches!(p.value, Value::Texture(_)))
+            .map(|p| p.name.clone())
+            .collect()
+    }
+
+    /// Adds a parameter (a nested texture, which a format reads apart from its plain values).
+    pub fn push(&mut self, param: Param) {
+        self.params.push(param);
+        self.used.push(false);
     }
 
     /// `value`, which the kind cannot do without: an error naming `name` if it is missing.

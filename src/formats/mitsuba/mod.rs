@@ -30,17 +30,18 @@ mod transform;
 pub use spectrum::spectrum_to_rgb;
 
 use self::document::{read_document, Document, Element};
-use self::properties::plugin_params;
+use self::properties::{canonical_name, plugin_params};
 use crate::camera::{CameraFrame, FovAxis};
 use crate::formats::{LoadedScene, SceneError};
 use crate::integrators::{Integrator, PathSettings};
 use crate::lights::{light_from_params, AreaLight, Emitter};
-use crate::materials::{Bsdf, Diffuse, Material};
-use crate::params::Params;
+use crate::materials::{Bsdf, Diffuse, Material, Surface};
+use crate::params::{Param, Params, Value};
 use crate::sampling::{PixelFilter, SamplerKind};
 use crate::scene::Scene;
 use crate::settings::{ImageSettings, RenderSettings};
 use crate::shapes::Shapes;
+use crate::textures::{Texture, TextureCache};
 use glam::{Mat4, Vec3};
 use std::collections::HashMap;
 use std::path::Path;
@@ -61,6 +62,7 @@ pub fn load_mitsuba(path: &Path, options: &MitsubaOptions) -> Result<LoadedScene
     let doc = read_document(path, &options.defines)?;
     let mut b = Builder {
         doc: &doc,
+        textures: TextureCache::default(),
         lenient: options.lenient,
         warnings: Vec::new(),
         materials: Vec::new(),
@@ -86,12 +88,12 @@ pub fn load_mitsuba(path: &Path, options: &MitsubaOptions) -> Result<LoadedScene
             }
             "shape" => b.shape(e)?,
             "emitter" => b.emitter(e)?,
-            // named BSDFs are built where a shape refers to them
-            "bsdf" if e.attr("id").is_some() => {}
+            // named BSDFs and textures are built where they are referred to
+            "bsdf" | "texture" if e.attr("id").is_some() => {}
             other => {
                 let err = doc.sources.error(
                     &e.loc,
-                    format!("unsupported element <{other}> in <scene> (supported: integrator, sensor, shape, bsdf, emitter, default, include)"),
+                    format!("unsupported element <{other}> in <scene> (supported: integrator, sensor, shape, bsdf, texture, emitter, default, include)"),
                 );
                 if b.lenient {
                     b.warnings
@@ -114,8 +116,25 @@ pub fn load_mitsuba(path: &Path, options: &MitsubaOptions) -> Result<LoadedScene
     })
 }
 
+/// A BSDF element, built: what its material is made of.
+struct BuiltBsdf {
+    surface: Surface,
+    two_sided: bool,
+    opacity: Option<Texture>,
+}
+
+/// A parameter that may be a number or a texture (`default` if not given), as a texture.
+fn texture_param(p: &mut Params, name: &str, default: f32) -> Result<Texture> {
+    Ok(match p.take_texture(&[name])? {
+        Some((t, _)) => t,
+        None => Texture::Constant(Vec3::splat(p.float_or(&[name], default)?)),
+    })
+}
+
 struct Builder<'a> {
     doc: &'a Document,
+    /// The images the scene's textures have read.
+    textures: TextureCache,
     lenient: bool,
     warnings: Vec<String>,
     materials: Vec<Material>,
@@ -361,10 +380,16 @@ impl<'a> Builder<'a> {
         if let Some(&m) = self.material_of.get(&key) {
             return Ok(m);
         }
-        let (bsdf, two_sided) = self.bsdf(e)?;
+        let built = self.bsdf(e)?;
+        let (bsdf, surface) = match built.surface {
+            Surface::Plain(b) => (b, None),
+            other => (other.first_bsdf(), Some(Box::new(other))),
+        };
         let m = self.add_material(Material {
             bsdf,
-            two_sided,
+            surface,
+            opacity: built.opacity,
+            two_sided: built.two_sided,
             emission: Vec3::ZERO,
             emission_two_sided: false,
         });
@@ -377,39 +402,202 @@ impl<'a> Builder<'a> {
         (self.materials.len() - 1) as u32
     }
 
-    /// A BSDF and whether it scatters on both sides: `twosided` around another (Mitsuba's
-    /// wrapper, read here), or a kind of [`Bsdf`] (one-sided, but for the transparent ones).
-    fn bsdf(&mut self, e: &'a Element) -> Result<(Bsdf, bool)> {
-        let (mut p, objects) = plugin_params(self.doc, e, "bsdf")?;
-        if p.kind == "twosided" {
-            let inner: Vec<&Element> = objects
-                .iter()
-                .copied()
-                .filter(|o| o.tag == "bsdf")
-                .collect();
-            if inner.len() != 1 {
-                return Err(p.error(&e.loc, "twosided needs exactly one nested <bsdf> (different front and back BSDFs are not supported)"));
+    /// The name a nested object is given in `e`: its own `name`, or that of the `<ref>` that
+    /// brought it.
+    fn nested_name(e: &Element, o: &Element) -> Option<String> {
+        if let Some(n) = o.attr("name") {
+            return Some(canonical_name(&n.value));
+        }
+        let id = o.attr("id")?;
+        e.children
+            .iter()
+            .filter(|c| c.tag == "ref")
+            .find(|c| c.attr("id").is_some_and(|i| i.value == id.value))
+            .and_then(|c| c.attr("name"))
+            .map(|n| canonical_name(&n.value))
+    }
+
+    /// The texture element `o`.
+    fn texture(&mut self, o: &'a Element) -> Result<Texture> {
+        let (mut p, objects) = plugin_params(self.doc, o, "texture")?;
+        if !Texture::KINDS.contains(&p.kind.as_str()) {
+            return Err(p.unknown_kind(Texture::KINDS));
+        }
+        for n in objects {
+            self.unsupported_object(o, n)?;
+        }
+        let t = Texture::from_params(&mut p, &mut self.textures)?;
+        p.finish(self.lenient, &mut self.warnings)?;
+        Ok(t)
+    }
+
+    /// The nested `<texture>`s of `e` as texture-valued parameters of `p` (by the name each
+    /// is given), and its other nested objects.
+    fn textures_as_params(
+        &mut self,
+        e: &'a Element,
+        p: &mut Params<'a>,
+        objects: Vec<&'a Element>,
+    ) -> Result<Vec<&'a Element>> {
+        let mut rest = Vec::new();
+        for o in objects {
+            if o.tag != "texture" {
+                rest.push(o);
+                continue;
             }
-            for o in objects.iter().filter(|o| o.tag != "bsdf") {
+            let Some(name) = Self::nested_name(e, o) else {
+                return Err(p.error(
+                    &o.loc,
+                    "a nested <texture> needs a name attribute (the parameter it gives)",
+                ));
+            };
+            let t = self.texture(o)?;
+            p.push(Param {
+                name,
+                value: Value::Texture(t),
+                loc: o.loc.clone(),
+                name_loc: o.loc.clone(),
+            });
+        }
+        Ok(rest)
+    }
+
+    /// A BSDF element: the kinds of [`Bsdf`], with textures, and Mitsuba's wrappers
+    /// (`twosided`, `mask`, `blendbsdf`, `normalmap`, `bumpmap`: [`crate::materials::composite`]).
+    fn bsdf(&mut self, e: &'a Element) -> Result<BuiltBsdf> {
+        let (mut p, objects) = plugin_params(self.doc, e, "bsdf")?;
+        let objects = self.textures_as_params(e, &mut p, objects)?;
+        const WRAPPERS: &[&str] = &["twosided", "mask", "blendbsdf", "normalmap", "bumpmap"];
+        if !Bsdf::KINDS.contains(&p.kind.as_str()) && !WRAPPERS.contains(&p.kind.as_str()) {
+            return Err(p.unknown_kind(&[Bsdf::KINDS, WRAPPERS].concat()));
+        }
+        let mut inner = Vec::new();
+        for o in objects {
+            if o.tag == "bsdf" && WRAPPERS.contains(&p.kind.as_str()) {
+                inner.push(o);
+            } else {
                 self.unsupported_object(e, o)?;
             }
-            let (bsdf, _) = self.bsdf(inner[0])?;
-            if bsdf.transmission().is_some() {
-                return Err(p.error(&inner[0].loc, "twosided cannot wrap a transmissive BSDF"));
+        }
+        let wanted = match p.kind.as_str() {
+            "twosided" if inner.len() == 2 => 2,
+            "blendbsdf" => 2,
+            k if WRAPPERS.contains(&k) => 1,
+            _ => 0,
+        };
+        if inner.len() != wanted {
+            let what = match p.kind.as_str() {
+                "twosided" => "one or two nested <bsdf>s".to_string(),
+                _ => format!("exactly {wanted} nested <bsdf>"),
+            };
+            return Err(p.error_at_kind(format!("{} needs {what}", p.kind)));
+        }
+        let mut built = Vec::new();
+        for o in &inner {
+            built.push(self.bsdf(o)?);
+        }
+        for (b, o) in built.iter().zip(&inner) {
+            if b.opacity.is_some() && p.kind != "twosided" {
+                return Err(p.error(&o.loc, "a mask must be the outermost BSDF of a material"));
             }
-            p.finish(self.lenient, &mut self.warnings)?;
-            return Ok((bsdf, true));
         }
-        if !Bsdf::KINDS.contains(&p.kind.as_str()) {
-            return Err(p.unknown_kind(&[Bsdf::KINDS, &["twosided"]].concat()));
-        }
-        for o in objects {
-            self.unsupported_object(e, o)?;
-        }
-        let bsdf = Bsdf::from_params(&mut p)?;
+        let result = match p.kind.as_str() {
+            "twosided" => {
+                for (b, o) in built.iter().zip(&inner) {
+                    if b.surface.first_bsdf().transmission().is_some() {
+                        return Err(p.error(&o.loc, "twosided cannot wrap a transmissive BSDF"));
+                    }
+                }
+                let mut it = built.into_iter();
+                let front = it.next().expect("counted");
+                let surface = match it.next() {
+                    None => front.surface,
+                    Some(back) => Surface::TwoSided {
+                        front: Box::new(front.surface),
+                        back: Box::new(back.surface),
+                    },
+                };
+                BuiltBsdf {
+                    surface,
+                    two_sided: true,
+                    opacity: front.opacity,
+                }
+            }
+            "mask" => {
+                let opacity = texture_param(&mut p, "opacity", 0.5)?;
+                let b = built.pop().expect("counted");
+                BuiltBsdf {
+                    opacity: Some(opacity),
+                    ..b
+                }
+            }
+            "blendbsdf" => {
+                let weight = texture_param(&mut p, "weight", 0.5)?;
+                let second = built.pop().expect("counted");
+                let first = built.pop().expect("counted");
+                BuiltBsdf {
+                    two_sided: first.two_sided && second.two_sided,
+                    surface: Surface::Blend {
+                        weight,
+                        first: Box::new(first.surface),
+                        second: Box::new(second.surface),
+                    },
+                    opacity: None,
+                }
+            }
+            "normalmap" => {
+                let Some((normals, _)) = p.take_texture(&["normalmap"])? else {
+                    return Err(p.error_at_kind("normalmap needs a <texture name=\"normalmap\">"));
+                };
+                let b = built.pop().expect("counted");
+                BuiltBsdf {
+                    surface: Surface::NormalMap {
+                        normals,
+                        inner: Box::new(b.surface),
+                    },
+                    ..b
+                }
+            }
+            "bumpmap" => {
+                let textures: Vec<String> = p.texture_names();
+                if textures.len() != 1 {
+                    return Err(
+                        p.error_at_kind("bumpmap needs exactly one nested <texture> (the height)")
+                    );
+                }
+                let (height, _) = p.take_texture(&[textures[0].as_str()])?.expect("listed");
+                let scale = p.float_or(&["scale"], 1.0)?;
+                let b = built.pop().expect("counted");
+                BuiltBsdf {
+                    surface: Surface::BumpMap {
+                        height,
+                        scale,
+                        inner: Box::new(b.surface),
+                    },
+                    ..b
+                }
+            }
+            kind => {
+                let mut textures = Vec::new();
+                for (slot, name) in Bsdf::textured_params(kind).iter().enumerate() {
+                    if let Some((t, _)) = p.take_texture(&[name])? {
+                        textures.push((slot, t));
+                    }
+                }
+                let bsdf = Bsdf::from_params(&mut p)?;
+                BuiltBsdf {
+                    two_sided: bsdf.transmission().is_some(),
+                    surface: if textures.is_empty() {
+                        Surface::Plain(bsdf)
+                    } else {
+                        Surface::Textured { bsdf, textures }
+                    },
+                    opacity: None,
+                }
+            }
+        };
         p.finish(self.lenient, &mut self.warnings)?;
-        let two_sided = bsdf.transmission().is_some();
-        Ok((bsdf, two_sided))
+        Ok(result)
     }
 
     fn shape(&mut self, e: &'a Element) -> Result<()> {
@@ -452,7 +640,7 @@ impl<'a> Builder<'a> {
             let mut ep = self.plugin(em, "emitter", &["area"])?;
             let radiance = AreaLight::radiance_from_params(&mut ep)?;
             ep.finish(self.lenient, &mut self.warnings)?;
-            let mut m = self.materials[material as usize];
+            let mut m = self.materials[material as usize].clone();
             m.emission = radiance;
             material = self.add_material(m);
         }
