@@ -26,6 +26,8 @@
 //! | smooth conductor | [`conductor`] | `conductor` with `eta`, `k` |
 //! | smooth dielectric, the lecture's glass | [`dielectric`] | `dielectric`; `glass` |
 //! | rough conductor (GGX or Beckmann microfacets) | [`roughconductor`] | `roughconductor` |
+//! | smooth plastic: diffuse base under a smooth coating (+ delta reflection) | [`plastic`] | `plastic` |
+//! | rough plastic: diffuse base under a rough coating | [`roughplastic`] | `roughplastic` |
 //!
 //! [`microfacet`] holds the GGX and Beckmann distributions that rough kinds will share.
 //!
@@ -44,14 +46,18 @@ pub mod diffuse;
 pub mod microfacet;
 pub mod mirror;
 pub mod phong;
+pub mod plastic;
 pub mod roughconductor;
+pub mod roughplastic;
 
 pub use conductor::Conductor;
 pub use dielectric::Dielectric;
 pub use diffuse::Diffuse;
 pub use mirror::Mirror;
 pub use phong::Phong;
+pub use plastic::Plastic;
 pub use roughconductor::RoughConductor;
+pub use roughplastic::RoughPlastic;
 
 use crate::geometry::ShadingFrame;
 use crate::params::{Params, SceneError};
@@ -110,6 +116,8 @@ pub enum Bsdf {
     Conductor(Conductor),
     Dielectric(Dielectric),
     RoughConductor(RoughConductor),
+    Plastic(Plastic),
+    RoughPlastic(RoughPlastic),
 }
 
 /// A sampled direction.
@@ -163,6 +171,8 @@ impl Bsdf {
         "dielectric",
         "glass",
         "roughconductor",
+        "plastic",
+        "roughplastic",
     ];
 
     /// The BSDF of the kind `p` names, built from its parameters.
@@ -175,6 +185,8 @@ impl Bsdf {
             "dielectric" => Bsdf::Dielectric(Dielectric::from_params(p)?),
             "glass" => Bsdf::Dielectric(Dielectric::glass_from_params(p)?),
             "roughconductor" => Bsdf::RoughConductor(RoughConductor::from_params(p)?),
+            "plastic" => Bsdf::Plastic(Plastic::from_params(p)?),
+            "roughplastic" => Bsdf::RoughPlastic(RoughPlastic::from_params(p)?),
             _ => return Err(p.unknown_kind(Self::KINDS)),
         })
     }
@@ -188,6 +200,8 @@ impl Bsdf {
             "roughconductor" => RoughConductor::TEXTURED,
             "conductor" => Conductor::TEXTURED,
             "dielectric" => Dielectric::TEXTURED,
+            "plastic" => Plastic::TEXTURED,
+            "roughplastic" => RoughPlastic::TEXTURED,
             _ => &[],
         }
     }
@@ -201,6 +215,8 @@ impl Bsdf {
             Bsdf::RoughConductor(b) => b.set_textured(slot, value),
             Bsdf::Conductor(b) => b.set_textured(slot, value),
             Bsdf::Dielectric(b) => b.set_textured(slot, value),
+            Bsdf::Plastic(b) => b.set_textured(slot, value),
+            Bsdf::RoughPlastic(b) => b.set_textured(slot, value),
             Bsdf::Phong(_) | Bsdf::Mirror(_) => {}
         }
     }
@@ -210,7 +226,11 @@ impl Bsdf {
     #[inline]
     pub fn has_glossy(&self) -> bool {
         match self {
-            Bsdf::Diffuse(_) | Bsdf::Phong(_) | Bsdf::RoughConductor(_) => true,
+            Bsdf::Diffuse(_)
+            | Bsdf::Phong(_)
+            | Bsdf::RoughConductor(_)
+            | Bsdf::Plastic(_)
+            | Bsdf::RoughPlastic(_) => true,
             Bsdf::Mirror(_) | Bsdf::Conductor(_) | Bsdf::Dielectric(_) => false,
         }
     }
@@ -225,7 +245,9 @@ impl Bsdf {
             | Bsdf::Mirror(_)
             | Bsdf::Conductor(_)
             | Bsdf::Dielectric(_)
-            | Bsdf::RoughConductor(_) => false,
+            | Bsdf::RoughConductor(_)
+            | Bsdf::Plastic(_)
+            | Bsdf::RoughPlastic(_) => false,
         }
     }
 
@@ -245,6 +267,8 @@ impl Bsdf {
             Bsdf::Diffuse(b) => b.eval(frame, wo, wi),
             Bsdf::Phong(b) => b.eval(frame, wo, wi),
             Bsdf::RoughConductor(b) => b.eval(frame, wo, wi),
+            Bsdf::Plastic(b) => b.eval(frame, wo, wi),
+            Bsdf::RoughPlastic(b) => b.eval(frame, wo, wi),
             Bsdf::Mirror(_) | Bsdf::Conductor(_) | Bsdf::Dielectric(_) => Vec3::ZERO,
         }
     }
@@ -260,6 +284,8 @@ impl Bsdf {
             Bsdf::Diffuse(b) => b.pdf(frame, wo, wi),
             Bsdf::Phong(b) => b.pdf(frame, wo, wi),
             Bsdf::RoughConductor(b) => b.pdf(frame, wo, wi),
+            Bsdf::Plastic(b) => b.pdf(frame, wo, wi),
+            Bsdf::RoughPlastic(b) => b.pdf(frame, wo, wi),
             Bsdf::Mirror(_) | Bsdf::Conductor(_) | Bsdf::Dielectric(_) => 0.0,
         }
     }
@@ -284,6 +310,8 @@ impl Bsdf {
             Bsdf::Conductor(b) => b.sample(frame, wo),
             Bsdf::Dielectric(b) => b.sample(frame, wo, front, u_lobe),
             Bsdf::RoughConductor(b) => b.sample(frame, wo, u),
+            Bsdf::Plastic(b) => b.sample(frame, wo, u, u_lobe),
+            Bsdf::RoughPlastic(b) => b.sample(frame, wo, u, u_lobe),
         }
     }
 
@@ -293,6 +321,8 @@ impl Bsdf {
         match self {
             Bsdf::Diffuse(b) => b.reflectance,
             Bsdf::Phong(b) => b.diffuse,
+            Bsdf::Plastic(b) => b.diffuse,
+            Bsdf::RoughPlastic(b) => b.diffuse,
             Bsdf::Mirror(_)
             | Bsdf::Conductor(_)
             | Bsdf::Dielectric(_)
@@ -307,7 +337,11 @@ impl Bsdf {
             Bsdf::Mirror(b) => Some(b.reflectance),
             Bsdf::Conductor(b) => Some(b.reflectance(cos_theta)),
             Bsdf::Phong(b) => b.mirror_reflectance(),
-            Bsdf::Diffuse(_) | Bsdf::Dielectric(_) | Bsdf::RoughConductor(_) => None,
+            Bsdf::Diffuse(_)
+            | Bsdf::Dielectric(_)
+            | Bsdf::RoughConductor(_)
+            | Bsdf::Plastic(_)
+            | Bsdf::RoughPlastic(_) => None,
         }
     }
 
@@ -351,6 +385,31 @@ mod tests {
             rough(microfacet::MicrofacetKind::Ggx, 0.3, 0.15, true),
             rough(microfacet::MicrofacetKind::Ggx, 0.5, 0.5, false),
             rough(microfacet::MicrofacetKind::Beckmann, 0.3, 0.3, true),
+            Bsdf::Plastic(Plastic::new(
+                Vec3::new(0.1, 0.25, 0.7),
+                Vec3::ONE,
+                1.9,
+                false,
+            )),
+            Bsdf::Plastic(Plastic::new(Vec3::splat(0.9), Vec3::ONE, 1.49, true)),
+            Bsdf::RoughPlastic(RoughPlastic::new(
+                microfacet::MicrofacetKind::Ggx,
+                0.1,
+                true,
+                Vec3::new(0.7, 0.2, 0.1),
+                Vec3::ONE,
+                1.49,
+                false,
+            )),
+            Bsdf::RoughPlastic(RoughPlastic::new(
+                microfacet::MicrofacetKind::Beckmann,
+                0.3,
+                true,
+                Vec3::splat(0.9),
+                Vec3::ONE,
+                1.49,
+                true,
+            )),
         ]
     }
 
