@@ -14,9 +14,11 @@
 //! R_i = 2 · mean over the same 64 nodes of R(cos θ) cos θ, with R(cos θ) the reflectance of
 //! the coating seen from inside (relative index 1/η). Both are the visible-normal integrals
 //! T(ω) = ∫ D_ω(m) G1(ω_t, m) (1 - F(ω . m)) dm, R(ω) = ∫ D_ω(m) G1(ω_r, m) F(ω . m) dm
-//! (ω_t, ω_r refracted and reflected in m, counted when on the far and the near side). Snell
-//! integrates them by its own quadrature ([`coating_integral`]); Mitsuba by Gauss-Legendre
-//! nodes mapped through its visible-normal sampler; the two agree to about 10⁻⁵.
+//! (ω_t, ω_r refracted and reflected in m, counted when on the far and the near side).
+//! [`coating_integral`] computes them as Mitsuba does, by Gauss-Legendre nodes on the unit
+//! square mapped through Mitsuba's visible-normal sampler (written here, [`visible_slopes`]):
+//! that quadrature's own error (a few 10⁻⁴ at grazing angles, from the map's kinks) is then
+//! Mitsuba's too, which matters to the lobe probabilities, (1 - T) being small.
 //!
 //! Mitsuba's Smith G1 of the Beckmann distribution is Walter et al.'s rational approximation
 //! (B. Walter, S. Marschner, H. Li, K. Torrance, "Microfacet Models for Refraction through
@@ -43,9 +45,6 @@ use std::f64::consts::FRAC_PI_2;
 /// The number of cos θ nodes of the transmittance table (Mitsuba's
 /// `MI_ROUGH_TRANSMITTANCE_RES`).
 pub const TRANSMITTANCE_RES: usize = 64;
-
-/// Gauss-Legendre nodes per dimension of [`coating_integral`].
-const QUADRATURE_NODES: usize = 96;
 
 /// A rough plastic.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -159,59 +158,132 @@ fn fresnel_f64(cos_i: f64, eta: f64) -> (f64, Option<f64>) {
     (0.5 * (rs * rs + rp * rp), Some(cos_t))
 }
 
+/// The error function, by the rational approximation 7.1.26 of M. Abramowitz and I. Stegun,
+/// "Handbook of Mathematical Functions" (absolute error below 1.5e-7, as Mitsuba's f32).
+fn erf(x: f64) -> f64 {
+    let (sign, x) = (x.signum(), x.abs());
+    let t = 1.0 / (1.0 + 0.3275911 * x);
+    let poly = t
+        * (0.254829592
+            + t * (-0.284496736 + t * (1.421413741 + t * (-1.453152027 + t * 1.061405429))));
+    sign * (1.0 - poly * (-x * x).exp())
+}
+
+/// The inverse error function on (-1, 1), by M. Giles, "Approximating the erfinv function",
+/// GPU Computing Gems Jade Edition, 2011 (the single-precision polynomials in
+/// w = -ln(1 - x²)).
+fn erfinv(x: f64) -> f64 {
+    let w = -((1.0 - x) * (1.0 + x)).ln();
+    let horner = |w: f64, c: &[f64]| c.iter().fold(0.0, |acc, &k| acc * w + k);
+    let p = if w < 5.0 {
+        horner(
+            w - 2.5,
+            &[
+                2.81022636e-08,
+                3.43273939e-07,
+                -3.5233877e-06,
+                -4.39150654e-06,
+                0.00021858087,
+                -0.00125372503,
+                -0.00417768164,
+                0.246640727,
+                1.50140941,
+            ],
+        )
+    } else {
+        horner(
+            w.sqrt() - 3.0,
+            &[
+                -0.000200214257,
+                0.000100950558,
+                0.00134934322,
+                -0.00367342844,
+                0.00573950773,
+                -0.0076224613,
+                0.00943887047,
+                1.00167406,
+                2.83297682,
+            ],
+        )
+    };
+    p * x
+}
+
+/// The slopes of the unit-roughness distribution's normals visible from a direction at
+/// cos θ = `cos` (in the xz plane, x ≥ 0), from the uniform numbers `u`, by Mitsuba 3.9.1's
+/// `MicrofacetDistribution::sample_visible_11`: for GGX, the visible hemisphere's projection
+/// (a concentric-mapped disk squeezed onto the visible part, E. Heitz, "Sampling the GGX
+/// Distribution of Visible Normals", JCGT 7(4), 2018); for Beckmann, the inversion of W. Jakob,
+/// "An Improved Visible Normal Sampling Routine for the Beckmann Distribution", 2014: the
+/// slope's x by three Newton steps on its CDF in the erf domain, its y a Gaussian.
+fn visible_slopes(kind: MicrofacetKind, cos: f64, u: (f64, f64)) -> (f64, f64) {
+    let sin = (1.0 - cos * cos).max(0.0).sqrt();
+    match kind {
+        MicrofacetKind::Ggx => {
+            // the concentric map of P. Shirley and K. Chiu, "A Low Distortion Map Between
+            // Disk and Square", 1997
+            let (a, b) = (2.0 * u.0 - 1.0, 2.0 * u.1 - 1.0);
+            let (r, phi) = if a == 0.0 && b == 0.0 {
+                (0.0, 0.0)
+            } else if a.abs() < b.abs() {
+                (b, FRAC_PI_2 - 0.25 * std::f64::consts::PI * a / b)
+            } else {
+                (a, 0.25 * std::f64::consts::PI * b / a)
+            };
+            let (x, y) = (r * phi.cos(), r * phi.sin());
+            let s = 0.5 * (1.0 + cos);
+            let y = (1.0 - x * x).max(0.0).sqrt() * (1.0 - s) + y * s;
+            let z = (1.0 - x * x - y * y).max(0.0).sqrt();
+            let norm = 1.0 / (sin * y + cos * z);
+            ((cos * y - sin * z) * norm, x * norm)
+        }
+        MicrofacetKind::Beckmann => {
+            let tan = sin / cos;
+            let cot = 1.0 / tan;
+            let max = erf(cot);
+            let u = (u.0.clamp(1e-6, 1.0 - 1e-6), u.1.clamp(1e-6, 1.0 - 1e-6));
+            let inv_sqrt_pi = 1.0 / std::f64::consts::PI.sqrt();
+            let mut x = max - (max + 1.0) * erf((-u.0.ln()).sqrt());
+            let target = u.0 * (1.0 + max + inv_sqrt_pi * tan * (-cot * cot).exp());
+            for _ in 0..3 {
+                let slope = erfinv(x);
+                let value = 1.0 + x + inv_sqrt_pi * tan * (-slope * slope).exp() - target;
+                x -= value / (1.0 - slope * tan);
+            }
+            (erfinv(x), erfinv(2.0 * u.1 - 1.0))
+        }
+    }
+}
+
 /// The coating's transmittance T (`transmit`) or reflectance R for light from the side of
-/// index 1 arriving at cos θ = `mu` onto microfacets of relative index `eta`, integrated over
-/// the normals visible from ω = (sin θ, 0, cos θ):
-///
-/// ∫ D_ω(m) h(m) dm, D_ω(m) = G1(ω) (ω . m)⁺ D(m) / cos θ (Heitz 2014),
-///
-/// with h = G1(ω_t, m) (1 - F) or G1(ω_r, m) F. In the slopes t of the unit-roughness
-/// distribution (m ∝ (-α t_x, -α t_y, 1)), D(m) cos θ_m dω_m = P22(t) dt and ω . m > 0 is the
-/// half plane t_x < cot θ / α, where (ω . m) / (cos θ m_z) = 1 - α t_x tan θ. The plane is
-/// mapped by t = (tan a, tan b) and integrated by Gauss-Legendre in a and b, the integrand
-/// being smooth there and vanishing at the edges. G1(ω) is the exact one (Mitsuba's visible
-/// normal sampler draws the exact distribution), G1(ω_t, m) and G1(ω_r, m) are [`smith_g1`].
+/// index 1 arriving at cos θ = `mu` onto microfacets of relative index `eta`: the integral
+/// over the normals m visible from ω = (sin θ, 0, cos θ) of h = G1(ω_t, m) (1 - F) (ω_t
+/// refracted, below the surface) or G1(ω_r, m) F (ω_r reflected, above it), computed as
+/// Mitsuba 3.9.1's `eval_transmittance` and `eval_reflectance` do: Gauss-Legendre nodes
+/// (32 x 32 for η > 1, 128 x 128 else) on the unit square, mapped to normals by the
+/// visible-normal sampler ([`visible_slopes`]), so that h's mean is the integral.
 pub fn coating_integral(
     kind: MicrofacetKind,
     alpha: f32,
     mu: f64,
     eta: f64,
     transmit: bool,
-    nodes: &[(f64, f64)],
 ) -> f64 {
+    let nodes = gauss_legendre(if eta > 1.0 { 32 } else { 128 });
+    let alpha = alpha as f64;
     let sin = (1.0 - mu * mu).max(0.0).sqrt();
     let wi = DVec3::new(sin, 0.0, mu);
-    let lambda = Microfacet::new(kind, alpha, alpha, true).lambda(wi.as_vec3()) as f64;
-    let g1_wi = 1.0 / (1.0 + lambda);
-    let alpha = alpha as f64;
-    let a_max = if sin > 0.0 {
-        (mu / (sin * alpha)).atan()
-    } else {
-        FRAC_PI_2
-    };
-    let (a_half, a_mid) = (0.5 * (a_max + FRAC_PI_2), 0.5 * (a_max - FRAC_PI_2));
+    // the direction stretched to unit roughness
+    let stretched = DVec3::new(alpha * sin, 0.0, mu).normalize();
     let mut sum = 0.0;
-    for &(x, wx) in nodes {
-        let a = a_mid + a_half * x;
-        let (tx, sec2_a) = (a.tan(), 1.0 / a.cos().powi(2));
-        for &(y, wy) in nodes {
-            let b = FRAC_PI_2 * y;
-            let (ty, sec2_b) = (b.tan(), 1.0 / b.cos().powi(2));
-            let r2 = tx * tx + ty * ty;
-            let p22 = match kind {
-                MicrofacetKind::Ggx => 1.0 / (std::f64::consts::PI * (1.0 + r2).powi(2)),
-                MicrofacetKind::Beckmann => (-r2).exp() / std::f64::consts::PI,
-            };
-            let weight = p22 * sec2_a * sec2_b * wx * a_half * wy * FRAC_PI_2;
-            if weight == 0.0 || !weight.is_finite() {
-                continue;
-            }
-            let m = DVec3::new(-alpha * tx, -alpha * ty, 1.0).normalize();
+    for &(x, wx) in &nodes {
+        for &(y, wy) in &nodes {
+            let slope = visible_slopes(kind, stretched.z, (0.5 * x + 0.5, 0.5 * y + 0.5));
+            let m = DVec3::new(-alpha * slope.0, -alpha * slope.1, 1.0).normalize();
             let cos_m = wi.dot(m);
             if cos_m <= 0.0 {
                 continue;
             }
-            let visible = g1_wi * cos_m / (mu * m.z);
             let (f, cos_t) = fresnel_f64(cos_m, eta);
             let h = if transmit {
                 match cos_t {
@@ -234,7 +306,7 @@ pub fn coating_integral(
                     smith_g1_f64(kind, alpha, wr, m) * f
                 }
             };
-            sum += weight * visible * h;
+            sum += h * wx * wy * 0.25;
         }
     }
     sum
@@ -246,13 +318,12 @@ pub fn coating_tables(
     alpha: f32,
     eta: f32,
 ) -> ([f32; TRANSMITTANCE_RES], f32) {
-    let nodes = gauss_legendre(QUADRATURE_NODES);
     let mut transmittance = [0.0f32; TRANSMITTANCE_RES];
     let mut reflectance = 0.0f64;
     for (i, t) in transmittance.iter_mut().enumerate() {
         let mu = (i as f64 / (TRANSMITTANCE_RES - 1) as f64).max(1e-6);
-        *t = coating_integral(kind, alpha, mu, eta as f64, true, &nodes) as f32;
-        reflectance += coating_integral(kind, alpha, mu, 1.0 / eta as f64, false, &nodes) * mu;
+        *t = coating_integral(kind, alpha, mu, eta as f64, true) as f32;
+        reflectance += coating_integral(kind, alpha, mu, 1.0 / eta as f64, false) * mu;
     }
     (
         transmittance,
@@ -471,17 +542,105 @@ mod tests {
         assert!((x22 - 2.0 / 23.0).abs() < 1e-13);
     }
 
-    /// Without a coating's index step (η → 1), everything is transmitted; the visible normals'
-    /// density integrates to 1 (T + R = ∫ D_ω G1 ≤ 1, a little below for the masking).
+    /// The coating's transmittance T (`transmit`) or reflectance R for light from the side of
+    /// index 1 arriving at cos θ = `mu` onto microfacets of relative index `eta`, integrated over
+    /// the normals visible from ω = (sin θ, 0, cos θ):
+    ///
+    /// ∫ D_ω(m) h(m) dm, D_ω(m) = G1(ω) (ω . m)⁺ D(m) / cos θ (Heitz 2014),
+    ///
+    /// with h = G1(ω_t, m) (1 - F) or G1(ω_r, m) F. In the slopes t of the unit-roughness
+    /// distribution (m ∝ (-α t_x, -α t_y, 1)), D(m) cos θ_m dω_m = P22(t) dt and ω . m > 0 is the
+    /// half plane t_x < cot θ / α, where (ω . m) / (cos θ m_z) = 1 - α t_x tan θ. The plane is
+    /// mapped by t = (tan a, tan b) and integrated by Gauss-Legendre in a and b, the integrand
+    /// being smooth there and vanishing at the edges. G1(ω) is the exact one (Mitsuba's visible
+    /// normal sampler draws the exact distribution), G1(ω_t, m) and G1(ω_r, m) are [`smith_g1`].
+    fn slope_space_integral(
+        kind: MicrofacetKind,
+        alpha: f32,
+        mu: f64,
+        eta: f64,
+        transmit: bool,
+        nodes: &[(f64, f64)],
+    ) -> f64 {
+        let sin = (1.0 - mu * mu).max(0.0).sqrt();
+        let wi = DVec3::new(sin, 0.0, mu);
+        let lambda = Microfacet::new(kind, alpha, alpha, true).lambda(wi.as_vec3()) as f64;
+        let g1_wi = 1.0 / (1.0 + lambda);
+        let alpha = alpha as f64;
+        let a_max = if sin > 0.0 {
+            (mu / (sin * alpha)).atan()
+        } else {
+            FRAC_PI_2
+        };
+        let (a_half, a_mid) = (0.5 * (a_max + FRAC_PI_2), 0.5 * (a_max - FRAC_PI_2));
+        let mut sum = 0.0;
+        for &(x, wx) in nodes {
+            let a = a_mid + a_half * x;
+            let (tx, sec2_a) = (a.tan(), 1.0 / a.cos().powi(2));
+            for &(y, wy) in nodes {
+                let b = FRAC_PI_2 * y;
+                let (ty, sec2_b) = (b.tan(), 1.0 / b.cos().powi(2));
+                let r2 = tx * tx + ty * ty;
+                let p22 = match kind {
+                    MicrofacetKind::Ggx => 1.0 / (std::f64::consts::PI * (1.0 + r2).powi(2)),
+                    MicrofacetKind::Beckmann => (-r2).exp() / std::f64::consts::PI,
+                };
+                let weight = p22 * sec2_a * sec2_b * wx * a_half * wy * FRAC_PI_2;
+                if weight == 0.0 || !weight.is_finite() {
+                    continue;
+                }
+                let m = DVec3::new(-alpha * tx, -alpha * ty, 1.0).normalize();
+                let cos_m = wi.dot(m);
+                if cos_m <= 0.0 {
+                    continue;
+                }
+                let visible = g1_wi * cos_m / (mu * m.z);
+                let (f, cos_t) = fresnel_f64(cos_m, eta);
+                let h = if transmit {
+                    match cos_t {
+                        None => 0.0,
+                        Some(cos_t) => {
+                            // refracted: ω_t = m (cos_m / η - cos θ_t) - ω / η
+                            let wt = m * (cos_m / eta - cos_t) - wi / eta;
+                            if wt.z * wi.z >= 0.0 {
+                                0.0
+                            } else {
+                                smith_g1_f64(kind, alpha, wt, m) * (1.0 - f)
+                            }
+                        }
+                    }
+                } else {
+                    let wr = 2.0 * cos_m * m - wi;
+                    if wr.z <= 0.0 {
+                        0.0
+                    } else {
+                        smith_g1_f64(kind, alpha, wr, m) * f
+                    }
+                };
+                sum += weight * visible * h;
+            }
+        }
+        sum
+    }
+
+    /// Mitsuba's quadrature (through the sampler) against an independent one in the slopes
+    /// (96 x 96 nodes): the same integrals, to 10⁻³, where the material uses them.
     #[test]
-    fn coating_integrals_are_fractions() {
-        let nodes = gauss_legendre(QUADRATURE_NODES);
+    fn coating_integrals_agree_with_a_second_quadrature() {
+        let nodes = gauss_legendre(96);
         for kind in [MicrofacetKind::Ggx, MicrofacetKind::Beckmann] {
             for alpha in [0.05, 0.3, 1.0] {
                 for mu in [0.05, 0.5, 1.0] {
-                    let t = coating_integral(kind, alpha, mu, 1.5, true, &nodes);
-                    let r = coating_integral(kind, alpha, mu, 1.5, false, &nodes);
-                    assert!(t > 0.0 && r > 0.0 && t + r <= 1.0 + 1e-6, "{t} {r}");
+                    // as the material uses them: T from outside, R from inside
+                    let t = coating_integral(kind, alpha, mu, 1.5, true);
+                    let r = coating_integral(kind, alpha, mu, 1.0 / 1.5, false);
+                    let t2 = slope_space_integral(kind, alpha, mu, 1.5, true, &nodes);
+                    let r2 = slope_space_integral(kind, alpha, mu, 1.0 / 1.5, false, &nodes);
+                    assert!(t > 0.0 && r > 0.0 && t.max(r) <= 1.0 + 1e-9, "{t} {r}");
+                    assert!(
+                        (t - t2).abs() < 1e-3 && (r - r2).abs() < 1e-3,
+                        "{kind:?} {alpha} {mu}: {t} {t2}, {r} {r2}"
+                    );
                 }
             }
         }
