@@ -104,15 +104,11 @@ fn roughplastic_sampling_matches_its_pdf() {
         })
         .collect();
     let alpha = sidak_alpha(cases.len());
-    let mut seed = 100;
     let mut p_values = Vec::new();
-    for (bsdf, wo) in cases {
-        {
-            let p = chi2_p_value(bsdf, wo, seed);
-            seed += 1;
-            p_values.push(p);
-            assert!(p > alpha, "{bsdf:?} at {wo}: p = {p:e} < {alpha:e}");
-        }
+    for (seed, (bsdf, wo)) in (100..).zip(cases) {
+        let p = chi2_p_value(bsdf, wo, seed);
+        p_values.push(p);
+        assert!(p > alpha, "{bsdf:?} at {wo}: p = {p:e} < {alpha:e}");
     }
     eprintln!("roughplastic: p-values {p_values:?}");
 }
@@ -190,10 +186,12 @@ fn plastics_conserve_energy() {
     eprintln!("plastics: highest albedo {worst}");
 }
 
+type MitsubaValue = (&'static str, (f32, f32), (f32, f32), [f32; 3], f32);
+
 /// (case, ω_o (θ, φ), ω_i (θ, φ) in degrees, f, pdf) from `tests/refs/plastic_values.py`
 /// (Mitsuba 3.9.1, `scalar_rgb`).
 #[rustfmt::skip]
-const MITSUBA: &[(&str, (f32, f32), (f32, f32), [f32; 3], f32)] = &[
+const MITSUBA: &[MitsubaValue] = &[
     ("plastic_19", (0.0, 0.0), (30.0, 180.0), [3.04134560e-02, 7.60336388e-02, 2.12894168e-01], 2.11360276e-01),
     ("plastic_19", (30.0, 0.0), (30.0, 180.0), [3.03505086e-02, 7.58762693e-02, 2.12453547e-01], 2.10303023e-01),
     ("plastic_19", (60.0, 20.0), (45.0, 200.0), [2.83479471e-02, 7.08698690e-02, 1.98435627e-01], 1.50335252e-01),

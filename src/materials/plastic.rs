@@ -77,16 +77,14 @@ pub(crate) fn internal_scattering(diffuse: Vec3, reflectance: f32, nonlinear: bo
 
 /// The IORs (`int_ior`, default polypropylene 1.49; `ext_ior`, default air 1.000277),
 /// `diffuse_reflectance` (default 0.5), `specular_reflectance` (default 1) and `nonlinear`
-/// (default false) of both plastics: (η, R, s, nonlinear, w).
-pub(crate) fn plastic_params(p: &mut Params) -> Result<(f32, Vec3, Vec3, bool, f32), SceneError> {
+/// (default false) of both plastics: (η, R, s, nonlinear).
+pub(crate) fn plastic_params(p: &mut Params) -> Result<(f32, Vec3, Vec3, bool), SceneError> {
     let int_ior = super::dielectric::ior(p, "int_ior", 1.49)?;
     let ext_ior = super::dielectric::ior(p, "ext_ior", 1.000277)?;
     let diffuse = p.fraction_or(&["diffuse_reflectance"], Vec3::splat(0.5))?;
     let specular = p.fraction_or(&["specular_reflectance"], Vec3::ONE)?;
     let nonlinear = p.boolean_or(&["nonlinear"], false)?;
-    let (d, s) = (channel_mean(diffuse), channel_mean(specular));
-    let weight = if d + s > 0.0 { s / (d + s) } else { 0.0 };
-    Ok((int_ior / ext_ior, diffuse, specular, nonlinear, weight))
+    Ok((int_ior / ext_ior, diffuse, specular, nonlinear))
 }
 
 impl Plastic {
@@ -116,9 +114,11 @@ impl Plastic {
         }
     }
 
-    /// Mitsuba's parameters (see [`plastic_params`]).
+    /// Mitsuba's parameters: `int_ior` (default polypropylene 1.49), `ext_ior` (default air
+    /// 1.000277), `diffuse_reflectance` (default 0.5), `specular_reflectance` (default 1),
+    /// `nonlinear` (default false).
     pub fn from_params(p: &mut Params) -> Result<Self, SceneError> {
-        let (eta, diffuse, specular, nonlinear, _) = plastic_params(p)?;
+        let (eta, diffuse, specular, nonlinear) = plastic_params(p)?;
         Ok(Plastic::new(diffuse, specular, eta, nonlinear))
     }
 

@@ -16,7 +16,7 @@
 //! T(ω) = ∫ D_ω(m) G1(ω_t, m) (1 - F(ω . m)) dm, R(ω) = ∫ D_ω(m) G1(ω_r, m) F(ω . m) dm
 //! (ω_t, ω_r refracted and reflected in m, counted when on the far and the near side).
 //! [`coating_integral`] computes them as Mitsuba does, by Gauss-Legendre nodes on the unit
-//! square mapped through Mitsuba's visible-normal sampler (written here, [`visible_slopes`]):
+//! square mapped through Mitsuba's visible-normal sampler (written here, `visible_slopes`):
 //! that quadrature's own error (a few 10⁻⁴ at grazing angles, from the map's kinks) is then
 //! Mitsuba's too, which matters to the lobe probabilities, (1 - T) being small.
 //!
@@ -261,7 +261,7 @@ fn visible_slopes(kind: MicrofacetKind, cos: f64, u: (f64, f64)) -> (f64, f64) {
 /// refracted, below the surface) or G1(ω_r, m) F (ω_r reflected, above it), computed as
 /// Mitsuba 3.9.1's `eval_transmittance` and `eval_reflectance` do: Gauss-Legendre nodes
 /// (32 x 32 for η > 1, 128 x 128 else) on the unit square, mapped to normals by the
-/// visible-normal sampler ([`visible_slopes`]), so that h's mean is the integral.
+/// visible-normal sampler (`visible_slopes`), so that h's mean is the integral.
 pub fn coating_integral(
     kind: MicrofacetKind,
     alpha: f32,
@@ -405,7 +405,7 @@ impl RoughPlastic {
         }
         let sample_visible = p.boolean_or(&["sample_visible"], true)?;
         let ior_loc = p.loc_of(&["int_ior"]);
-        let (eta, diffuse, specular, nonlinear, _) = plastic_params(p)?;
+        let (eta, diffuse, specular, nonlinear) = plastic_params(p)?;
         if eta == 1.0 {
             let message = "the interior and exterior indices of refraction must differ";
             return Err(match ior_loc {
@@ -511,7 +511,7 @@ impl RoughPlastic {
             cosine_hemisphere(u)
         };
         let pdf = self.pdf_local(wo_l, wi_l);
-        if wi_l.z <= 0.0 || !(pdf > 0.0) || !pdf.is_finite() {
+        if wi_l.z <= 0.0 || pdf <= 0.0 || !pdf.is_finite() {
             return None;
         }
         let weight = self.eval_local(wo_l, wi_l) * wi_l.z / pdf;
