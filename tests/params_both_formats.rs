@@ -159,7 +159,7 @@ fn the_same_errors_from_both_formats() {
             r#"<bsdf type="diffuse"><float name="roughness" value="0.5"/></bsdf>"#,
             "unsupported parameter `roughness` of the material ",
         ),
-        (("plastic", ""), r#"<bsdf type="plastic"/>"#, "unknown "),
+        (("velvet", ""), r#"<bsdf type="velvet"/>"#, "unknown "),
     ];
     for (i, ((kind, toml), xml_bsdf, expected)) in cases.iter().enumerate() {
         let t = toml_material(kind, toml).unwrap_err();
