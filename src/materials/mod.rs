@@ -26,6 +26,8 @@
 //! | smooth conductor | [`conductor`] | `conductor` with `eta`, `k` |
 //! | smooth dielectric, the lecture's glass | [`dielectric`] | `dielectric`; `glass` |
 //! | rough conductor (GGX or Beckmann microfacets) | [`roughconductor`] | `roughconductor` |
+//! | smooth plastic: diffuse base under a smooth coating (+ delta reflection) | [`plastic`] | `plastic` |
+//! | rough plastic: diffuse base under a rough coating | [`roughplastic`] | `roughplastic` |
 //!
 //! [`microfacet`] holds the GGX and Beckmann distributions that rough kinds will share.
 //!
@@ -45,7 +47,9 @@ pub mod diffuse;
 pub mod microfacet;
 pub mod mirror;
 pub mod phong;
+pub mod plastic;
 pub mod roughconductor;
+pub mod roughplastic;
 
 pub use composite::Surface;
 pub use conductor::Conductor;
@@ -53,7 +57,9 @@ pub use dielectric::Dielectric;
 pub use diffuse::Diffuse;
 pub use mirror::Mirror;
 pub use phong::Phong;
+pub use plastic::Plastic;
 pub use roughconductor::RoughConductor;
+pub use roughplastic::RoughPlastic;
 
 use crate::geometry::ShadingFrame;
 use crate::params::{Params, SceneError};
@@ -152,6 +158,8 @@ pub enum Bsdf {
     Conductor(Conductor),
     Dielectric(Dielectric),
     RoughConductor(RoughConductor),
+    Plastic(Plastic),
+    RoughPlastic(RoughPlastic),
 }
 
 impl Default for Bsdf {
@@ -214,6 +222,8 @@ impl Bsdf {
         "dielectric",
         "glass",
         "roughconductor",
+        "plastic",
+        "roughplastic",
     ];
 
     /// The BSDF of the kind `p` names, built from its parameters.
@@ -226,6 +236,8 @@ impl Bsdf {
             "dielectric" => Bsdf::Dielectric(Dielectric::from_params(p)?),
             "glass" => Bsdf::Dielectric(Dielectric::glass_from_params(p)?),
             "roughconductor" => Bsdf::RoughConductor(RoughConductor::from_params(p)?),
+            "plastic" => Bsdf::Plastic(Plastic::from_params(p)?),
+            "roughplastic" => Bsdf::RoughPlastic(RoughPlastic::from_params(p)?),
             _ => return Err(p.unknown_kind(Self::KINDS)),
         })
     }
@@ -239,6 +251,8 @@ impl Bsdf {
             "roughconductor" => RoughConductor::TEXTURED,
             "conductor" => Conductor::TEXTURED,
             "dielectric" => Dielectric::TEXTURED,
+            "plastic" => Plastic::TEXTURED,
+            "roughplastic" => RoughPlastic::TEXTURED,
             _ => &[],
         }
     }
@@ -252,6 +266,8 @@ impl Bsdf {
             Bsdf::RoughConductor(b) => b.set_textured(slot, value),
             Bsdf::Conductor(b) => b.set_textured(slot, value),
             Bsdf::Dielectric(b) => b.set_textured(slot, value),
+            Bsdf::Plastic(b) => b.set_textured(slot, value),
+            Bsdf::RoughPlastic(b) => b.set_textured(slot, value),
             Bsdf::Phong(_) | Bsdf::Mirror(_) => {}
         }
     }
@@ -261,7 +277,11 @@ impl Bsdf {
     #[inline]
     pub fn has_glossy(&self) -> bool {
         match self {
-            Bsdf::Diffuse(_) | Bsdf::Phong(_) | Bsdf::RoughConductor(_) => true,
+            Bsdf::Diffuse(_)
+            | Bsdf::Phong(_)
+            | Bsdf::RoughConductor(_)
+            | Bsdf::Plastic(_)
+            | Bsdf::RoughPlastic(_) => true,
             Bsdf::Mirror(_) | Bsdf::Conductor(_) | Bsdf::Dielectric(_) => false,
         }
     }
@@ -277,7 +297,9 @@ impl Bsdf {
             | Bsdf::Phong(_)
             | Bsdf::Mirror(_)
             | Bsdf::Conductor(_)
-            | Bsdf::Dielectric(_) => false,
+            | Bsdf::Dielectric(_)
+            | Bsdf::Plastic(_)
+            | Bsdf::RoughPlastic(_) => false,
         }
     }
 
@@ -297,6 +319,8 @@ impl Bsdf {
             Bsdf::Diffuse(b) => b.eval(frame, wo, wi),
             Bsdf::Phong(b) => b.eval(frame, wo, wi),
             Bsdf::RoughConductor(b) => b.eval(frame, wo, wi),
+            Bsdf::Plastic(b) => b.eval(frame, wo, wi),
+            Bsdf::RoughPlastic(b) => b.eval(frame, wo, wi),
             Bsdf::Mirror(_) | Bsdf::Conductor(_) | Bsdf::Dielectric(_) => Vec3::ZERO,
         }
     }
@@ -312,6 +336,8 @@ impl Bsdf {
             Bsdf::Diffuse(b) => b.pdf(frame, wo, wi),
             Bsdf::Phong(b) => b.pdf(frame, wo, wi),
             Bsdf::RoughConductor(b) => b.pdf(frame, wo, wi),
+            Bsdf::Plastic(b) => b.pdf(frame, wo, wi),
+            Bsdf::RoughPlastic(b) => b.pdf(frame, wo, wi),
             Bsdf::Mirror(_) | Bsdf::Conductor(_) | Bsdf::Dielectric(_) => 0.0,
         }
     }
@@ -336,6 +362,8 @@ impl Bsdf {
             Bsdf::Conductor(b) => b.sample(frame, wo),
             Bsdf::Dielectric(b) => b.sample(frame, wo, front, u_lobe),
             Bsdf::RoughConductor(b) => b.sample(frame, wo, u),
+            Bsdf::Plastic(b) => b.sample(frame, wo, u, u_lobe),
+            Bsdf::RoughPlastic(b) => b.sample(frame, wo, u, u_lobe),
         }
     }
 
@@ -345,6 +373,8 @@ impl Bsdf {
         match self {
             Bsdf::Diffuse(b) => b.reflectance,
             Bsdf::Phong(b) => b.diffuse,
+            Bsdf::Plastic(b) => b.diffuse,
+            Bsdf::RoughPlastic(b) => b.diffuse,
             Bsdf::Mirror(_)
             | Bsdf::Conductor(_)
             | Bsdf::Dielectric(_)
@@ -359,7 +389,11 @@ impl Bsdf {
             Bsdf::Mirror(b) => Some(b.reflectance),
             Bsdf::Conductor(b) => Some(b.reflectance(cos_theta)),
             Bsdf::Phong(b) => b.mirror_reflectance(),
-            Bsdf::Diffuse(_) | Bsdf::Dielectric(_) | Bsdf::RoughConductor(_) => None,
+            Bsdf::Diffuse(_)
+            | Bsdf::Dielectric(_)
+            | Bsdf::RoughConductor(_)
+            | Bsdf::Plastic(_)
+            | Bsdf::RoughPlastic(_) => None,
         }
     }
 
@@ -403,6 +437,31 @@ mod tests {
             rough(microfacet::MicrofacetKind::Ggx, 0.3, 0.15, true),
             rough(microfacet::MicrofacetKind::Ggx, 0.5, 0.5, false),
             rough(microfacet::MicrofacetKind::Beckmann, 0.3, 0.3, true),
+            Bsdf::Plastic(Plastic::new(
+                Vec3::new(0.1, 0.25, 0.7),
+                Vec3::ONE,
+                1.9,
+                false,
+            )),
+            Bsdf::Plastic(Plastic::new(Vec3::splat(0.9), Vec3::ONE, 1.49, true)),
+            Bsdf::RoughPlastic(RoughPlastic::new(
+                microfacet::MicrofacetKind::Ggx,
+                0.1,
+                true,
+                Vec3::new(0.7, 0.2, 0.1),
+                Vec3::ONE,
+                1.49,
+                false,
+            )),
+            Bsdf::RoughPlastic(RoughPlastic::new(
+                microfacet::MicrofacetKind::Beckmann,
+                0.3,
+                true,
+                Vec3::splat(0.9),
+                Vec3::ONE,
+                1.49,
+                true,
+            )),
         ]
     }
 
