@@ -26,6 +26,7 @@
 //! | smooth conductor | [`conductor`] | `conductor` with `eta`, `k` |
 //! | smooth dielectric, the lecture's glass | [`dielectric`] | `dielectric`; `glass` |
 //! | rough conductor (GGX or Beckmann microfacets) | [`roughconductor`] | `roughconductor` |
+//! | the Disney BSDF (diffuse, sheen, GGX reflection and transmission, clearcoat) | [`principled`] | `principled` |
 //!
 //! [`microfacet`] holds the GGX and Beckmann distributions that rough kinds will share.
 //!
@@ -45,6 +46,7 @@ pub mod microfacet;
 pub mod mirror;
 pub mod phong;
 pub mod roughconductor;
+pub mod principled;
 
 pub use conductor::Conductor;
 pub use dielectric::Dielectric;
@@ -52,6 +54,7 @@ pub use diffuse::Diffuse;
 pub use mirror::Mirror;
 pub use phong::Phong;
 pub use roughconductor::RoughConductor;
+pub use principled::Principled;
 
 use crate::geometry::ShadingFrame;
 use crate::params::{Params, SceneError};
@@ -94,10 +97,14 @@ impl Material {
         }
     }
 
-    /// Whether the surface scatters light arriving at the side the ray comes from.
+    /// Whether the surface scatters light arriving at the side the ray comes from (a
+    /// transmitting surface on both).
     #[inline]
     pub fn scatters_on(&self, front: bool) -> bool {
-        front || self.two_sided || self.bsdf.transmission().is_some()
+        front
+            || self.two_sided
+            || self.bsdf.transmission().is_some()
+            || matches!(self.bsdf, Bsdf::Principled(b) if b.transmits())
     }
 }
 
@@ -110,6 +117,7 @@ pub enum Bsdf {
     Conductor(Conductor),
     Dielectric(Dielectric),
     RoughConductor(RoughConductor),
+    Principled(Principled),
 }
 
 /// A sampled direction.
@@ -163,6 +171,7 @@ impl Bsdf {
         "dielectric",
         "glass",
         "roughconductor",
+        "principled",
     ];
 
     /// The BSDF of the kind `p` names, built from its parameters.
@@ -175,6 +184,7 @@ impl Bsdf {
             "dielectric" => Bsdf::Dielectric(Dielectric::from_params(p)?),
             "glass" => Bsdf::Dielectric(Dielectric::glass_from_params(p)?),
             "roughconductor" => Bsdf::RoughConductor(RoughConductor::from_params(p)?),
+            "principled" => Bsdf::Principled(Principled::from_params(p)?),
             _ => return Err(p.unknown_kind(Self::KINDS)),
         })
     }
@@ -188,6 +198,7 @@ impl Bsdf {
             "roughconductor" => RoughConductor::TEXTURED,
             "conductor" => Conductor::TEXTURED,
             "dielectric" => Dielectric::TEXTURED,
+            "principled" => Principled::TEXTURED,
             _ => &[],
         }
     }
@@ -201,6 +212,7 @@ impl Bsdf {
             Bsdf::RoughConductor(b) => b.set_textured(slot, value),
             Bsdf::Conductor(b) => b.set_textured(slot, value),
             Bsdf::Dielectric(b) => b.set_textured(slot, value),
+            Bsdf::Principled(b) => b.set_textured(slot, value),
             Bsdf::Phong(_) | Bsdf::Mirror(_) => {}
         }
     }
@@ -210,7 +222,9 @@ impl Bsdf {
     #[inline]
     pub fn has_glossy(&self) -> bool {
         match self {
-            Bsdf::Diffuse(_) | Bsdf::Phong(_) | Bsdf::RoughConductor(_) => true,
+            Bsdf::Diffuse(_) | Bsdf::Phong(_) | Bsdf::RoughConductor(_) | Bsdf::Principled(_) => {
+                true
+            }
             Bsdf::Mirror(_) | Bsdf::Conductor(_) | Bsdf::Dielectric(_) => false,
         }
     }
@@ -225,7 +239,8 @@ impl Bsdf {
             | Bsdf::Mirror(_)
             | Bsdf::Conductor(_)
             | Bsdf::Dielectric(_)
-            | Bsdf::RoughConductor(_) => false,
+            | Bsdf::RoughConductor(_)
+            | Bsdf::Principled(_) => false,
         }
     }
 
@@ -245,6 +260,7 @@ impl Bsdf {
             Bsdf::Diffuse(b) => b.eval(frame, wo, wi),
             Bsdf::Phong(b) => b.eval(frame, wo, wi),
             Bsdf::RoughConductor(b) => b.eval(frame, wo, wi),
+            Bsdf::Principled(b) => b.eval(frame, wo, wi, front),
             Bsdf::Mirror(_) | Bsdf::Conductor(_) | Bsdf::Dielectric(_) => Vec3::ZERO,
         }
     }
@@ -260,6 +276,7 @@ impl Bsdf {
             Bsdf::Diffuse(b) => b.pdf(frame, wo, wi),
             Bsdf::Phong(b) => b.pdf(frame, wo, wi),
             Bsdf::RoughConductor(b) => b.pdf(frame, wo, wi),
+            Bsdf::Principled(b) => b.pdf(frame, wo, wi, front),
             Bsdf::Mirror(_) | Bsdf::Conductor(_) | Bsdf::Dielectric(_) => 0.0,
         }
     }
@@ -284,6 +301,7 @@ impl Bsdf {
             Bsdf::Conductor(b) => b.sample(frame, wo),
             Bsdf::Dielectric(b) => b.sample(frame, wo, front, u_lobe),
             Bsdf::RoughConductor(b) => b.sample(frame, wo, u),
+            Bsdf::Principled(b) => b.sample(frame, wo, front, u, u_lobe),
         }
     }
 
@@ -293,6 +311,7 @@ impl Bsdf {
         match self {
             Bsdf::Diffuse(b) => b.reflectance,
             Bsdf::Phong(b) => b.diffuse,
+            Bsdf::Principled(b) => b.diffuse_reflectance(),
             Bsdf::Mirror(_)
             | Bsdf::Conductor(_)
             | Bsdf::Dielectric(_)
@@ -307,7 +326,10 @@ impl Bsdf {
             Bsdf::Mirror(b) => Some(b.reflectance),
             Bsdf::Conductor(b) => Some(b.reflectance(cos_theta)),
             Bsdf::Phong(b) => b.mirror_reflectance(),
-            Bsdf::Diffuse(_) | Bsdf::Dielectric(_) | Bsdf::RoughConductor(_) => None,
+            Bsdf::Diffuse(_)
+            | Bsdf::Dielectric(_)
+            | Bsdf::RoughConductor(_)
+            | Bsdf::Principled(_) => None,
         }
     }
 
@@ -351,6 +373,21 @@ mod tests {
             rough(microfacet::MicrofacetKind::Ggx, 0.3, 0.15, true),
             rough(microfacet::MicrofacetKind::Ggx, 0.5, 0.5, false),
             rough(microfacet::MicrofacetKind::Beckmann, 0.3, 0.3, true),
+            Bsdf::Principled(Principled {
+                base_color: Vec3::new(0.8, 0.2, 0.1),
+                roughness: 0.3,
+                clearcoat: 0.5,
+                clearcoat_gloss: 0.8,
+                sheen: 0.3,
+                ..Principled::new()
+            }),
+            Bsdf::Principled(Principled {
+                base_color: Vec3::new(0.9, 0.7, 0.3),
+                roughness: 0.2,
+                metallic: 1.0,
+                anisotropic: 0.5,
+                ..Principled::new()
+            }),
         ]
     }
 
