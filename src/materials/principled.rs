@@ -586,21 +586,22 @@ impl Principled {
         if u_lobe < prob.diffuse {
             return Some((cosine_hemisphere(u), false));
         }
-        let (wi, reflection) = if u_lobe < prob.diffuse + prob.clearcoat {
-            (reflect(wo, self.clearcoat_distribution().sample(u)), true)
+        // the normal (towards the outside) and the direction
+        let (m, wi, reflection) = if u_lobe < prob.diffuse + prob.clearcoat {
+            let m_cc = self.clearcoat_distribution().sample(u);
+            (m_cc, reflect(wo, m_cc), true)
         } else if u_lobe < prob.diffuse + prob.clearcoat + prob.transmission {
             // refraction through m (Walter et al. 2007, eq. 40), cos θ_t signed as Mitsuba's
-            (m * (wo.dot(m) * eta_ti + cos_t) - wo * eta_ti, false)
+            (m, m * (wo.dot(m) * eta_ti + cos_t) - wo * eta_ti, false)
         } else {
-            (reflect(wo, m), true)
+            (m, reflect(wo, m), true)
         };
-        let m_used = if reflection { (wo + wi).normalize() } else { m };
         let side_ok = if reflection {
             cos_o * wi.z > 0.0
         } else {
             cos_o * wi.z < 0.0
         };
-        if !side_ok || !compatible(m_used, wo, wi, cos_o, reflection) {
+        if !side_ok || !compatible(m, wo, wi, cos_o, reflection) {
             return None;
         }
         Some((wi, !reflection))
