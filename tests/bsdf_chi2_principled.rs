@@ -125,11 +125,20 @@ fn chi2_smoothed(bsdf: &Bsdf, wo: Vec3, front: bool, seed: u64) -> f64 {
     };
     let (kt, kp) = if sharp { (8, 8) } else { (3, 3) };
     // the common test's sub-cells: a quarter of a cell in θ and in φ
-    let (dt, dp) = (PI / (THETA_BINS * 4) as f64, 2.0 * PI / (PHI_BINS * 4) as f64);
+    let (dt, dp) = (
+        PI / (THETA_BINS * 4) as f64,
+        2.0 * PI / (PHI_BINS * 4) as f64,
+    );
     chi2(
         |rng| {
-            bsdf.sample(&frame, wo, front, (rng.next_f32(), rng.next_f32()), rng.next_f32())
-                .map(|s| s.wi)
+            bsdf.sample(
+                &frame,
+                wo,
+                front,
+                (rng.next_f32(), rng.next_f32()),
+                rng.next_f32(),
+            )
+            .map(|s| s.wi)
         },
         |wi| {
             let theta = (wi.z.clamp(-1.0, 1.0) as f64).acos();
@@ -199,7 +208,9 @@ fn principled_weights_and_energy() {
     let frame = ShadingFrame::new(Vec3::Z);
     let mut rng = common::Rng::new(7);
     for (bsdf, front) in principled_cases() {
-        let Bsdf::Principled(b) = bsdf else { unreachable!() };
+        let Bsdf::Principled(b) = bsdf else {
+            unreachable!()
+        };
         for wo in directions() {
             let count = 20_000;
             let mut sum = Vec3::ZERO;
@@ -212,7 +223,8 @@ fn principled_weights_and_energy() {
                 let expected = f * s.wi.z.abs() / s.pdf;
                 let pdf = bsdf.pdf(&frame, wo, s.wi, front);
                 assert!(
-                    (s.weight - expected).abs().max_element() <= 1e-4 * expected.max_element().max(1.0),
+                    (s.weight - expected).abs().max_element()
+                        <= 1e-4 * expected.max_element().max(1.0),
                     "{b:?}: weight {} against {expected}",
                     s.weight
                 );
@@ -224,7 +236,10 @@ fn principled_weights_and_energy() {
             // Burley's retro-reflection and the sheen add energy at grazing angles
             let conserving = b.roughness <= 0.3 && b.sheen == 0.0 && wo.z > 0.1;
             if conserving {
-                assert!(albedo.max_element() < 1.01, "{b:?} at {wo}: albedo {albedo}");
+                assert!(
+                    albedo.max_element() < 1.01,
+                    "{b:?} at {wo}: albedo {albedo}"
+                );
             }
         }
     }
@@ -258,12 +273,15 @@ fn principled_values_are_mitsubas() {
         );
         // Mitsuba's pdf is not zero for ω_o inside a surface that does not transmit, where
         // its `sample` gives nothing: Snell's is the density of its samples, zero there
-        let Bsdf::Principled(b) = bsdf else { unreachable!() };
+        let Bsdf::Principled(b) = bsdf else {
+            unreachable!()
+        };
         let pdf_ref = if front || b.transmits() { pdf_ref } else { 0.0 };
-        assert!(close(pdf, pdf_ref), "{line}: pdf {pdf} against Mitsuba's {pdf_ref}");
+        assert!(
+            close(pdf, pdf_ref),
+            "{line}: pdf {pdf} against Mitsuba's {pdf_ref}"
+        );
         checked += 1;
     }
     assert!(checked >= 200);
 }
-
-

@@ -29,8 +29,8 @@ fn mean(image: &Image, (x0, x1): (u32, u32), (y0, y1): (u32, u32)) -> glam::DVec
 /// 3% (its own noise there is below 1%).
 #[test]
 fn principled_isotropic_spheres_agree_with_mitsuba() {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/scenes/mitsuba/features");
+    let dir =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/scenes/mitsuba/features");
     let mut s = load_scene(&dir.join("principled.xml")).unwrap();
     s.settings.image.spp = 128;
     let ours = snell::render::render(&s.scene, &s.settings, &|| {}).image;
@@ -50,11 +50,14 @@ fn principled_isotropic_spheres_agree_with_mitsuba() {
     }
 }
 
+/// A named region of the image: [x0, x1) x [y0, y1).
+type Region = (&'static str, (u32, u32), (u32, u32));
+
 /// The spheres' pixels in the 160 x 120 image (each sphere's inner square).
-const REGIONS: [(&str, (u32, u32), (u32, u32)); 2] = [
+const REGIONS: [Region; 2] = [
     ("left, clearcoated dielectric", (10, 32), (52, 74)),
     ("right, transmitting", (128, 150), (52, 74)),
 ];
 
 /// The anisotropic metal in the middle, for the figures (its tangents are the lead's).
-const METAL: (&str, (u32, u32), (u32, u32)) = ("middle, anisotropic metal", (69, 91), (52, 74));
+const METAL: Region = ("middle, anisotropic metal", (69, 91), (52, 74));

@@ -45,16 +45,16 @@ pub mod diffuse;
 pub mod microfacet;
 pub mod mirror;
 pub mod phong;
-pub mod roughconductor;
 pub mod principled;
+pub mod roughconductor;
 
 pub use conductor::Conductor;
 pub use dielectric::Dielectric;
 pub use diffuse::Diffuse;
 pub use mirror::Mirror;
 pub use phong::Phong;
-pub use roughconductor::RoughConductor;
 pub use principled::Principled;
+pub use roughconductor::RoughConductor;
 
 use crate::geometry::ShadingFrame;
 use crate::params::{Params, SceneError};

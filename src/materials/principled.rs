@@ -182,7 +182,12 @@ pub(crate) fn alphas(roughness: f32, anisotropic: f32) -> (f32, f32) {
 #[inline]
 pub(crate) fn compatible(m: Vec3, wo: Vec3, wi: Vec3, cos_o: f32, reflection: bool) -> bool {
     let m = if cos_o < 0.0 { -m } else { m };
-    wo.dot(m) > 0.0 && if reflection { wi.dot(m) > 0.0 } else { wi.dot(m) < 0.0 }
+    wo.dot(m) > 0.0
+        && if reflection {
+            wi.dot(m) > 0.0
+        } else {
+            wi.dot(m) < 0.0
+        }
 }
 
 /// Burley's "generalised Trowbridge-Reitz" distribution with γ = 1 (Burley 2012, addendum B,
@@ -219,7 +224,11 @@ impl Gtr1 {
         let (sin_phi, cos_phi) = (TAU * u.0).sin_cos();
         let cos2 = (1.0 - a2.powf(1.0 - u.1)) / (1.0 - a2);
         let sin_theta = (1.0 - cos2).max(0.0).sqrt();
-        Vec3::new(cos_phi * sin_theta, sin_phi * sin_theta, cos2.max(0.0).sqrt())
+        Vec3::new(
+            cos_phi * sin_theta,
+            sin_phi * sin_theta,
+            cos2.max(0.0).sqrt(),
+        )
     }
 }
 
@@ -475,8 +484,8 @@ impl Principled {
             let (dot_o, dot_i) = (wo.dot(wh), wi.dot(wh));
             let denom = dot_o + eta_path * dot_i;
             let dg = dist.d(wh) * dist.g(wo, wi, wh);
-            let t = ((1.0 - f_dielectric) * dg * dot_o * dot_i / (cos_o * cos_i * denom * denom))
-                .abs();
+            let t =
+                ((1.0 - f_dielectric) * dg * dot_o * dot_i / (cos_o * cos_i * denom * denom)).abs();
             value += self.base_color.powf(0.5) * (bsdf * t);
         }
         value
@@ -644,7 +653,7 @@ impl Principled {
         let wo_s = Self::to_surface(f.to_local(wo), front);
         let (wi_s, refracted) = self.sample_local(wo_s, u, u_lobe)?;
         let pdf = self.pdf_local(wo_s, wi_s);
-        if !(pdf > 0.0) {
+        if pdf.is_nan() || pdf <= 0.0 {
             return None;
         }
         let weight = self.eval_local(wo_s, wi_s) * (wi_s.z.abs() / pdf);
@@ -652,7 +661,11 @@ impl Principled {
             return None;
         }
         let radiance_scale = if refracted {
-            let eta_path = if wo_s.z > 0.0 { self.eta } else { 1.0 / self.eta };
+            let eta_path = if wo_s.z > 0.0 {
+                self.eta
+            } else {
+                1.0 / self.eta
+            };
             1.0 / (eta_path * eta_path)
         } else {
             1.0
