@@ -119,11 +119,15 @@ fn principled_cases() -> Vec<(Bsdf, bool)> {
 fn chi2_smoothed(bsdf: &Bsdf, wo: Vec3, front: bool, seed: u64) -> f64 {
     use std::f64::consts::PI;
     let frame = ShadingFrame::new(Vec3::Z);
-    let sharp = match bsdf {
-        Bsdf::Principled(b) => b.roughness < 0.2,
-        _ => false,
+    let roughness = match bsdf {
+        Bsdf::Principled(b) => b.roughness,
+        _ => 1.0,
     };
-    let (kt, kp) = if sharp { (8, 8) } else { (3, 3) };
+    let (kt, kp) = match roughness {
+        r if r < 0.1 => (8, 8),
+        r if r < 0.2 => (5, 5),
+        _ => (3, 3),
+    };
     // the common test's sub-cells: a quarter of a cell in θ and in φ
     let (dt, dp) = (
         PI / (THETA_BINS * 4) as f64,
@@ -195,9 +199,27 @@ fn all_pass_on(runs: &[(Bsdf, bool)], first_seed: u64) -> (f64, f64) {
 }
 
 #[test]
-fn principled_sampling_matches_its_pdf() {
-    let (lo, hi) = all_pass_on(&principled_cases(), 100);
-    eprintln!("principled: p-values in [{lo:.3e}, {hi:.3}]");
+fn principled_reflection_sampling_matches_its_pdf() {
+    let runs: Vec<_> = principled_cases()
+        .into_iter()
+        .filter(|(b, _)| !transmits(b))
+        .collect();
+    let (lo, hi) = all_pass_on(&runs, 100);
+    eprintln!("principled, reflecting: p-values in [{lo:.3e}, {hi:.3}]");
+}
+
+#[test]
+fn principled_transmission_sampling_matches_its_pdf() {
+    let runs: Vec<_> = principled_cases()
+        .into_iter()
+        .filter(|(b, _)| transmits(b))
+        .collect();
+    let (lo, hi) = all_pass_on(&runs, 200);
+    eprintln!("principled, transmitting: p-values in [{lo:.3e}, {hi:.3}]");
+}
+
+fn transmits(b: &Bsdf) -> bool {
+    matches!(b, Bsdf::Principled(b) if b.transmits())
 }
 
 /// For each run, the mean of f |cos| / pdf over samples (the albedo) stays below 1 where the
