@@ -28,6 +28,7 @@
 //! | rough conductor (GGX or Beckmann microfacets) | [`roughconductor`] | `roughconductor` |
 //! | smooth plastic: diffuse base under a smooth coating (+ delta reflection) | [`plastic`] | `plastic` |
 //! | rough plastic: diffuse base under a rough coating | [`roughplastic`] | `roughplastic` |
+//! | the Disney BSDF (diffuse, sheen, GGX reflection and transmission, clearcoat) | [`principled`] | `principled` |
 //!
 //! [`microfacet`] holds the GGX and Beckmann distributions that rough kinds will share.
 //!
@@ -48,6 +49,7 @@ pub mod microfacet;
 pub mod mirror;
 pub mod phong;
 pub mod plastic;
+pub mod principled;
 pub mod roughconductor;
 pub mod roughplastic;
 
@@ -58,6 +60,7 @@ pub use diffuse::Diffuse;
 pub use mirror::Mirror;
 pub use phong::Phong;
 pub use plastic::Plastic;
+pub use principled::Principled;
 pub use roughconductor::RoughConductor;
 pub use roughplastic::RoughPlastic;
 
@@ -111,10 +114,14 @@ impl Material {
         }
     }
 
-    /// Whether the surface scatters light arriving at the side the ray comes from.
+    /// Whether the surface scatters light arriving at the side the ray comes from (a
+    /// transmitting surface on both).
     #[inline]
     pub fn scatters_on(&self, front: bool) -> bool {
-        front || self.two_sided || self.bsdf.transmission().is_some()
+        front
+            || self.two_sided
+            || self.bsdf.transmission().is_some()
+            || matches!(self.bsdf, Bsdf::Principled(b) if b.transmits())
     }
 
     /// The BSDF at `hit` seen from the side `front` along `wo`, and the frame to evaluate it
@@ -160,6 +167,7 @@ pub enum Bsdf {
     RoughConductor(RoughConductor),
     Plastic(Plastic),
     RoughPlastic(RoughPlastic),
+    Principled(Principled),
 }
 
 impl Default for Bsdf {
@@ -224,6 +232,7 @@ impl Bsdf {
         "roughconductor",
         "plastic",
         "roughplastic",
+        "principled",
     ];
 
     /// The BSDF of the kind `p` names, built from its parameters.
@@ -238,6 +247,7 @@ impl Bsdf {
             "roughconductor" => Bsdf::RoughConductor(RoughConductor::from_params(p)?),
             "plastic" => Bsdf::Plastic(Plastic::from_params(p)?),
             "roughplastic" => Bsdf::RoughPlastic(RoughPlastic::from_params(p)?),
+            "principled" => Bsdf::Principled(Principled::from_params(p)?),
             _ => return Err(p.unknown_kind(Self::KINDS)),
         })
     }
@@ -253,6 +263,7 @@ impl Bsdf {
             "dielectric" => Dielectric::TEXTURED,
             "plastic" => Plastic::TEXTURED,
             "roughplastic" => RoughPlastic::TEXTURED,
+            "principled" => Principled::TEXTURED,
             _ => &[],
         }
     }
@@ -268,6 +279,7 @@ impl Bsdf {
             Bsdf::Dielectric(b) => b.set_textured(slot, value),
             Bsdf::Plastic(b) => b.set_textured(slot, value),
             Bsdf::RoughPlastic(b) => b.set_textured(slot, value),
+            Bsdf::Principled(b) => b.set_textured(slot, value),
             Bsdf::Phong(_) | Bsdf::Mirror(_) => {}
         }
     }
@@ -281,7 +293,8 @@ impl Bsdf {
             | Bsdf::Phong(_)
             | Bsdf::RoughConductor(_)
             | Bsdf::Plastic(_)
-            | Bsdf::RoughPlastic(_) => true,
+            | Bsdf::RoughPlastic(_)
+            | Bsdf::Principled(_) => true,
             Bsdf::Mirror(_) | Bsdf::Conductor(_) | Bsdf::Dielectric(_) => false,
         }
     }
@@ -293,6 +306,7 @@ impl Bsdf {
     pub fn needs_uv(&self) -> bool {
         match self {
             Bsdf::RoughConductor(b) => b.distribution.alpha_u != b.distribution.alpha_v,
+            Bsdf::Principled(b) => b.anisotropic != 0.0,
             Bsdf::Diffuse(_)
             | Bsdf::Phong(_)
             | Bsdf::Mirror(_)
@@ -321,6 +335,7 @@ impl Bsdf {
             Bsdf::RoughConductor(b) => b.eval(frame, wo, wi),
             Bsdf::Plastic(b) => b.eval(frame, wo, wi),
             Bsdf::RoughPlastic(b) => b.eval(frame, wo, wi),
+            Bsdf::Principled(b) => b.eval(frame, wo, wi, front),
             Bsdf::Mirror(_) | Bsdf::Conductor(_) | Bsdf::Dielectric(_) => Vec3::ZERO,
         }
     }
@@ -338,6 +353,7 @@ impl Bsdf {
             Bsdf::RoughConductor(b) => b.pdf(frame, wo, wi),
             Bsdf::Plastic(b) => b.pdf(frame, wo, wi),
             Bsdf::RoughPlastic(b) => b.pdf(frame, wo, wi),
+            Bsdf::Principled(b) => b.pdf(frame, wo, wi, front),
             Bsdf::Mirror(_) | Bsdf::Conductor(_) | Bsdf::Dielectric(_) => 0.0,
         }
     }
@@ -364,6 +380,7 @@ impl Bsdf {
             Bsdf::RoughConductor(b) => b.sample(frame, wo, u),
             Bsdf::Plastic(b) => b.sample(frame, wo, u, u_lobe),
             Bsdf::RoughPlastic(b) => b.sample(frame, wo, u, u_lobe),
+            Bsdf::Principled(b) => b.sample(frame, wo, front, u, u_lobe),
         }
     }
 
@@ -375,6 +392,7 @@ impl Bsdf {
             Bsdf::Phong(b) => b.diffuse,
             Bsdf::Plastic(b) => b.diffuse,
             Bsdf::RoughPlastic(b) => b.diffuse,
+            Bsdf::Principled(b) => b.diffuse_reflectance(),
             Bsdf::Mirror(_)
             | Bsdf::Conductor(_)
             | Bsdf::Dielectric(_)
@@ -393,7 +411,8 @@ impl Bsdf {
             | Bsdf::Dielectric(_)
             | Bsdf::RoughConductor(_)
             | Bsdf::Plastic(_)
-            | Bsdf::RoughPlastic(_) => None,
+            | Bsdf::RoughPlastic(_)
+            | Bsdf::Principled(_) => None,
         }
     }
 
@@ -462,6 +481,21 @@ mod tests {
                 1.49,
                 true,
             )),
+            Bsdf::Principled(Principled {
+                base_color: Vec3::new(0.8, 0.2, 0.1),
+                roughness: 0.3,
+                clearcoat: 0.5,
+                clearcoat_gloss: 0.8,
+                sheen: 0.3,
+                ..Principled::new()
+            }),
+            Bsdf::Principled(Principled {
+                base_color: Vec3::new(0.9, 0.7, 0.3),
+                roughness: 0.2,
+                metallic: 1.0,
+                anisotropic: 0.5,
+                ..Principled::new()
+            }),
         ]
     }
 
