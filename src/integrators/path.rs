@@ -327,11 +327,14 @@ impl PathIntegrator {
         let ls = scene
             .emitters
             .sample(&scene.shapes, &scene.materials, v.point, u_choice, u)?;
+        // a light behind the surface lights it through a transmitting BSDF (both normals must
+        // agree on the side; f is zero there for the reflection-only kinds)
         let cos = ls.wi.dot(frame.n);
         let f = bsdf.eval(frame, wo, ls.wi, v.front);
-        if !(cos > 0.0 && n_geo.dot(ls.wi) > 0.0 && f != Vec3::ZERO && ls.radiance != Vec3::ZERO) {
+        if !(cos * n_geo.dot(ls.wi) > 0.0 && f != Vec3::ZERO && ls.radiance != Vec3::ZERO) {
             return None;
         }
+        let cos = cos.abs();
         let shadow = match ls.target {
             Some(target) => spawn_ray_to(v.point, n_geo, target),
             None => spawn_ray(v.point, n_geo, ls.wi, 0),

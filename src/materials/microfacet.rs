@@ -13,15 +13,28 @@
 //! * E. Heitz, "Sampling the GGX Distribution of Visible Normals", JCGT 7(4), 2018, with the
 //!   hemisphere sampled as a spherical cap (J. Dupuy, A. Benyoub, "Sampling Visible GGX
 //!   Normals with Spherical Caps", HPG 2023).
+//! * The visible normals of Beckmann: E. Heitz, E. d'Eon, "Importance Sampling
+//!   Microfacet-Based BSDFs using the Distribution of Visible Normals", EGSR 2014 (stretch to
+//!   unit roughness, sample the visible slopes for the stretched direction, rotate, unstretch),
+//!   with the slope along the direction drawn by W. Jakob, "An Improved Visible Normal
+//!   Sampling Routine for the Beckmann Distribution" (2014): its cumulative distribution in
+//!   the erf domain, inverted by Newton's method from his initial guess, as Mitsuba 3's
+//!   `MicrofacetDistribution::sample_visible_11` does (here bracketed, so it cannot leave the
+//!   interval, and iterated to convergence).
 //! * The full distribution D(m) cos θ_m is sampled by drawing the slopes of the unit-roughness
 //!   distribution and stretching them by (α_u, α_v) (Heitz 2014, section 5).
 //!
-//! Not here yet: the visible normals of the Beckmann distribution (Mitsuba samples them by
-//! W. Jakob's 2014 routine); a Beckmann distribution asked for visible normals samples the
-//! full distribution, whose density [`Microfacet::pdf`] then gives, so it stays unbiased.
+//! Roughness is kept at 1e-4 or more, as Mitsuba 3 keeps it (`MicrofacetDistribution::
+//! configure`): α = 0 is a valid scene value that means "as smooth as the model goes".
+//! Smith's Λ of Beckmann is the exact one (with erf), where Mitsuba 3 uses a rational
+//! approximation of G1 (relative error below 0.35%).
 
+use crate::params::{Params, SceneError};
 use glam::Vec3;
 use std::f32::consts::{PI, TAU};
+
+/// Mitsuba 3's lower limit of the roughness.
+pub const MIN_ALPHA: f32 = 1e-4;
 
 /// Which distribution of normals.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -53,19 +66,141 @@ fn erf(x: f32) -> f32 {
     sign * (1.0 - poly * (-x * x).exp()) as f32
 }
 
+/// The inverse error function, by M. Giles' single-precision approximation ("Approximating
+/// the erfinv function", GPU Computing Gems Jade Edition, 2011), for x in (-1, 1).
+fn erfinv(x: f32) -> f32 {
+    let w = -((1.0 - x) * (1.0 + x)).ln();
+    let p = if w < 5.0 {
+        let w = w - 2.5;
+        [
+            3.43273939e-7,
+            -3.5233877e-6,
+            -4.39150654e-6,
+            0.00021858087,
+            -0.00125372503,
+            -0.00417768164,
+            0.246640727,
+            1.50140941,
+        ]
+        .iter()
+        .fold(2.81022636e-8, |p, c| c + p * w)
+    } else {
+        let w = w.sqrt() - 3.0;
+        [
+            0.000100950558,
+            0.00134934322,
+            -0.00367342844,
+            0.00573950773,
+            -0.0076224613,
+            0.00943887047,
+            1.00167406,
+            2.83297682,
+        ]
+        .iter()
+        .fold(-0.000200214257, |p, c| c + p * w)
+    };
+    p * x
+}
+
+/// 1 / sqrt(π).
+const INV_SQRT_PI: f32 = 0.564_189_6;
+
+/// The unit-roughness Beckmann distribution's visible slope along the direction (the slope
+/// x with normal (-x, 0, 1) / |..| seen from (sin θ, 0, cos θ), `tan_theta` = tan θ), from
+/// the uniform number `u` (W. Jakob 2014). In the erf domain e = erf(x), the visible slopes'
+/// cumulative distribution is, up to normalisation, C(e) = 1 + e + tan θ exp(-x^2) / sqrt(π)
+/// on [-1, erf(cot θ)] (the facets that face the direction), with C'(e) = 1 - x tan θ.
+fn beckmann_visible_slope(tan_theta: f32, u: f32) -> f32 {
+    let u = u.clamp(1e-6, 1.0 - 1e-6);
+    let cot_theta = 1.0 / tan_theta;
+    let e_max = erf(cot_theta);
+    let cdf = |e: f32| 1.0 + e + INV_SQRT_PI * tan_theta * (-erfinv(e).powi(2)).exp();
+    let target = u * cdf(e_max).max(f32::MIN_POSITIVE);
+    // Jakob's initial guess: the exact inverse at grazing incidence, the most nonlinear case
+    let mut e = e_max - (e_max + 1.0) * erf((-u.ln()).sqrt());
+    // C increases on [-1, e_max]: keep a bracket of the root and fall back to bisection
+    // wherever a Newton step would leave it
+    let (mut lo, mut hi) = (-1.0f32, e_max);
+    for _ in 0..24 {
+        e = e.clamp(lo, hi);
+        let value = cdf(e) - target;
+        if value > 0.0 {
+            hi = e;
+        } else {
+            lo = e;
+        }
+        let derivative = 1.0 - erfinv(e) * tan_theta;
+        let step = value / derivative;
+        let next = e - step;
+        if !(next > lo && next < hi) || !step.is_finite() {
+            e = 0.5 * (lo + hi);
+        } else {
+            e = next;
+        }
+        if step.abs() < 1e-6 || hi - lo < 1e-7 {
+            break;
+        }
+    }
+    erfinv(e.clamp(-1.0 + 1e-7, 1.0 - 1e-7))
+}
+
 impl Microfacet {
+    /// A distribution of roughness (`alpha_u`, `alpha_v`), each kept at [`MIN_ALPHA`] or more.
     pub fn new(kind: MicrofacetKind, alpha_u: f32, alpha_v: f32, sample_visible: bool) -> Self {
         Microfacet {
             kind,
-            alpha_u,
-            alpha_v,
+            alpha_u: alpha_u.max(MIN_ALPHA),
+            alpha_v: alpha_v.max(MIN_ALPHA),
             sample_visible,
         }
     }
 
-    /// Whether the density of sampled normals is that of the visible ones.
-    fn samples_visible(&self) -> bool {
-        self.sample_visible && self.kind == MicrofacetKind::Ggx
+    /// Mitsuba's parameters of a microfacet distribution: `distribution` (`beckmann`, the
+    /// default, or `ggx`), `alpha` (default 0.1) or both `alpha_u` and `alpha_v` (at least 0;
+    /// Mitsuba 3's `roughdielectric` rejects `alpha` together with either, or one without the
+    /// other), and `sample_visible` (default true).
+    pub fn from_params(p: &mut Params) -> Result<Self, SceneError> {
+        let kind = match p.string(&["distribution"])? {
+            None => MicrofacetKind::Beckmann,
+            Some((d, loc)) => match d.to_ascii_lowercase().as_str() {
+                "beckmann" => MicrofacetKind::Beckmann,
+                "ggx" => MicrofacetKind::Ggx,
+                other => {
+                    return Err(p.error(
+                        &loc,
+                        format!("unknown distribution `{other}` (supported: beckmann, ggx)"),
+                    ))
+                }
+            },
+        };
+        let (has_u, has_v) = (p.has(&["alpha_u"]), p.has(&["alpha_v"]));
+        let (alpha_u, alpha_v) = if has_u || has_v {
+            if let Some(loc) = p.loc_of(&["alpha"]) {
+                return Err(p.error(&loc, "give either `alpha` or `alpha_u` and `alpha_v`"));
+            }
+            if !(has_u && has_v) {
+                return Err(p.error_at_kind("give both `alpha_u` and `alpha_v`, or `alpha`"));
+            }
+            (
+                p.non_negative_or(&["alpha_u"], 0.1)?,
+                p.non_negative_or(&["alpha_v"], 0.1)?,
+            )
+        } else {
+            let alpha = p.non_negative_or(&["alpha"], 0.1)?;
+            (alpha, alpha)
+        };
+        let sample_visible = p.boolean_or(&["sample_visible"], true)?;
+        Ok(Microfacet::new(kind, alpha_u, alpha_v, sample_visible))
+    }
+
+    /// The same distribution with both roughnesses scaled by `factor`.
+    pub fn scaled(&self, factor: f32) -> Self {
+        Microfacet::new(
+            self.kind,
+            self.alpha_u * factor,
+            self.alpha_v * factor,
+            self.sample_visible,
+        )
     }
 
     /// D(m): the density of normals m (a unit vector) per unit solid angle of m, projected:
@@ -121,7 +256,7 @@ impl Microfacet {
     /// The density per unit solid angle with which [`Microfacet::sample`] for the direction
     /// `wi` (above the surface) draws the normal `m`.
     pub fn pdf(&self, wi: Vec3, m: Vec3) -> f32 {
-        if self.samples_visible() {
+        if self.sample_visible {
             if wi.z <= 0.0 {
                 return 0.0;
             }
@@ -134,10 +269,10 @@ impl Microfacet {
     /// A normal m for the direction `wi` (above the surface) from the uniform numbers `u`,
     /// with its density ([`Microfacet::pdf`]).
     pub fn sample(&self, wi: Vec3, u: (f32, f32)) -> (Vec3, f32) {
-        let m = if self.samples_visible() {
-            self.sample_visible_ggx(wi, u)
-        } else {
-            self.sample_full(u)
+        let m = match (self.sample_visible, self.kind) {
+            (true, MicrofacetKind::Ggx) => self.sample_visible_ggx(wi, u),
+            (true, MicrofacetKind::Beckmann) => self.sample_visible_beckmann(wi, u),
+            (false, _) => self.sample_full(u),
         };
         (m, self.pdf(wi, m))
     }
@@ -165,6 +300,24 @@ impl Microfacet {
         let sin_theta = (1.0 - z * z).max(0.0).sqrt();
         let h = Vec3::new(sin_theta * cos_phi, sin_theta * sin_phi, z) + wh;
         Vec3::new(self.alpha_u * h.x, self.alpha_v * h.y, h.z.max(0.0)).normalize()
+    }
+
+    /// Visible normals of Beckmann (Heitz and d'Eon 2014, section 4): the direction stretched
+    /// to unit roughness, its visible slopes drawn (along it by Jakob's inversion, across it
+    /// the Gaussian's, independent), rotated to its azimuth and unstretched.
+    fn sample_visible_beckmann(&self, wi: Vec3, u: (f32, f32)) -> Vec3 {
+        let ws = Vec3::new(self.alpha_u * wi.x, self.alpha_v * wi.y, wi.z).normalize();
+        let sin_theta = (ws.x * ws.x + ws.y * ws.y).sqrt();
+        let (cos_phi, sin_phi) = if sin_theta > 1e-7 {
+            (ws.x / sin_theta, ws.y / sin_theta)
+        } else {
+            (1.0, 0.0)
+        };
+        let along = beckmann_visible_slope(sin_theta / ws.z, u.0);
+        let across = erfinv((2.0 * u.1 - 1.0).clamp(-1.0 + 1e-7, 1.0 - 1e-7));
+        let slope_x = (cos_phi * along - sin_phi * across) * self.alpha_u;
+        let slope_y = (sin_phi * along + cos_phi * across) * self.alpha_v;
+        Vec3::new(-slope_x, -slope_y, 1.0).normalize()
     }
 }
 
@@ -234,6 +387,23 @@ mod tests {
         }
     }
 
+    /// The inverse error function inverts the error function.
+    #[test]
+    fn erfinv_inverts_erf() {
+        for i in -99..100 {
+            let x = i as f32 * 0.03;
+            assert!((erfinv(erf(x)) - x).abs() < 2e-3 * x.abs().max(1.0), "{x}");
+        }
+        assert!((erfinv(0.5) - 0.47693628).abs() < 1e-6);
+    }
+
+    /// Mitsuba's lower limit of the roughness.
+    #[test]
+    fn roughness_is_kept_above_its_limit() {
+        let d = Microfacet::new(MicrofacetKind::Ggx, 0.0, -1.0, true);
+        assert_eq!((d.alpha_u, d.alpha_v), (MIN_ALPHA, MIN_ALPHA));
+    }
+
     /// The sampled normals are unit vectors above the surface, with their density.
     #[test]
     fn samples_are_normals_with_their_density() {
@@ -243,6 +413,7 @@ mod tests {
             ggx(0.4, 0.1),
             Microfacet::new(MicrofacetKind::Ggx, 0.4, 0.1, false),
             Microfacet::new(MicrofacetKind::Beckmann, 0.2, 0.5, false),
+            Microfacet::new(MicrofacetKind::Beckmann, 0.2, 0.5, true),
         ] {
             for _ in 0..1000 {
                 let (m, pdf) = d.sample(wi, (rng.next_f32(), rng.next_f32()));

@@ -26,8 +26,10 @@
 //! | smooth conductor | [`conductor`] | `conductor` with `eta`, `k` |
 //! | smooth dielectric, the lecture's glass | [`dielectric`] | `dielectric`; `glass` |
 //! | rough conductor (GGX or Beckmann microfacets) | [`roughconductor`] | `roughconductor` |
+//! | rough dielectric (GGX or Beckmann microfacets) | [`roughdielectric`] | `roughdielectric` |
+//! | thin dielectric slab (a pane of glass) | [`thindielectric`] | `thindielectric` |
 //!
-//! [`microfacet`] holds the GGX and Beckmann distributions that rough kinds will share.
+//! [`microfacet`] holds the GGX and Beckmann distributions that the rough kinds share.
 //!
 //! Each kind builds itself from the scene's parameters (`from_params`, through
 //! [`crate::params`]), the same for both formats; [`Bsdf::from_params`] knows the names.
@@ -45,6 +47,8 @@ pub mod microfacet;
 pub mod mirror;
 pub mod phong;
 pub mod roughconductor;
+pub mod roughdielectric;
+pub mod thindielectric;
 
 pub use conductor::Conductor;
 pub use dielectric::Dielectric;
@@ -52,6 +56,8 @@ pub use diffuse::Diffuse;
 pub use mirror::Mirror;
 pub use phong::Phong;
 pub use roughconductor::RoughConductor;
+pub use roughdielectric::RoughDielectric;
+pub use thindielectric::ThinDielectric;
 
 use crate::geometry::ShadingFrame;
 use crate::params::{Params, SceneError};
@@ -97,7 +103,7 @@ impl Material {
     /// Whether the surface scatters light arriving at the side the ray comes from.
     #[inline]
     pub fn scatters_on(&self, front: bool) -> bool {
-        front || self.two_sided || self.bsdf.transmission().is_some()
+        front || self.two_sided || self.bsdf.transmits()
     }
 }
 
@@ -110,6 +116,8 @@ pub enum Bsdf {
     Conductor(Conductor),
     Dielectric(Dielectric),
     RoughConductor(RoughConductor),
+    RoughDielectric(RoughDielectric),
+    ThinDielectric(ThinDielectric),
 }
 
 /// A sampled direction.
@@ -163,6 +171,8 @@ impl Bsdf {
         "dielectric",
         "glass",
         "roughconductor",
+        "roughdielectric",
+        "thindielectric",
     ];
 
     /// The BSDF of the kind `p` names, built from its parameters.
@@ -175,6 +185,8 @@ impl Bsdf {
             "dielectric" => Bsdf::Dielectric(Dielectric::from_params(p)?),
             "glass" => Bsdf::Dielectric(Dielectric::glass_from_params(p)?),
             "roughconductor" => Bsdf::RoughConductor(RoughConductor::from_params(p)?),
+            "roughdielectric" => Bsdf::RoughDielectric(RoughDielectric::from_params(p)?),
+            "thindielectric" => Bsdf::ThinDielectric(ThinDielectric::from_params(p)?),
             _ => return Err(p.unknown_kind(Self::KINDS)),
         })
     }
@@ -188,6 +200,8 @@ impl Bsdf {
             "roughconductor" => RoughConductor::TEXTURED,
             "conductor" => Conductor::TEXTURED,
             "dielectric" => Dielectric::TEXTURED,
+            "roughdielectric" => RoughDielectric::TEXTURED,
+            "thindielectric" => ThinDielectric::TEXTURED,
             _ => &[],
         }
     }
@@ -201,6 +215,8 @@ impl Bsdf {
             Bsdf::RoughConductor(b) => b.set_textured(slot, value),
             Bsdf::Conductor(b) => b.set_textured(slot, value),
             Bsdf::Dielectric(b) => b.set_textured(slot, value),
+            Bsdf::RoughDielectric(b) => b.set_textured(slot, value),
+            Bsdf::ThinDielectric(b) => b.set_textured(slot, value),
             Bsdf::Phong(_) | Bsdf::Mirror(_) => {}
         }
     }
@@ -212,6 +228,22 @@ impl Bsdf {
         match self {
             Bsdf::Diffuse(_) | Bsdf::Phong(_) | Bsdf::RoughConductor(_) => true,
             Bsdf::Mirror(_) | Bsdf::Conductor(_) | Bsdf::Dielectric(_) => false,
+            Bsdf::RoughDielectric(_) => true,
+            Bsdf::ThinDielectric(_) => false,
+        }
+    }
+
+    /// Whether light passes through the surface: a transparent kind scatters on both sides
+    /// (its `front` picks the side's index of refraction), whatever `twosided` says.
+    #[inline]
+    pub fn transmits(&self) -> bool {
+        match self {
+            Bsdf::Dielectric(_) | Bsdf::RoughDielectric(_) | Bsdf::ThinDielectric(_) => true,
+            Bsdf::Diffuse(_)
+            | Bsdf::Phong(_)
+            | Bsdf::Mirror(_)
+            | Bsdf::Conductor(_)
+            | Bsdf::RoughConductor(_) => false,
         }
     }
 
@@ -225,7 +257,9 @@ impl Bsdf {
             | Bsdf::Mirror(_)
             | Bsdf::Conductor(_)
             | Bsdf::Dielectric(_)
-            | Bsdf::RoughConductor(_) => false,
+            | Bsdf::RoughConductor(_)
+            | Bsdf::RoughDielectric(_)
+            | Bsdf::ThinDielectric(_) => false,
         }
     }
 
@@ -240,12 +274,14 @@ impl Bsdf {
     /// `sample` (a rough dielectric's relative index depends on it).
     #[inline(always)]
     pub fn eval(&self, frame: &ShadingFrame, wo: Vec3, wi: Vec3, front: bool) -> Vec3 {
-        let _ = front;
         match self {
             Bsdf::Diffuse(b) => b.eval(frame, wo, wi),
             Bsdf::Phong(b) => b.eval(frame, wo, wi),
             Bsdf::RoughConductor(b) => b.eval(frame, wo, wi),
-            Bsdf::Mirror(_) | Bsdf::Conductor(_) | Bsdf::Dielectric(_) => Vec3::ZERO,
+            Bsdf::RoughDielectric(b) => b.eval(frame, wo, wi, front),
+            Bsdf::Mirror(_) | Bsdf::Conductor(_) | Bsdf::Dielectric(_) | Bsdf::ThinDielectric(_) => {
+                Vec3::ZERO
+            }
         }
     }
 
@@ -255,12 +291,12 @@ impl Bsdf {
     /// `Sampler::next_2d`.
     #[inline(always)]
     pub fn pdf(&self, frame: &ShadingFrame, wo: Vec3, wi: Vec3, front: bool) -> f32 {
-        let _ = front;
         match self {
             Bsdf::Diffuse(b) => b.pdf(frame, wo, wi),
             Bsdf::Phong(b) => b.pdf(frame, wo, wi),
             Bsdf::RoughConductor(b) => b.pdf(frame, wo, wi),
-            Bsdf::Mirror(_) | Bsdf::Conductor(_) | Bsdf::Dielectric(_) => 0.0,
+            Bsdf::RoughDielectric(b) => b.pdf(frame, wo, wi, front),
+            Bsdf::Mirror(_) | Bsdf::Conductor(_) | Bsdf::Dielectric(_) | Bsdf::ThinDielectric(_) => 0.0,
         }
     }
 
@@ -284,6 +320,8 @@ impl Bsdf {
             Bsdf::Conductor(b) => b.sample(frame, wo),
             Bsdf::Dielectric(b) => b.sample(frame, wo, front, u_lobe),
             Bsdf::RoughConductor(b) => b.sample(frame, wo, u),
+            Bsdf::RoughDielectric(b) => b.sample(frame, wo, front, u, u_lobe),
+            Bsdf::ThinDielectric(b) => b.sample(frame, wo, u_lobe),
         }
     }
 
@@ -296,7 +334,9 @@ impl Bsdf {
             Bsdf::Mirror(_)
             | Bsdf::Conductor(_)
             | Bsdf::Dielectric(_)
-            | Bsdf::RoughConductor(_) => Vec3::ZERO,
+            | Bsdf::RoughConductor(_)
+            | Bsdf::RoughDielectric(_)
+            | Bsdf::ThinDielectric(_) => Vec3::ZERO,
         }
     }
 
@@ -308,6 +348,7 @@ impl Bsdf {
             Bsdf::Conductor(b) => Some(b.reflectance(cos_theta)),
             Bsdf::Phong(b) => b.mirror_reflectance(),
             Bsdf::Diffuse(_) | Bsdf::Dielectric(_) | Bsdf::RoughConductor(_) => None,
+            Bsdf::RoughDielectric(_) | Bsdf::ThinDielectric(_) => None,
         }
     }
 
@@ -351,7 +392,25 @@ mod tests {
             rough(microfacet::MicrofacetKind::Ggx, 0.3, 0.15, true),
             rough(microfacet::MicrofacetKind::Ggx, 0.5, 0.5, false),
             rough(microfacet::MicrofacetKind::Beckmann, 0.3, 0.3, true),
+            rough_glass(microfacet::MicrofacetKind::Ggx, 0.3, true),
+            rough_glass(microfacet::MicrofacetKind::Beckmann, 0.2, true),
+            rough_glass(microfacet::MicrofacetKind::Beckmann, 0.5, false),
+            Bsdf::ThinDielectric(ThinDielectric {
+                eta: 1.5,
+                specular_reflectance: Vec3::ONE,
+                specular_transmittance: Vec3::ONE,
+            }),
         ]
+    }
+
+    /// A rough glass of index 1.5.
+    fn rough_glass(kind: microfacet::MicrofacetKind, alpha: f32, visible: bool) -> Bsdf {
+        Bsdf::RoughDielectric(RoughDielectric {
+            distribution: microfacet::Microfacet::new(kind, alpha, alpha, visible),
+            eta: 1.5,
+            specular_reflectance: Vec3::ONE,
+            specular_transmittance: Vec3::ONE,
+        })
     }
 
     /// A rough conductor of eta 2, k 4 (peer-tests.md's case).
@@ -379,8 +438,9 @@ mod tests {
                     let u = (rng.next_f32(), rng.next_f32());
                     if let Some(s) = bsdf.sample(&frame, wo, true, u, rng.next_f32()) {
                         if !s.delta {
-                            let expected =
-                                bsdf.eval(&frame, wo, s.wi, true) * s.wi.dot(frame.n) / s.pdf;
+                            let expected = bsdf.eval(&frame, wo, s.wi, true)
+                                * s.wi.dot(frame.n).abs()
+                                / s.pdf;
                             let close = |a: f32, b: f32| (a - b).abs() <= 1e-4 * b.abs().max(1.0);
                             assert!(
                                 (0..3).all(|c| close(s.weight[c], expected[c])),
@@ -409,7 +469,7 @@ mod tests {
             Vec3::new(0.3, 0.0, 0.95).normalize(),
             Vec3::new(0.0, 0.3, -0.95).normalize(),
         );
-        for bsdf in bsdfs() {
+        for bsdf in bsdfs().into_iter().filter(|b| !b.transmits() && b.has_glossy()) {
             assert_ne!(bsdf.eval(&frame, up, up, true), Vec3::ZERO);
             assert_eq!(bsdf.eval(&frame, up, down, true), Vec3::ZERO);
             assert_eq!(bsdf.eval(&frame, down, up, true), Vec3::ZERO);

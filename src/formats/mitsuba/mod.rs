@@ -394,7 +394,7 @@ impl<'a> Builder<'a> {
                 self.unsupported_object(e, o)?;
             }
             let (bsdf, _) = self.bsdf(inner[0])?;
-            if bsdf.transmission().is_some() {
+            if bsdf.transmits() {
                 return Err(p.error(&inner[0].loc, "twosided cannot wrap a transmissive BSDF"));
             }
             p.finish(self.lenient, &mut self.warnings)?;
@@ -408,7 +408,7 @@ impl<'a> Builder<'a> {
         }
         let bsdf = Bsdf::from_params(&mut p)?;
         p.finish(self.lenient, &mut self.warnings)?;
-        let two_sided = bsdf.transmission().is_some();
+        let two_sided = bsdf.transmits();
         Ok((bsdf, two_sided))
     }
 
