@@ -69,6 +69,9 @@ fn erf(x: f32) -> f32 {
 /// The inverse error function, by M. Giles' single-precision approximation ("Approximating
 /// the erfinv function", GPU Computing Gems Jade Edition, 2011), for x in (-1, 1).
 fn erfinv(x: f32) -> f32 {
+    if x.abs() >= 1.0 {
+        return f32::INFINITY.copysign(x);
+    }
     let w = -((1.0 - x) * (1.0 + x)).ln();
     let p = if w < 5.0 {
         let w = w - 2.5;
@@ -112,33 +115,40 @@ const INV_SQRT_PI: f32 = 0.564_189_6;
 /// on [-1, erf(cot θ)] (the facets that face the direction), with C'(e) = 1 - x tan θ.
 fn beckmann_visible_slope(tan_theta: f32, u: f32) -> f32 {
     let u = u.clamp(1e-6, 1.0 - 1e-6);
+    if tan_theta <= 0.0 {
+        // normal incidence: the Gaussian's own inverse
+        return erfinv(2.0 * u - 1.0);
+    }
     let cot_theta = 1.0 / tan_theta;
     let e_max = erf(cot_theta);
     let cdf = |e: f32| 1.0 + e + INV_SQRT_PI * tan_theta * (-erfinv(e).powi(2)).exp();
-    let target = u * cdf(e_max).max(f32::MIN_POSITIVE);
+    // C(e_max), with exp(-cot^2 θ) directly (erfinv is infinite where erf(cot θ) rounds to 1)
+    let total = 1.0 + e_max + INV_SQRT_PI * tan_theta * (-cot_theta * cot_theta).exp();
+    let target = u * total;
     // Jakob's initial guess: the exact inverse at grazing incidence, the most nonlinear case
-    let mut e = e_max - (e_max + 1.0) * erf((-u.ln()).sqrt());
+    let mut e = (e_max - (e_max + 1.0) * erf((-u.ln()).sqrt())).clamp(-1.0, e_max);
     // C increases on [-1, e_max]: keep a bracket of the root and fall back to bisection
     // wherever a Newton step would leave it
     let (mut lo, mut hi) = (-1.0f32, e_max);
-    for _ in 0..24 {
-        e = e.clamp(lo, hi);
+    for _ in 0..32 {
         let value = cdf(e) - target;
         if value > 0.0 {
             hi = e;
         } else {
             lo = e;
         }
-        let derivative = 1.0 - erfinv(e) * tan_theta;
-        let step = value / derivative;
-        let next = e - step;
-        if !(next > lo && next < hi) || !step.is_finite() {
-            e = 0.5 * (lo + hi);
-        } else {
+        let next = e - value / (1.0 - erfinv(e) * tan_theta);
+        if next > lo && next < hi {
+            let converged = (next - e).abs() < 1e-6;
             e = next;
-        }
-        if step.abs() < 1e-6 || hi - lo < 1e-7 {
-            break;
+            if converged {
+                break;
+            }
+        } else {
+            e = 0.5 * (lo + hi);
+            if hi - lo < 1e-7 {
+                break;
+            }
         }
     }
     erfinv(e.clamp(-1.0 + 1e-7, 1.0 - 1e-7))
@@ -395,6 +405,20 @@ mod tests {
             assert!((erfinv(erf(x)) - x).abs() < 2e-3 * x.abs().max(1.0), "{x}");
         }
         assert!((erfinv(0.5) - 0.47693628).abs() < 1e-6);
+    }
+
+    /// Jakob's inversion solves C(erf(x)) = u C(erf(cot θ)), from normal to grazing incidence.
+    #[test]
+    fn beckmann_visible_slope_inverts_its_distribution() {
+        for tan in [0.0f32, 0.3, 1.0, 20.0] {
+            let c = |x: f32| 1.0 + erf(x) + INV_SQRT_PI * tan * (-x * x).exp();
+            let total = if tan == 0.0 { 2.0 } else { c(1.0 / tan) };
+            for i in 1..100 {
+                let u = i as f32 / 100.0;
+                let x = beckmann_visible_slope(tan, u);
+                assert!((c(x) / total - u).abs() < 2e-6, "tan {tan} u {u}: {x}");
+            }
+        }
     }
 
     /// Mitsuba's lower limit of the roughness.

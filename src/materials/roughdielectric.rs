@@ -40,24 +40,23 @@ pub struct RoughDielectric {
     pub specular_transmittance: Vec3,
 }
 
-/// Whether ω_i is reflected (on ω_o's side) or transmitted, the half vector of the pair, and
-/// the relative index η of the crossing (1 for reflection): None where no microfacet pairs
-/// them (the half vector is not seen from the side of both directions).
+/// Whether ω_i is reflected (on ω_o's side) or transmitted, and the half vector of the pair
+/// for the relative index `eta` of the crossing: None where no microfacet pairs them (the
+/// half vector is not seen from the side of both directions).
 #[inline(always)]
-fn half_vector(wo: Vec3, wi: Vec3, eta: f32) -> Option<(bool, Vec3, f32)> {
+fn half_vector(wo: Vec3, wi: Vec3, eta: f32) -> Option<(bool, Vec3)> {
     if wo.z <= 0.0 || wi.z == 0.0 {
         return None;
     }
     let reflected = wi.z > 0.0;
-    let eta = if reflected { 1.0 } else { eta };
-    let m = (wo + wi * eta).normalize();
+    let m = (wo + wi * if reflected { 1.0 } else { eta }).normalize();
     let m = if m.z < 0.0 { -m } else { m };
     // the facet must face ω_o, and ω_i must be on the side of it that its own side sees (G1
     // is zero otherwise, and so is the density: Mitsuba's `pdf` filters the same cases)
     if !(m.is_finite() && wo.dot(m) > 0.0 && wi.dot(m) * wi.z > 0.0) {
         return None;
     }
-    Some((reflected, m, eta))
+    Some((reflected, m))
 }
 
 impl RoughDielectric {
@@ -136,7 +135,7 @@ impl RoughDielectric {
     /// f in local coordinates (ω_o above the surface), for the relative index `eta` of the
     /// crossing from ω_o's side.
     fn eval_local(&self, wo: Vec3, wi: Vec3, eta: f32) -> Vec3 {
-        let Some((reflected, m, eta)) = half_vector(wo, wi, eta) else {
+        let Some((reflected, m)) = half_vector(wo, wi, eta) else {
             return Vec3::ZERO;
         };
         let d = &self.distribution;
@@ -156,7 +155,7 @@ impl RoughDielectric {
     /// The density of `sample`'s directions in local coordinates: the normal's, times the
     /// lobe's probability, times the Jacobian of the mapping from m to ω_i.
     fn pdf_local(&self, wo: Vec3, wi: Vec3, eta: f32) -> f32 {
-        let Some((reflected, m, eta)) = half_vector(wo, wi, eta) else {
+        let Some((reflected, m)) = half_vector(wo, wi, eta) else {
             return 0.0;
         };
         let (cos_om, cos_im) = (wo.dot(m), wi.dot(m));
