@@ -162,7 +162,8 @@ fn reflection_is_reciprocal_and_transmission_generalized_reciprocal() {
                     );
                     if a.x > 1e-6 {
                         reflections += 1;
-                        assert!(close(a.x, b.x, 1e-4), "{bsdf:?}: {a} {b}");
+                        // F near grazing on the facet is ill-conditioned in f32: 1e-3
+                        assert!(close(a.x, b.x, 1e-3), "{bsdf:?}: {a} {b}");
                     }
                 }
             } else {
@@ -185,11 +186,15 @@ fn reflection_is_reciprocal_and_transmission_generalized_reciprocal() {
 fn glass_sample_weights_are_f_cos_over_pdf() {
     let frame = ShadingFrame::new(Vec3::Z);
     let mut rng = SampleRng::new(11, 0, 0, 0);
-    for bsdf in [
-        glass(Ggx, 0.3, true, 1.5),
-        glass(Beckmann, 0.5, true, 1.33),
-        glass(Beckmann, 0.1, false, 1.5),
-    ] {
+    let mut cases = vec![];
+    for kind in [Ggx, Beckmann] {
+        for visible in [true, false] {
+            for alpha in [0.05, 0.3, 1.0] {
+                cases.push(glass(kind, alpha, visible, 1.5));
+            }
+        }
+    }
+    for bsdf in cases {
         for front in [true, false] {
             for wo in directions() {
                 for _ in 0..5000 {
@@ -199,7 +204,7 @@ fn glass_sample_weights_are_f_cos_over_pdf() {
                     };
                     let pdf = bsdf.pdf(&frame, wo, s.wi, front);
                     let expected = bsdf.eval(&frame, wo, s.wi, front).x * s.wi.z.abs() / pdf;
-                    assert!(close(s.pdf, pdf, 1e-4), "{bsdf:?}: {} {pdf}", s.pdf);
+                    assert!(close(s.pdf, pdf, 1e-4), "{bsdf:?} {front} {wo} {}: {} {pdf}", s.wi, s.pdf);
                     assert!(close(s.weight.x, expected, 1e-4), "{bsdf:?}");
                 }
             }
@@ -373,3 +378,4 @@ fn values_match_mitsuba() {
         );
     }
 }
+
