@@ -54,3 +54,73 @@ fn rough_glass_agrees_with_mitsuba() {
 fn rough_glass_feature_scene() {
     common::check_feature_scene("rough_glass");
 }
+
+const SENSOR: &str = r#"<sensor type="perspective"><transform name="to_world"><lookat origin="0, 0, 5" target="0, 0, 0" up="0, 1, 0"/></transform></sensor>"#;
+
+/// A Mitsuba scene with one sphere of the BSDF `bsdf`, loaded.
+fn load_xml(name: &str, bsdf: &str) -> Result<snell::formats::LoadedScene, String> {
+    let d = std::env::temp_dir().join(format!("snell-glass-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    let path = d.join("s.xml");
+    let text = format!(
+        "<scene version=\"3.0.0\">\n<shape type=\"sphere\">\n    {bsdf}\n</shape>\n{SENSOR}\n</scene>\n"
+    );
+    std::fs::write(&path, text).unwrap();
+    load_scene(&path).map_err(|e| e.to_string().replace(&format!("{}/", d.display()), ""))
+}
+
+/// Bad values are errors at their place in the file, in both formats; alpha 0 is allowed
+/// (Mitsuba keeps it at 1e-4).
+#[test]
+fn rough_glass_parameters_are_checked() {
+    let e = load_xml(
+        "negative",
+        r#"<bsdf type="roughdielectric"><float name="alpha" value="-0.1"/></bsdf>"#,
+    )
+    .unwrap_err();
+    assert!(
+        e.starts_with("s.xml:3:") && e.contains("alpha must not be negative, not -0.1"),
+        "{e}"
+    );
+    let e = load_xml(
+        "distribution",
+        r#"<bsdf type="roughdielectric"><string name="distribution" value="phong"/></bsdf>"#,
+    )
+    .unwrap_err();
+    assert!(
+        e.contains("unknown distribution `phong` (supported: beckmann, ggx)"),
+        "{e}"
+    );
+    let e = load_xml(
+        "ior",
+        r#"<bsdf type="thindielectric"><string name="int_ior" value="glass?"/></bsdf>"#,
+    )
+    .unwrap_err();
+    assert!(e.starts_with("s.xml:3:") && e.contains("`int_ior` must be"), "{e}");
+    let e = load_xml(
+        "same",
+        r#"<bsdf type="roughdielectric"><float name="int_ior" value="1.2"/><float name="ext_ior" value="1.2"/></bsdf>"#,
+    )
+    .unwrap_err();
+    assert!(e.contains("must differ"), "{e}");
+    let s = load_xml(
+        "zero",
+        r#"<bsdf type="roughdielectric"><float name="alpha" value="0"/><string name="distribution" value="ggx"/></bsdf>"#,
+    )
+    .unwrap();
+    let m = s.scene.shapes.analytic[0].material as usize;
+    let snell::materials::Bsdf::RoughDielectric(g) = s.scene.materials[m].bsdf else {
+        panic!("not a rough dielectric")
+    };
+    assert_eq!(g.distribution.alpha_u, 1e-4);
+    assert!((g.eta - 1.5046 / 1.000277).abs() < 1e-6);
+    assert!(s.scene.materials[m].two_sided);
+    let toml = "[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\nfov = 40\n[materials.m]\ntype = \"roughdielectric\"\nalpha = -1\n[[shapes]]\ntype = \"sphere\"\nmaterial = \"m\"\n";
+    let e = snell::formats::parse_scene(Path::new("s.toml"), toml)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with("s.toml:7:") && e.contains("alpha must not be negative, not -1"),
+        "{e}"
+    );
+}
