@@ -96,7 +96,10 @@ fn rough_glass_parameters_are_checked() {
         r#"<bsdf type="thindielectric"><string name="int_ior" value="glass?"/></bsdf>"#,
     )
     .unwrap_err();
-    assert!(e.starts_with("s.xml:3:") && e.contains("`int_ior` must be"), "{e}");
+    assert!(
+        e.starts_with("s.xml:3:") && e.contains("`int_ior` must be"),
+        "{e}"
+    );
     let e = load_xml(
         "same",
         r#"<bsdf type="roughdielectric"><float name="int_ior" value="1.2"/><float name="ext_ior" value="1.2"/></bsdf>"#,

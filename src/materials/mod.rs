@@ -279,9 +279,10 @@ impl Bsdf {
             Bsdf::Phong(b) => b.eval(frame, wo, wi),
             Bsdf::RoughConductor(b) => b.eval(frame, wo, wi),
             Bsdf::RoughDielectric(b) => b.eval(frame, wo, wi, front),
-            Bsdf::Mirror(_) | Bsdf::Conductor(_) | Bsdf::Dielectric(_) | Bsdf::ThinDielectric(_) => {
-                Vec3::ZERO
-            }
+            Bsdf::Mirror(_)
+            | Bsdf::Conductor(_)
+            | Bsdf::Dielectric(_)
+            | Bsdf::ThinDielectric(_) => Vec3::ZERO,
         }
     }
 
@@ -296,7 +297,10 @@ impl Bsdf {
             Bsdf::Phong(b) => b.pdf(frame, wo, wi),
             Bsdf::RoughConductor(b) => b.pdf(frame, wo, wi),
             Bsdf::RoughDielectric(b) => b.pdf(frame, wo, wi, front),
-            Bsdf::Mirror(_) | Bsdf::Conductor(_) | Bsdf::Dielectric(_) | Bsdf::ThinDielectric(_) => 0.0,
+            Bsdf::Mirror(_)
+            | Bsdf::Conductor(_)
+            | Bsdf::Dielectric(_)
+            | Bsdf::ThinDielectric(_) => 0.0,
         }
     }
 
@@ -438,9 +442,8 @@ mod tests {
                     let u = (rng.next_f32(), rng.next_f32());
                     if let Some(s) = bsdf.sample(&frame, wo, true, u, rng.next_f32()) {
                         if !s.delta {
-                            let expected = bsdf.eval(&frame, wo, s.wi, true)
-                                * s.wi.dot(frame.n).abs()
-                                / s.pdf;
+                            let expected =
+                                bsdf.eval(&frame, wo, s.wi, true) * s.wi.dot(frame.n).abs() / s.pdf;
                             let close = |a: f32, b: f32| (a - b).abs() <= 1e-4 * b.abs().max(1.0);
                             assert!(
                                 (0..3).all(|c| close(s.weight[c], expected[c])),
@@ -469,7 +472,10 @@ mod tests {
             Vec3::new(0.3, 0.0, 0.95).normalize(),
             Vec3::new(0.0, 0.3, -0.95).normalize(),
         );
-        for bsdf in bsdfs().into_iter().filter(|b| !b.transmits() && b.has_glossy()) {
+        for bsdf in bsdfs()
+            .into_iter()
+            .filter(|b| !b.transmits() && b.has_glossy())
+        {
             assert_ne!(bsdf.eval(&frame, up, up, true), Vec3::ZERO);
             assert_eq!(bsdf.eval(&frame, up, down, true), Vec3::ZERO);
             assert_eq!(bsdf.eval(&frame, down, up, true), Vec3::ZERO);

@@ -146,8 +146,8 @@ impl RoughDielectric {
             self.specular_reflectance * (f * dg / (4.0 * wo.z * wi.z))
         } else {
             let denom = cos_om + eta * cos_im;
-            let value = (1.0 - f) * dg * (cos_om * cos_im).abs()
-                / (wo.z * wi.z.abs() * denom * denom);
+            let value =
+                (1.0 - f) * dg * (cos_om * cos_im).abs() / (wo.z * wi.z.abs() * denom * denom);
             self.specular_transmittance * value
         }
     }
@@ -280,7 +280,10 @@ mod tests {
                     assert!((s.radiance_scale - 1.0 / (eta * eta)).abs() < 1e-6);
                 }
             }
-            assert!(reflected > 0 && refracted > reflected, "{reflected} {refracted}");
+            assert!(
+                reflected > 0 && refracted > reflected,
+                "{reflected} {refracted}"
+            );
         }
     }
 }
