@@ -330,6 +330,8 @@ impl PathIntegrator {
         let ls = scene
             .emitters
             .sample(&scene.shapes, &scene.materials, v.point, u_choice, u)?;
+        // a light behind the surface lights it through a transmitting BSDF (both normals must
+        // agree on the side; f is zero there for the reflection-only kinds)
         let cos = ls.wi.dot(frame.n);
         let f = bsdf.eval(frame, wo, ls.wi, v.front);
         // the light on the same side of the shading and the geometric normal (above for

@@ -29,8 +29,10 @@
 //! | smooth plastic: diffuse base under a smooth coating (+ delta reflection) | [`plastic`] | `plastic` |
 //! | rough plastic: diffuse base under a rough coating | [`roughplastic`] | `roughplastic` |
 //! | the Disney BSDF (diffuse, sheen, GGX reflection and transmission, clearcoat) | [`principled`] | `principled` |
+//! | rough dielectric (GGX or Beckmann microfacets) | [`roughdielectric`] | `roughdielectric` |
+//! | thin dielectric slab (a pane of glass) | [`thindielectric`] | `thindielectric` |
 //!
-//! [`microfacet`] holds the GGX and Beckmann distributions that rough kinds will share.
+//! [`microfacet`] holds the GGX and Beckmann distributions that the rough kinds share.
 //!
 //! Each kind builds itself from the scene's parameters (`from_params`, through
 //! [`crate::params`]), the same for both formats; [`Bsdf::from_params`] knows the names.
@@ -52,6 +54,8 @@ pub mod plastic;
 pub mod principled;
 pub mod roughconductor;
 pub mod roughplastic;
+pub mod roughdielectric;
+pub mod thindielectric;
 
 pub use composite::Surface;
 pub use conductor::Conductor;
@@ -63,6 +67,8 @@ pub use plastic::Plastic;
 pub use principled::Principled;
 pub use roughconductor::RoughConductor;
 pub use roughplastic::RoughPlastic;
+pub use roughdielectric::RoughDielectric;
+pub use thindielectric::ThinDielectric;
 
 use crate::geometry::ShadingFrame;
 use crate::params::{Params, SceneError};
@@ -118,10 +124,7 @@ impl Material {
     /// transmitting surface on both).
     #[inline]
     pub fn scatters_on(&self, front: bool) -> bool {
-        front
-            || self.two_sided
-            || self.bsdf.transmission().is_some()
-            || matches!(self.bsdf, Bsdf::Principled(b) if b.transmits())
+        front || self.two_sided || self.bsdf.transmits()
     }
 
     /// The BSDF at `hit` seen from the side `front` along `wo`, and the frame to evaluate it
@@ -168,6 +171,8 @@ pub enum Bsdf {
     Plastic(Plastic),
     RoughPlastic(RoughPlastic),
     Principled(Principled),
+    RoughDielectric(RoughDielectric),
+    ThinDielectric(ThinDielectric),
 }
 
 impl Default for Bsdf {
@@ -233,6 +238,8 @@ impl Bsdf {
         "plastic",
         "roughplastic",
         "principled",
+        "roughdielectric",
+        "thindielectric",
     ];
 
     /// The BSDF of the kind `p` names, built from its parameters.
@@ -248,6 +255,8 @@ impl Bsdf {
             "plastic" => Bsdf::Plastic(Plastic::from_params(p)?),
             "roughplastic" => Bsdf::RoughPlastic(RoughPlastic::from_params(p)?),
             "principled" => Bsdf::Principled(Principled::from_params(p)?),
+            "roughdielectric" => Bsdf::RoughDielectric(RoughDielectric::from_params(p)?),
+            "thindielectric" => Bsdf::ThinDielectric(ThinDielectric::from_params(p)?),
             _ => return Err(p.unknown_kind(Self::KINDS)),
         })
     }
@@ -264,6 +273,8 @@ impl Bsdf {
             "plastic" => Plastic::TEXTURED,
             "roughplastic" => RoughPlastic::TEXTURED,
             "principled" => Principled::TEXTURED,
+            "roughdielectric" => RoughDielectric::TEXTURED,
+            "thindielectric" => ThinDielectric::TEXTURED,
             _ => &[],
         }
     }
@@ -280,6 +291,8 @@ impl Bsdf {
             Bsdf::Plastic(b) => b.set_textured(slot, value),
             Bsdf::RoughPlastic(b) => b.set_textured(slot, value),
             Bsdf::Principled(b) => b.set_textured(slot, value),
+            Bsdf::RoughDielectric(b) => b.set_textured(slot, value),
+            Bsdf::ThinDielectric(b) => b.set_textured(slot, value),
             Bsdf::Phong(_) | Bsdf::Mirror(_) => {}
         }
     }
@@ -296,6 +309,25 @@ impl Bsdf {
             | Bsdf::RoughPlastic(_)
             | Bsdf::Principled(_) => true,
             Bsdf::Mirror(_) | Bsdf::Conductor(_) | Bsdf::Dielectric(_) => false,
+            Bsdf::RoughDielectric(_) => true,
+            Bsdf::ThinDielectric(_) => false,
+        }
+    }
+
+    /// Whether light passes through the surface: a transparent kind scatters on both sides
+    /// (its `front` picks the side's index of refraction), whatever `twosided` says.
+    #[inline]
+    pub fn transmits(&self) -> bool {
+        match self {
+            Bsdf::Dielectric(_) | Bsdf::RoughDielectric(_) | Bsdf::ThinDielectric(_) => true,
+            Bsdf::Principled(b) => b.transmits(),
+            Bsdf::Diffuse(_)
+            | Bsdf::Plastic(_)
+            | Bsdf::RoughPlastic(_)
+            | Bsdf::Phong(_)
+            | Bsdf::Mirror(_)
+            | Bsdf::Conductor(_)
+            | Bsdf::RoughConductor(_) => false,
         }
     }
 
@@ -307,13 +339,15 @@ impl Bsdf {
         match self {
             Bsdf::RoughConductor(b) => b.distribution.alpha_u != b.distribution.alpha_v,
             Bsdf::Principled(b) => b.anisotropic != 0.0,
+            Bsdf::RoughDielectric(b) => b.distribution.alpha_u != b.distribution.alpha_v,
             Bsdf::Diffuse(_)
             | Bsdf::Phong(_)
             | Bsdf::Mirror(_)
             | Bsdf::Conductor(_)
             | Bsdf::Dielectric(_)
             | Bsdf::Plastic(_)
-            | Bsdf::RoughPlastic(_) => false,
+            | Bsdf::RoughPlastic(_)
+            | Bsdf::ThinDielectric(_) => false,
         }
     }
 
@@ -328,7 +362,6 @@ impl Bsdf {
     /// `sample` (a rough dielectric's relative index depends on it).
     #[inline(always)]
     pub fn eval(&self, frame: &ShadingFrame, wo: Vec3, wi: Vec3, front: bool) -> Vec3 {
-        let _ = front;
         match self {
             Bsdf::Diffuse(b) => b.eval(frame, wo, wi),
             Bsdf::Phong(b) => b.eval(frame, wo, wi),
@@ -336,7 +369,11 @@ impl Bsdf {
             Bsdf::Plastic(b) => b.eval(frame, wo, wi),
             Bsdf::RoughPlastic(b) => b.eval(frame, wo, wi),
             Bsdf::Principled(b) => b.eval(frame, wo, wi, front),
-            Bsdf::Mirror(_) | Bsdf::Conductor(_) | Bsdf::Dielectric(_) => Vec3::ZERO,
+            Bsdf::RoughDielectric(b) => b.eval(frame, wo, wi, front),
+            Bsdf::Mirror(_)
+            | Bsdf::Conductor(_)
+            | Bsdf::Dielectric(_)
+            | Bsdf::ThinDielectric(_) => Vec3::ZERO,
         }
     }
 
@@ -346,7 +383,6 @@ impl Bsdf {
     /// `Sampler::next_2d`.
     #[inline(always)]
     pub fn pdf(&self, frame: &ShadingFrame, wo: Vec3, wi: Vec3, front: bool) -> f32 {
-        let _ = front;
         match self {
             Bsdf::Diffuse(b) => b.pdf(frame, wo, wi),
             Bsdf::Phong(b) => b.pdf(frame, wo, wi),
@@ -354,7 +390,11 @@ impl Bsdf {
             Bsdf::Plastic(b) => b.pdf(frame, wo, wi),
             Bsdf::RoughPlastic(b) => b.pdf(frame, wo, wi),
             Bsdf::Principled(b) => b.pdf(frame, wo, wi, front),
-            Bsdf::Mirror(_) | Bsdf::Conductor(_) | Bsdf::Dielectric(_) => 0.0,
+            Bsdf::RoughDielectric(b) => b.pdf(frame, wo, wi, front),
+            Bsdf::Mirror(_)
+            | Bsdf::Conductor(_)
+            | Bsdf::Dielectric(_)
+            | Bsdf::ThinDielectric(_) => 0.0,
         }
     }
 
@@ -381,6 +421,8 @@ impl Bsdf {
             Bsdf::Plastic(b) => b.sample(frame, wo, u, u_lobe),
             Bsdf::RoughPlastic(b) => b.sample(frame, wo, u, u_lobe),
             Bsdf::Principled(b) => b.sample(frame, wo, front, u, u_lobe),
+            Bsdf::RoughDielectric(b) => b.sample(frame, wo, front, u, u_lobe),
+            Bsdf::ThinDielectric(b) => b.sample(frame, wo, u_lobe),
         }
     }
 
@@ -396,7 +438,9 @@ impl Bsdf {
             Bsdf::Mirror(_)
             | Bsdf::Conductor(_)
             | Bsdf::Dielectric(_)
-            | Bsdf::RoughConductor(_) => Vec3::ZERO,
+            | Bsdf::RoughConductor(_)
+            | Bsdf::RoughDielectric(_)
+            | Bsdf::ThinDielectric(_) => Vec3::ZERO,
         }
     }
 
@@ -413,6 +457,7 @@ impl Bsdf {
             | Bsdf::Plastic(_)
             | Bsdf::RoughPlastic(_)
             | Bsdf::Principled(_) => None,
+            Bsdf::RoughDielectric(_) | Bsdf::ThinDielectric(_) => None,
         }
     }
 
@@ -496,7 +541,25 @@ mod tests {
                 anisotropic: 0.5,
                 ..Principled::new()
             }),
+            rough_glass(microfacet::MicrofacetKind::Ggx, 0.3, true),
+            rough_glass(microfacet::MicrofacetKind::Beckmann, 0.2, true),
+            rough_glass(microfacet::MicrofacetKind::Beckmann, 0.5, false),
+            Bsdf::ThinDielectric(ThinDielectric {
+                eta: 1.5,
+                specular_reflectance: Vec3::ONE,
+                specular_transmittance: Vec3::ONE,
+            }),
         ]
+    }
+
+    /// A rough glass of index 1.5.
+    fn rough_glass(kind: microfacet::MicrofacetKind, alpha: f32, visible: bool) -> Bsdf {
+        Bsdf::RoughDielectric(RoughDielectric {
+            distribution: microfacet::Microfacet::new(kind, alpha, alpha, visible),
+            eta: 1.5,
+            specular_reflectance: Vec3::ONE,
+            specular_transmittance: Vec3::ONE,
+        })
     }
 
     /// A rough conductor of eta 2, k 4 (peer-tests.md's case).
@@ -525,7 +588,7 @@ mod tests {
                     if let Some(s) = bsdf.sample(&frame, wo, true, u, rng.next_f32()) {
                         if !s.delta {
                             let expected =
-                                bsdf.eval(&frame, wo, s.wi, true) * s.wi.dot(frame.n) / s.pdf;
+                                bsdf.eval(&frame, wo, s.wi, true) * s.wi.dot(frame.n).abs() / s.pdf;
                             let close = |a: f32, b: f32| (a - b).abs() <= 1e-4 * b.abs().max(1.0);
                             assert!(
                                 (0..3).all(|c| close(s.weight[c], expected[c])),
@@ -554,7 +617,10 @@ mod tests {
             Vec3::new(0.3, 0.0, 0.95).normalize(),
             Vec3::new(0.0, 0.3, -0.95).normalize(),
         );
-        for bsdf in bsdfs() {
+        for bsdf in bsdfs()
+            .into_iter()
+            .filter(|b| !b.transmits() && b.has_glossy())
+        {
             assert_ne!(bsdf.eval(&frame, up, up, true), Vec3::ZERO);
             assert_eq!(bsdf.eval(&frame, up, down, true), Vec3::ZERO);
             assert_eq!(bsdf.eval(&frame, down, up, true), Vec3::ZERO);

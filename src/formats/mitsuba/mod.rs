@@ -504,7 +504,7 @@ impl<'a> Builder<'a> {
         let result = match p.kind.as_str() {
             "twosided" => {
                 for (b, o) in built.iter().zip(&inner) {
-                    if b.surface.first_bsdf().transmission().is_some() {
+                    if b.surface.first_bsdf().transmits() {
                         return Err(p.error(&o.loc, "twosided cannot wrap a transmissive BSDF"));
                     }
                 }
@@ -586,7 +586,7 @@ impl<'a> Builder<'a> {
                 }
                 let bsdf = Bsdf::from_params(&mut p)?;
                 BuiltBsdf {
-                    two_sided: bsdf.transmission().is_some(),
+                    two_sided: bsdf.transmits(),
                     surface: if textures.is_empty() {
                         Surface::Plain(bsdf)
                     } else {
