@@ -8,3 +8,18 @@ mod common;
 fn rough_metals_agree_with_mitsuba() {
     common::check_feature_scene("rough_metals");
 }
+
+#[test]
+fn textures_agree_with_mitsuba() {
+    common::check_feature_scene("textures");
+}
+
+#[test]
+fn mask_blend_agree_with_mitsuba() {
+    common::check_feature_scene("mask_blend");
+}
+
+#[test]
+fn normal_bump_agree_with_mitsuba() {
+    common::check_feature_scene("normal_bump");
+}

@@ -402,6 +402,14 @@ impl TriangleMesh {
         TriangleMesh {
             positions: vec![corner, corner + e1, corner + e1 + e2, corner + e2],
             indices: vec![[0, 1, 2], [0, 2, 3]],
+            // u along e1, v along e2: Mitsuba's rectangle, uv = ((x + 1) / 2, (y + 1) / 2)
+            // (Mitsuba 3.9.1 src/shapes/rectangle.cpp)
+            uvs: vec![
+                Vec2::new(0.0, 0.0),
+                Vec2::new(1.0, 0.0),
+                Vec2::new(1.0, 1.0),
+                Vec2::new(0.0, 1.0),
+            ],
             material,
             ..TriangleMesh::default()
         }
