@@ -76,10 +76,14 @@ pub struct Loc {
     pub span: Range<usize>,
 }
 
-/// The text of every file a scene was read from, for error messages.
+/// The text of every file a scene was read from, for error messages; and the folders in which
+/// the files a scene names are looked for.
 #[derive(Debug, Default)]
 pub struct Sources {
+    /// The main scene file first, then every file it includes.
     pub files: Vec<(PathBuf, String)>,
+    /// Mitsuba's `<path value="..."/>` folders, in the order they are written.
+    pub search: Vec<PathBuf>,
 }
 
 impl Sources {
@@ -87,6 +91,7 @@ impl Sources {
     pub fn one(path: &Path, text: &str) -> Self {
         Sources {
             files: vec![(path.to_owned(), text.to_owned())],
+            search: Vec::new(),
         }
     }
 
@@ -101,20 +106,66 @@ impl Sources {
         )))
     }
 
-    /// The folder of the file `loc` is in: paths in it resolve from there.
+    /// The folder of the file `loc` is in.
     pub fn dir_of(&self, loc: &Loc) -> PathBuf {
-        self.files[loc.file]
-            .0
-            .parent()
-            .map(Path::to_path_buf)
-            .unwrap_or_default()
+        parent(&self.files[loc.file].0)
     }
 
-    /// The file a scene names as `name` at `loc` (a mesh, a texture): resolved from the
-    /// folder of the file it is written in.
-    pub fn resolve(&self, loc: &Loc, name: &str) -> PathBuf {
-        self.dir_of(loc).join(name)
+    /// Where a file named `name` is looked for, in order, as Mitsuba 3.9.1's `FileResolver`
+    /// does (src/core/fresolver.cpp, and src/core/parser.cpp, which prepends the main scene's
+    /// folder and then each `<path>` to it): `first` if given, then the `<path>` folders, the
+    /// last written first, then the main scene file's folder, then the current directory. An
+    /// absolute `name` is only itself.
+    pub fn search_order(&self, first: Option<PathBuf>, name: &str) -> Vec<PathBuf> {
+        let name = Path::new(name);
+        if name.is_absolute() {
+            return vec![name.to_owned()];
+        }
+        let main = self.files.first().map(|(p, _)| parent(p)).unwrap_or_default();
+        let cwd = std::env::current_dir().unwrap_or_default();
+        let mut folders: Vec<PathBuf> = first.into_iter().collect();
+        folders.extend(self.search.iter().rev().cloned());
+        folders.push(main);
+        folders.push(cwd);
+        let mut candidates: Vec<PathBuf> = Vec::with_capacity(folders.len());
+        for folder in folders {
+            let candidate = folder.join(name);
+            if !candidates.contains(&candidate) {
+                candidates.push(candidate);
+            }
+        }
+        candidates
     }
+
+    /// The first of `candidates` that exists, or the error at `loc` that names `name` and
+    /// every place it was looked for.
+    pub fn first_existing(
+        &self,
+        loc: &Loc,
+        name: &str,
+        candidates: Vec<PathBuf>,
+    ) -> Result<PathBuf, SceneError> {
+        if let Some(found) = candidates.iter().find(|c| c.exists()) {
+            return Ok(found.clone());
+        }
+        let searched: Vec<String> = candidates.iter().map(|c| c.display().to_string()).collect();
+        Err(self.error(
+            loc,
+            format!("cannot find `{name}` (looked for {})", searched.join(", ")),
+        ))
+    }
+
+    /// The file a scene names as `name` at `loc` (a mesh, a texture): looked for as Mitsuba
+    /// does (see [`Sources::search_order`]); a file found nowhere is an error at `loc` that
+    /// names every place it was looked for.
+    pub fn resolve(&self, loc: &Loc, name: &str) -> Result<PathBuf, SceneError> {
+        self.first_existing(loc, name, self.search_order(None, name))
+    }
+}
+
+/// The folder of `path` ("" for a bare file name: the current directory).
+fn parent(path: &Path) -> PathBuf {
+    path.parent().map(Path::to_path_buf).unwrap_or_default()
 }
 
 /// Why a scene could not be loaded.

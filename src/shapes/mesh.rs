@@ -63,7 +63,7 @@ pub fn meshes_from_params(
             vec![TriangleMesh::aabox(min, max, material)]
         }
         "triangle" => vec![Triangle::mesh_from_params(p, material)?],
-        "obj" | "ply" | "mesh" => mesh_files_from_params(p, material, warnings)?,
+        "obj" | "ply" | "serialized" | "mesh" => mesh_files_from_params(p, material, warnings)?,
         _ => return Err(p.unknown_kind(super::KINDS)),
     };
     let to_world = p.to_world()?;
@@ -75,7 +75,7 @@ pub fn meshes_from_params(
         }
     }
     // after the placement: smooth normals are those of the placed mesh
-    if p.kind == "obj" || p.kind == "ply" || p.kind == "mesh" {
+    if matches!(p.kind.as_str(), "obj" | "ply" | "serialized" | "mesh") {
         shading_from_params(p, &mut meshes)?;
     }
     Ok(meshes)
@@ -87,7 +87,10 @@ fn mesh_files_from_params(
     material: u32,
     warnings: &mut Vec<String>,
 ) -> Result<Vec<TriangleMesh>> {
-    let flip_v = p.boolean_or(&["flip_tex_coords"], true)?;
+    let flip_v = p.boolean(&["flip_tex_coords"])?;
+    // Mitsuba 3.9.1 flips v by default for OBJ files only (src/shapes/obj.cpp; its ply and
+    // serialized plugins keep the file's v)
+    let mut flip_v_default = false;
     let mut meshes = match p.string(&["filename", "file"])? {
         Some((name, loc)) => {
             for inline in ["positions", "indices", "normals"] {
@@ -98,9 +101,15 @@ fn mesh_files_from_params(
                     ));
                 }
             }
-            let path = p.sources.resolve(&loc, &name);
-            let loaded = super::meshio::load_mesh(&path, material)
-                .map_err(|err| p.error(&loc, err.to_string()))?;
+            let path = p.sources.resolve(&loc, &name)?;
+            let loaded = if p.kind == "serialized" {
+                let index = shape_index(p)?;
+                super::meshio::serialized::load_serialized(&path, index, material)
+            } else {
+                flip_v_default = super::meshio::is_obj(&path);
+                super::meshio::load_mesh(&path, material)
+            }
+            .map_err(|err| p.error(&loc, err.to_string()))?;
             if loaded.degenerate > 0 {
                 warnings.push(format!(
                     "warning: {}: skipped {} degenerate triangles",
@@ -113,7 +122,7 @@ fn mesh_files_from_params(
         None if p.kind == "mesh" => vec![inline_mesh_from_params(p, material)?],
         None => return Err(p.error_at_kind(format!("a {} shape needs a filename", p.kind))),
     };
-    if flip_v {
+    if flip_v.unwrap_or(flip_v_default) {
         for uv in meshes.iter_mut().flat_map(|m| &mut m.uvs) {
             uv.y = 1.0 - uv.y;
         }
@@ -121,12 +130,19 @@ fn mesh_files_from_params(
     Ok(meshes)
 }
 
-/// `face_normals` (Mitsuba) and `shading` (Snell's: the file's normals, none, or smooth
-/// ones computed from the placed triangles).
+/// `face_normals` (Mitsuba) and `shading` (Snell's: `file`, the file's normals; `flat`, none;
+/// `smooth`, computed from the placed triangles). Where neither is given, a Mitsuba scene does
+/// as Mitsuba 3.9.1 does (src/shapes/obj.cpp, ply.cpp, serialized.cpp): a mesh whose file has
+/// no normals gets computed ones; a TOML scene keeps such a mesh flat.
 fn shading_from_params(p: &mut Params, meshes: &mut [TriangleMesh]) -> Result<()> {
     let face_normals = p.boolean_or(&["face_normals"], false)?;
     let shading = p.string(&["shading"])?;
     match shading.as_ref().map(|(s, loc)| (s.as_str(), loc)) {
+        None if p.kind_word == "plugin" && p.kind != "mesh" => {
+            for m in meshes.iter_mut().filter(|m| m.normals.is_empty()) {
+                m.compute_smooth_normals();
+            }
+        }
         None | Some(("file", _)) => {}
         Some(("flat", _)) => meshes.iter_mut().for_each(|m| m.normals.clear()),
         Some(("smooth", _)) => meshes.iter_mut().for_each(|m| m.compute_smooth_normals()),
@@ -141,6 +157,19 @@ fn shading_from_params(p: &mut Params, meshes: &mut [TriangleMesh]) -> Result<()
         meshes.iter_mut().for_each(|m| m.normals.clear());
     }
     Ok(())
+}
+
+/// `shape_index` of a `serialized` shape: which of the file's meshes (default 0, the first).
+fn shape_index(p: &mut Params) -> Result<u32> {
+    let loc = p.loc_of(&["shape_index"]);
+    match p.integer(&["shape_index"])? {
+        None => Ok(0),
+        Some(i) if (0..=u32::MAX as i64).contains(&i) => Ok(i as u32),
+        Some(i) => Err(p.error(
+            &loc.expect("given"),
+            format!("shape_index must be 0 or more, not {i}"),
+        )),
+    }
 }
 
 /// Rows of three numbers as points, or the error at `loc` naming the first that is not
@@ -368,15 +397,24 @@ impl TriangleMesh {
         }
     }
 
-    /// Replaces the vertex normals by smooth ones: each vertex gets the sum of the (area
-    /// weighted) geometric normals of the triangles around it, normalised.
+    /// Replaces the vertex normals by smooth ones, as Mitsuba 3.9.1 computes them
+    /// (`Mesh::recompute_vertex_normals`, src/render/mesh.cpp, after G. Thürmer and
+    /// C. A. Wüthrich, "Computing Vertex Normals from Polygonal Facets", JGT 3(1), 1998): each
+    /// vertex gets the sum of the unit normals of the triangles around it, each weighted by the
+    /// triangle's angle at that vertex, normalised. Unlike area weighting this does not depend
+    /// on how the faces around a vertex happen to be triangulated.
     pub fn compute_smooth_normals(&mut self) {
         let mut normals = vec![Vec3::ZERO; self.positions.len()];
         for i in 0..self.len() {
-            // the cross product's length is twice the area: area weighting for free
-            let n = self.triangle(i).normal();
-            for &v in &self.indices[i] {
-                normals[v as usize] += n;
+            let t = self.triangle(i);
+            let n = t.normal().normalize_or_zero();
+            if n == Vec3::ZERO {
+                continue;
+            }
+            let corners = [(t.a, t.b, t.c), (t.b, t.c, t.a), (t.c, t.a, t.b)];
+            for (&v, (at, next, prev)) in self.indices[i].iter().zip(corners) {
+                let angle = unit_angle((next - at).normalize(), (prev - at).normalize());
+                normals[v as usize] += angle * n;
             }
         }
         for n in &mut normals {
@@ -439,6 +477,18 @@ impl TriangleMesh {
             material,
             ..TriangleMesh::default()
         }
+    }
+}
+
+/// The angle between unit vectors `a` and `b`, accurate also near 0 and π (Dr.Jit's
+/// `unit_angle`, which Mitsuba's vertex normals use): 2 asin(|a - b| / 2), or
+/// π - 2 asin(|a + b| / 2) for obtuse angles.
+#[inline]
+fn unit_angle(a: Vec3, b: Vec3) -> f32 {
+    if a.dot(b) >= 0.0 {
+        2.0 * (0.5 * (a - b).length()).min(1.0).asin()
+    } else {
+        std::f32::consts::PI - 2.0 * (0.5 * (a + b).length()).min(1.0).asin()
     }
 }
 

@@ -18,7 +18,7 @@
 //! | infinite plane | [`plane`] | no: unbounded, tested beside the tree |
 //! | disk | [`disk`] | no: tested beside the tree |
 //! | triangle (the lecture's test) | [`triangle`] | as part of a mesh |
-//! | triangle mesh (OBJ, PLY, quads, boxes) | [`mesh`] | yes |
+//! | triangle mesh (OBJ, PLY, Mitsuba's serialized, quads, boxes) | [`mesh`] | yes |
 //!
 //! A new analytic shape is one new file and one line in [`Shape`] (and in each `match` of its
 //! one delegating `impl`); the acceleration structure tests it beside the tree until it is
@@ -54,6 +54,7 @@ pub const KINDS: &[&str] = &[
     "mesh",
     "obj",
     "ply",
+    "serialized",
 ];
 
 /// An analytic shape (all but triangle meshes).

@@ -1,5 +1,6 @@
-//! The mechanics of Mitsuba 3's XML: files and `<include>`, `<default>` and `$name`
-//! substitution, `id` and `<ref>`. The result is one tree of [`Element`]s that remembers, for
+//! The mechanics of Mitsuba 3's XML: files and `<include>`, `<path>` (the folders in which
+//! included and named files are looked for, [`Sources::search_order`]), `<default>` and
+//! `$name` substitution, `id` and `<ref>`. The result is one tree of [`Element`]s that remembers, for
 //! every element and attribute, the file and byte range it came from, so that every later error
 //! can name file, line and column.
 
@@ -47,7 +48,7 @@ pub fn read_document(path: &Path, defines: &[(String, String)]) -> Result<Docume
         params: defines.iter().cloned().collect(),
         stack: Vec::new(),
     };
-    let root = reader.file(path, None)?;
+    let root = reader.file(path, None, 0)?;
     if root.tag != "scene" {
         return Err(reader.sources.error(
             &root.loc,
@@ -99,7 +100,7 @@ struct Reader {
 
 impl Reader {
     /// Reads one file; `from` is the `<include>` that asked for it.
-    fn file(&mut self, path: &Path, from: Option<&Loc>) -> Result<Element, SceneError> {
+    fn file(&mut self, path: &Path, from: Option<&Loc>, depth: usize) -> Result<Element, SceneError> {
         let canonical = path.canonicalize().unwrap_or_else(|_| path.to_path_buf());
         if self.stack.contains(&canonical) {
             let loc = from.expect("only includes can cycle");
@@ -132,12 +133,18 @@ impl Reader {
             )
         })?;
         self.stack.push(canonical);
-        let root = self.element(doc.root_element(), file)?;
+        let root = self.element(doc.root_element(), file, depth)?;
         self.stack.pop();
         Ok(root)
     }
 
-    fn element(&mut self, node: roxmltree::Node, file: usize) -> Result<Element, SceneError> {
+    /// Element `node` of file `file`, `depth` levels below that file's root.
+    fn element(
+        &mut self,
+        node: roxmltree::Node,
+        file: usize,
+        depth: usize,
+    ) -> Result<Element, SceneError> {
         let loc = Loc {
             file,
             span: node.range().start..node.range().start + 1 + node.tag_name().name().len(),
@@ -164,7 +171,7 @@ impl Reader {
         for child in node.children().filter(|c| c.is_element()) {
             match child.tag_name().name() {
                 "default" => {
-                    let d = self.element(child, file)?;
+                    let d = self.element(child, file, depth + 1)?;
                     let (Some(name), Some(value)) = (d.attr("name"), d.attr("value")) else {
                         return Err(self
                             .sources
@@ -175,15 +182,26 @@ impl Reader {
                         .entry(name.value.clone())
                         .or_insert(value.value.clone());
                 }
+                "path" => {
+                    let p = self.element(child, file, depth + 1)?;
+                    self.search_path(&p, depth)?;
+                }
                 "include" => {
-                    let inc = self.element(child, file)?;
+                    let inc = self.element(child, file, depth + 1)?;
                     let Some(name) = inc.attr("filename") else {
                         return Err(self
                             .sources
                             .error(&inc.loc, "<include> needs a filename attribute"));
                     };
-                    let path = self.sources.dir_of(&inc.loc).join(&name.value);
-                    let included = self.file(&path, Some(&name.loc))?;
+                    // Mitsuba 3.9.1 (src/core/parser.cpp): the including file's folder first,
+                    // then its file resolver (the <path>s read so far, the main folder, the
+                    // current directory)
+                    let here = self.sources.dir_of(&inc.loc);
+                    let candidates = self.sources.search_order(Some(here), &name.value);
+                    let path = self
+                        .sources
+                        .first_existing(&name.loc, &name.value, candidates)?;
+                    let included = self.file(&path, Some(&name.loc), 0)?;
                     if included.tag == "scene" {
                         e.children.extend(included.children);
                     } else {
@@ -191,12 +209,41 @@ impl Reader {
                     }
                 }
                 _ => {
-                    let c = self.element(child, file)?;
+                    let c = self.element(child, file, depth + 1)?;
                     e.children.push(c);
                 }
             }
         }
         Ok(e)
+    }
+
+    /// `<path value="..."/>`, a child of `<scene>` (`depth` 0): a folder in which the files a
+    /// scene names are looked for, before those found earlier. As in Mitsuba 3.9.1
+    /// (src/core/parser.cpp), a relative folder is taken from the folder of the file it is
+    /// written in, else looked for as a file is; it must exist.
+    fn search_path(&mut self, p: &Element, depth: usize) -> Result<(), SceneError> {
+        if depth != 0 {
+            return Err(self
+                .sources
+                .error(&p.loc, "<path> can only be a child of <scene>"));
+        }
+        let Some(value) = p.attr("value") else {
+            return Err(self
+                .sources
+                .error(&p.loc, "<path> needs a value attribute"));
+        };
+        let here = self.sources.dir_of(&value.loc);
+        let candidates = self.sources.search_order(Some(here), &value.value);
+        match candidates.into_iter().find(|c| c.is_dir()) {
+            Some(folder) => {
+                self.sources.search.push(folder);
+                Ok(())
+            }
+            None => Err(self.sources.error(
+                &value.loc,
+                format!("<path>: the folder `{}` does not exist", value.value),
+            )),
+        }
     }
 
     /// Replaces every `$name` by its parameter's value.

@@ -1,5 +1,6 @@
-//! Mesh files: PLY ([`ply`], through the crate `ply-rs-bw`) and Wavefront OBJ ([`obj`],
-//! through `tobj`), read into [`TriangleMesh`]es.
+//! Mesh files: PLY ([`ply`], through the crate `ply-rs-bw`), Wavefront OBJ ([`obj`],
+//! through `tobj`) and Mitsuba's `.serialized` ([`serialized`], decompressed through
+//! `flate2`), read into [`TriangleMesh`]es.
 //!
 //! Polygons are fan-triangulated. Degenerate triangles (zero area) are skipped, since no
 //! ray can hit them, and counted so that the caller can warn. Bad input is an error naming
@@ -7,6 +8,7 @@
 
 pub mod obj;
 pub mod ply;
+pub mod serialized;
 
 use crate::shapes::{Triangle, TriangleMesh};
 use glam::Vec3;
@@ -58,7 +60,7 @@ pub enum MeshError {
     },
     #[error("{file}: missing {what}")]
     Missing { file: PathBuf, what: String },
-    #[error("{file}: unknown mesh format (expected .ply or .obj)")]
+    #[error("{file}: unknown mesh format (expected .ply, .obj or .serialized)")]
     UnknownFormat { file: PathBuf },
 }
 
@@ -85,15 +87,25 @@ impl Loaded {
     }
 }
 
-/// Reads a .ply or .obj file (by extension, case-insensitive); every mesh gets `material`.
-pub fn load_mesh(path: &Path, material: u32) -> Result<Loaded, MeshError> {
-    let ext = path
-        .extension()
+/// The extension of `path`, lower case.
+fn extension(path: &Path) -> Option<String> {
+    path.extension()
         .and_then(|e| e.to_str())
-        .map(|e| e.to_ascii_lowercase());
-    match ext.as_deref() {
+        .map(|e| e.to_ascii_lowercase())
+}
+
+/// Whether `path` is read as an OBJ file.
+pub fn is_obj(path: &Path) -> bool {
+    extension(path).as_deref() == Some("obj")
+}
+
+/// Reads a .ply, .obj or .serialized file (by extension, case-insensitive; of a .serialized
+/// file its first mesh); every mesh gets `material`.
+pub fn load_mesh(path: &Path, material: u32) -> Result<Loaded, MeshError> {
+    match extension(path).as_deref() {
         Some("ply") => ply::load_ply(path, material),
         Some("obj") => obj::load_obj(path, material),
+        Some("serialized") => serialized::load_serialized(path, 0, material),
         _ => Err(MeshError::UnknownFormat {
             file: path.to_path_buf(),
         }),
