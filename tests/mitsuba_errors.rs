@@ -68,9 +68,14 @@ fn bad_number() {
 #[test]
 fn missing_mesh() {
     let xml = "<scene version=\"3.0.0\">\n    SENSOR\n    <shape type=\"obj\">\n        <string name=\"filename\" value=\"meshes/nope.obj\"/>\n    </shape>\n</scene>\n";
+    // looked for in the scene's folder and then the current directory, as Mitsuba does
+    let cwd = std::env::current_dir().unwrap();
     assert_eq!(
         error("mesh", &[("s.xml", xml)]),
-        "s.xml:8:40: meshes/nope.obj: cannot read: No such file or directory (os error 2)"
+        format!(
+            "s.xml:8:40: cannot find `meshes/nope.obj` (looked for meshes/nope.obj, {}/meshes/nope.obj)",
+            cwd.display()
+        )
     );
 }
 
@@ -79,7 +84,7 @@ fn unknown_plugin() {
     let xml = "<scene version=\"3.0.0\">\n    SENSOR\n    <shape type=\"torus\"/>\n</scene>\n";
     assert_eq!(
         error("plugin", &[("s.xml", xml)]),
-        "s.xml:7:18: unknown shape plugin `torus` (supported: sphere, plane, disk, rectangle, cube, triangle, quad, box, mesh, obj, ply)"
+        "s.xml:7:18: unknown shape plugin `torus` (supported: sphere, plane, disk, rectangle, cube, triangle, quad, box, mesh, obj, ply, serialized)"
     );
 }
 

@@ -591,6 +591,21 @@ mod tests {
         }
     }
 
+    /// At a cube's corner the angle-weighted normal is the diagonal whatever the triangulation
+    /// (Thürmer and Wüthrich's point): with the -z face cut by the diagonal that misses the
+    /// corner, only one of its triangles touches it, which area weighting would tilt.
+    #[test]
+    fn smooth_normals_are_angle_weighted() {
+        let mut m = TriangleMesh::aabox(Vec3::ZERO, Vec3::ONE, 0);
+        // the -z face (0, 2, 3, 1 anticlockwise seen from below) as (0, 2, 1), (2, 3, 1)
+        let minus_z = m.indices.iter().position(|t| t == &[0, 2, 3]).unwrap();
+        m.indices[minus_z] = [0, 2, 1];
+        m.indices[minus_z + 1] = [2, 3, 1];
+        m.compute_smooth_normals();
+        let diagonal = Vec3::splat(-1.0).normalize();
+        assert!((m.normals[0] - diagonal).length() < 1e-6, "{}", m.normals[0]);
+    }
+
     #[test]
     fn quad_front_is_e1_cross_e2() {
         let m = TriangleMesh::quad(Vec3::ZERO, Vec3::X, Vec3::Y, 0);

@@ -16,11 +16,11 @@
 //!
 //! | element | plugins |
 //! | --- | --- |
-//! | `<shape>` | `obj`, `ply`, `rectangle`, `cube`, `sphere`, `disk`; Snell's `plane`, `triangle`, `quad`, `box`, `mesh` |
+//! | `<shape>` | `obj`, `ply`, `serialized`, `rectangle`, `cube`, `sphere`, `disk`; Snell's `plane`, `triangle`, `quad`, `box`, `mesh` |
 //! | `<bsdf>` | `diffuse`, `twosided`, `conductor`, `dielectric`; Snell's `phong`, `mirror`, `glass` |
 //! | `<emitter>` | `point`, `area` (inside a shape), `constant` |
 //! | `<sensor>` | `perspective`, with `<film type="hdrfilm">`, `<rfilter>` `box`/`tent`/`gaussian`, `<sampler>` `independent`/`stratified`/`ldsampler` (as `sobol`) |
-//! | `<integrator>` | `path`, `direct`; Snell's `whitted` |
+//! | `<integrator>` | `path`, `direct`, `moment` (its nested integrator's image); Snell's `whitted` |
 
 mod document;
 mod properties;
@@ -91,7 +91,7 @@ pub fn load_mitsuba(path: &Path, options: &MitsubaOptions) -> Result<LoadedScene
             other => {
                 let err = doc.sources.error(
                     &e.loc,
-                    format!("unsupported element <{other}> in <scene> (supported: integrator, sensor, shape, bsdf, emitter, default, include)"),
+                    format!("unsupported element <{other}> in <scene> (supported: integrator, sensor, shape, bsdf, emitter, default, include, path)"),
                 );
                 if b.lenient {
                     b.warnings
@@ -162,9 +162,31 @@ impl<'a> Builder<'a> {
     }
 
     fn integrator(&mut self, e: &'a Element) -> Result<Integrator> {
-        let mut p = self.plugin(e, "integrator", Integrator::KINDS)?;
+        if e.attr("type").is_some_and(|t| t.value == "moment") {
+            return self.moment(e);
+        }
+        let mut p = self.plugin(e, "integrator", &[Integrator::KINDS, &["moment"]].concat())?;
         let integrator = Integrator::from_params(&mut p)?;
         p.finish(self.lenient, &mut self.warnings)?;
+        Ok(integrator)
+    }
+
+    /// Mitsuba's `moment` wrapper (src/integrators/moment.cpp): the image of its one nested
+    /// integrator. Mitsuba also writes each nested integrator's second moment as extra
+    /// channels (`m2_*`); Snell does not, and says so.
+    fn moment(&mut self, e: &'a Element) -> Result<Integrator> {
+        let (mut p, objects) = plugin_params(self.doc, e, "integrator")?;
+        let nested = self.nested(e, &mut p, objects, &["integrator"])?;
+        let Some(inner) = nested.get("integrator") else {
+            return Err(p.error_at_kind("moment needs a nested <integrator>"));
+        };
+        let integrator = self.integrator(inner)?;
+        p.finish(self.lenient, &mut self.warnings)?;
+        let note = self.doc.sources.error(
+            &e.loc,
+            "the moment integrator renders its nested integrator; the second moment (Mitsuba's m2_* channels) is not written",
+        );
+        self.warnings.push(format!("warning: {note}"));
         Ok(integrator)
     }
 

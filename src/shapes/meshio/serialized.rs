@@ -120,6 +120,7 @@ pub fn parse(
     let mut z = Stream {
         path,
         inner: ZlibDecoder::new(compressed),
+        compressed_len: compressed.len() as u64,
         // what the rest of the file can decompress to, at most
         budget: (compressed.len() as u64).saturating_mul(MAX_EXPANSION),
     };
@@ -259,6 +260,8 @@ fn sub_mesh_offset(path: &Path, b: &[u8], version: u16, index: u32) -> Result<us
 struct Stream<'a> {
     path: &'a Path,
     inner: ZlibDecoder<&'a [u8]>,
+    /// The length of the compressed data (the rest of the file).
+    compressed_len: u64,
     budget: u64,
 }
 
@@ -267,10 +270,17 @@ impl Stream<'_> {
     /// buffer grows with the data that actually arrives, not with `n`.
     fn bytes(&mut self, n: usize, what: &str) -> Result<Vec<u8>, MeshError> {
         let mut out = Vec::new();
-        let got = (&mut self.inner)
-            .take(n as u64)
-            .read_to_end(&mut out)
-            .map_err(|e| malformed(self.path, format!("corrupt compressed data in {what}: {e}")))?;
+        let got = match (&mut self.inner).take(n as u64).read_to_end(&mut out) {
+            Ok(got) => got,
+            // the compressed data ran out: a truncated file
+            Err(_) if self.inner.total_in() >= self.compressed_len => out.len(),
+            Err(e) => {
+                return Err(malformed(
+                    self.path,
+                    format!("corrupt compressed data in {what}: {e}"),
+                ))
+            }
+        };
         if got < n {
             return Err(truncated(
                 self.path,
