@@ -458,9 +458,10 @@ impl<'a> Builder<'a> {
         }
         let mut material = match bsdf {
             Some(b) => self.material(b)?,
-            // Mitsuba: a shape without a BSDF is diffuse with reflectance 0.5
+            // Mitsuba 3.9.1 (src/render/shape.cpp): a shape without a BSDF is diffuse with
+            // reflectance 0.5, or 0 if it is an emitter
             None => self.add_material(Material::one_sided(Bsdf::Diffuse(Diffuse {
-                reflectance: Vec3::splat(0.5),
+                reflectance: Vec3::splat(if emitter.is_some() { 0.0 } else { 0.5 }),
             }))),
         };
         if let Some(em) = emitter {
