@@ -48,7 +48,9 @@ fn triangles(scene: &LoadedScene) -> Vec<usize> {
 
 #[test]
 fn includes_and_meshes_found_through_path() {
-    let shape = |file: &str| format!(r#"<shape type="obj"><string name="filename" value="{file}"/></shape>"#);
+    let shape = |file: &str| {
+        format!(r#"<shape type="obj"><string name="filename" value="{file}"/></shape>"#)
+    };
     let main = format!(
         r#"<scene version="3.0.0">
     SENSOR
@@ -67,10 +69,25 @@ fn includes_and_meshes_found_through_path() {
         &[
             ("s.xml", main),
             // includes of an included file: its own folder first
-            ("parts/inc.xml", r#"<scene version="3.0.0"><include filename="inc2.xml"/></scene>"#.into()),
-            ("parts/inc2.xml", format!(r#"<scene version="3.0.0">{}</scene>"#, shape("m.obj"))),
-            ("inc2.xml", r#"<scene version="3.0.0"><shape type="sphere"/></scene>"#.into()),
-            ("p1/only_in_p1.xml", format!(r#"<scene version="3.0.0">{}</scene>"#, shape("only_in_p1.obj"))),
+            (
+                "parts/inc.xml",
+                r#"<scene version="3.0.0"><include filename="inc2.xml"/></scene>"#.into(),
+            ),
+            (
+                "parts/inc2.xml",
+                format!(r#"<scene version="3.0.0">{}</scene>"#, shape("m.obj")),
+            ),
+            (
+                "inc2.xml",
+                r#"<scene version="3.0.0"><shape type="sphere"/></scene>"#.into(),
+            ),
+            (
+                "p1/only_in_p1.xml",
+                format!(
+                    r#"<scene version="3.0.0">{}</scene>"#,
+                    shape("only_in_p1.obj")
+                ),
+            ),
             // m.obj: in the main folder (1), p1 (2), p2 (3) and parts (4)
             ("m.obj", obj(1)),
             ("p1/m.obj", obj(2)),
@@ -88,7 +105,10 @@ fn includes_and_meshes_found_through_path() {
     // without the <path> folders' copies: the main folder's, before the include's folder
     std::fs::remove_file(d.join("p2/m.obj")).unwrap();
     std::fs::remove_file(d.join("p1/m.obj")).unwrap();
-    assert_eq!(triangles(&load(&d.join("s.xml")).unwrap()), vec![1, 5, 1, 5]);
+    assert_eq!(
+        triangles(&load(&d.join("s.xml")).unwrap()),
+        vec![1, 5, 1, 5]
+    );
 }
 
 #[test]
@@ -115,16 +135,35 @@ fn missing_files_say_where_they_were_looked_for() {
     // a missing include, and a <path> that is not a folder or not at the top
     let d = folder(
         "missing-include",
-        &[("s.xml", r#"<scene version="3.0.0"><include filename="parts/none.xml"/></scene>"#.into())],
+        &[(
+            "s.xml",
+            r#"<scene version="3.0.0"><include filename="parts/none.xml"/></scene>"#.into(),
+        )],
     );
     let e = load(&d.join("s.xml")).unwrap_err();
-    assert!(e.contains("s.xml:1:43: cannot find `parts/none.xml` (looked for "), "{e}");
-    let d = folder("bad-path", &[("s.xml", r#"<scene version="3.0.0"><path value="nowhere"/></scene>"#.into())]);
+    assert!(
+        e.contains("s.xml:1:43: cannot find `parts/none.xml` (looked for "),
+        "{e}"
+    );
+    let d = folder(
+        "bad-path",
+        &[(
+            "s.xml",
+            r#"<scene version="3.0.0"><path value="nowhere"/></scene>"#.into(),
+        )],
+    );
     let e = load(&d.join("s.xml")).unwrap_err();
-    assert!(e.contains("s.xml:1:37: <path>: the folder `nowhere` does not exist"), "{e}");
+    assert!(
+        e.contains("s.xml:1:37: <path>: the folder `nowhere` does not exist"),
+        "{e}"
+    );
     let d = folder(
         "nested-path",
-        &[("s.xml", r#"<scene version="3.0.0"><shape type="sphere"><path value="."/></shape></scene>"#.into())],
+        &[(
+            "s.xml",
+            r#"<scene version="3.0.0"><shape type="sphere"><path value="."/></shape></scene>"#
+                .into(),
+        )],
     );
     let e = load(&d.join("s.xml")).unwrap_err();
     assert!(e.contains("<path> can only be a child of <scene>"), "{e}");
@@ -147,7 +186,10 @@ fn moment_renders_its_nested_integrator() {
         "moment",
         &[
             ("plain.xml", scene(path)),
-            ("moment.xml", scene(&format!(r#"<integrator type="moment">{path}</integrator>"#))),
+            (
+                "moment.xml",
+                scene(&format!(r#"<integrator type="moment">{path}</integrator>"#)),
+            ),
         ],
     );
     let plain = load(&d.join("plain.xml")).unwrap();
@@ -155,7 +197,11 @@ fn moment_renders_its_nested_integrator() {
     assert_eq!(plain.settings.integrator, moment.settings.integrator);
     assert!(plain.warnings.is_empty());
     assert_eq!(moment.warnings.len(), 1);
-    assert!(moment.warnings[0].contains("second moment"), "{:?}", moment.warnings);
+    assert!(
+        moment.warnings[0].contains("second moment"),
+        "{:?}",
+        moment.warnings
+    );
     let render = |s: &LoadedScene| snell::render::render(&s.scene, &s.settings, &|| {}).image;
     let (a, b) = (render(&plain), render(&moment));
     assert_eq!(a.pixels, b.pixels, "the same image, sample for sample");

@@ -54,7 +54,11 @@ fn mitsuba(index: usize) -> (Vec<Vec<f32>>, Vec<[u32; 3]>) {
 #[test]
 fn reads_what_mitsuba_reads() {
     for index in 0..2 {
-        let m = load(&format!("m{index}"), &format!(r#"<integer name="shape_index" value="{index}"/>"#)).unwrap();
+        let m = load(
+            &format!("m{index}"),
+            &format!(r#"<integer name="shape_index" value="{index}"/>"#),
+        )
+        .unwrap();
         let (rows, faces) = mitsuba(index);
         assert_eq!(m.indices, faces, "mesh {index}");
         assert_eq!(m.positions.len(), rows.len());
@@ -65,7 +69,10 @@ fn reads_what_mitsuba_reads() {
                 .chain(m.uvs[k].to_array())
                 .collect();
             for (a, b) in ours.iter().zip(row) {
-                assert!((a - b).abs() < 1e-5, "mesh {index} vertex {k}: {ours:?} vs Mitsuba's {row:?}");
+                assert!(
+                    (a - b).abs() < 1e-5,
+                    "mesh {index} vertex {k}: {ours:?} vs Mitsuba's {row:?}"
+                );
             }
         }
     }
@@ -78,7 +85,10 @@ fn reads_what_mitsuba_reads() {
 #[test]
 fn bad_shape_index() {
     let e = load("idx2", r#"<integer name="shape_index" value="2"/>"#).unwrap_err();
-    assert!(e.contains("shape_index 2 is out of range: the file has 2 meshes (0 to 1)"), "{e}");
+    assert!(
+        e.contains("shape_index 2 is out of range: the file has 2 meshes (0 to 1)"),
+        "{e}"
+    );
     assert!(e.contains("s.xml:3:"), "{e}");
     let e = load("neg", r#"<integer name="shape_index" value="-1"/>"#).unwrap_err();
     assert!(e.contains("shape_index must be 0 or more, not -1"), "{e}");
@@ -94,7 +104,11 @@ fn truncated_and_corrupt_files() {
         for index in 0..2 {
             if let Ok(l) = parse(p, &bytes[..len], index, 0) {
                 // a prefix can only be read whole if it holds mesh 0 complete
-                assert_eq!((index, l.meshes[0].mesh.indices.len()), (0, 2), "prefix {len}");
+                assert_eq!(
+                    (index, l.meshes[0].mesh.indices.len()),
+                    (0, 2),
+                    "prefix {len}"
+                );
             }
         }
     }
@@ -131,7 +145,12 @@ fn lying_counts_are_refused() {
         file
     };
     let p = Path::new("lie.serialized");
-    for (v, t) in [(u64::MAX, 1), (1 << 40, 0), (3, u64::MAX / 4), (1 << 20, 1 << 20)] {
+    for (v, t) in [
+        (u64::MAX, 1),
+        (1 << 40, 0),
+        (3, u64::MAX / 4),
+        (1 << 20, 1 << 20),
+    ] {
         let e = parse(p, &body(v, t), 0, 0).unwrap_err().to_string();
         assert!(e.contains("cannot fit in a file of"), "{v} {t}: {e}");
     }

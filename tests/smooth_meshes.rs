@@ -5,9 +5,9 @@
 
 mod common;
 
+use glam::Vec2;
 use snell::formats::{load_scene_with, MitsubaOptions};
 use snell::shapes::TriangleMesh;
-use glam::Vec2;
 use snell::Vec3;
 use std::path::{Path, PathBuf};
 
@@ -32,7 +32,9 @@ fn load(name: &str, shape: &str) -> Vec<TriangleMesh> {
 
 /// Mitsuba 3.9.1's vertices of a mesh: (position, normal, uv), by tests/refs/mitsuba_mesh_vertices.py.
 fn mitsuba_vertices(file: &str) -> Vec<(Vec3, Vec3, Vec2)> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/refs").join(file);
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/refs")
+        .join(file);
     std::fs::read_to_string(path)
         .unwrap()
         .lines()
@@ -76,7 +78,10 @@ fn obj_without_normals_gets_mitsubas_vertex_normals() {
     );
     let meshes = load("obj", &shape);
     assert_eq!(meshes.len(), 1);
-    assert_same_vertices(&meshes[0], &mitsuba_vertices("uvsphere_flat_obj_mitsuba.txt"));
+    assert_same_vertices(
+        &meshes[0],
+        &mitsuba_vertices("uvsphere_flat_obj_mitsuba.txt"),
+    );
 }
 
 /// A PLY's normals and texture coordinates are read as they are (Mitsuba does not flip a

@@ -121,7 +121,11 @@ impl Sources {
         if name.is_absolute() {
             return vec![name.to_owned()];
         }
-        let main = self.files.first().map(|(p, _)| parent(p)).unwrap_or_default();
+        let main = self
+            .files
+            .first()
+            .map(|(p, _)| parent(p))
+            .unwrap_or_default();
         let cwd = std::env::current_dir().unwrap_or_default();
         let mut folders: Vec<PathBuf> = first.into_iter().collect();
         folders.extend(self.search.iter().rev().cloned());

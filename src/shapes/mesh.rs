@@ -603,7 +603,11 @@ mod tests {
         m.indices[minus_z + 1] = [2, 3, 1];
         m.compute_smooth_normals();
         let diagonal = Vec3::splat(-1.0).normalize();
-        assert!((m.normals[0] - diagonal).length() < 1e-6, "{}", m.normals[0]);
+        assert!(
+            (m.normals[0] - diagonal).length() < 1e-6,
+            "{}",
+            m.normals[0]
+        );
     }
 
     #[test]

@@ -100,7 +100,12 @@ struct Reader {
 
 impl Reader {
     /// Reads one file; `from` is the `<include>` that asked for it.
-    fn file(&mut self, path: &Path, from: Option<&Loc>, depth: usize) -> Result<Element, SceneError> {
+    fn file(
+        &mut self,
+        path: &Path,
+        from: Option<&Loc>,
+        depth: usize,
+    ) -> Result<Element, SceneError> {
         let canonical = path.canonicalize().unwrap_or_else(|_| path.to_path_buf());
         if self.stack.contains(&canonical) {
             let loc = from.expect("only includes can cycle");
@@ -228,9 +233,7 @@ impl Reader {
                 .error(&p.loc, "<path> can only be a child of <scene>"));
         }
         let Some(value) = p.attr("value") else {
-            return Err(self
-                .sources
-                .error(&p.loc, "<path> needs a value attribute"));
+            return Err(self.sources.error(&p.loc, "<path> needs a value attribute"));
         };
         let here = self.sources.dir_of(&value.loc);
         let candidates = self.sources.search_order(Some(here), &value.value);

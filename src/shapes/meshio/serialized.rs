@@ -71,13 +71,19 @@ fn truncated(path: &Path, detail: impl Into<String>) -> MeshError {
 
 /// Little-endian numbers of the file's bytes at `at`, or None past its end.
 fn u16_at(b: &[u8], at: usize) -> Option<u16> {
-    Some(u16::from_le_bytes(b.get(at..at.checked_add(2)?)?.try_into().ok()?))
+    Some(u16::from_le_bytes(
+        b.get(at..at.checked_add(2)?)?.try_into().ok()?,
+    ))
 }
 fn u32_at(b: &[u8], at: usize) -> Option<u32> {
-    Some(u32::from_le_bytes(b.get(at..at.checked_add(4)?)?.try_into().ok()?))
+    Some(u32::from_le_bytes(
+        b.get(at..at.checked_add(4)?)?.try_into().ok()?,
+    ))
 }
 fn u64_at(b: &[u8], at: usize) -> Option<u64> {
-    Some(u64::from_le_bytes(b.get(at..at.checked_add(8)?)?.try_into().ok()?))
+    Some(u64::from_le_bytes(
+        b.get(at..at.checked_add(8)?)?.try_into().ok()?,
+    ))
 }
 
 /// The mesh `shape_index` of the file `bytes` (named `path` in errors).
@@ -147,15 +153,13 @@ pub fn parse(
         .and_then(|v| triangles.checked_mul(12).and_then(|t| v.checked_add(t)));
     match needed {
         Some(n) if n <= z.budget => {}
-        _ => {
-            return Err(malformed(
-                path,
-                format!(
-                    "{vertices} vertices and {triangles} triangles cannot fit in a file of {} bytes",
-                    bytes.len()
-                ),
-            ))
-        }
+        _ => return Err(malformed(
+            path,
+            format!(
+                "{vertices} vertices and {triangles} triangles cannot fit in a file of {} bytes",
+                bytes.len()
+            ),
+        )),
     }
     if vertices > u32::MAX as u64 {
         return Err(malformed(
@@ -318,6 +322,8 @@ impl Stream<'_> {
     /// `n` vectors of three numbers.
     fn vectors(&mut self, n: usize, real: u64, what: &str) -> Result<Vec<Vec3>, MeshError> {
         let r = self.reals(n * 3, real, what)?;
-        Ok(r.chunks_exact(3).map(|c| Vec3::new(c[0], c[1], c[2])).collect())
+        Ok(r.chunks_exact(3)
+            .map(|c| Vec3::new(c[0], c[1], c[2]))
+            .collect())
     }
 }
