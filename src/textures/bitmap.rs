@@ -264,7 +264,7 @@ impl Bitmap {
             },
         };
         let to_uv = UvTransform::from_params(p)?;
-        let path = p.sources.resolve(&loc, &name);
+        let path = p.sources.resolve(&loc, &name)?;
         let texels = cache.load(&path, raw).map_err(|e| p.error(&loc, e))?;
         Ok(Bitmap {
             texels,
