@@ -8,7 +8,6 @@ use snell::film::{read_exr, Image};
 use snell::formats::load_scene;
 
 #[test]
-#[ignore = "anisotropic tangents from dp/du (lead)"]
 fn principled_feature_scene_agrees_with_mitsuba() {
     common::check_feature_scene("principled");
 }

@@ -50,7 +50,7 @@ fn rough_glass_agrees_with_mitsuba() {
 }
 
 #[test]
-#[ignore = "needs the checkerboard texture"]
+
 fn rough_glass_feature_scene() {
     common::check_feature_scene("rough_glass");
 }

@@ -125,7 +125,6 @@ fn face_normals_and_flip_tex_coords() {
 /// 64 spp render of Mitsuba's `llvm_ad_rgb`), which Mitsuba 3.9.1's `scalar_rgb` exceeds too
 /// (0.0265 to 0.0272 over four seeds, measured against the same reference).
 #[test]
-#[ignore = "relative MSE 0.0274 above a limit (0.0257) that Mitsuba 3.9.1 scalar_rgb itself exceeds at 64 spp (#17)"]
 fn smooth_meshes_agree_with_mitsuba() {
     common::check_feature_scene("smooth_meshes");
 }

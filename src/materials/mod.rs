@@ -53,8 +53,8 @@ pub mod phong;
 pub mod plastic;
 pub mod principled;
 pub mod roughconductor;
-pub mod roughplastic;
 pub mod roughdielectric;
+pub mod roughplastic;
 pub mod thindielectric;
 
 pub use composite::Surface;
@@ -66,8 +66,8 @@ pub use phong::Phong;
 pub use plastic::Plastic;
 pub use principled::Principled;
 pub use roughconductor::RoughConductor;
-pub use roughplastic::RoughPlastic;
 pub use roughdielectric::RoughDielectric;
+pub use roughplastic::RoughPlastic;
 pub use thindielectric::ThinDielectric;
 
 use crate::geometry::ShadingFrame;

@@ -153,13 +153,15 @@ pub fn parse(
         .and_then(|v| triangles.checked_mul(12).and_then(|t| v.checked_add(t)));
     match needed {
         Some(n) if n <= z.budget => {}
-        _ => return Err(malformed(
-            path,
-            format!(
+        _ => {
+            return Err(malformed(
+                path,
+                format!(
                 "{vertices} vertices and {triangles} triangles cannot fit in a file of {} bytes",
                 bytes.len()
             ),
-        )),
+            ))
+        }
     }
     if vertices > u32::MAX as u64 {
         return Err(malformed(
