@@ -155,3 +155,68 @@ fn bitmap_values_are_mitsubas() {
     // each file with its `raw` read once: tiles (sRGB), stripes (sRGB and raw), roughness
     assert_eq!(cache.len(), 4);
 }
+
+/// Snell's TOML format takes the same textures (`scenes/materials.toml`): the floor's bitmap
+/// and the small sphere's checkerboard make two textured materials, and hits then carry
+/// texture coordinates.
+#[test]
+fn toml_scenes_take_textures() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/materials.toml");
+    let s = snell::formats::load_scene(&path).unwrap();
+    assert!(s.scene.needs_uv);
+    let textured = s
+        .scene
+        .materials
+        .iter()
+        .filter(|m| m.surface.is_some())
+        .count();
+    assert_eq!(textured, 2);
+}
+
+/// Bad textures are located errors: a missing image, an unreadable one, an unknown wrap
+/// mode, a negative roughness beside a texture, an unknown named material.
+#[test]
+fn bad_textures_are_located_errors() {
+    let dir = std::env::temp_dir().join(format!("snell_bad_textures_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("broken.png"), b"not a png at all").unwrap();
+    let scene = |bsdf: &str| {
+        format!(
+            "<scene version=\"3.0.0\">\n<sensor type=\"perspective\"/>\n<shape type=\"sphere\">\n{bsdf}\n</shape>\n</scene>\n"
+        )
+    };
+    let cases = [
+        (
+            r#"<bsdf type="diffuse"><texture name="reflectance" type="bitmap"><string name="filename" value="missing.png"/></texture></bsdf>"#,
+            "missing.png",
+        ),
+        (
+            r#"<bsdf type="diffuse"><texture name="reflectance" type="bitmap"><string name="filename" value="broken.png"/></texture></bsdf>"#,
+            "cannot read the image",
+        ),
+        (
+            r#"<bsdf type="diffuse"><texture name="reflectance" type="bitmap"><string name="filename" value="broken.png"/><string name="wrap_mode" value="wobble"/></texture></bsdf>"#,
+            "unknown wrap_mode `wobble`",
+        ),
+        (
+            r#"<bsdf type="roughconductor"><float name="alpha" value="-0.1"/></bsdf>"#,
+            "alpha",
+        ),
+        (
+            r#"<bsdf type="roughconductor"><string name="material" value="Unobtainium"/></bsdf>"#,
+            "Unobtainium",
+        ),
+    ];
+    for (i, (bsdf, expected)) in cases.iter().enumerate() {
+        let path = dir.join(format!("scene{i}.xml"));
+        std::fs::write(&path, scene(bsdf)).unwrap();
+        let err = snell::formats::load_scene(&path)
+            .err()
+            .expect("an error")
+            .to_string();
+        let located = format!("{}:4:", path.display());
+        assert!(err.contains(&located), "{err}");
+        assert!(err.contains(expected), "{err}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -16,12 +16,13 @@ use super::{Diagnostic, LoadedScene, SceneError};
 use crate::camera::{CameraFrame, FovAxis};
 use crate::integrators::Integrator;
 use crate::lights::{light_from_params, ConstantEnvironment, Emitter};
-use crate::materials::{Bsdf, Diffuse, Material};
+use crate::materials::{Bsdf, Diffuse, Material, Surface};
 use crate::params::{Loc, Param, Params, Sources, Value};
 use crate::sampling::{PixelFilter, SamplerKind};
 use crate::scene::Scene;
 use crate::settings::{ImageSettings, RenderSettings};
 use crate::shapes::Shapes;
+use crate::textures::{Texture, TextureCache};
 use glam::{Mat4, Vec3};
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -114,6 +115,7 @@ pub fn parse_scene(path: &Path, source: &str) -> Result<LoadedScene, SceneError>
         source,
         sources: Sources::one(path, source),
         warnings: Vec::new(),
+        textures: std::cell::RefCell::new(TextureCache::default()),
     };
     let syntax = |e: toml::de::Error| {
         let span = e.span().unwrap_or(0..0);
@@ -130,6 +132,8 @@ struct Checker<'a> {
     source: &'a str,
     sources: Sources,
     warnings: Vec<String>,
+    /// The images the scene's textures have read.
+    textures: std::cell::RefCell<TextureCache>,
 }
 
 type Result2<T> = Result<T, SceneError>;
@@ -209,8 +213,59 @@ impl Checker<'_> {
                     Value::Rows(rows.collect::<Option<Vec<_>>>().ok_or_else(unsupported)?)
                 }
             }
+            toml::Value::Table(t) if t.contains_key("texture") => {
+                Value::Texture(self.texture(name, t, v.span())?)
+            }
             toml::Value::Table(_) | toml::Value::Datetime(_) => return Err(unsupported()),
         })
+    }
+
+    /// A texture written as a table, `{ texture = "bitmap", filename = "wood.png" }`: its
+    /// kind and parameters (each located at the table, whose inner values TOML does not
+    /// place).
+    fn texture(&self, name: &str, t: &toml::Table, span: Range<usize>) -> Result2<Texture> {
+        let toml::Value::String(kind) = &t["texture"] else {
+            return Err(self.error(span, format!("`{name}`: `texture` must be a kind's name")));
+        };
+        let mut params = Vec::new();
+        for (k, v) in t {
+            if k == "texture" {
+                continue;
+            }
+            let spanned = S::new(span.clone(), v.clone());
+            let value = match (k.as_str(), v) {
+                ("to_uv", toml::Value::Array(_)) => match self.value(k, &spanned)? {
+                    // [su, sv]: a scale of the coordinates, as Mitsuba's <scale x y>
+                    Value::Rows(r) if r.len() == 1 && r[0].len() == 2 => Value::Transform(
+                        Mat4::from_scale(Vec3::new(r[0][0] as f32, r[0][1] as f32, 1.0)),
+                    ),
+                    _ => {
+                        return Err(
+                            self.error(span, "`to_uv` must be two numbers, the scales of u and v")
+                        )
+                    }
+                },
+                _ => self.value(k, &spanned)?,
+            };
+            params.push(Param {
+                name: k.clone(),
+                value,
+                loc: loc(span.clone()),
+                name_loc: loc(span.clone()),
+            });
+        }
+        let mut p = Params::new(
+            &self.sources,
+            "texture",
+            "texture",
+            kind.clone(),
+            loc(span.clone()),
+            params,
+        );
+        let texture = Texture::from_params(&mut p, &mut self.textures.borrow_mut())?;
+        let mut warnings = Vec::new();
+        p.finish(false, &mut warnings)?;
+        Ok(texture)
     }
 
     /// The parameters of `table` for a thing of `family`: its `type` and every other key but
@@ -292,7 +347,7 @@ impl Checker<'_> {
         for (name, table) in &file.materials {
             names.insert(name.get_ref().clone(), materials.len() as u32);
             let mut p = self.params("material", table, &["emission"], None)?;
-            let mut material = Material::two_sided(Bsdf::from_params(&mut p)?);
+            let mut material = Material::two_sided_textured(Surface::from_params(&mut p)?);
             p.finish(false, &mut warnings)?;
             if let Some((_, e)) = table
                 .get_ref()

@@ -79,6 +79,25 @@ pub fn hash_to_unit(p: Vec3, d: Vec3) -> f32 {
 }
 
 impl Surface {
+    /// A kind of [`Bsdf`] whose parameters may be textures (those of
+    /// [`Bsdf::textured_params`], given as texture values): the same for both formats.
+    pub fn from_params(
+        p: &mut crate::params::Params,
+    ) -> Result<Surface, crate::params::SceneError> {
+        let mut textures = Vec::new();
+        for (slot, name) in Bsdf::textured_params(&p.kind).iter().enumerate() {
+            if let Some((t, _)) = p.take_texture(&[name])? {
+                textures.push((slot, t));
+            }
+        }
+        let bsdf = Bsdf::from_params(p)?;
+        Ok(if textures.is_empty() {
+            Surface::Plain(bsdf)
+        } else {
+            Surface::Textured { bsdf, textures }
+        })
+    }
+
     /// The BSDF and shading frame at `hit`, seen from the side `front`, with `frame` the
     /// hit's own shading frame on that side; `u` is a uniform number for the choices of
     /// blends.

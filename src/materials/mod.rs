@@ -111,6 +111,17 @@ impl Material {
         }
     }
 
+    /// A two-sided, non-emissive material made of `surface`.
+    pub fn two_sided_textured(surface: Surface) -> Self {
+        match surface {
+            Surface::Plain(b) => Material::two_sided(b),
+            other => Material {
+                surface: Some(Box::new(other.clone())),
+                ..Material::two_sided(other.first_bsdf())
+            },
+        }
+    }
+
     /// A one-sided, non-emissive material.
     pub fn one_sided(bsdf: Bsdf) -> Self {
         Material {

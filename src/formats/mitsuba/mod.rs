@@ -599,21 +599,11 @@ impl<'a> Builder<'a> {
                     ..b
                 }
             }
-            kind => {
-                let mut textures = Vec::new();
-                for (slot, name) in Bsdf::textured_params(kind).iter().enumerate() {
-                    if let Some((t, _)) = p.take_texture(&[name])? {
-                        textures.push((slot, t));
-                    }
-                }
-                let bsdf = Bsdf::from_params(&mut p)?;
+            _ => {
+                let surface = Surface::from_params(&mut p)?;
                 BuiltBsdf {
-                    two_sided: bsdf.transmits(),
-                    surface: if textures.is_empty() {
-                        Surface::Plain(bsdf)
-                    } else {
-                        Surface::Textured { bsdf, textures }
-                    },
+                    two_sided: surface.first_bsdf().transmits(),
+                    surface,
                     opacity: None,
                 }
             }
