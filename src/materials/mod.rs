@@ -32,6 +32,9 @@
 //! | rough dielectric (GGX or Beckmann microfacets) | [`roughdielectric`] | `roughdielectric` |
 //! | thin dielectric slab (a pane of glass) | [`thindielectric`] | `thindielectric` |
 //!
+//! Textured parameters and Mitsuba's wrappers (`blendbsdf`, `mask`, `twosided` with two BSDFs,
+//! `normalmap`, `bumpmap`) make the BSDF at each hit: [`composite`].
+//!
 //! [`microfacet`] holds the GGX and Beckmann distributions that the rough kinds share.
 //!
 //! Each kind builds itself from the scene's parameters (`from_params`, through
