@@ -210,10 +210,10 @@ fn bad_textures_are_located_errors() {
     for (i, (bsdf, expected)) in cases.iter().enumerate() {
         let path = dir.join(format!("scene{i}.xml"));
         std::fs::write(&path, scene(bsdf)).unwrap();
-        let err = snell::formats::load_scene(&path)
-            .err()
-            .expect("an error")
-            .to_string();
+        let Err(err) = snell::formats::load_scene(&path) else {
+            panic!("case {i} loads")
+        };
+        let err = err.to_string();
         let located = format!("{}:4:", path.display());
         assert!(err.contains(&located), "{err}");
         assert!(err.contains(expected), "{err}");
