@@ -20,7 +20,6 @@ fn mask_blend_agree_with_mitsuba() {
 }
 
 #[test]
-#[ignore = "means 1.4-1.6% above Mitsuba's, relative MSE 0.082 against 0.011: the bump and normal maps' frames differ from Mitsuba's (#17)"]
 fn normal_bump_agree_with_mitsuba() {
     common::check_feature_scene("normal_bump");
 }

@@ -220,3 +220,28 @@ fn bad_textures_are_located_errors() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// The height gradient a bump map reads equals Mitsuba 3.9.1's `eval_1_grad` of the same
+/// bitmap (values printed by Mitsuba's scalar_rgb for `bumps_height.png`, raw, bilinear).
+#[test]
+fn bitmap_gradient_is_mitsubas() {
+    let mut cache = TextureCache::default();
+    let t = bitmap("bumps_height.png", true, "bilinear", "repeat", &mut cache);
+    for (u, v, h, du, dv) in [
+        (0.3, 0.4, 0.15949030, 0.65255, 12.0973),
+        (0.52, 0.61, 0.28872952, -10.491, -7.17803),
+        (0.1, 0.9, 0.34180379, -11.4447, 5.92314),
+    ] {
+        let uv = glam::Vec2::new(u, v);
+        assert!(
+            (t.eval_1(uv) - h).abs() < 1e-5,
+            "{} against {h}",
+            t.eval_1(uv)
+        );
+        let g = t.eval_1_grad(uv);
+        assert!(
+            (g - glam::Vec2::new(du, dv)).length() < 2e-3 * (du * du + dv * dv).sqrt(),
+            "{g} against ({du}, {dv})"
+        );
+    }
+}

@@ -24,6 +24,7 @@ use super::mis::power_heuristic;
 use super::{PathSettings, RayCounts};
 use crate::accel::{lanes, PACKET};
 use crate::geometry::{spawn_ray, spawn_ray_to, Ray, ShadingFrame};
+use crate::materials::composite::Terminator;
 use crate::materials::Bsdf;
 use crate::sampling::Sampler;
 use crate::scene::Scene;
@@ -84,6 +85,8 @@ struct Vertex {
     geo_normal: Vec3,
     /// The BSDF there (made at the hit for textured and composite materials).
     bsdf: Bsdf,
+    /// The shadowing of a bump or normal map (none for most surfaces).
+    terminator: Terminator,
     /// Unit direction back along the arriving ray.
     wo: Vec3,
     /// Whether the ray arrived at the front side.
@@ -296,8 +299,9 @@ impl PathIntegrator {
             path.alive = false;
             return false;
         }
-        let (bsdf, frame) = material.at(&hit, front, wo);
+        let (bsdf, frame, terminator) = material.at(&hit, front, wo);
         *vertex = Vertex {
+            terminator,
             point: hit.point,
             geo_normal: hit.geo_normal,
             bsdf,
@@ -333,7 +337,7 @@ impl PathIntegrator {
         // a light behind the surface lights it through a transmitting BSDF (both normals must
         // agree on the side; f is zero there for the reflection-only kinds)
         let cos = ls.wi.dot(frame.n);
-        let f = bsdf.eval(frame, wo, ls.wi, v.front);
+        let f = bsdf.eval(frame, wo, ls.wi, v.front) * v.terminator.factor(frame.n, ls.wi);
         // the light on the same side of the shading and the geometric normal (above for
         // reflection, below for transmission: see `scatter`), and something to carry
         if (cos > 0.0) != (n_geo.dot(ls.wi) > 0.0)
@@ -383,7 +387,7 @@ impl PathIntegrator {
         if (bs.wi.dot(v.n_geo) > 0.0) != (bs.wi.dot(v.frame.n) > 0.0) {
             return;
         }
-        path.beta *= bs.weight;
+        path.beta *= bs.weight * v.terminator.factor(v.frame.n, bs.wi);
         path.rr_factor /= bs.radiance_scale;
         if path.beta == Vec3::ZERO || !path.beta.is_finite() {
             return;

@@ -58,7 +58,8 @@ impl WhittedIntegrator {
         let material = &scene.materials[hit.material as usize];
         let wo = -ray.dir.normalize();
         let front = hit.front_facing(ray.dir);
-        let (bsdf, frame) = material.at(&hit, front, wo);
+        // (the shadowing of bump and normal maps is the path tracer's)
+        let (bsdf, frame, _) = material.at(&hit, front, wo);
         let bsdf = &bsdf;
         // An area light emits from its front side only.
         let mut color = if front || material.emission_two_sided {

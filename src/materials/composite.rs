@@ -98,24 +98,25 @@ impl Surface {
         })
     }
 
-    /// The BSDF and shading frame at `hit`, seen from the side `front`, with `frame` the
-    /// hit's own shading frame on that side; `u` is a uniform number for the choices of
-    /// blends.
+    /// The BSDF and shading frame at `hit`, seen from the side `front` along `wo`, with
+    /// `frame` the hit's own shading frame on that side, and the shadowing of a bump or
+    /// normal map; `u` is a uniform number for the choices of blends.
     pub fn at(
         &self,
         hit: &SurfaceHit,
         front: bool,
+        wo: Vec3,
         frame: ShadingFrame,
         u: f32,
-    ) -> (Bsdf, ShadingFrame) {
+    ) -> (Bsdf, ShadingFrame, Terminator) {
         match self {
-            Surface::Plain(b) => (*b, frame),
+            Surface::Plain(b) => (*b, frame, Terminator::NONE),
             Surface::Textured { bsdf, textures } => {
                 let mut b = *bsdf;
                 for (slot, t) in textures {
                     b.set_textured(*slot, t.eval(hit.uv));
                 }
-                (b, frame)
+                (b, frame, Terminator::NONE)
             }
             Surface::Blend {
                 weight,
@@ -124,24 +125,23 @@ impl Surface {
             } => {
                 let w = weight.eval_1(hit.uv).clamp(0.0, 1.0);
                 if u < w {
-                    second.at(hit, front, frame, u / w)
+                    second.at(hit, front, wo, frame, u / w)
                 } else {
-                    first.at(hit, front, frame, ((u - w) / (1.0 - w)).min(1.0))
+                    first.at(hit, front, wo, frame, ((u - w) / (1.0 - w)).min(1.0))
                 }
             }
             Surface::TwoSided { front: f, back } => {
                 if front {
-                    f.at(hit, front, frame, u)
+                    f.at(hit, front, wo, frame, u)
                 } else {
-                    back.at(hit, front, frame, u)
+                    back.at(hit, front, wo, frame, u)
                 }
             }
             Surface::NormalMap { normals, inner } => {
-                // the map is written in the front side's frame (x along dp/du)
-                let base = ShadingFrame::with_tangent(hit.shading_normal, hit.dpdu).frame();
+                // the map is written in the front side's shading frame (x along dp/du)
                 let local = normals.eval(hit.uv) * 2.0 - Vec3::ONE;
-                let n = base.to_world(local).normalize_or(hit.shading_normal);
-                inner.at(hit, front, on_side(n, hit.dpdu, front), u)
+                let base = ShadingFrame::with_tangent(hit.shading_normal, hit.dpdu).frame();
+                perturbed(inner, hit, front, wo, u, base.to_world(local))
             }
             Surface::BumpMap {
                 height,
@@ -150,13 +150,14 @@ impl Surface {
             } => {
                 let g = height.eval_1_grad(hit.uv) * *scale;
                 let n0 = hit.shading_normal;
-                let dpdu = hit.dpdu + n0 * g.x;
-                let dpdv = hit.dpdv + n0 * g.y;
-                let mut n = dpdu.cross(dpdv).normalize_or(n0);
-                if n.dot(n0) < 0.0 {
+                let dpdu = hit.dpdu + n0 * (g.x - n0.dot(hit.dpdu));
+                let dpdv = hit.dpdv + n0 * (g.y - n0.dot(hit.dpdv));
+                let mut n = dpdu.cross(dpdv);
+                // on the side of the geometric normal
+                if n.dot(hit.geo_normal) < 0.0 {
                     n = -n;
                 }
-                inner.at(hit, front, on_side(n, dpdu, front), u)
+                perturbed(inner, hit, front, wo, u, n)
             }
         }
     }
@@ -187,11 +188,72 @@ impl Surface {
     }
 }
 
-/// The shading frame of the (front side's) normal `n` with tangent `dpdu`, on the side
-/// `front`.
-#[inline]
-fn on_side(n: Vec3, dpdu: Vec3, front: bool) -> ShadingFrame {
-    ShadingFrame::with_tangent(if front { n } else { -n }, dpdu)
+/// The shadowing a bump or normal map adds (Conty Estevez, Lecocq and Stein 2019, "A
+/// Microfacet-Based Shadowing Function to Solve the Bump Terminator Problem", Ray Tracing Gems
+/// ch. 12, as Mitsuba 3.9.1's `eval_shadow_terminator`, `src/bsdfs/normalmap_helpers.h`): the
+/// perturbed normal makes an angle θ_p with the surface's normal `n_base`; a microfacet
+/// surface of roughness α^2 = min(tan^2 θ_p / 8, 1) shadows the direction ω_i by
+/// G1 = 2 / (1 + sqrt(1 + α^2 tan^2 θ_i)). `alpha2` zero: no map, no factor.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Terminator {
+    pub n_base: Vec3,
+    pub alpha2: f32,
+}
+
+impl Terminator {
+    pub const NONE: Terminator = Terminator {
+        n_base: Vec3::ZERO,
+        alpha2: 0.0,
+    };
+
+    /// The factor on f for the direction `wi` of a surface shaded with the (perturbed)
+    /// normal `n`: zero if `wi` is on different sides of the two normals (Mitsuba's check),
+    /// else the shadowing.
+    #[inline]
+    pub fn factor(&self, n: Vec3, wi: Vec3) -> f32 {
+        if self.alpha2 == 0.0 {
+            return 1.0;
+        }
+        let c = wi.dot(self.n_base);
+        if c * wi.dot(n) <= 0.0 {
+            return 0.0;
+        }
+        let c2 = c * c;
+        let tan2 = (1.0 - c2).max(0.0) / c2;
+        2.0 / (1.0 + (1.0 + self.alpha2 * tan2).sqrt())
+    }
+}
+
+/// `inner` evaluated with the shading normal `n` (world, the front side's, not necessarily
+/// unit) that a normal or bump map gives, as Mitsuba 3.9.1 does (`normalmap_helpers.h`): the
+/// normal is turned to the side of ω_o by mirroring it about the surface's normal where it
+/// faces away (Schüssler et al. 2017, "Microfacet-based Normal Mapping for Robust Monte Carlo
+/// Path Tracing", as Mitsuba's `flip_invalid_normals`); the tangent follows the surface's; the
+/// shadowing of [`Terminator`] goes with it.
+fn perturbed(
+    inner: &Surface,
+    hit: &SurfaceHit,
+    front: bool,
+    wo: Vec3,
+    u: f32,
+    n: Vec3,
+) -> (Bsdf, ShadingFrame, Terminator) {
+    let base = ShadingFrame::with_tangent(hit.shading_frame(front).n, hit.dpdu).frame();
+    let mut n = if front { n } else { -n };
+    let along = n.dot(base.n);
+    if wo.dot(n) <= 0.0 {
+        n = 2.0 * along * base.n - n;
+    }
+    let n = n.try_normalize().unwrap_or(base.n);
+    let cos2 = n.dot(base.n).powi(2).min(1.0);
+    let tan2 = (1.0 - cos2) / cos2.max(1e-12);
+    let terminator = Terminator {
+        n_base: base.n,
+        alpha2: (0.125 * tan2).min(1.0).max(f32::MIN_POSITIVE),
+    };
+    let frame = ShadingFrame::with_tangent(n, base.s);
+    let (bsdf, frame, _) = inner.at(hit, front, wo, frame, u);
+    (bsdf, frame, terminator)
 }
 
 #[cfg(test)]
@@ -233,7 +295,7 @@ mod tests {
         let seconds = (0..n)
             .filter(|&i| {
                 let u = (i as f32 + 0.5) / n as f32;
-                s.at(&hit(), true, ShadingFrame::new(Vec3::Z), u)
+                s.at(&hit(), true, Vec3::Z, ShadingFrame::new(Vec3::Z), u)
                     .0
                     .diffuse_reflectance()
                     .x
@@ -251,20 +313,57 @@ mod tests {
             normals: Texture::Constant(Vec3::new(0.5, 0.5, 1.0)),
             inner: diffuse(0.5),
         };
-        let (_, f) = flat.at(&hit(), true, ShadingFrame::new(Vec3::Z), 0.5);
+        let (_, f, _) = flat.at(&hit(), true, Vec3::Z, ShadingFrame::new(Vec3::Z), 0.5);
         assert!((f.n - Vec3::Z).length() < 1e-6);
         let tilted = Surface::NormalMap {
             normals: Texture::Constant(Vec3::new(1.0, 0.5, 1.0)),
             inner: diffuse(0.5),
         };
-        let (_, f) = tilted.at(&hit(), true, ShadingFrame::new(Vec3::Z), 0.5);
+        let (_, f, _) = tilted.at(&hit(), true, Vec3::Z, ShadingFrame::new(Vec3::Z), 0.5);
         assert!(
             (f.n - Vec3::new(1.0, 0.0, 1.0).normalize()).length() < 1e-6,
             "{}",
             f.n
         );
-        let (_, back) = tilted.at(&hit(), false, ShadingFrame::new(-Vec3::Z), 0.5);
+        let (_, back, _) = tilted.at(&hit(), false, -Vec3::Z, ShadingFrame::new(-Vec3::Z), 0.5);
         assert!((back.n + f.n).length() < 1e-6);
+    }
+
+    /// Mitsuba 3.9.1's `bumpmap` at one hit of `normal_bump.xml`'s middle sphere (its
+    /// `bsdf.eval` printed for three directions, divided by R / π): a bump normal facing away
+    /// from the viewer is mirrored, and the terminator shadowing applies.
+    #[test]
+    fn normal_map_shadowing_is_mitsubas() {
+        // a normal map of the bump normal that Mitsuba finds there, in tangent space
+        let n_local = Vec3::new(0.116_392, -0.971_62, 0.206_127);
+        let hit = SurfaceHit {
+            geo_normal: Vec3::new(0.4, 0.4, 0.824_621),
+            shading_normal: Vec3::new(0.4, 0.4, 0.824_621),
+            dpdu: Vec3::new(-1.256_64, 1.256_64, 0.0),
+            dpdv: Vec3::new(0.915_924, 0.915_924, -0.888_577),
+            ..hit()
+        };
+        let s = Surface::NormalMap {
+            normals: Texture::Constant((n_local + Vec3::ONE) * 0.5),
+            inner: diffuse(0.7),
+        };
+        let base = ShadingFrame::with_tangent(hit.shading_normal, hit.dpdu).frame();
+        let wo = base.to_world(Vec3::new(0.0, 0.565_685, 0.824_621));
+        let (_, frame, terminator) = s.at(&hit, true, wo, hit.shading_frame(true), 0.5);
+        let a = (1.0f32 - 0.09).sqrt();
+        for (local, mitsuba) in [
+            (Vec3::Z, 0.206_128),
+            (Vec3::new(-a, 0.0, 0.3), 0.079_779),
+            (Vec3::new(0.0, a, 0.3), 0.456_308),
+            (Vec3::new(a, 0.0, 0.3), 0.0),
+        ] {
+            let wi = base.to_world(local);
+            let ours = wi.dot(frame.n).max(0.0) * terminator.factor(frame.n, wi);
+            assert!(
+                (ours - mitsuba).abs() < 2e-3,
+                "{local}: {ours} against {mitsuba}"
+            );
+        }
     }
 
     #[test]

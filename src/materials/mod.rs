@@ -144,12 +144,25 @@ impl Material {
     /// The BSDF at `hit` seen from the side `front` along `wo`, and the frame to evaluate it
     /// in: the material's own BSDF and the hit's shading frame, unless textures or wrappers
     /// make them at the hit.
+    /// The third part is the shadowing a bump or normal map adds, for the integrators to
+    /// apply to f ([`composite::Terminator`]).
     #[inline(always)]
-    pub fn at(&self, hit: &SurfaceHit, front: bool, wo: Vec3) -> (Bsdf, ShadingFrame) {
+    pub fn at(
+        &self,
+        hit: &SurfaceHit,
+        front: bool,
+        wo: Vec3,
+    ) -> (Bsdf, ShadingFrame, composite::Terminator) {
         let frame = hit.shading_frame(front);
         match &self.surface {
-            None => (self.bsdf, frame),
-            Some(s) => s.at(hit, front, frame, composite::hash_to_unit(hit.point, wo)),
+            None => (self.bsdf, frame, composite::Terminator::NONE),
+            Some(s) => s.at(
+                hit,
+                front,
+                wo,
+                frame,
+                composite::hash_to_unit(hit.point, wo),
+            ),
         }
     }
 
