@@ -14,7 +14,6 @@ fn textures_agree_with_mitsuba() {
 }
 
 #[test]
-#[ignore = "means 1.4% above Mitsuba's, a tile 10.9 standard errors off (#17: mask and blend to be found)"]
 fn mask_blend_agree_with_mitsuba() {
     common::check_feature_scene("mask_blend");
 }

@@ -23,14 +23,33 @@ impl Checkerboard {
         })
     }
 
+    /// Whether (u, v) is in a `color0` square.
     #[inline]
-    pub fn eval(&self, uv: Vec2) -> Vec3 {
+    fn in_color0(&self, uv: Vec2) -> bool {
         let uv = self.to_uv.apply(uv);
         let upper = (uv - uv.floor()).cmpgt(Vec2::splat(0.5));
-        if upper.x == upper.y {
+        upper.x == upper.y
+    }
+
+    #[inline]
+    pub fn eval(&self, uv: Vec2) -> Vec3 {
+        if self.in_color0(uv) {
             self.color0
         } else {
             self.color1
+        }
+    }
+
+    /// The value as one number. Mitsuba 3.9.1's `eval_1` gives the other square's colour
+    /// than its `eval` (measured: with to_uv scale 5, at (u, v) = (0.05, 0.05) `eval` is
+    /// color0 = 0.4 and `eval_1` is color1 = 0.2, and the reverse at (0.15, 0.05)); a
+    /// checkerboard read as a number (a blend's weight, an opacity) follows Mitsuba.
+    #[inline]
+    pub fn eval_1(&self, uv: Vec2) -> Vec3 {
+        if self.in_color0(uv) {
+            self.color1
+        } else {
+            self.color0
         }
     }
 }
@@ -58,5 +77,8 @@ mod tests {
         };
         // u = 0.15 is 0.75 of a square after scaling by 5
         assert_eq!(scaled.eval(Vec2::new(0.15, 0.05)), Vec3::ZERO);
+        // as a number, the other colour (Mitsuba's eval_1)
+        assert_eq!(scaled.eval_1(Vec2::new(0.15, 0.05)), Vec3::ONE);
+        assert_eq!(scaled.eval_1(Vec2::new(0.05, 0.05)), Vec3::ZERO);
     }
 }

@@ -109,7 +109,7 @@ impl Texture {
         match self {
             Texture::Constant(c) => luminance(*c),
             Texture::Bitmap(t) => t.eval_1(uv),
-            Texture::Checkerboard(t) => luminance(t.eval(uv)),
+            Texture::Checkerboard(t) => luminance(t.eval_1(uv)),
         }
     }
 
