@@ -582,15 +582,13 @@ mod tests {
     #[test]
     fn texture_coordinates_and_their_derivatives() {
         let mut m = TriangleMesh::quad(Vec3::ZERO, 2.0 * Vec3::X, 3.0 * Vec3::Y, 0);
+        // a quad's own: (u, v) along its edges, as Mitsuba's rectangle
+        assert_eq!(m.uvs.len(), 4);
+        m.uvs.clear();
         let h = m.surface(0, 1.0, 0.25, 0.5, 0, true);
         assert_eq!(h.uv, Vec2::new(0.25, 0.5));
         assert_eq!((h.dpdu, h.dpdv), (2.0 * Vec3::X, Vec3::new(2.0, 3.0, 0.0)));
-        m.uvs = vec![
-            Vec2::new(0.0, 0.0),
-            Vec2::new(1.0, 0.0),
-            Vec2::new(1.0, 1.0),
-            Vec2::new(0.0, 1.0),
-        ];
+        m = TriangleMesh::quad(Vec3::ZERO, 2.0 * Vec3::X, 3.0 * Vec3::Y, 0);
         for i in 0..2 {
             let h = m.surface(i, 1.0, 0.2, 0.3, 0, true);
             assert!((h.dpdu - 2.0 * Vec3::X).length() < 1e-6, "{}", h.dpdu);
