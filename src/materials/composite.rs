@@ -249,7 +249,7 @@ fn perturbed(
     let tan2 = (1.0 - cos2) / cos2.max(1e-12);
     let terminator = Terminator {
         n_base: base.n,
-        alpha2: (0.125 * tan2).min(1.0).max(f32::MIN_POSITIVE),
+        alpha2: (0.125 * tan2).clamp(f32::MIN_POSITIVE, 1.0),
     };
     let frame = ShadingFrame::with_tangent(n, base.s);
     let (bsdf, frame, _) = inner.at(hit, front, wo, frame, u);
