@@ -31,6 +31,7 @@
 //! | the Disney BSDF (diffuse, sheen, GGX reflection and transmission, clearcoat) | [`principled`] | `principled` |
 //! | rough dielectric (GGX or Beckmann microfacets) | [`roughdielectric`] | `roughdielectric` |
 //! | thin dielectric slab (a pane of glass) | [`thindielectric`] | `thindielectric` |
+//! | the thin Disney BSDF (a two-sided sheet: diffuse and GGX reflection and transmission, sheen) | [`principledthin`] | `principledthin` |
 //!
 //! Textured parameters and Mitsuba's wrappers (`blendbsdf`, `mask`, `twosided` with two BSDFs,
 //! `normalmap`, `bumpmap`) make the BSDF at each hit: [`composite`].
@@ -55,6 +56,7 @@ pub mod mirror;
 pub mod phong;
 pub mod plastic;
 pub mod principled;
+pub mod principledthin;
 pub mod roughconductor;
 pub mod roughdielectric;
 pub mod roughplastic;
@@ -68,6 +70,7 @@ pub use mirror::Mirror;
 pub use phong::Phong;
 pub use plastic::Plastic;
 pub use principled::Principled;
+pub use principledthin::PrincipledThin;
 pub use roughconductor::RoughConductor;
 pub use roughdielectric::RoughDielectric;
 pub use roughplastic::RoughPlastic;
@@ -187,6 +190,7 @@ pub enum Bsdf {
     Principled(Principled),
     RoughDielectric(RoughDielectric),
     ThinDielectric(ThinDielectric),
+    PrincipledThin(PrincipledThin),
 }
 
 impl Default for Bsdf {
@@ -254,6 +258,7 @@ impl Bsdf {
         "principled",
         "roughdielectric",
         "thindielectric",
+        "principledthin",
     ];
 
     /// The BSDF of the kind `p` names, built from its parameters.
@@ -271,6 +276,7 @@ impl Bsdf {
             "principled" => Bsdf::Principled(Principled::from_params(p)?),
             "roughdielectric" => Bsdf::RoughDielectric(RoughDielectric::from_params(p)?),
             "thindielectric" => Bsdf::ThinDielectric(ThinDielectric::from_params(p)?),
+            "principledthin" => Bsdf::PrincipledThin(PrincipledThin::from_params(p)?),
             _ => return Err(p.unknown_kind(Self::KINDS)),
         })
     }
@@ -289,6 +295,7 @@ impl Bsdf {
             "principled" => Principled::TEXTURED,
             "roughdielectric" => RoughDielectric::TEXTURED,
             "thindielectric" => ThinDielectric::TEXTURED,
+            "principledthin" => PrincipledThin::TEXTURED,
             _ => &[],
         }
     }
@@ -307,6 +314,7 @@ impl Bsdf {
             Bsdf::Principled(b) => b.set_textured(slot, value),
             Bsdf::RoughDielectric(b) => b.set_textured(slot, value),
             Bsdf::ThinDielectric(b) => b.set_textured(slot, value),
+            Bsdf::PrincipledThin(b) => b.set_textured(slot, value),
             Bsdf::Phong(_) | Bsdf::Mirror(_) => {}
         }
     }
@@ -325,6 +333,7 @@ impl Bsdf {
             Bsdf::Mirror(_) | Bsdf::Conductor(_) | Bsdf::Dielectric(_) => false,
             Bsdf::RoughDielectric(_) => true,
             Bsdf::ThinDielectric(_) => false,
+            Bsdf::PrincipledThin(_) => true,
         }
     }
 
@@ -334,6 +343,7 @@ impl Bsdf {
     pub fn transmits(&self) -> bool {
         match self {
             Bsdf::Dielectric(_) | Bsdf::RoughDielectric(_) | Bsdf::ThinDielectric(_) => true,
+            Bsdf::PrincipledThin(_) => true,
             Bsdf::Principled(b) => b.transmits(),
             Bsdf::Diffuse(_)
             | Bsdf::Plastic(_)
@@ -362,6 +372,7 @@ impl Bsdf {
             | Bsdf::Plastic(_)
             | Bsdf::RoughPlastic(_)
             | Bsdf::ThinDielectric(_) => false,
+            Bsdf::PrincipledThin(b) => b.anisotropic != 0.0,
         }
     }
 
@@ -388,6 +399,7 @@ impl Bsdf {
             | Bsdf::Conductor(_)
             | Bsdf::Dielectric(_)
             | Bsdf::ThinDielectric(_) => Vec3::ZERO,
+            Bsdf::PrincipledThin(b) => b.eval(frame, wo, wi),
         }
     }
 
@@ -409,6 +421,7 @@ impl Bsdf {
             | Bsdf::Conductor(_)
             | Bsdf::Dielectric(_)
             | Bsdf::ThinDielectric(_) => 0.0,
+            Bsdf::PrincipledThin(b) => b.pdf(frame, wo, wi),
         }
     }
 
@@ -437,6 +450,7 @@ impl Bsdf {
             Bsdf::Principled(b) => b.sample(frame, wo, front, u, u_lobe),
             Bsdf::RoughDielectric(b) => b.sample(frame, wo, front, u, u_lobe),
             Bsdf::ThinDielectric(b) => b.sample(frame, wo, u_lobe),
+            Bsdf::PrincipledThin(b) => b.sample(frame, wo, u, u_lobe),
         }
     }
 
@@ -455,6 +469,7 @@ impl Bsdf {
             | Bsdf::RoughConductor(_)
             | Bsdf::RoughDielectric(_)
             | Bsdf::ThinDielectric(_) => Vec3::ZERO,
+            Bsdf::PrincipledThin(b) => b.diffuse_reflectance(),
         }
     }
 
@@ -472,6 +487,7 @@ impl Bsdf {
             | Bsdf::RoughPlastic(_)
             | Bsdf::Principled(_) => None,
             Bsdf::RoughDielectric(_) | Bsdf::ThinDielectric(_) => None,
+            Bsdf::PrincipledThin(_) => None,
         }
     }
 
@@ -562,6 +578,24 @@ mod tests {
                 eta: 1.5,
                 specular_reflectance: Vec3::ONE,
                 specular_transmittance: Vec3::ONE,
+            }),
+            Bsdf::PrincipledThin(PrincipledThin {
+                base_color: Vec3::new(0.8, 0.3, 0.2),
+                roughness: 0.3,
+                spec_trans: 0.6,
+                eta: 1.4,
+                diff_trans: 0.8,
+                spec_tint: 0.5,
+                ..PrincipledThin::new()
+            }),
+            Bsdf::PrincipledThin(PrincipledThin {
+                base_color: Vec3::new(0.5, 0.7, 0.9),
+                roughness: 0.25,
+                anisotropic: 0.6,
+                spec_trans: 0.3,
+                eta: 1.6,
+                diff_trans: 1.5,
+                ..PrincipledThin::new()
             }),
         ]
     }

@@ -246,14 +246,52 @@ fn smith_ggx1(v: Vec3, m: Vec3, alpha: f32) -> f32 {
     2.0 / (1.0 + (1.0 + alpha * alpha * tan2).sqrt())
 }
 
+/// Burley's diffuse with retro-reflection (2015, eq. 4) blended by `flatness` with the fake
+/// subsurface (2012, section 5.3), as Mitsuba's principled and principledthin have it: the
+/// factor of base_color / π, for |cos θ_o| = `abs_o`, |cos θ_i| = `abs_i` and cos θ_d =
+/// `cos_d` (ω_i to the half vector).
+#[inline]
+pub(crate) fn diffuse_shape(roughness: f32, flatness: f32, abs_o: f32, abs_i: f32, cos_d: f32) -> f32 {
+    let (f_i, f_o) = (schlick_weight(abs_i), schlick_weight(abs_o));
+    let f_diff = (1.0 - 0.5 * f_o) * (1.0 - 0.5 * f_i);
+    let rr = 2.0 * roughness * cos_d * cos_d;
+    let f_retro = rr * (f_i + f_o + f_i * f_o * (rr - 1.0));
+    let lambert = f_diff + f_retro;
+    if flatness > 0.0 {
+        let fss90 = rr / 2.0;
+        let fss = (1.0 + (fss90 - 1.0) * f_i) * (1.0 + (fss90 - 1.0) * f_o);
+        let f_ss = 1.25 * (fss * (1.0 / (abs_i + abs_o) - 0.5) + 0.5);
+        lambert + (f_ss - lambert) * flatness
+    } else {
+        lambert
+    }
+}
+
+/// The sheen's colour (Burley 2012, section 5.4): white tinted towards the base colour's hue
+/// by `sheen_tint`.
+#[inline]
+pub(crate) fn sheen_color(base_color: Vec3, sheen_tint: f32) -> Vec3 {
+    Vec3::ONE + (hue(base_color) - Vec3::ONE) * sheen_tint
+}
+
 /// A weight of [0, 1], `default` if not given.
 pub(crate) fn weight(p: &mut Params, name: &str, default: f32) -> Result<f32, SceneError> {
+    weight_up_to(p, name, default, 1.0)
+}
+
+/// A weight of [0, `max`], `default` if not given.
+pub(crate) fn weight_up_to(
+    p: &mut Params,
+    name: &str,
+    default: f32,
+    max: f32,
+) -> Result<f32, SceneError> {
     let loc = p.loc_of(&[name]);
     let x = p.float_or(&[name], default)?;
-    if !(0.0..=1.0).contains(&x) {
+    if !(0.0..=max).contains(&x) {
         return Err(p.error(
             &loc.unwrap_or_else(|| p.kind_loc.clone()),
-            format!("{name} must be within [0, 1], not {x}"),
+            format!("{name} must be within [0, {max}], not {x}"),
         ));
     }
     Ok(x)
@@ -510,28 +548,15 @@ impl Principled {
         Vec3::splat((1.0 - self.metallic) * (1.0 - self.spec_tint) * f_dielectric) + f_schlick
     }
 
-    /// Burley's diffuse with retro-reflection (2015, eq. 4), the fake subsurface by `flatness`
-    /// (2012, section 5.3), and the sheen (2012, section 5.4), f without the cosine.
+    /// Burley's diffuse with retro-reflection, the fake subsurface and the sheen, f without
+    /// the cosine ([`diffuse_shape`], [`sheen_color`]).
     #[inline]
     fn diffuse_and_sheen(&self, wo: Vec3, wi: Vec3, wh: Vec3, brdf: f32) -> Vec3 {
-        let (abs_o, abs_i) = (wo.z.abs(), wi.z.abs());
-        let (f_i, f_o) = (schlick_weight(abs_i), schlick_weight(abs_o));
-        let f_diff = (1.0 - 0.5 * f_o) * (1.0 - 0.5 * f_i);
         let cos_d = wh.dot(wi);
-        let rr = 2.0 * self.roughness * cos_d * cos_d;
-        let f_retro = rr * (f_i + f_o + f_i * f_o * (rr - 1.0));
-        let lambert = f_diff + f_retro;
-        let shape = if self.flatness > 0.0 {
-            let fss90 = rr / 2.0;
-            let fss = (1.0 + (fss90 - 1.0) * f_i) * (1.0 + (fss90 - 1.0) * f_o);
-            let f_ss = 1.25 * (fss * (1.0 / (abs_i + abs_o) - 0.5) + 0.5);
-            lambert + (f_ss - lambert) * self.flatness
-        } else {
-            lambert
-        };
+        let shape = diffuse_shape(self.roughness, self.flatness, wo.z.abs(), wi.z.abs(), cos_d);
         let mut value = self.base_color * (brdf * FRAC_1_PI * shape);
         if self.sheen > 0.0 && self.metallic < 1.0 {
-            let tint = Vec3::ONE + (hue(self.base_color) - Vec3::ONE) * self.sheen_tint;
+            let tint = sheen_color(self.base_color, self.sheen_tint);
             value += tint * (self.sheen * (1.0 - self.metallic) * schlick_weight(cos_d.abs()));
         }
         value
