@@ -4,17 +4,12 @@
 //! `tests/refs/principled_values.py` (its output `tests/refs/principled_values.txt`).
 
 mod common;
+use common::bsdf::{at, check_mitsuba_values, sample_albedo};
 use common::chi2::*;
 use snell::geometry::ShadingFrame;
 use snell::materials::principled::EtaFrom;
 use snell::materials::{Bsdf, Principled};
 use snell::Vec3;
-
-/// A direction at cos θ = `cos` from the normal, at azimuth `phi` (radians).
-fn at(cos: f32, phi: f32) -> Vec3 {
-    let s = (1.0 - cos * cos).sqrt();
-    Vec3::new(s * phi.cos(), s * phi.sin(), cos)
-}
 
 /// The incident angles of every chi-square run: near normal, oblique, grazing (cos θ = 0.05).
 fn directions() -> Vec<Vec3> {
@@ -112,61 +107,20 @@ fn principled_cases() -> Vec<(Bsdf, bool)> {
     runs
 }
 
-/// The chi-square p-value of `bsdf`'s sampling for ω_o = `wo`, against its pdf averaged over
-/// each point's share of its cell (`kt` x `kp` points in θ and φ, more for the sharp lobes):
-/// the common test's 4 x 4 points per cell miss the peaks of GGX at α = 0.0025 and of
-/// reflections at grazing angles.
+/// The chi-square p-value of `bsdf`'s sampling for ω_o = `wo`, against its pdf refined in
+/// each cell ([`chi2_p_value_refined`]), more for the sharp lobes: the common test's 4 x 4
+/// points per cell miss the peaks of GGX at α = 0.0025 and of reflections at grazing angles.
 fn chi2_smoothed(bsdf: &Bsdf, wo: Vec3, front: bool, seed: u64) -> f64 {
-    use std::f64::consts::PI;
-    let frame = ShadingFrame::new(Vec3::Z);
     let roughness = match bsdf {
         Bsdf::Principled(b) => b.roughness,
         _ => 1.0,
     };
-    let (kt, kp) = match roughness {
+    let refine = match roughness {
         r if r < 0.1 => (8, 8),
         r if r < 0.2 => (5, 5),
         _ => (3, 3),
     };
-    // the common test's sub-cells: a quarter of a cell in θ and in φ
-    let (dt, dp) = (
-        PI / (THETA_BINS * 4) as f64,
-        2.0 * PI / (PHI_BINS * 4) as f64,
-    );
-    chi2(
-        |rng| {
-            bsdf.sample(
-                &frame,
-                wo,
-                front,
-                (rng.next_f32(), rng.next_f32()),
-                rng.next_f32(),
-            )
-            .map(|s| s.wi)
-        },
-        |wi| {
-            let theta = (wi.z.clamp(-1.0, 1.0) as f64).acos();
-            let phi = (wi.y as f64).atan2(wi.x as f64);
-            let mut sum = 0.0;
-            for i in 0..kt {
-                for j in 0..kp {
-                    let t = theta + ((i as f64 + 0.5) / kt as f64 - 0.5) * dt;
-                    let p = phi + ((j as f64 + 0.5) / kp as f64 - 0.5) * dp;
-                    let w = Vec3::new(
-                        (t.sin() * p.cos()) as f32,
-                        (t.sin() * p.sin()) as f32,
-                        t.cos() as f32,
-                    );
-                    sum += bsdf.pdf(&frame, wo, w, front) as f64 * t.sin();
-                }
-            }
-            // a floor of 1e-9 (0.02 samples expected over the sphere): where a transmission's
-            // pdf falls to zero continuously, a cell's sliver can take a sample that all its
-            // quadrature points miss (none of the samples has pdf 0 itself)
-            ((sum / (kt * kp) as f64 / theta.sin()) as f32).max(1e-9)
-        },
-        seed,
-    )
+    chi2_p_value_refined(bsdf, wo, front, seed, refine)
 }
 
 /// Every run passes at significance 0.01 over all of them (Sidak).
@@ -227,34 +181,13 @@ fn transmits(b: &Bsdf) -> bool {
 /// is f |cos| / pdf.
 #[test]
 fn principled_weights_and_energy() {
-    let frame = ShadingFrame::new(Vec3::Z);
     let mut rng = common::Rng::new(7);
     for (bsdf, front) in principled_cases() {
         let Bsdf::Principled(b) = bsdf else {
             unreachable!()
         };
         for wo in directions() {
-            let count = 20_000;
-            let mut sum = Vec3::ZERO;
-            for _ in 0..count {
-                let u = (rng.f(), rng.f());
-                let Some(s) = bsdf.sample(&frame, wo, front, u, rng.f()) else {
-                    continue;
-                };
-                let f = bsdf.eval(&frame, wo, s.wi, front);
-                let expected = f * s.wi.z.abs() / s.pdf;
-                let pdf = bsdf.pdf(&frame, wo, s.wi, front);
-                assert!(
-                    (s.weight - expected).abs().max_element()
-                        <= 1e-4 * expected.max_element().max(1.0),
-                    "{b:?}: weight {} against {expected}",
-                    s.weight
-                );
-                assert!((s.pdf - pdf).abs() <= 1e-4 * pdf, "{b:?}");
-                // the radiance compression of refraction is not energy
-                sum += s.weight / s.radiance_scale;
-            }
-            let albedo = sum / count as f32;
+            let albedo = sample_albedo(&bsdf, wo, front, &mut rng, 20_000);
             // Burley's retro-reflection and the sheen add energy at grazing angles
             let conserving = b.roughness <= 0.3 && b.sheen == 0.0 && wo.z > 0.1;
             if conserving {
@@ -271,39 +204,16 @@ fn principled_weights_and_energy() {
 /// 1e-3 relative.
 #[test]
 fn principled_values_are_mitsubas() {
-    let text = include_str!("refs/principled_values.txt");
-    let frame = ShadingFrame::new(Vec3::Z);
-    let mut checked = 0;
-    for line in text.lines() {
-        let w: Vec<&str> = line.split_whitespace().collect();
-        let n: Vec<f32> = w[2..].iter().map(|x| x.parse().unwrap()).collect();
-        let bsdf = match w[0] {
-            "principled" => Bsdf::Principled(principled_from(w[1])),
-            _ => continue,
-        };
-        let (wo, wi) = (Vec3::new(n[0], n[1], n[2]), Vec3::new(n[3], n[4], n[5]));
-        let (f_ref, pdf_ref) = (Vec3::new(n[6], n[7], n[8]), n[9]);
-        // Snell's frame has its normal on ω_o's side
-        let front = wo.z > 0.0;
-        let flip = |v: Vec3| if front { v } else { Vec3::new(v.x, v.y, -v.z) };
-        let f = bsdf.eval(&frame, flip(wo), flip(wi), front);
-        let pdf = bsdf.pdf(&frame, flip(wo), flip(wi), front);
-        let close = |a: f32, b: f32| (a - b).abs() <= 1e-3 * b.abs() + 1e-6;
-        assert!(
-            (0..3).all(|c| close(f[c], f_ref[c])),
-            "{line}: f {f} against Mitsuba's {f_ref}"
-        );
+    let checked = check_mitsuba_values(
+        include_str!("refs/principled_values.txt"),
+        "principled",
+        |params| Bsdf::Principled(principled_from(params)),
         // Mitsuba's pdf is not zero for ω_o inside a surface that does not transmit, where
         // its `sample` gives nothing: Snell's is the density of its samples, zero there
-        let Bsdf::Principled(b) = bsdf else {
-            unreachable!()
-        };
-        let pdf_ref = if front || b.transmits() { pdf_ref } else { 0.0 };
-        assert!(
-            close(pdf, pdf_ref),
-            "{line}: pdf {pdf} against Mitsuba's {pdf_ref}"
-        );
-        checked += 1;
-    }
+        |bsdf, front, pdf| match bsdf {
+            Bsdf::Principled(b) if !front && !b.transmits() => 0.0,
+            _ => pdf,
+        },
+    );
     assert!(checked >= 200);
 }

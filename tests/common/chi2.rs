@@ -202,3 +202,57 @@ pub fn all_pass(bsdfs: &[Bsdf], directions: &[Vec3], first_seed: u64) {
         }
     }
 }
+
+/// The p-value of `bsdf`'s sampling for ω_o = `wo`, against its pdf averaged over each point's
+/// share of its cell (`kt` x `kp` points in θ and φ, `refine`, around each of the common test's
+/// 4 x 4 points): more for the sharp lobes, whose peaks (GGX at α = 0.0025, reflections at
+/// grazing angles) the 4 x 4 points per cell miss.
+pub fn chi2_p_value_refined(
+    bsdf: &Bsdf,
+    wo: Vec3,
+    front: bool,
+    seed: u64,
+    refine: (usize, usize),
+) -> f64 {
+    let frame = ShadingFrame::new(Vec3::Z);
+    let (kt, kp) = refine;
+    // the common test's sub-cells: a quarter of a cell in θ and in φ
+    let (dt, dp) = (
+        PI / (THETA_BINS * 4) as f64,
+        2.0 * PI / (PHI_BINS * 4) as f64,
+    );
+    chi2(
+        |rng| {
+            bsdf.sample(
+                &frame,
+                wo,
+                front,
+                (rng.next_f32(), rng.next_f32()),
+                rng.next_f32(),
+            )
+            .map(|s| s.wi)
+        },
+        |wi| {
+            let theta = (wi.z.clamp(-1.0, 1.0) as f64).acos();
+            let phi = (wi.y as f64).atan2(wi.x as f64);
+            let mut sum = 0.0;
+            for i in 0..kt {
+                for j in 0..kp {
+                    let t = theta + ((i as f64 + 0.5) / kt as f64 - 0.5) * dt;
+                    let p = phi + ((j as f64 + 0.5) / kp as f64 - 0.5) * dp;
+                    let w = Vec3::new(
+                        (t.sin() * p.cos()) as f32,
+                        (t.sin() * p.sin()) as f32,
+                        t.cos() as f32,
+                    );
+                    sum += bsdf.pdf(&frame, wo, w, front) as f64 * t.sin();
+                }
+            }
+            // a floor of 1e-9 (0.02 samples expected over the sphere): where a transmission's
+            // pdf falls to zero continuously, a cell's sliver can take a sample that all its
+            // quadrature points miss (none of the samples has pdf 0 itself)
+            ((sum / (kt * kp) as f64 / theta.sin()) as f32).max(1e-9)
+        },
+        seed,
+    )
+}

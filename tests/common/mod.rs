@@ -1,6 +1,7 @@
 //! Helpers shared by the tests: a seeded generator, random directions and points.
 #![allow(dead_code)]
 
+pub mod bsdf;
 pub mod chi2;
 
 use snell::sampling::SampleRng;

@@ -40,11 +40,22 @@ CASES = {
         dict(base_color=[0.5, 0.7, 0.9], roughness=0.25, anisotropic=0.6, spec_trans=0.3,
              eta=1.6, diff_trans=0.5),
         dict(),
+        # only diffuse transmission, sheen without tint, low roughness
+        dict(base_color=[0.6, 0.8, 0.4], roughness=0.1, diff_trans=2.0, sheen=0.5),
+        # only the specular lobes, an index below 1 (the scaled roughness falls), tinted
+        dict(base_color=[0.9, 0.5, 0.3], roughness=0.7, spec_trans=1.0, eta=0.8, spec_tint=1.0,
+             anisotropic=0.2),
+        # skewed sampling rates (the pdf's mixture), flatness and retro-reflection
+        dict(base_color=[0.2, 0.4, 0.8], roughness=0.9, spec_trans=0.4, eta=1.33,
+             diff_trans=1.0, flatness=1.0, sheen=0.2, sheen_tint=1.0,
+             diffuse_reflectance_sampling_rate=0.5, specular_reflectance_sampling_rate=2.0,
+             specular_transmittance_sampling_rate=0.3, diffuse_transmittance_sampling_rate=1.5),
     ],
 }
 
 WO = [unit(v) for v in ([0.3, 0.2, 0.9], [-0.6, 0.1, 0.4], [0.05, -0.9, 0.2],
-                        [0.7, 0.0, 0.05], [0.2, -0.3, -0.8], [-0.5, 0.4, -0.3])]
+                        [0.7, 0.0, 0.05], [0.2, -0.3, -0.8], [-0.5, 0.4, -0.3],
+                        [0.1, 0.99, -0.04])]
 WI = [unit(v) for v in ([-0.2, -0.1, 0.95], [0.5, 0.3, 0.6], [-0.4, 0.7, 0.3],
                         [0.1, 0.2, -0.9], [-0.3, -0.5, -0.5], [0.6, -0.1, 0.2],
                         [0.05, 0.0, 1.0], [-0.8, 0.3, -0.25])]
