@@ -6,7 +6,6 @@
 mod common;
 use common::bsdf::{at, check_mitsuba_values, sample_albedo};
 use common::chi2::*;
-use snell::geometry::ShadingFrame;
 use snell::materials::principled::EtaFrom;
 use snell::materials::{Bsdf, Principled};
 use snell::Vec3;

@@ -107,18 +107,20 @@ fn cases() -> Vec<PrincipledThin> {
     ]
 }
 
-/// The points per cell of the pdf's integration: more for the sharpest lobe (the reflection's
-/// roughness, or the transmission's scaled by 0.65 η - 0.35).
+/// The points per cell of the pdf's integration: more for a sharp lobe (the reflection's
+/// roughness, or the transmission's scaled by 0.65 η - 0.35, below 0.2), whose grazing peak
+/// the common 4 x 4 points miss (at roughness 0.2, η 1.5 and cos θ_o = 0.05, 5 x 5 points give
+/// p = 1e-4, 8 x 8 and 12 x 12 the same 5e-3).
 fn refine(b: &PrincipledThin) -> (usize, usize) {
     let r = if b.spec_trans > 0.0 {
         b.roughness.min((0.65 * b.eta - 0.35) * b.roughness)
     } else {
         1.0
     };
-    match r {
-        r if r < 0.1 => (8, 8),
-        r if r < 0.2 => (5, 5),
-        _ => (3, 3),
+    if r < 0.2 {
+        (8, 8)
+    } else {
+        (3, 3)
     }
 }
 

@@ -251,7 +251,13 @@ fn smith_ggx1(v: Vec3, m: Vec3, alpha: f32) -> f32 {
 /// factor of base_color / π, for |cos θ_o| = `abs_o`, |cos θ_i| = `abs_i` and cos θ_d =
 /// `cos_d` (ω_i to the half vector).
 #[inline]
-pub(crate) fn diffuse_shape(roughness: f32, flatness: f32, abs_o: f32, abs_i: f32, cos_d: f32) -> f32 {
+pub(crate) fn diffuse_shape(
+    roughness: f32,
+    flatness: f32,
+    abs_o: f32,
+    abs_i: f32,
+    cos_d: f32,
+) -> f32 {
     let (f_i, f_o) = (schlick_weight(abs_i), schlick_weight(abs_o));
     let f_diff = (1.0 - 0.5 * f_o) * (1.0 - 0.5 * f_i);
     let rr = 2.0 * roughness * cos_d * cos_d;
