@@ -263,4 +263,13 @@ fn principledthin_loads_from_mitsuba_xml() {
         e.starts_with("s.xml:3:") && e.contains("diff_trans must be within [0, 2], not 2.5"),
         "{e}"
     );
+    // Snell's TOML format reads the same names
+    let toml = "[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\nfov = 40\n[materials.m]\ntype = \"principledthin\"\nspec_trans = 0.5\nroughness = -1\n[[shapes]]\ntype = \"sphere\"\nmaterial = \"m\"\n";
+    let e = snell::formats::parse_scene(std::path::Path::new("s.toml"), toml)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with("s.toml:8:") && e.contains("roughness must be within [0, 1], not -1"),
+        "{e}"
+    );
 }
