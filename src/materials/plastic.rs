@@ -141,7 +141,7 @@ impl Plastic {
     }
 
     /// The diffuse part f(ω_o, ω_i).
-    #[inline(always)]
+    #[inline(never)]
     pub fn eval(&self, frame: &ShadingFrame, wo: Vec3, wi: Vec3) -> Vec3 {
         if !same_side(frame, wo, wi) {
             return Vec3::ZERO;
@@ -152,7 +152,7 @@ impl Plastic {
     }
 
     /// The density of the diffuse samples: cos θ_i / π times the diffuse lobe's probability.
-    #[inline(always)]
+    #[inline(never)]
     pub fn pdf(&self, frame: &ShadingFrame, wo: Vec3, wi: Vec3) -> f32 {
         if !same_side(frame, wo, wi) {
             return 0.0;
@@ -163,7 +163,7 @@ impl Plastic {
 
     /// The delta reflection with its probability (weight F s / its probability), else the
     /// cosine-weighted hemisphere.
-    #[inline(always)]
+    #[inline(never)]
     pub fn sample(
         &self,
         frame: &ShadingFrame,

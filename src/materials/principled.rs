@@ -657,21 +657,21 @@ impl Principled {
         }
     }
 
-    #[inline]
+    #[inline(never)]
     pub fn eval(&self, frame: &ShadingFrame, wo: Vec3, wi: Vec3, front: bool) -> Vec3 {
         let f = frame.frame();
         let s = |v: Vec3| Self::to_surface(f.to_local(v), front);
         self.eval_local(s(wo), s(wi))
     }
 
-    #[inline]
+    #[inline(never)]
     pub fn pdf(&self, frame: &ShadingFrame, wo: Vec3, wi: Vec3, front: bool) -> f32 {
         let f = frame.frame();
         let s = |v: Vec3| Self::to_surface(f.to_local(v), front);
         self.pdf_local(s(wo), s(wi))
     }
 
-    #[inline]
+    #[inline(never)]
     pub fn sample(
         &self,
         frame: &ShadingFrame,

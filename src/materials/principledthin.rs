@@ -323,7 +323,7 @@ impl PrincipledThin {
         }
     }
 
-    #[inline]
+    #[inline(never)]
     pub fn eval(&self, frame: &ShadingFrame, wo: Vec3, wi: Vec3) -> Vec3 {
         let f = frame.frame();
         let (wo, wi) = (f.to_local(wo), f.to_local(wi));
@@ -331,7 +331,7 @@ impl PrincipledThin {
         self.eval_local(wo * s, wi * s)
     }
 
-    #[inline]
+    #[inline(never)]
     pub fn pdf(&self, frame: &ShadingFrame, wo: Vec3, wi: Vec3) -> f32 {
         let f = frame.frame();
         let (wo, wi) = (f.to_local(wo), f.to_local(wi));
@@ -339,7 +339,7 @@ impl PrincipledThin {
         self.pdf_local(wo * s, wi * s)
     }
 
-    #[inline]
+    #[inline(never)]
     pub fn sample(
         &self,
         frame: &ShadingFrame,

@@ -169,13 +169,13 @@ impl RoughDielectric {
         }
     }
 
-    #[inline]
+    #[inline(never)]
     pub fn eval(&self, frame: &ShadingFrame, wo: Vec3, wi: Vec3, front: bool) -> Vec3 {
         let f = frame.frame();
         self.eval_local(f.to_local(wo), f.to_local(wi), self.eta_from(front))
     }
 
-    #[inline]
+    #[inline(never)]
     pub fn pdf(&self, frame: &ShadingFrame, wo: Vec3, wi: Vec3, front: bool) -> f32 {
         let f = frame.frame();
         self.pdf_local(f.to_local(wo), f.to_local(wi), self.eta_from(front))
@@ -184,7 +184,7 @@ impl RoughDielectric {
     /// A normal m from `u`; reflection in it if `u_lobe` < F(ω_o . m), else refraction. The
     /// density and the value are those of `pdf` and `eval` at the direction drawn (from its
     /// half vector, equal to m but for rounding), so that weight = f |cos θ_i| / pdf exactly.
-    #[inline]
+    #[inline(never)]
     pub fn sample(
         &self,
         frame: &ShadingFrame,

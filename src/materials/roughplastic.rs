@@ -476,13 +476,13 @@ impl RoughPlastic {
         ps * specular + (1.0 - ps) * cosine_hemisphere_pdf(wi.z)
     }
 
-    #[inline(always)]
+    #[inline(never)]
     pub fn eval(&self, frame: &ShadingFrame, wo: Vec3, wi: Vec3) -> Vec3 {
         let f = frame.frame();
         self.eval_local(f.to_local(wo), f.to_local(wi))
     }
 
-    #[inline(always)]
+    #[inline(never)]
     pub fn pdf(&self, frame: &ShadingFrame, wo: Vec3, wi: Vec3) -> f32 {
         let f = frame.frame();
         self.pdf_local(f.to_local(wo), f.to_local(wi))
@@ -490,7 +490,7 @@ impl RoughPlastic {
 
     /// The specular lobe (a normal reflected) with its probability, else the cosine-weighted
     /// hemisphere; weight f cos θ_i / pdf of the mixture.
-    #[inline(always)]
+    #[inline(never)]
     pub fn sample(
         &self,
         frame: &ShadingFrame,
