@@ -30,7 +30,7 @@
 //! approximation of G1 (relative error below 0.35%).
 
 use crate::params::{Params, SceneError};
-use glam::Vec3;
+use glam::{DVec3, Vec3};
 use std::f32::consts::{PI, TAU};
 
 /// Mitsuba 3's lower limit of the roughness.
@@ -56,53 +56,112 @@ pub struct Microfacet {
 }
 
 /// The error function, by the rational approximation 7.1.26 of M. Abramowitz and I. Stegun,
-/// "Handbook of Mathematical Functions" (absolute error below 1.5e-7).
-fn erf(x: f32) -> f32 {
-    let (sign, x) = (x.signum(), x.abs() as f64);
+/// "Handbook of Mathematical Functions" (absolute error below 1.5e-7), in f64.
+pub(crate) fn erf_f64(x: f64) -> f64 {
+    let (sign, x) = (x.signum(), x.abs());
     let t = 1.0 / (1.0 + 0.3275911 * x);
     let poly = t
         * (0.254829592
             + t * (-0.284496736 + t * (1.421413741 + t * (-1.453152027 + t * 1.061405429))));
-    sign * (1.0 - poly * (-x * x).exp()) as f32
+    sign * (1.0 - poly * (-x * x).exp())
 }
 
-/// The inverse error function, by M. Giles' single-precision approximation ("Approximating
-/// the erfinv function", GPU Computing Gems Jade Edition, 2011), for x in (-1, 1).
+/// [`erf_f64`] rounded to f32.
+fn erf(x: f32) -> f32 {
+    erf_f64(x as f64) as f32
+}
+
+/// M. Giles' single-precision polynomials of erfinv(x) / x ("Approximating the erfinv
+/// function", GPU Computing Gems Jade Edition, 2011), highest degree first: in w - 2.5 where
+/// w = -ln(1 - x²) < 5, and in sqrt(w) - 3 beyond. (Each of these f64 numbers rounds to the
+/// same f32 as its decimal.)
+const ERFINV_CENTRAL: [f64; 9] = [
+    2.81022636e-8,
+    3.43273939e-7,
+    -3.5233877e-6,
+    -4.39150654e-6,
+    0.00021858087,
+    -0.00125372503,
+    -0.00417768164,
+    0.246640727,
+    1.50140941,
+];
+const ERFINV_TAIL: [f64; 9] = [
+    -0.000200214257,
+    0.000100950558,
+    0.00134934322,
+    -0.00367342844,
+    0.00573950773,
+    -0.0076224613,
+    0.00943887047,
+    1.00167406,
+    2.83297682,
+];
+
+/// The inverse error function by Giles' polynomials ([`ERFINV_CENTRAL`], [`ERFINV_TAIL`]),
+/// evaluated in f64, for x in (-1, 1).
+pub(crate) fn erfinv_f64(x: f64) -> f64 {
+    let w = -((1.0 - x) * (1.0 + x)).ln();
+    let (t, coefficients) = if w < 5.0 {
+        (w - 2.5, &ERFINV_CENTRAL)
+    } else {
+        (w.sqrt() - 3.0, &ERFINV_TAIL)
+    };
+    coefficients.iter().fold(0.0, |p, &c| p * t + c) * x
+}
+
+/// The inverse error function by Giles' polynomials, evaluated in f32 (infinite at ±1).
 fn erfinv(x: f32) -> f32 {
     if x.abs() >= 1.0 {
         return f32::INFINITY.copysign(x);
     }
     let w = -((1.0 - x) * (1.0 + x)).ln();
-    let p = if w < 5.0 {
-        let w = w - 2.5;
-        [
-            3.43273939e-7,
-            -3.5233877e-6,
-            -4.39150654e-6,
-            0.00021858087,
-            -0.00125372503,
-            -0.00417768164,
-            0.246640727,
-            1.50140941,
-        ]
-        .iter()
-        .fold(2.81022636e-8, |p, c| c + p * w)
+    let (t, coefficients) = if w < 5.0 {
+        (w - 2.5, &ERFINV_CENTRAL)
     } else {
-        let w = w.sqrt() - 3.0;
-        [
-            0.000100950558,
-            0.00134934322,
-            -0.00367342844,
-            0.00573950773,
-            -0.0076224613,
-            0.00943887047,
-            1.00167406,
-            2.83297682,
-        ]
-        .iter()
-        .fold(-0.000200214257, |p, c| c + p * w)
+        (w.sqrt() - 3.0, &ERFINV_TAIL)
     };
-    p * x
+    coefficients.iter().fold(0.0f32, |p, &c| p * t + c as f32) * x
+}
+
+/// Defines `$name(kind, xy, z)`: Smith's G1 as Mitsuba 3.9.1 computes it
+/// (`MicrofacetDistribution::smith_g1`) for a direction ω with `xy` = (α_u ω_x)² + (α_v ω_y)²
+/// and `z` = ω_z, on the side of the normal it sees: exact for GGX, Walter et al.'s rational
+/// approximation for Beckmann (EGSR 2007, eq. 27; relative error below 0.35%), where
+/// [`Microfacet::g1`] has the exact form. One body for the two precisions its users compute
+/// in (f32 in the BSDF, f64 in [`super::roughplastic`]'s tables).
+macro_rules! define_mitsuba_smith_g1 {
+    ($name:ident, $float:ty) => {
+        #[inline(always)]
+        fn $name(kind: MicrofacetKind, xy: $float, z: $float) -> $float {
+            if xy == 0.0 {
+                return 1.0;
+            }
+            let tan2 = xy / (z * z);
+            match kind {
+                MicrofacetKind::Ggx => 2.0 / (1.0 + (1.0 + tan2).sqrt()),
+                MicrofacetKind::Beckmann => {
+                    let a = 1.0 / tan2.sqrt();
+                    if a >= 1.6 {
+                        1.0
+                    } else {
+                        (3.535 * a + 2.181 * a * a) / (1.0 + 2.276 * a + 2.577 * a * a)
+                    }
+                }
+            }
+        }
+    };
+}
+define_mitsuba_smith_g1!(mitsuba_smith_g1_f32, f32);
+define_mitsuba_smith_g1!(mitsuba_smith_g1_f64, f64);
+
+/// Smith's G1(ω, m) as Mitsuba 3.9.1 computes it ([`Microfacet::mitsuba_g1`]), in f64, for
+/// the isotropic roughness `alpha`; zero when ω sees the back of m.
+pub(crate) fn mitsuba_g1_f64(kind: MicrofacetKind, alpha: f64, w: DVec3, m: DVec3) -> f64 {
+    if w.dot(m) * w.z <= 0.0 {
+        return 0.0;
+    }
+    mitsuba_smith_g1_f64(kind, alpha * alpha * (w.x * w.x + w.y * w.y), w.z)
 }
 
 /// 1 / sqrt(π).
@@ -256,6 +315,19 @@ impl Microfacet {
             return 0.0;
         }
         1.0 / (1.0 + self.lambda(w))
+    }
+
+    /// Smith's G1(ω, m) as Mitsuba 3.9.1 computes it (`MicrofacetDistribution::smith_g1`):
+    /// for Beckmann Walter et al.'s rational approximation instead of [`Microfacet::g1`]'s
+    /// exact form, for the kinds whose values must agree with Mitsuba's to 10⁻³
+    /// ([`super::roughplastic`]); zero when ω sees the back of m.
+    #[inline(always)]
+    pub(crate) fn mitsuba_g1(&self, w: Vec3, m: Vec3) -> f32 {
+        if w.dot(m) * w.z <= 0.0 {
+            return 0.0;
+        }
+        let xy = (self.alpha_u * w.x).powi(2) + (self.alpha_v * w.y).powi(2);
+        mitsuba_smith_g1_f32(self.kind, xy, w.z)
     }
 
     /// G(ω_i, ω_o, m) = G1(ω_i, m) G1(ω_o, m), as Mitsuba 3 has it.
@@ -417,6 +489,23 @@ mod tests {
                 let u = i as f32 / 100.0;
                 let x = beckmann_visible_slope(tan, u);
                 assert!((c(x) / total - u).abs() < 2e-6, "tan {tan} u {u}: {x}");
+            }
+        }
+    }
+
+    /// Mitsuba's G1 is the exact one for GGX and within Walter et al.'s 0.35% of it for
+    /// Beckmann; its f64 form gives the same values.
+    #[test]
+    fn mitsuba_g1_approximates_the_exact_one() {
+        for kind in [MicrofacetKind::Ggx, MicrofacetKind::Beckmann] {
+            let d = Microfacet::new(kind, 0.3, 0.3, true);
+            for i in 0..90 {
+                let t = (i as f32).to_radians();
+                let w = Vec3::new(t.sin(), 0.0, t.cos());
+                let (exact, mitsuba) = (d.g1(w, Vec3::Z), d.mitsuba_g1(w, Vec3::Z));
+                let f64_form = mitsuba_g1_f64(kind, 0.3, w.as_dvec3(), DVec3::Z);
+                assert!((mitsuba - exact).abs() <= 3.6e-3 * exact, "{kind:?} {i}");
+                assert!((f64_form - mitsuba as f64).abs() < 1e-6, "{kind:?} {i}");
             }
         }
     }

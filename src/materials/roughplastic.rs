@@ -16,22 +16,25 @@
 //! T(ω) = ∫ D_ω(m) G1(ω_t, m) (1 - F(ω . m)) dm, R(ω) = ∫ D_ω(m) G1(ω_r, m) F(ω . m) dm
 //! (ω_t, ω_r refracted and reflected in m, counted when on the far and the near side).
 //! [`coating_integral`] computes them as Mitsuba does, by Gauss-Legendre nodes on the unit
-//! square mapped through Mitsuba's visible-normal sampler (written here, `visible_slopes`):
-//! that quadrature's own error (a few 10⁻⁴ at grazing angles, from the map's kinks) is then
+//! square mapped through Mitsuba's visible-normal sampler (written here, `visible_slopes`; not
+//! [`Microfacet::sample`], whose map of the square is another one for GGX and whose Beckmann
+//! inversion is iterated to convergence, where Mitsuba takes three Newton steps): that
+//! quadrature's own error (a few 10⁻⁴ at grazing angles, from the map's kinks) is then
 //! Mitsuba's too, which matters to the lobe probabilities, (1 - T) being small.
 //!
 //! Mitsuba's Smith G1 of the Beckmann distribution is Walter et al.'s rational approximation
 //! (B. Walter, S. Marschner, H. Li, K. Torrance, "Microfacet Models for Refraction through
-//! Rough Surfaces", EGSR 2007, eq. 27), not the exact erf form of [`super::microfacet`]:
-//! [`smith_g1`] here follows Mitsuba, so that the values agree to 10⁻³ (the shared module is
-//! left as it is). Only isotropic roughness (Mitsuba 3 refuses anisotropic), not textured.
+//! Rough Surfaces", EGSR 2007, eq. 27), not the exact erf form of [`Microfacet::g1`]: this
+//! kind uses [`Microfacet::mitsuba_g1`] (and its f64 form [`mitsuba_g1_f64`] in the tables),
+//! so that the values agree to 10⁻³. Only isotropic roughness (Mitsuba 3 refuses
+//! anisotropic), not textured.
 //!
 //! f is symmetric in ω_o and ω_i (F(ω_o . h) = F(ω_i . h), G and T(θ_o) T(θ_i) are symmetric),
 //! so both parts are reciprocal. Sampling picks the specular lobe with probability
 //! (1 - T(θ_o)) w / ((1 - T(θ_o)) w + T(θ_o) (1 - w)), w = s̄ / (d̄ + s̄), and samples it by the
 //! distribution's normals reflected; else the cosine-weighted hemisphere.
 
-use super::microfacet::{Microfacet, MicrofacetKind};
+use super::microfacet::{erf_f64, erfinv_f64, mitsuba_g1_f64, Microfacet, MicrofacetKind};
 use super::plastic::{internal_scattering, plastic_params};
 use super::BsdfSample;
 use crate::geometry::ShadingFrame;
@@ -65,55 +68,6 @@ pub struct RoughPlastic {
     pub external_transmittance: &'static [f32; TRANSMITTANCE_RES],
     /// R_i, the coating's reflectance for diffuse light from inside.
     pub internal_reflectance: f32,
-}
-
-/// Smith's G1(v, m) as Mitsuba 3.9.1 computes it (`MicrofacetDistribution::smith_g1`): exact
-/// for GGX, Walter et al.'s rational approximation (eq. 27, relative error below 0.35%) for
-/// Beckmann; zero when v sees the back of m.
-#[inline(always)]
-pub fn smith_g1(d: &Microfacet, v: Vec3, m: Vec3) -> f32 {
-    if v.dot(m) * v.z <= 0.0 {
-        return 0.0;
-    }
-    let xy = (d.alpha_u * v.x).powi(2) + (d.alpha_v * v.y).powi(2);
-    if xy == 0.0 {
-        return 1.0;
-    }
-    let tan2 = xy / (v.z * v.z);
-    match d.kind {
-        MicrofacetKind::Ggx => 2.0 / (1.0 + (1.0 + tan2).sqrt()),
-        MicrofacetKind::Beckmann => {
-            let a = 1.0 / tan2.sqrt();
-            if a >= 1.6 {
-                1.0
-            } else {
-                (3.535 * a + 2.181 * a * a) / (1.0 + 2.276 * a + 2.577 * a * a)
-            }
-        }
-    }
-}
-
-/// [`smith_g1`] in f64, for the integrals.
-fn smith_g1_f64(kind: MicrofacetKind, alpha: f64, v: DVec3, m: DVec3) -> f64 {
-    if v.dot(m) * v.z <= 0.0 {
-        return 0.0;
-    }
-    let xy = alpha * alpha * (v.x * v.x + v.y * v.y);
-    if xy == 0.0 {
-        return 1.0;
-    }
-    let tan2 = xy / (v.z * v.z);
-    match kind {
-        MicrofacetKind::Ggx => 2.0 / (1.0 + (1.0 + tan2).sqrt()),
-        MicrofacetKind::Beckmann => {
-            let a = 1.0 / tan2.sqrt();
-            if a >= 1.6 {
-                1.0
-            } else {
-                (3.535 * a + 2.181 * a * a) / (1.0 + 2.276 * a + 2.577 * a * a)
-            }
-        }
-    }
 }
 
 /// The nodes and weights of n-point Gauss-Legendre quadrature on [-1, 1]: the roots of the
@@ -158,57 +112,6 @@ fn fresnel_f64(cos_i: f64, eta: f64) -> (f64, Option<f64>) {
     (0.5 * (rs * rs + rp * rp), Some(cos_t))
 }
 
-/// The error function, by the rational approximation 7.1.26 of M. Abramowitz and I. Stegun,
-/// "Handbook of Mathematical Functions" (absolute error below 1.5e-7, as Mitsuba's f32).
-fn erf(x: f64) -> f64 {
-    let (sign, x) = (x.signum(), x.abs());
-    let t = 1.0 / (1.0 + 0.3275911 * x);
-    let poly = t
-        * (0.254829592
-            + t * (-0.284496736 + t * (1.421413741 + t * (-1.453152027 + t * 1.061405429))));
-    sign * (1.0 - poly * (-x * x).exp())
-}
-
-/// The inverse error function on (-1, 1), by M. Giles, "Approximating the erfinv function",
-/// GPU Computing Gems Jade Edition, 2011 (the single-precision polynomials in
-/// w = -ln(1 - x²)).
-fn erfinv(x: f64) -> f64 {
-    let w = -((1.0 - x) * (1.0 + x)).ln();
-    let horner = |w: f64, c: &[f64]| c.iter().fold(0.0, |acc, &k| acc * w + k);
-    let p = if w < 5.0 {
-        horner(
-            w - 2.5,
-            &[
-                2.81022636e-08,
-                3.43273939e-07,
-                -3.5233877e-06,
-                -4.39150654e-06,
-                0.00021858087,
-                -0.00125372503,
-                -0.00417768164,
-                0.246640727,
-                1.50140941,
-            ],
-        )
-    } else {
-        horner(
-            w.sqrt() - 3.0,
-            &[
-                -0.000200214257,
-                0.000100950558,
-                0.00134934322,
-                -0.00367342844,
-                0.00573950773,
-                -0.0076224613,
-                0.00943887047,
-                1.00167406,
-                2.83297682,
-            ],
-        )
-    };
-    p * x
-}
-
 /// The slopes of the unit-roughness distribution's normals visible from a direction at
 /// cos θ = `cos` (in the xz plane, x ≥ 0), from the uniform numbers `u`, by Mitsuba 3.9.1's
 /// `MicrofacetDistribution::sample_visible_11`: for GGX, the visible hemisphere's projection
@@ -240,17 +143,54 @@ fn visible_slopes(kind: MicrofacetKind, cos: f64, u: (f64, f64)) -> (f64, f64) {
         MicrofacetKind::Beckmann => {
             let tan = sin / cos;
             let cot = 1.0 / tan;
-            let max = erf(cot);
+            let max = erf_f64(cot);
             let u = (u.0.clamp(1e-6, 1.0 - 1e-6), u.1.clamp(1e-6, 1.0 - 1e-6));
             let inv_sqrt_pi = 1.0 / std::f64::consts::PI.sqrt();
-            let mut x = max - (max + 1.0) * erf((-u.0.ln()).sqrt());
+            let mut x = max - (max + 1.0) * erf_f64((-u.0.ln()).sqrt());
             let target = u.0 * (1.0 + max + inv_sqrt_pi * tan * (-cot * cot).exp());
             for _ in 0..3 {
-                let slope = erfinv(x);
+                let slope = erfinv_f64(x);
                 let value = 1.0 + x + inv_sqrt_pi * tan * (-slope * slope).exp() - target;
                 x -= value / (1.0 - slope * tan);
             }
-            (erfinv(x), erfinv(2.0 * u.1 - 1.0))
+            (erfinv_f64(x), erfinv_f64(2.0 * u.1 - 1.0))
+        }
+    }
+}
+
+/// The integrand h of [`coating_integral`] at the normal `m` seen from `wi` (`cos_m` = ω . m
+/// > 0): G1(ω_t, m) (1 - F) for the transmittance (`transmit`; ω_t refracted, counted below
+/// the surface), G1(ω_r, m) F for the reflectance (ω_r reflected, counted above it), with
+/// Mitsuba's G1 ([`mitsuba_g1_f64`]).
+fn coating_integrand(
+    kind: MicrofacetKind,
+    alpha: f64,
+    wi: DVec3,
+    m: DVec3,
+    cos_m: f64,
+    eta: f64,
+    transmit: bool,
+) -> f64 {
+    let (f, cos_t) = fresnel_f64(cos_m, eta);
+    if transmit {
+        match cos_t {
+            None => 0.0,
+            Some(cos_t) => {
+                // refracted: ω_t = m (cos_m / η - cos θ_t) - ω / η
+                let wt = m * (cos_m / eta - cos_t) - wi / eta;
+                if wt.z * wi.z >= 0.0 {
+                    0.0
+                } else {
+                    mitsuba_g1_f64(kind, alpha, wt, m) * (1.0 - f)
+                }
+            }
+        }
+    } else {
+        let wr = 2.0 * cos_m * m - wi;
+        if wr.z <= 0.0 {
+            0.0
+        } else {
+            mitsuba_g1_f64(kind, alpha, wr, m) * f
         }
     }
 }
@@ -284,28 +224,7 @@ pub fn coating_integral(
             if cos_m <= 0.0 {
                 continue;
             }
-            let (f, cos_t) = fresnel_f64(cos_m, eta);
-            let h = if transmit {
-                match cos_t {
-                    None => 0.0,
-                    Some(cos_t) => {
-                        // refracted: ω_t = m (cos_m / η - cos θ_t) - ω / η
-                        let wt = m * (cos_m / eta - cos_t) - wi / eta;
-                        if wt.z * wi.z >= 0.0 {
-                            0.0
-                        } else {
-                            smith_g1_f64(kind, alpha, wt, m) * (1.0 - f)
-                        }
-                    }
-                }
-            } else {
-                let wr = 2.0 * cos_m * m - wi;
-                if wr.z <= 0.0 {
-                    0.0
-                } else {
-                    smith_g1_f64(kind, alpha, wr, m) * f
-                }
-            };
+            let h = coating_integrand(kind, alpha, wi, m, cos_m, eta, transmit);
             sum += h * wx * wy * 0.25;
         }
     }
@@ -455,7 +374,7 @@ impl RoughPlastic {
         let d = &self.distribution;
         let h = (wo + wi).normalize();
         let f = fresnel_dielectric(wo.dot(h), 1.0, self.eta);
-        let g = smith_g1(d, wo, h) * smith_g1(d, wi, h);
+        let g = d.mitsuba_g1(wo, h) * d.mitsuba_g1(wi, h);
         let specular = self.specular * (f * d.d(h) * g / (4.0 * wo.z * wi.z));
         let (t_o, t_i) = (self.transmittance(wo.z), self.transmittance(wi.z));
         let diffuse = internal_scattering(self.diffuse, self.internal_reflectance, self.nonlinear)
@@ -553,7 +472,8 @@ mod tests {
     /// half plane t_x < cot θ / α, where (ω . m) / (cos θ m_z) = 1 - α t_x tan θ. The plane is
     /// mapped by t = (tan a, tan b) and integrated by Gauss-Legendre in a and b, the integrand
     /// being smooth there and vanishing at the edges. G1(ω) is the exact one (Mitsuba's visible
-    /// normal sampler draws the exact distribution), G1(ω_t, m) and G1(ω_r, m) are [`smith_g1`].
+    /// normal sampler draws the exact distribution), G1(ω_t, m) and G1(ω_r, m) are
+    /// [`mitsuba_g1_f64`].
     fn slope_space_integral(
         kind: MicrofacetKind,
         alpha: f32,
@@ -595,28 +515,7 @@ mod tests {
                     continue;
                 }
                 let visible = g1_wi * cos_m / (mu * m.z);
-                let (f, cos_t) = fresnel_f64(cos_m, eta);
-                let h = if transmit {
-                    match cos_t {
-                        None => 0.0,
-                        Some(cos_t) => {
-                            // refracted: ω_t = m (cos_m / η - cos θ_t) - ω / η
-                            let wt = m * (cos_m / eta - cos_t) - wi / eta;
-                            if wt.z * wi.z >= 0.0 {
-                                0.0
-                            } else {
-                                smith_g1_f64(kind, alpha, wt, m) * (1.0 - f)
-                            }
-                        }
-                    }
-                } else {
-                    let wr = 2.0 * cos_m * m - wi;
-                    if wr.z <= 0.0 {
-                        0.0
-                    } else {
-                        smith_g1_f64(kind, alpha, wr, m) * f
-                    }
-                };
+                let h = coating_integrand(kind, alpha, wi, m, cos_m, eta, transmit);
                 sum += weight * visible * h;
             }
         }
