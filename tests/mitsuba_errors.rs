@@ -294,3 +294,48 @@ fn integers_beyond_32_bits() {
         "s.xml:4:65: seed must lie between 0 and 9223372036854775807, not -1"
     );
 }
+
+/// The rough kinds read their microfacet distribution as Mitsuba 3.9.1 does (one reader,
+/// `Microfacet::from_params`): `alpha` or both `alpha_u` and `alpha_v`, each error where it
+/// is written; roughplastic takes both only if equal.
+#[test]
+fn rough_kinds_read_their_distribution_as_mitsuba() {
+    let scene = |bsdf: &str| {
+        format!("<scene version=\"3.0.0\">\n<shape type=\"sphere\">\n{bsdf}\n</shape>\nSENSOR\n</scene>\n")
+    };
+    let cases = [
+        (
+            r#"<bsdf type="roughconductor"><float name="alpha_u" value="0.2"/></bsdf>"#,
+            "s.xml:3:13: give both `alpha_u` and `alpha_v`, or `alpha`",
+        ),
+        (
+            r#"<bsdf type="roughconductor"><float name="alpha" value="0.2"/><float name="alpha_u" value="0.2"/><float name="alpha_v" value="0.2"/></bsdf>"#,
+            "s.xml:3:56: give either `alpha` or `alpha_u` and `alpha_v`",
+        ),
+        (
+            r#"<bsdf type="roughconductor"><string name="distribution" value="phong"/></bsdf>"#,
+            "s.xml:3:64: unknown distribution `phong` (supported: beckmann, ggx)",
+        ),
+        (
+            r#"<bsdf type="roughplastic"><float name="alpha_u" value="0.2"/><float name="alpha_v" value="0.3"/></bsdf>"#,
+            "s.xml:3:91: roughplastic does not support anisotropic roughness (as Mitsuba 3)",
+        ),
+        (
+            r#"<bsdf type="roughplastic"><float name="alpha" value="-0.1"/></bsdf>"#,
+            "s.xml:3:54: alpha must not be negative, not -0.1",
+        ),
+    ];
+    for (i, (bsdf, expected)) in cases.iter().enumerate() {
+        let name = format!("rough{i}");
+        assert_eq!(error(&name, &[("s.xml", &scene(bsdf))]), *expected, "{bsdf}");
+    }
+    // equal roughnesses, and roughness 0 (kept at Mitsuba's 1e-4), are fine
+    for bsdf in [
+        r#"<bsdf type="roughplastic"><float name="alpha_u" value="0.2"/><float name="alpha_v" value="0.2"/></bsdf>"#,
+        r#"<bsdf type="roughconductor"><string name="distribution" value="GGX"/><float name="alpha" value="0"/></bsdf>"#,
+    ] {
+        if let Err(e) = load("rough_ok", &[("s.xml", &scene(bsdf))], &MitsubaOptions::default()) {
+            panic!("{bsdf}: {e}");
+        }
+    }
+}

@@ -6,7 +6,7 @@
 //! Evaluated in the local shading frame: anisotropic roughness runs along its tangents (the
 //! frame's own, not yet the surface's dp/du).
 
-use super::microfacet::{Microfacet, MicrofacetKind};
+use super::microfacet::Microfacet;
 use super::BsdfSample;
 use crate::geometry::ShadingFrame;
 use crate::optics::fresnel_conductor;
@@ -44,31 +44,16 @@ impl RoughConductor {
         self.distribution = Microfacet::new(d.kind, au, av, d.sample_visible);
     }
 
-    /// Mitsuba's parameters: `distribution` (`beckmann`, the default, or `ggx`), `alpha`
-    /// (default 0.1) or `alpha_u` and `alpha_v`, `sample_visible` (default true), `eta` and
-    /// `k` or one of Mitsuba's named metals as `material` (neither, or `material="none"`,
-    /// the default, reflects all), and `specular_reflectance` (default 1).
+    /// Mitsuba's parameters: those of the distribution ([`Microfacet::from_params`]:
+    /// `distribution`, beckmann by default, `alpha` 0.1 or both `alpha_u` and `alpha_v`,
+    /// `sample_visible` true; Mitsuba 3.9.1's `roughconductor.cpp` reads them alike), `eta`
+    /// and `k` or one of Mitsuba's named metals as `material` (neither, or
+    /// `material="none"`, the default, reflects all), and `specular_reflectance` (default 1).
     pub fn from_params(p: &mut Params) -> Result<Self, SceneError> {
-        let kind = match p.string(&["distribution"])? {
-            None => MicrofacetKind::Beckmann,
-            Some((d, loc)) => match d.as_str() {
-                "beckmann" => MicrofacetKind::Beckmann,
-                "ggx" => MicrofacetKind::Ggx,
-                other => {
-                    return Err(p.error(
-                        &loc,
-                        format!("unknown distribution `{other}` (supported: beckmann, ggx)"),
-                    ))
-                }
-            },
-        };
-        let alpha = p.positive_or(&["alpha"], 0.1)?;
-        let alpha_u = p.positive_or(&["alpha_u"], alpha)?;
-        let alpha_v = p.positive_or(&["alpha_v"], alpha)?;
-        let sample_visible = p.boolean_or(&["sample_visible"], true)?;
+        let distribution = Microfacet::from_params(p)?;
         let eta_k = super::conductor::eta_k_from_params(p)?;
         Ok(RoughConductor {
-            distribution: Microfacet::new(kind, alpha_u, alpha_v, sample_visible),
+            distribution,
             eta_k,
             specular: p.fraction_or(&["specular_reflectance"], Vec3::ONE)?,
         })

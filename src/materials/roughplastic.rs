@@ -34,7 +34,9 @@
 //! (1 - T(θ_o)) w / ((1 - T(θ_o)) w + T(θ_o) (1 - w)), w = s̄ / (d̄ + s̄), and samples it by the
 //! distribution's normals reflected; else the cosine-weighted hemisphere.
 
-use super::microfacet::{erf_f64, erfinv_f64, mitsuba_g1_f64, Microfacet, MicrofacetKind};
+use super::microfacet::{
+    erf_f64, erfinv_f64, mitsuba_g1_f64, Microfacet, MicrofacetKind, MIN_ALPHA,
+};
 use super::plastic::{internal_scattering, plastic_params};
 use super::BsdfSample;
 use crate::geometry::ShadingFrame;
@@ -276,7 +278,7 @@ impl RoughPlastic {
         nonlinear: bool,
     ) -> Self {
         // Mitsuba keeps the roughness above 10⁻⁴ (`MicrofacetDistribution::configure`)
-        let alpha = alpha.max(1e-4);
+        let alpha = alpha.max(MIN_ALPHA);
         let (transmittance, internal_reflectance) = coating_tables(kind, alpha, eta);
         let (d, s) = (
             super::plastic::channel_mean(diffuse),
@@ -294,35 +296,20 @@ impl RoughPlastic {
         }
     }
 
-    /// Mitsuba's parameters: `distribution` (`beckmann`, the default, or `ggx`), `alpha`
-    /// (default 0.1; `alpha_u` and `alpha_v` only if equal), `sample_visible` (default true),
-    /// and those of [`super::plastic`] (`int_ior` and `ext_ior` must differ).
+    /// Mitsuba's parameters: those of the distribution ([`Microfacet::from_params`]:
+    /// `distribution`, beckmann by default, `alpha` 0.1, `alpha_u` and `alpha_v` only if
+    /// equal, as Mitsuba 3.9.1 refuses anisotropic roughness here, `sample_visible` true), and
+    /// those of [`super::plastic`] (`int_ior` and `ext_ior` must differ).
     pub fn from_params(p: &mut Params) -> Result<Self, SceneError> {
-        let kind = match p.string(&["distribution"])? {
-            None => MicrofacetKind::Beckmann,
-            Some((d, loc)) => match d.to_ascii_lowercase().as_str() {
-                "beckmann" => MicrofacetKind::Beckmann,
-                "ggx" => MicrofacetKind::Ggx,
-                other => {
-                    return Err(p.error(
-                        &loc,
-                        format!("unknown distribution `{other}` (supported: beckmann, ggx)"),
-                    ))
-                }
-            },
-        };
-        let alpha = p.positive_or(&["alpha"], 0.1)?;
-        let loc = p.loc_of(&["alpha_v"]);
-        let alpha_u = p.positive_or(&["alpha_u"], alpha)?;
-        let alpha_v = p.positive_or(&["alpha_v"], alpha)?;
-        if alpha_u != alpha_v {
+        let anisotropy_loc = p.loc_of(&["alpha_v"]);
+        let distribution = Microfacet::from_params(p)?;
+        if distribution.alpha_u != distribution.alpha_v {
             let message = "roughplastic does not support anisotropic roughness (as Mitsuba 3)";
-            return Err(match loc {
+            return Err(match anisotropy_loc {
                 Some(loc) => p.error(&loc, message),
                 None => p.error_at_kind(message),
             });
         }
-        let sample_visible = p.boolean_or(&["sample_visible"], true)?;
         let ior_loc = p.loc_of(&["int_ior"]);
         let (eta, diffuse, specular, nonlinear) = plastic_params(p)?;
         if eta == 1.0 {
@@ -333,9 +320,9 @@ impl RoughPlastic {
             });
         }
         Ok(RoughPlastic::new(
-            kind,
-            alpha_u,
-            sample_visible,
+            distribution.kind,
+            distribution.alpha_u,
+            distribution.sample_visible,
             diffuse,
             specular,
             eta,
