@@ -327,14 +327,22 @@ fn rough_kinds_read_their_distribution_as_mitsuba() {
     ];
     for (i, (bsdf, expected)) in cases.iter().enumerate() {
         let name = format!("rough{i}");
-        assert_eq!(error(&name, &[("s.xml", &scene(bsdf))]), *expected, "{bsdf}");
+        assert_eq!(
+            error(&name, &[("s.xml", &scene(bsdf))]),
+            *expected,
+            "{bsdf}"
+        );
     }
     // equal roughnesses, and roughness 0 (kept at Mitsuba's 1e-4), are fine
     for bsdf in [
         r#"<bsdf type="roughplastic"><float name="alpha_u" value="0.2"/><float name="alpha_v" value="0.2"/></bsdf>"#,
         r#"<bsdf type="roughconductor"><string name="distribution" value="GGX"/><float name="alpha" value="0"/></bsdf>"#,
     ] {
-        if let Err(e) = load("rough_ok", &[("s.xml", &scene(bsdf))], &MitsubaOptions::default()) {
+        if let Err(e) = load(
+            "rough_ok",
+            &[("s.xml", &scene(bsdf))],
+            &MitsubaOptions::default(),
+        ) {
             panic!("{bsdf}: {e}");
         }
     }

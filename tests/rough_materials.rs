@@ -3,20 +3,12 @@
 //! environment, rendered by Snell and compared with Mitsuba's own image of it
 //! (`tests/refs/render_reference.py`, 8192 spp), sphere by sphere.
 
-use snell::film::{compare, read_exr, Image};
+mod common;
+
+use common::region_mean;
+use snell::film::{compare, read_exr};
 use snell::formats::load_scene;
 use std::path::Path;
-
-/// The mean of the pixels in [x0, x1) x [y0, y1).
-fn mean(image: &Image, (x0, x1): (u32, u32), (y0, y1): (u32, u32)) -> snell::Vec3 {
-    let mut sum = glam::DVec3::ZERO;
-    for y in y0..y1 {
-        for x in x0..x1 {
-            sum += image.get(x, y).as_dvec3();
-        }
-    }
-    (sum / ((x1 - x0) * (y1 - y0)) as f64).as_vec3()
-}
 
 #[test]
 fn rough_conductors_agree_with_mitsuba() {
@@ -33,7 +25,7 @@ fn rough_conductors_agree_with_mitsuba() {
         ("GGX 0.3 none", (70, 84), (24, 40)),
         ("floor", (0, 96), (56, 64)),
     ] {
-        let (a, b) = (mean(&ours, xs, ys), mean(&reference, xs, ys));
+        let (a, b) = (region_mean(&ours, xs, ys), region_mean(&reference, xs, ys));
         for c in 0..3 {
             assert!(
                 (a[c] / b[c] - 1.0).abs() < 0.01,

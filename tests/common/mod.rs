@@ -88,6 +88,17 @@ pub fn bits(image: &snell::film::Image) -> Vec<u32> {
         .collect()
 }
 
+/// The mean of `image`'s pixels in [x0, x1) x [y0, y1), summed in f64.
+pub fn region_mean(image: &snell::film::Image, (x0, x1): (u32, u32), (y0, y1): (u32, u32)) -> Vec3 {
+    let mut sum = glam::DVec3::ZERO;
+    for y in y0..y1 {
+        for x in x0..x1 {
+            sum += image.get(x, y).as_dvec3();
+        }
+    }
+    (sum / ((x1 - x0) * (y1 - y0)) as f64).as_vec3()
+}
+
 /// The agreement check of issue #17 for one of `../shared/scenes/mitsuba/features/`: Snell
 /// renders the scene at 64 spp (two independent halves of 32, seeds 1 and 2) and, against
 /// Mitsuba 3.9.1's reference (`refs/<name>.exr`, its halves for its own noise):

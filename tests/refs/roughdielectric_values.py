@@ -5,10 +5,11 @@ this prints (the value rows, then the albedo rows):
 
     python3 tests/refs/roughdielectric_values.py
 
-Each row: distribution, alpha, sample_visible, int_ior, ext_ior, front, wo, wi (Snell's
-directions: wo on the side of the local normal +z, front = whether that side is the outside),
-then f = Mitsuba's eval / |cos theta_i| (Mitsuba's eval includes the cosine of the light's
-direction, Snell's does not) and Mitsuba's pdf. Mitsuba's local frame has its normal outside:
+First the pairs of directions (`MITSUBA_PAIRS`): front, wo, wi (Snell's directions: wo on
+the side of the local normal +z, front = whether that side is the outside). Then each
+configuration (distribution, alpha, sample_visible, int_ior, ext_ior) with, at each pair,
+f = Mitsuba's eval / |cos theta_i| (Mitsuba's eval includes the cosine of the light's
+direction, Snell's does not) and Mitsuba's pdf (`MITSUBA`). Mitsuba's local frame has its normal outside:
 for front = false both directions are mirrored through the tangent plane.
 """
 import math
@@ -65,7 +66,13 @@ def albedos():
             print(f'("{dist}", {alpha}, {total * 2 * math.pi / (nz * nphi):.5f}),')
 
 
+def vector(v):
+    return f"[{v[0]:.9}, {v[1]:.9}, {v[2]:.9}]"
+
+
 def main():
+    for front, wo, wi in PAIRS:
+        print(f"({str(front).lower()}, {vector(wo)}, {vector(wi)}),")
     ctx = mi.BSDFContext()
     for dist, alpha, visible, int_ior, ext_ior in CONFIGS:
         bsdf = mi.load_dict({
@@ -76,6 +83,7 @@ def main():
             "int_ior": int_ior,
             "ext_ior": ext_ior,
         })
+        print(f'(("{dist}", {alpha}, {str(visible).lower()}, {int_ior}, {ext_ior}), [')
         for front, wo, wi in PAIRS:
             s = 1.0 if front else -1.0
             si = mi.SurfaceInteraction3f()
@@ -83,9 +91,8 @@ def main():
             w = mi.Vector3f(wi[0], wi[1], s * wi[2])
             value = bsdf.eval(ctx, si, w)[0] / abs(wi[2])
             pdf = bsdf.pdf(ctx, si, w)
-            print(f'("{dist}", {alpha}, {str(visible).lower()}, {int_ior}, {ext_ior}, '
-                  f'{str(front).lower()}, [{wo[0]:.9}, {wo[1]:.9}, {wo[2]:.9}], '
-                  f'[{wi[0]:.9}, {wi[1]:.9}, {wi[2]:.9}], {value:.9e}, {pdf:.9e}),')
+            print(f"    ({value:.9e}, {pdf:.9e}),")
+        print("]),")
 
 
 if __name__ == "__main__":

@@ -11,7 +11,7 @@ pub mod ply;
 pub mod serialized;
 
 use crate::shapes::{Triangle, TriangleMesh};
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 use std::path::{Path, PathBuf};
 
 /// What can be wrong with a mesh file.
@@ -80,7 +80,53 @@ pub struct Loaded {
     pub degenerate: usize,
 }
 
+impl LoadedMesh {
+    /// The mesh of the triangles `indices` (from the file's faces `source_face`) over
+    /// `positions`, with `normals` and `uvs` (each per vertex, or empty).
+    pub(crate) fn new(
+        positions: Vec<Vec3>,
+        indices: Vec<[u32; 3]>,
+        normals: Vec<Vec3>,
+        uvs: Vec<Vec2>,
+        material: u32,
+        source_face: Vec<u32>,
+    ) -> Self {
+        LoadedMesh {
+            mesh: TriangleMesh {
+                positions,
+                indices,
+                normals,
+                uvs,
+                material,
+            },
+            source_face,
+        }
+    }
+}
+
 impl Loaded {
+    /// A file of one mesh: the faces a [`FaceSink`] kept (`faces`, from [`FaceSink::finish`])
+    /// over `positions`, with `normals` and `uvs` (each per vertex, or empty).
+    pub(crate) fn one_mesh(
+        positions: Vec<Vec3>,
+        normals: Vec<Vec3>,
+        uvs: Vec<Vec2>,
+        material: u32,
+        faces: Faces,
+    ) -> Self {
+        Loaded {
+            meshes: vec![LoadedMesh::new(
+                positions,
+                faces.indices,
+                normals,
+                uvs,
+                material,
+                faces.source_face,
+            )],
+            degenerate: faces.degenerate,
+        }
+    }
+
     /// Total triangles kept.
     pub fn triangles(&self) -> usize {
         self.meshes.iter().map(|m| m.mesh.len()).sum()
@@ -110,6 +156,13 @@ pub fn load_mesh(path: &Path, material: u32) -> Result<Loaded, MeshError> {
             file: path.to_path_buf(),
         }),
     }
+}
+
+/// The triangles a [`FaceSink`] kept, apart from the positions it borrowed.
+pub(crate) struct Faces {
+    pub indices: Vec<[u32; 3]>,
+    pub source_face: Vec<u32>,
+    pub degenerate: usize,
 }
 
 /// Collects fan-triangulated faces, skipping and counting degenerate triangles.
@@ -149,5 +202,14 @@ impl<'a> FaceSink<'a> {
             }
         }
         self.faces += 1;
+    }
+
+    /// The triangles kept, and how many were degenerate.
+    pub fn finish(self) -> Faces {
+        Faces {
+            indices: self.indices,
+            source_face: self.source_face,
+            degenerate: self.degenerate,
+        }
     }
 }

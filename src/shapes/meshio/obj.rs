@@ -5,7 +5,6 @@
 //! than three vertices or an index out of range is reported with its line number.
 
 use super::{FaceSink, Loaded, LoadedMesh, MeshError};
-use crate::shapes::TriangleMesh;
 use glam::{Vec2, Vec3};
 use std::path::Path;
 
@@ -123,16 +122,14 @@ pub fn load_obj(path: &Path, material: u32) -> Result<Loaded, MeshError> {
         } else {
             Vec::new()
         };
-        meshes.push(LoadedMesh {
-            mesh: TriangleMesh {
-                positions,
-                indices,
-                normals,
-                uvs,
-                material,
-            },
+        meshes.push(LoadedMesh::new(
+            positions,
+            indices,
+            normals,
+            uvs,
+            material,
             source_face,
-        });
+        ));
     }
     Ok(Loaded { meshes, degenerate })
 }

@@ -6,8 +6,7 @@
 //! list `vertex_indices` or `vertex_index` of any integer types. Other elements and
 //! properties are skipped.
 
-use super::{FaceSink, Loaded, LoadedMesh, MeshError};
-use crate::shapes::TriangleMesh;
+use super::{FaceSink, Loaded, MeshError};
 use glam::{Vec2, Vec3};
 use ply_rs_bw::parser::{Parser, Reader};
 use ply_rs_bw::ply::{ElementDef, PropertyAccess, PropertyAccessResult, PropertyType, ScalarType};
@@ -305,20 +304,6 @@ pub fn load_ply(path: &Path, material: u32) -> Result<Loaded, MeshError> {
             sink.polygon(&poly);
         }
     }
-    let degenerate = sink.degenerate;
-    let indices = sink.indices;
-    let source_face = sink.source_face;
-    Ok(Loaded {
-        meshes: vec![LoadedMesh {
-            mesh: TriangleMesh {
-                positions,
-                indices,
-                normals,
-                uvs,
-                material,
-            },
-            source_face,
-        }],
-        degenerate,
-    })
+    let faces = sink.finish();
+    Ok(Loaded::one_mesh(positions, normals, uvs, material, faces))
 }

@@ -23,8 +23,7 @@
 //! arrays are read as the decompressed data arrives, so a lying header gives an error,
 //! never a panic or a huge allocation.
 
-use super::{FaceSink, Loaded, LoadedMesh, MeshError};
-use crate::shapes::TriangleMesh;
+use super::{FaceSink, Loaded, MeshError};
 use flate2::read::ZlibDecoder;
 use glam::{Vec2, Vec3};
 use std::io::Read;
@@ -210,21 +209,8 @@ pub fn parse(
         }
         sink.polygon(&tri);
     }
-    let degenerate = sink.degenerate;
-    let (indices, source_face) = (sink.indices, sink.source_face);
-    Ok(Loaded {
-        meshes: vec![LoadedMesh {
-            mesh: TriangleMesh {
-                positions,
-                indices,
-                normals,
-                uvs,
-                material,
-            },
-            source_face,
-        }],
-        degenerate,
-    })
+    let faces = sink.finish();
+    Ok(Loaded::one_mesh(positions, normals, uvs, material, faces))
 }
 
 /// Where mesh `index` (> 0) starts, by the table at the end of the file.
