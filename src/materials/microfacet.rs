@@ -262,6 +262,25 @@ impl Microfacet {
         Ok(Microfacet::new(kind, alpha_u, alpha_v, sample_visible))
     }
 
+    /// The distribution with the textured roughness `slot` (0 `alpha`, 1 `alpha_u`, 2
+    /// `alpha_v`: the first slots of the rough kinds' `TEXTURED`) set to its value at a hit,
+    /// kept above [`MIN_ALPHA`]; None for the kind's other slots.
+    #[inline]
+    pub fn with_textured_alpha(&self, slot: usize, value: f32) -> Option<Self> {
+        let (alpha_u, alpha_v) = match slot {
+            0 => (value, value),
+            1 => (value, self.alpha_v),
+            2 => (self.alpha_u, value),
+            _ => return None,
+        };
+        Some(Microfacet::new(
+            self.kind,
+            alpha_u,
+            alpha_v,
+            self.sample_visible,
+        ))
+    }
+
     /// The same distribution with both roughnesses scaled by `factor`.
     pub fn scaled(&self, factor: f32) -> Self {
         Microfacet::new(
@@ -508,6 +527,22 @@ mod tests {
                 assert!((f64_form - mitsuba as f64).abs() < 1e-6, "{kind:?} {i}");
             }
         }
+    }
+
+    /// A textured roughness sets its own slot, kept above the limit; other slots are the
+    /// kind's.
+    #[test]
+    fn textured_alpha_sets_its_slot() {
+        let d = Microfacet::new(MicrofacetKind::Ggx, 0.2, 0.3, false);
+        let alphas = |slot, value| {
+            d.with_textured_alpha(slot, value)
+                .map(|d| (d.alpha_u, d.alpha_v))
+        };
+        assert_eq!(alphas(0, 0.5), Some((0.5, 0.5)));
+        assert_eq!(alphas(1, 0.0), Some((MIN_ALPHA, 0.3)));
+        assert_eq!(alphas(2, 0.4), Some((0.2, 0.4)));
+        assert_eq!(alphas(3, 0.4), None);
+        assert!(!d.with_textured_alpha(0, 0.5).unwrap().sample_visible);
     }
 
     /// Mitsuba's lower limit of the roughness.

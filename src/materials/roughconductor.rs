@@ -31,17 +31,10 @@ impl RoughConductor {
     /// kept above the distribution's lower limit).
     #[inline]
     pub fn set_textured(&mut self, slot: usize, value: Vec3) {
-        let d = &self.distribution;
-        let (au, av) = match slot {
-            0 => (value.x, value.x),
-            1 => (value.x, d.alpha_v),
-            2 => (d.alpha_u, value.x),
-            _ => {
-                self.specular = value;
-                return;
-            }
-        };
-        self.distribution = Microfacet::new(d.kind, au, av, d.sample_visible);
+        match self.distribution.with_textured_alpha(slot, value.x) {
+            Some(distribution) => self.distribution = distribution,
+            None => self.specular = value,
+        }
     }
 
     /// Mitsuba's parameters: those of the distribution ([`Microfacet::from_params`]:

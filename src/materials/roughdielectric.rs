@@ -73,21 +73,13 @@ impl RoughDielectric {
     /// kept above the distribution's lower limit).
     #[inline]
     pub fn set_textured(&mut self, slot: usize, value: Vec3) {
-        let d = &self.distribution;
-        let (au, av) = match slot {
-            0 => (value.x, value.x),
-            1 => (value.x, d.alpha_v),
-            2 => (d.alpha_u, value.x),
-            3 => {
-                self.specular_reflectance = value;
-                return;
-            }
-            _ => {
-                self.specular_transmittance = value;
-                return;
-            }
-        };
-        self.distribution = Microfacet::new(d.kind, au, av, d.sample_visible);
+        if let Some(distribution) = self.distribution.with_textured_alpha(slot, value.x) {
+            self.distribution = distribution;
+        } else if slot == 3 {
+            self.specular_reflectance = value;
+        } else {
+            self.specular_transmittance = value;
+        }
     }
 
     /// Mitsuba's parameters: those of the distribution ([`Microfacet::from_params`]:
