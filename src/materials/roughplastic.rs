@@ -25,7 +25,7 @@
 //! Mitsuba's Smith G1 of the Beckmann distribution is Walter et al.'s rational approximation
 //! (B. Walter, S. Marschner, H. Li, K. Torrance, "Microfacet Models for Refraction through
 //! Rough Surfaces", EGSR 2007, eq. 27), not the exact erf form of [`Microfacet::g1`]: this
-//! kind uses [`Microfacet::mitsuba_g1`] (and its f64 form [`mitsuba_g1_f64`] in the tables),
+//! kind uses `Microfacet::mitsuba_g1` (and its f64 form `mitsuba_g1_f64` in the tables),
 //! so that the values agree to 10⁻³. Only isotropic roughness (Mitsuba 3 refuses
 //! anisotropic), not textured.
 //!
@@ -160,10 +160,10 @@ fn visible_slopes(kind: MicrofacetKind, cos: f64, u: (f64, f64)) -> (f64, f64) {
     }
 }
 
-/// The integrand h of [`coating_integral`] at the normal `m` seen from `wi` (`cos_m` = ω . m
-/// > 0): G1(ω_t, m) (1 - F) for the transmittance (`transmit`; ω_t refracted, counted below
-/// the surface), G1(ω_r, m) F for the reflectance (ω_r reflected, counted above it), with
-/// Mitsuba's G1 ([`mitsuba_g1_f64`]).
+/// The integrand h of [`coating_integral`] at the normal `m` seen from `wi`, with
+/// `cos_m` = ω . m (positive): G1(ω_t, m) (1 - F) for the transmittance (`transmit`; ω_t
+/// refracted, counted below the surface), G1(ω_r, m) F for the reflectance (ω_r reflected,
+/// counted above it), with Mitsuba's G1 ([`mitsuba_g1_f64`]).
 fn coating_integrand(
     kind: MicrofacetKind,
     alpha: f64,
