@@ -83,8 +83,13 @@ struct Vertex {
     point: Vec3,
     /// The surface's geometric normal as the shape has it (not turned).
     geo_normal: Vec3,
-    /// The BSDF there (made at the hit for textured and composite materials).
-    bsdf: Bsdf,
+    /// The surface's material; its BSDF is the vertex's unless `made`.
+    material: u32,
+    /// Whether the BSDF was made at the hit (`made_bsdf`: textured and composite
+    /// materials), else the material's own is read where it is (copying the enum into every
+    /// vertex cost the Cornell box 7%, in memmove calls).
+    made: bool,
+    made_bsdf: Bsdf,
     /// The shadowing of a bump or normal map (none for most surfaces).
     terminator: Terminator,
     /// Unit direction back along the arriving ray.
@@ -156,7 +161,7 @@ impl PathIntegrator {
                 break;
             }
             let shadow_test = self.next_event(scene, &path, &vertex, rng, counts);
-            self.scatter(&mut path, &vertex, rng, counts, &mut ray);
+            self.scatter(scene, &mut path, &vertex, rng, counts, &mut ray);
             if let Some((shadow, light)) = shadow_test {
                 if !scene.occluded(&shadow) {
                     path.radiance += light;
@@ -231,7 +236,7 @@ impl PathIntegrator {
                         tested += 1;
                     }
                     let slot = &mut next[next_alive / PACKET][next_alive % PACKET];
-                    self.scatter(path, &vertex, rng, counts, slot);
+                    self.scatter(scene, path, &vertex, rng, counts, slot);
                     if path.alive {
                         next_owner[next_alive] = i as u8;
                         next_alive += 1;
@@ -299,18 +304,38 @@ impl PathIntegrator {
             path.alive = false;
             return false;
         }
-        let (bsdf, frame, terminator) = material.at(&hit, front, wo);
-        *vertex = Vertex {
-            terminator,
-            point: hit.point,
-            geo_normal: hit.geo_normal,
-            bsdf,
-            wo,
-            front,
-            frame,
-            n_geo: hit.normals_on_side(front).1,
-        };
+        // field by field: the made BSDF is written only where there is one
+        vertex.point = hit.point;
+        vertex.geo_normal = hit.geo_normal;
+        vertex.material = hit.material;
+        vertex.wo = wo;
+        vertex.front = front;
+        vertex.n_geo = hit.normals_on_side(front).1;
+        match material.surface {
+            None => {
+                vertex.made = false;
+                vertex.frame = hit.shading_frame(front);
+                vertex.terminator = Terminator::NONE;
+            }
+            Some(_) => {
+                let (bsdf, frame, terminator) = material.at(&hit, front, wo);
+                vertex.made = true;
+                vertex.made_bsdf = bsdf;
+                vertex.frame = frame;
+                vertex.terminator = terminator;
+            }
+        }
         true
+    }
+
+    /// The BSDF at the vertex `v`.
+    #[inline(always)]
+    fn bsdf<'a>(scene: &'a Scene, v: &'a Vertex) -> &'a Bsdf {
+        if v.made {
+            &v.made_bsdf
+        } else {
+            &scene.materials[v.material as usize].bsdf
+        }
     }
 
     /// The second step: next event estimation at a non-delta vertex. Returns the shadow ray
@@ -324,7 +349,7 @@ impl PathIntegrator {
         rng: &mut Sampler,
         counts: &mut RayCounts,
     ) -> Option<ShadowTest> {
-        let bsdf = &v.bsdf;
+        let bsdf = Self::bsdf(scene, v);
         if bsdf.is_delta() {
             return None;
         }
@@ -366,15 +391,17 @@ impl PathIntegrator {
     /// The third step: the BSDF is sampled for the path's next segment `ray` (written in
     /// place), with Russian roulette after `rr_depth` segments; or the path ends.
     #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
     fn scatter(
         &self,
+        scene: &Scene,
         path: &mut PathState,
         v: &Vertex,
         rng: &mut Sampler,
         counts: &mut RayCounts,
         ray: &mut Ray,
     ) {
-        let bsdf = &v.bsdf;
+        let bsdf = Self::bsdf(scene, v);
         path.alive = false;
         let u = rng.next_2d();
         let u_lobe = rng.next_1d();

@@ -58,9 +58,17 @@ impl WhittedIntegrator {
         let material = &scene.materials[hit.material as usize];
         let wo = -ray.dir.normalize();
         let front = hit.front_facing(ray.dir);
-        // (the shadowing of bump and normal maps is the path tracer's)
-        let (bsdf, frame, _) = material.at(&hit, front, wo);
-        let bsdf = &bsdf;
+        // the material's own BSDF where it is constant (not copied: a copy of the enum at
+        // every hit cost mirror.toml 3%), else the one made at the hit (the shadowing of
+        // bump and normal maps is the path tracer's)
+        let made;
+        let (bsdf, frame) = match material.surface {
+            None => (&material.bsdf, hit.shading_frame(front)),
+            Some(_) => {
+                made = material.at(&hit, front, wo);
+                (&made.0, made.1)
+            }
+        };
         // An area light emits from its front side only.
         let mut color = if front || material.emission_two_sided {
             material.emission
