@@ -66,13 +66,7 @@ impl Diffuse {
         if cos <= 0.0 || wo.dot(frame.n) <= 0.0 {
             return None;
         }
-        Some(BsdfSample {
-            wi,
-            weight: self.reflectance,
-            pdf: cosine_hemisphere_pdf(cos),
-            delta: false,
-            radiance_scale: 1.0,
-        })
+        BsdfSample::glossy(wi, self.reflectance, cosine_hemisphere_pdf(cos), 1.0)
     }
 }
 

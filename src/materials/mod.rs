@@ -230,6 +230,19 @@ pub struct BsdfSample {
 }
 
 impl BsdfSample {
+    /// A sample of a non-delta lobe: direction `wi` of solid-angle density `pdf`, carrying
+    /// `weight` = f |cos θ_i| / pdf.
+    #[inline(always)]
+    pub fn glossy(wi: Vec3, weight: Vec3, pdf: f32, radiance_scale: f32) -> Option<BsdfSample> {
+        Some(BsdfSample {
+            wi,
+            weight,
+            pdf,
+            delta: false,
+            radiance_scale,
+        })
+    }
+
     /// A sample of a delta lobe: direction `wi` carrying the fraction `weight`.
     #[inline(always)]
     pub fn delta(wi: Vec3, weight: Vec3, radiance_scale: f32) -> Option<BsdfSample> {

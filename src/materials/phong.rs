@@ -139,13 +139,7 @@ impl Phong {
             return None;
         }
         let weight = self.eval(frame, wo, wi) * wi.dot(n) / pdf;
-        Some(BsdfSample {
-            wi,
-            weight,
-            pdf,
-            delta: false,
-            radiance_scale: 1.0,
-        })
+        BsdfSample::glossy(wi, weight, pdf, 1.0)
     }
 }
 

@@ -186,13 +186,7 @@ impl Plastic {
             return None;
         }
         let weight = self.eval(frame, wo, wi) * wi.dot(frame.n) / pdf;
-        Some(BsdfSample {
-            wi,
-            weight,
-            pdf,
-            delta: false,
-            radiance_scale: 1.0,
-        })
+        BsdfSample::glossy(wi, weight, pdf, 1.0)
     }
 }
 

@@ -701,13 +701,12 @@ impl Principled {
         } else {
             1.0
         };
-        Some(BsdfSample {
-            wi: f.to_world(Self::to_surface(wi_s, front)),
+        BsdfSample::glossy(
+            f.to_world(Self::to_surface(wi_s, front)),
             weight,
             pdf,
-            delta: false,
             radiance_scale,
-        })
+        )
     }
 
     /// The albedo AOV: the diffuse lobe's colour.

@@ -360,13 +360,7 @@ impl PrincipledThin {
         if !weight.is_finite() {
             return None;
         }
-        Some(BsdfSample {
-            wi: f.to_world(wi * s),
-            weight,
-            pdf,
-            delta: false,
-            radiance_scale: 1.0,
-        })
+        BsdfSample::glossy(f.to_world(wi * s), weight, pdf, 1.0)
     }
 
     /// The albedo AOV: the base colour, as Mitsuba's `eval_diffuse_reflectance`.

@@ -108,12 +108,6 @@ impl RoughConductor {
         if !pdf.is_finite() || !weight.is_finite() {
             return None;
         }
-        Some(BsdfSample {
-            wi: f.to_world(wi_l),
-            weight,
-            pdf,
-            delta: false,
-            radiance_scale: 1.0,
-        })
+        BsdfSample::glossy(f.to_world(wi_l), weight, pdf, 1.0)
     }
 }

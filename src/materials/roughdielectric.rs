@@ -216,13 +216,7 @@ impl RoughDielectric {
         if !(pdf > 0.0 && pdf.is_finite() && weight.is_finite()) {
             return None;
         }
-        Some(BsdfSample {
-            wi: f.to_world(wi_l),
-            weight,
-            pdf,
-            delta: false,
-            radiance_scale,
-        })
+        BsdfSample::glossy(f.to_world(wi_l), weight, pdf, radiance_scale)
     }
 }
 

@@ -424,13 +424,7 @@ impl RoughPlastic {
         if !weight.is_finite() {
             return None;
         }
-        Some(BsdfSample {
-            wi: f.to_world(wi_l),
-            weight,
-            pdf,
-            delta: false,
-            radiance_scale: 1.0,
-        })
+        BsdfSample::glossy(f.to_world(wi_l), weight, pdf, 1.0)
     }
 }
 
