@@ -511,3 +511,66 @@ fn values_match_mitsuba() {
         }
     }
 }
+
+/// Where the chi-square test is left open (cos θ_o = 0.2 and 0.05), a coarser check that
+/// still fails for a wrong density: the fraction of samples reflected and the fraction
+/// transmitted equal the density integrated over each hemisphere (a 1000 x 2000 grid),
+/// within 5 standard errors, GGX and Beckmann, from outside and inside.
+#[test]
+fn rough_glass_at_grazing_samples_each_hemisphere_as_its_pdf_integrates() {
+    use std::f64::consts::PI;
+    let frame = ShadingFrame::new(Vec3::Z);
+    let mut seed = 900;
+    for kind in [Ggx, Beckmann] {
+        for alpha in [0.05, 0.3, 1.0] {
+            for front in [true, false] {
+                for c in [0.2f32, 0.05] {
+                    let b = glass(kind, alpha, true, 1.5);
+                    let wo = Vec3::new((1.0 - c * c).sqrt(), 0.0, c);
+                    let mut rng = SampleRng::new(seed, 0, 0, 0);
+                    seed += 1;
+                    let n = 200_000;
+                    let (mut up, mut down) = (0u32, 0u32);
+                    for _ in 0..n {
+                        let u = (rng.next_f32(), rng.next_f32());
+                        if let Some(s) = b.sample(&frame, wo, front, u, rng.next_f32()) {
+                            if s.wi.z > 0.0 {
+                                up += 1
+                            } else {
+                                down += 1
+                            }
+                        }
+                    }
+                    let m = 1000;
+                    let (mut int_up, mut int_down) = (0.0f64, 0.0f64);
+                    let cell = (PI / m as f64) * (PI / m as f64);
+                    for i in 0..m {
+                        let t = (i as f64 + 0.5) / m as f64 * PI;
+                        for j in 0..2 * m {
+                            let ph = (j as f64 + 0.5) / m as f64 * PI;
+                            let w = Vec3::new(
+                                (t.sin() * ph.cos()) as f32,
+                                (t.sin() * ph.sin()) as f32,
+                                t.cos() as f32,
+                            );
+                            let v = b.pdf(&frame, wo, w, front) as f64 * t.sin() * cell;
+                            if w.z > 0.0 {
+                                int_up += v
+                            } else {
+                                int_down += v
+                            }
+                        }
+                    }
+                    for (count, integral) in [(up, int_up), (down, int_down)] {
+                        let p = count as f64 / n as f64;
+                        let se = (integral * (1.0 - integral) / n as f64).sqrt().max(1e-4);
+                        assert!(
+                            (p - integral).abs() <= 5.0 * se + 2e-3 * integral,
+                            "{kind:?} alpha {alpha} front {front} cos {c}: sampled {p} against the pdf's {integral}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
