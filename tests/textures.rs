@@ -245,3 +245,34 @@ fn bitmap_gradient_is_mitsubas() {
         );
     }
 }
+
+/// Mitsuba's wrappers in Snell's TOML format: a material names the ones it wraps
+/// (`bsdf = "..."`, `bsdfs = [...]`), built through the same layer as Mitsuba's nested
+/// `<bsdf>`s; a wrapper that wraps itself, or names no material, is a located error.
+#[test]
+fn toml_wrappers_name_the_materials_they_wrap() {
+    let head = "[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\nfov = 40\n\n";
+    let scene = format!(
+        "{head}[materials.red]\ntype = \"diffuse\"\nreflectance = [0.8, 0.1, 0.1]\n\n\
+         [materials.gold]\ntype = \"roughconductor\"\nmaterial = \"Au\"\n\n\
+         [materials.mix]\ntype = \"blendbsdf\"\nweight = {{ texture = \"checkerboard\" }}\nbsdfs = [\"red\", \"gold\"]\n\n\
+         [materials.holes]\ntype = \"mask\"\nopacity = 0.5\nbsdf = \"mix\"\n\n\
+         [[shapes]]\ntype = \"sphere\"\ncenter = [0, 0, 0]\nradius = 1\nmaterial = \"holes\"\n"
+    );
+    let s = snell::formats::parse_scene(Path::new("wrappers.toml"), &scene).unwrap();
+    // materials in the order of their names: 0 the default, gold, holes, mix, red
+    let holes = &s.scene.materials[2];
+    assert!(holes.opacity.is_some() && holes.surface.is_some());
+    assert!(s.scene.has_masks);
+    for (bad, expected, line) in [
+        ("[materials.a]\ntype = \"mask\"\nbsdf = \"a\"\n", "wraps itself", 8),
+        ("[materials.a]\ntype = \"mask\"\nbsdf = \"nothing\"\n", "no material is called `nothing`", 8),
+        ("[materials.a]\ntype = \"blendbsdf\"\nbsdf = \"a2\"\n[materials.a2]\ntype = \"diffuse\"\n", "exactly two", 7),
+    ] {
+        let Err(err) = snell::formats::parse_scene(Path::new("w.toml"), &format!("{head}{bad}")) else {
+            panic!("{bad} loads")
+        };
+        let err = err.to_string();
+        assert!(err.contains(expected) && err.contains(&format!("w.toml:{line}:")), "{err}");
+    }
+}

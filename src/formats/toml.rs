@@ -16,7 +16,8 @@ use super::{Diagnostic, LoadedScene, SceneError};
 use crate::camera::{CameraFrame, FovAxis};
 use crate::integrators::Integrator;
 use crate::lights::{light_from_params, ConstantEnvironment, Emitter};
-use crate::materials::{Bsdf, Diffuse, Material, Surface};
+use crate::materials::composite::{self, Built};
+use crate::materials::{Bsdf, Diffuse, Material};
 use crate::params::{Loc, Param, Params, Sources, Value};
 use crate::sampling::{PixelFilter, SamplerKind};
 use crate::scene::Scene;
@@ -344,11 +345,17 @@ impl Checker<'_> {
             reflectance: Vec3::splat(0.5),
         }))];
         let mut names = BTreeMap::new();
+        let mut built = BTreeMap::new();
         for (name, table) in &file.materials {
             names.insert(name.get_ref().clone(), materials.len() as u32);
-            let mut p = self.params("material", table, &["emission"], None)?;
-            let mut material = Material::two_sided_textured(Surface::from_params(&mut p)?);
-            p.finish(false, &mut warnings)?;
+            let b = self.built(
+                name.get_ref(),
+                &file.materials,
+                &mut built,
+                &mut Vec::new(),
+                &mut warnings,
+            )?;
+            let mut material = Material::made_of(b, true);
             if let Some((_, e)) = table
                 .get_ref()
                 .iter()
@@ -379,6 +386,70 @@ impl Checker<'_> {
             settings: RenderSettings { image, integrator },
             warnings: self.warnings,
         })
+    }
+
+    /// The BSDF of the material `name`: a plain kind, or a wrapper (`type = "mask"`,
+    /// `"blendbsdf"`, ...) around the materials it names, `bsdf = "other"` or
+    /// `bsdfs = ["front", "back"]`, built first (`done` keeps what is built; `open`, the
+    /// wrappers being built, finds a cycle).
+    fn built(
+        &self,
+        name: &str,
+        tables: &BTreeMap<S<String>, S<Table>>,
+        done: &mut BTreeMap<String, Built>,
+        open: &mut Vec<String>,
+        warnings: &mut Vec<String>,
+    ) -> Result2<Built> {
+        if let Some(b) = done.get(name) {
+            return Ok(b.clone());
+        }
+        let (_, table) = tables
+            .iter()
+            .find(|(k, _)| k.get_ref() == name)
+            .expect("a material of the file");
+        let mut p = self.params("material", table, &["emission", "bsdf", "bsdfs"], None)?;
+        let mut inner_names = Vec::new();
+        for (k, v) in table.get_ref() {
+            let listed: Vec<&toml::Value> = match (k.get_ref().as_str(), v.get_ref()) {
+                ("bsdf", one) => vec![one],
+                ("bsdfs", toml::Value::Array(many)) => many.iter().collect(),
+                ("bsdfs", _) => {
+                    return Err(self.error(v.span(), "`bsdfs` must be a list of material names"))
+                }
+                _ => continue,
+            };
+            for n in listed {
+                let toml::Value::String(n) = n else {
+                    return Err(
+                        self.error(v.span(), format!("`{}` must name materials", k.get_ref()))
+                    );
+                };
+                if !tables.keys().any(|t| t.get_ref() == n) {
+                    return Err(self.error(v.span(), format!("no material is called `{n}`")));
+                }
+                if open.iter().any(|o| o == n) || n == name {
+                    return Err(self.error(v.span(), format!("material `{n}` wraps itself")));
+                }
+                inner_names.push((n.clone(), loc(v.span())));
+            }
+        }
+        let wanted = composite::inner_count(&p.kind, inner_names.len());
+        if inner_names.len() != wanted {
+            return Err(p.error_at_kind(composite::inner_count_message(
+                &p.kind,
+                "material (`bsdf` / `bsdfs`)",
+            )));
+        }
+        open.push(name.to_owned());
+        let mut inner = Vec::new();
+        for (n, at) in inner_names {
+            inner.push((self.built(&n, tables, done, open, warnings)?, at));
+        }
+        open.pop();
+        let b = Built::from_params(&mut p, inner)?;
+        p.finish(false, warnings)?;
+        done.insert(name.to_owned(), b.clone());
+        Ok(b)
     }
 
     /// A material's `emission`: three numbers, not negative.

@@ -27,6 +27,7 @@
 
 use super::Bsdf;
 use crate::geometry::ShadingFrame;
+use crate::params::{Loc, Params, SceneError};
 use crate::shapes::SurfaceHit;
 use crate::textures::Texture;
 use glam::Vec3;
@@ -254,6 +255,142 @@ fn perturbed(
     let frame = ShadingFrame::with_tangent(n, base.s);
     let (bsdf, frame, _) = inner.at(hit, front, wo, frame, u);
     (bsdf, frame, terminator)
+}
+
+/// The kinds that wrap other BSDFs (Mitsuba's names, the same in Snell's TOML format).
+pub const WRAPPERS: &[&str] = &["twosided", "mask", "blendbsdf", "normalmap", "bumpmap"];
+
+/// How many BSDFs the kind `kind` wraps, when `given` are given (`twosided` takes one or
+/// two; the plain kinds none).
+pub fn inner_count(kind: &str, given: usize) -> usize {
+    match kind {
+        "twosided" if given == 2 => 2,
+        "blendbsdf" => 2,
+        k if WRAPPERS.contains(&k) => 1,
+        _ => 0,
+    }
+}
+
+/// The error for a wrong number of wrapped BSDFs (`what` names them as the format does).
+pub fn inner_count_message(kind: &str, what: &str) -> String {
+    match kind {
+        "twosided" => format!("twosided needs one or two {what}s"),
+        "blendbsdf" => format!("blendbsdf needs exactly two {what}s"),
+        _ => format!("{kind} needs exactly one {what}"),
+    }
+}
+
+/// A BSDF as a scene format builds it: the surface, whether it scatters on both sides, and
+/// the opacity of a `mask` around it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Built {
+    pub surface: Surface,
+    pub two_sided: bool,
+    pub opacity: Option<Texture>,
+}
+
+/// A parameter that may be a number or a texture (`default` if not given), as a texture.
+fn texture_param(p: &mut Params, name: &str, default: f32) -> Result<Texture, SceneError> {
+    Ok(match p.take_texture(&[name])? {
+        Some((t, _)) => t,
+        None => Texture::Constant(Vec3::splat(p.float_or(&[name], default)?)),
+    })
+}
+
+impl Built {
+    /// The BSDF of the kind `p` names, a plain kind or a wrapper around `built` (the wrapped
+    /// BSDFs, each with where it is written, as many as [`inner_count`] says): the same for
+    /// both scene formats.
+    pub fn from_params(p: &mut Params, mut built: Vec<(Built, Loc)>) -> Result<Built, SceneError> {
+        for (b, loc) in &built {
+            if b.opacity.is_some() && p.kind != "twosided" {
+                return Err(p.error(loc, "a mask must be the outermost BSDF of a material"));
+            }
+        }
+        Ok(match p.kind.as_str() {
+            "twosided" => {
+                for (b, loc) in &built {
+                    if b.surface.first_bsdf().transmits() {
+                        return Err(p.error(loc, "twosided cannot wrap a transmissive BSDF"));
+                    }
+                }
+                let mut it = built.into_iter().map(|(b, _)| b);
+                let front = it.next().expect("counted");
+                let surface = match it.next() {
+                    None => front.surface,
+                    Some(back) => Surface::TwoSided {
+                        front: Box::new(front.surface),
+                        back: Box::new(back.surface),
+                    },
+                };
+                Built {
+                    surface,
+                    two_sided: true,
+                    opacity: front.opacity,
+                }
+            }
+            "mask" => {
+                let opacity = texture_param(p, "opacity", 0.5)?;
+                let (b, _) = built.pop().expect("counted");
+                Built {
+                    opacity: Some(opacity),
+                    ..b
+                }
+            }
+            "blendbsdf" => {
+                let weight = texture_param(p, "weight", 0.5)?;
+                let (second, _) = built.pop().expect("counted");
+                let (first, _) = built.pop().expect("counted");
+                Built {
+                    two_sided: first.two_sided && second.two_sided,
+                    surface: Surface::Blend {
+                        weight,
+                        first: Box::new(first.surface),
+                        second: Box::new(second.surface),
+                    },
+                    opacity: None,
+                }
+            }
+            "normalmap" => {
+                let Some((normals, _)) = p.take_texture(&["normalmap"])? else {
+                    return Err(p.error_at_kind("normalmap needs a texture `normalmap`"));
+                };
+                let (b, _) = built.pop().expect("counted");
+                Built {
+                    surface: Surface::NormalMap {
+                        normals,
+                        inner: Box::new(b.surface),
+                    },
+                    ..b
+                }
+            }
+            "bumpmap" => {
+                let textures: Vec<String> = p.texture_names();
+                if textures.len() != 1 {
+                    return Err(p.error_at_kind("bumpmap needs exactly one texture (the height)"));
+                }
+                let (height, _) = p.take_texture(&[textures[0].as_str()])?.expect("listed");
+                let scale = p.float_or(&["scale"], 1.0)?;
+                let (b, _) = built.pop().expect("counted");
+                Built {
+                    surface: Surface::BumpMap {
+                        height,
+                        scale,
+                        inner: Box::new(b.surface),
+                    },
+                    ..b
+                }
+            }
+            _ => {
+                let surface = Surface::from_params(p)?;
+                Built {
+                    two_sided: surface.first_bsdf().transmits(),
+                    surface,
+                    opacity: None,
+                }
+            }
+        })
+    }
 }
 
 #[cfg(test)]

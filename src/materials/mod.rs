@@ -117,14 +117,20 @@ impl Material {
         }
     }
 
-    /// A two-sided, non-emissive material made of `surface`.
-    pub fn two_sided_textured(surface: Surface) -> Self {
-        match surface {
-            Surface::Plain(b) => Material::two_sided(b),
-            other => Material {
-                surface: Some(Box::new(other.clone())),
-                ..Material::two_sided(other.first_bsdf())
-            },
+    /// The non-emissive material a format built (`two_sided`: whether opaque kinds scatter
+    /// on both sides: Mitsuba's `twosided`, always in Snell's TOML format).
+    pub fn made_of(built: composite::Built, two_sided: bool) -> Self {
+        let (bsdf, surface) = match built.surface {
+            Surface::Plain(b) => (b, None),
+            other => (other.first_bsdf(), Some(Box::new(other))),
+        };
+        Material {
+            bsdf,
+            surface,
+            opacity: built.opacity,
+            two_sided,
+            emission: Vec3::ZERO,
+            emission_two_sided: two_sided,
         }
     }
 

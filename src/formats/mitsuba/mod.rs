@@ -35,7 +35,8 @@ use crate::camera::{CameraFrame, FovAxis};
 use crate::formats::{LoadedScene, SceneError};
 use crate::integrators::{Integrator, PathSettings};
 use crate::lights::{light_from_params, AreaLight, Emitter};
-use crate::materials::{Bsdf, Diffuse, Material, Surface};
+use crate::materials::composite::{self, Built};
+use crate::materials::{Bsdf, Diffuse, Material};
 use crate::params::{Param, Params, Value};
 use crate::sampling::{PixelFilter, SamplerKind};
 use crate::scene::Scene;
@@ -113,21 +114,6 @@ pub fn load_mitsuba(path: &Path, options: &MitsubaOptions) -> Result<LoadedScene
         scene,
         settings: RenderSettings { image, integrator },
         warnings: b.warnings,
-    })
-}
-
-/// A BSDF element, built: what its material is made of.
-struct BuiltBsdf {
-    surface: Surface,
-    two_sided: bool,
-    opacity: Option<Texture>,
-}
-
-/// A parameter that may be a number or a texture (`default` if not given), as a texture.
-fn texture_param(p: &mut Params, name: &str, default: f32) -> Result<Texture> {
-    Ok(match p.take_texture(&[name])? {
-        Some((t, _)) => t,
-        None => Texture::Constant(Vec3::splat(p.float_or(&[name], default)?)),
     })
 }
 
@@ -403,17 +389,10 @@ impl<'a> Builder<'a> {
             return Ok(m);
         }
         let built = self.bsdf(e)?;
-        let (bsdf, surface) = match built.surface {
-            Surface::Plain(b) => (b, None),
-            other => (other.first_bsdf(), Some(Box::new(other))),
-        };
+        let two_sided = built.two_sided;
         let m = self.add_material(Material {
-            bsdf,
-            surface,
-            opacity: built.opacity,
-            two_sided: built.two_sided,
-            emission: Vec3::ZERO,
             emission_two_sided: false,
+            ..Material::made_of(built, two_sided)
         });
         self.material_of.insert(key, m);
         Ok(m)
@@ -486,10 +465,10 @@ impl<'a> Builder<'a> {
 
     /// A BSDF element: the kinds of [`Bsdf`], with textures, and Mitsuba's wrappers
     /// (`twosided`, `mask`, `blendbsdf`, `normalmap`, `bumpmap`: [`crate::materials::composite`]).
-    fn bsdf(&mut self, e: &'a Element) -> Result<BuiltBsdf> {
+    fn bsdf(&mut self, e: &'a Element) -> Result<Built> {
         let (mut p, objects) = plugin_params(self.doc, e, "bsdf")?;
         let objects = self.textures_as_params(e, &mut p, objects)?;
-        const WRAPPERS: &[&str] = &["twosided", "mask", "blendbsdf", "normalmap", "bumpmap"];
+        use composite::WRAPPERS;
         if !Bsdf::KINDS.contains(&p.kind.as_str()) && !WRAPPERS.contains(&p.kind.as_str()) {
             return Err(p.unknown_kind(&[Bsdf::KINDS, WRAPPERS].concat()));
         }
@@ -501,113 +480,15 @@ impl<'a> Builder<'a> {
                 self.unsupported_object(e, o)?;
             }
         }
-        let wanted = match p.kind.as_str() {
-            "twosided" if inner.len() == 2 => 2,
-            "blendbsdf" => 2,
-            k if WRAPPERS.contains(&k) => 1,
-            _ => 0,
-        };
+        let wanted = composite::inner_count(&p.kind, inner.len());
         if inner.len() != wanted {
-            let what = match p.kind.as_str() {
-                "twosided" => "one or two nested <bsdf>s".to_string(),
-                _ => format!("exactly {wanted} nested <bsdf>"),
-            };
-            return Err(p.error_at_kind(format!("{} needs {what}", p.kind)));
+            return Err(p.error_at_kind(composite::inner_count_message(&p.kind, "nested <bsdf>")));
         }
         let mut built = Vec::new();
         for o in &inner {
-            built.push(self.bsdf(o)?);
+            built.push((self.bsdf(o)?, o.loc.clone()));
         }
-        for (b, o) in built.iter().zip(&inner) {
-            if b.opacity.is_some() && p.kind != "twosided" {
-                return Err(p.error(&o.loc, "a mask must be the outermost BSDF of a material"));
-            }
-        }
-        let result = match p.kind.as_str() {
-            "twosided" => {
-                for (b, o) in built.iter().zip(&inner) {
-                    if b.surface.first_bsdf().transmits() {
-                        return Err(p.error(&o.loc, "twosided cannot wrap a transmissive BSDF"));
-                    }
-                }
-                let mut it = built.into_iter();
-                let front = it.next().expect("counted");
-                let surface = match it.next() {
-                    None => front.surface,
-                    Some(back) => Surface::TwoSided {
-                        front: Box::new(front.surface),
-                        back: Box::new(back.surface),
-                    },
-                };
-                BuiltBsdf {
-                    surface,
-                    two_sided: true,
-                    opacity: front.opacity,
-                }
-            }
-            "mask" => {
-                let opacity = texture_param(&mut p, "opacity", 0.5)?;
-                let b = built.pop().expect("counted");
-                BuiltBsdf {
-                    opacity: Some(opacity),
-                    ..b
-                }
-            }
-            "blendbsdf" => {
-                let weight = texture_param(&mut p, "weight", 0.5)?;
-                let second = built.pop().expect("counted");
-                let first = built.pop().expect("counted");
-                BuiltBsdf {
-                    two_sided: first.two_sided && second.two_sided,
-                    surface: Surface::Blend {
-                        weight,
-                        first: Box::new(first.surface),
-                        second: Box::new(second.surface),
-                    },
-                    opacity: None,
-                }
-            }
-            "normalmap" => {
-                let Some((normals, _)) = p.take_texture(&["normalmap"])? else {
-                    return Err(p.error_at_kind("normalmap needs a <texture name=\"normalmap\">"));
-                };
-                let b = built.pop().expect("counted");
-                BuiltBsdf {
-                    surface: Surface::NormalMap {
-                        normals,
-                        inner: Box::new(b.surface),
-                    },
-                    ..b
-                }
-            }
-            "bumpmap" => {
-                let textures: Vec<String> = p.texture_names();
-                if textures.len() != 1 {
-                    return Err(
-                        p.error_at_kind("bumpmap needs exactly one nested <texture> (the height)")
-                    );
-                }
-                let (height, _) = p.take_texture(&[textures[0].as_str()])?.expect("listed");
-                let scale = p.float_or(&["scale"], 1.0)?;
-                let b = built.pop().expect("counted");
-                BuiltBsdf {
-                    surface: Surface::BumpMap {
-                        height,
-                        scale,
-                        inner: Box::new(b.surface),
-                    },
-                    ..b
-                }
-            }
-            _ => {
-                let surface = Surface::from_params(&mut p)?;
-                BuiltBsdf {
-                    two_sided: surface.first_bsdf().transmits(),
-                    surface,
-                    opacity: None,
-                }
-            }
-        };
+        let result = Built::from_params(&mut p, built)?;
         p.finish(self.lenient, &mut self.warnings)?;
         Ok(result)
     }
