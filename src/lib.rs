@@ -13,7 +13,8 @@
 //! | [`shapes`] | sphere, plane, disk, triangle, mesh: intersection, the surface at a hit, OBJ and PLY files |
 //! | [`accel`] | the set of shapes a ray is traced against: brute force and the BVH |
 //! | [`optics`] | reflection, refraction, Fresnel |
-//! | [`materials`] | how surfaces scatter light: one BSDF per file |
+//! | [`materials`] | how surfaces scatter light: one BSDF per file, and materials made at the hit |
+//! | [`textures`] | values that vary over a surface: images and the checkerboard |
 //! | [`lights`] | point lights, area lights, the environment |
 //! | [`camera`] | the pinhole camera |
 //! | [`sampling`] | random numbers, samplers, pixel filters, warps |
