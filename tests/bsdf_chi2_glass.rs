@@ -73,8 +73,8 @@ fn refined(pdf: impl Fn(Vec3) -> f32, n: usize) -> impl Fn(Vec3) -> f32 {
 /// reflection), at cos θ_o = 1 and 0.7. Left open: at cos θ_o = 0.2 and at grazing (0.05)
 /// the test fails (p from 1e-6 to 1e-25, or samples in cells whose sampled density is zero),
 /// most likely the transmitted lobe's square-root edge at the critical angle, which even the
-/// refined density does not resolve; grazing incidence is covered by the weight, density and
-/// energy tests below.
+/// refined density does not resolve; grazing incidence is covered by the weight, density,
+/// energy and per-hemisphere tests below.
 fn glass_passes(kind: MicrofacetKind, visible: bool, first_seed: u64) {
     let cases: Vec<(Bsdf, bool)> = [0.05, 0.3, 1.0]
         .iter()
@@ -83,31 +83,24 @@ fn glass_passes(kind: MicrofacetKind, visible: bool, first_seed: u64) {
                 .map(|(eta, front)| (glass(kind, alpha, visible, eta), front))
         })
         .collect();
-    let dirs = directions();
-    let alpha = sidak_alpha(cases.len() * 2);
-    let mut seed = first_seed;
     let frame = ShadingFrame::new(Vec3::Z);
-    for (bsdf, front) in &cases {
-        for wo in &dirs[..2] {
-            let wo = *wo;
+    all_pass_by(
+        &cases,
+        &directions()[..2],
+        first_seed,
+        |bsdf, wo, front, seed| {
             // the refined density: the plain midpoint rule cannot resolve the lobes' edges
-            let n = 4;
-            let p = chi2(
+            chi2(
                 |rng| {
                     let u = (rng.next_f32(), rng.next_f32());
-                    bsdf.sample(&frame, wo, *front, u, rng.next_f32())
+                    bsdf.sample(&frame, wo, front, u, rng.next_f32())
                         .map(|s| s.wi)
                 },
-                refined(|wi| bsdf.pdf(&frame, wo, wi, *front), n),
+                refined(|wi| bsdf.pdf(&frame, wo, wi, front), 4),
                 seed,
-            );
-            seed += 1;
-            assert!(
-                p > alpha,
-                "{bsdf:?} front {front} at {wo:?}: p = {p:e} < {alpha:e}"
-            );
-        }
-    }
+            )
+        },
+    );
 }
 
 #[test]

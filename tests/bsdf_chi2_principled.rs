@@ -129,26 +129,15 @@ fn chi2_smoothed(bsdf: &Bsdf, wo: Vec3, front: bool, seed: u64) -> f64 {
 /// rad at 0.05), finer than any affordable quadrature of the bins (at 0.2 a metal's lone spike
 /// still fails by quadrature error).
 fn all_pass_on(runs: &[(Bsdf, bool)], first_seed: u64) -> (f64, f64) {
-    let dirs = directions();
-    let alpha = sidak_alpha(runs.len() * dirs.len());
-    let (mut seed, mut lo, mut hi) = (first_seed, 1.0f64, 0.0f64);
-    for (bsdf, front) in runs {
+    all_pass_by(runs, &directions(), first_seed, |bsdf, wo, front, seed| {
         let sharp = matches!(bsdf, Bsdf::Principled(b) if b.roughness < 0.1);
-        for mut wo in dirs.iter().copied() {
-            if sharp && wo.z < 0.1 {
-                wo = at(0.7, -1.0);
-            }
-            let p = chi2_smoothed(bsdf, wo, *front, seed);
-            seed += 1;
-            lo = lo.min(p);
-            hi = hi.max(p);
-            assert!(
-                p > alpha,
-                "{bsdf:?} at {wo:?} (front {front}): p = {p:e} < {alpha:e}"
-            );
-        }
-    }
-    (lo, hi)
+        let wo = if sharp && wo.z < 0.1 {
+            at(0.7, -1.0)
+        } else {
+            wo
+        };
+        chi2_smoothed(bsdf, wo, front, seed)
+    })
 }
 
 #[test]

@@ -127,22 +127,16 @@ fn refine(b: &PrincipledThin) -> (usize, usize) {
 /// Every run of `runs` (cases, sides) passes at significance 0.01 over all of them (Sidak);
 /// returns the range of the p-values.
 fn all_pass_on(runs: &[(PrincipledThin, bool)], first_seed: u64) -> (f64, f64) {
-    let dirs = directions();
-    let alpha = sidak_alpha(runs.len() * dirs.len());
-    let (mut seed, mut lo, mut hi) = (first_seed, 1.0f64, 0.0f64);
-    for (b, front) in runs {
-        for wo in dirs.iter().copied() {
-            let p = chi2_p_value_refined(&Bsdf::PrincipledThin(*b), wo, *front, seed, refine(b));
-            seed += 1;
-            lo = lo.min(p);
-            hi = hi.max(p);
-            assert!(
-                p > alpha,
-                "{b:?} at {wo:?} (front {front}): p = {p:e} < {alpha:e}"
-            );
-        }
-    }
-    (lo, hi)
+    let runs: Vec<(Bsdf, bool)> = runs
+        .iter()
+        .map(|(b, front)| (Bsdf::PrincipledThin(*b), *front))
+        .collect();
+    all_pass_by(&runs, &directions(), first_seed, |bsdf, wo, front, seed| {
+        let Bsdf::PrincipledThin(b) = bsdf else {
+            unreachable!("principledthin runs")
+        };
+        chi2_p_value_refined(bsdf, wo, front, seed, refine(b))
+    })
 }
 
 /// ω_o outside (`front` true) and inside: the sheet is the same from both sides.

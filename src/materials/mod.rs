@@ -389,7 +389,7 @@ impl Bsdf {
 
     /// Whether the BSDF reads the surface's parametrisation: its tangent dp/du, along which
     /// anisotropic roughness runs. A scene computes texture coordinates and dp/du at its hits
-    /// only if a material needs them (see also [`Bsdf::needs_uv`]).
+    /// only if a material needs them (see also [`Material::needs_uv`]).
     #[inline]
     pub fn needs_uv(&self) -> bool {
         match self {

@@ -192,15 +192,37 @@ pub fn sidak_alpha(runs: usize) -> f64 {
 /// Every BSDF of `bsdfs` passes the test for every outgoing direction of `directions`, with
 /// seeds from `first_seed` on.
 pub fn all_pass(bsdfs: &[Bsdf], directions: &[Vec3], first_seed: u64) {
-    let alpha = sidak_alpha(bsdfs.len() * directions.len());
-    let mut seed = first_seed;
-    for bsdf in bsdfs {
+    let runs: Vec<(Bsdf, bool)> = bsdfs.iter().map(|b| (*b, true)).collect();
+    all_pass_by(&runs, directions, first_seed, |b, wo, _, seed| {
+        chi2_p_value(b, wo, seed)
+    });
+}
+
+/// Every run of `runs` (a BSDF and the side of ω_o) passes for every direction of
+/// `directions` at significance 0.01 over all of them (Sidak), each p-value given by
+/// `p_value(bsdf, wo, front, seed)` with seeds from `first_seed` on; returns the range of the
+/// p-values.
+pub fn all_pass_by(
+    runs: &[(Bsdf, bool)],
+    directions: &[Vec3],
+    first_seed: u64,
+    p_value: impl Fn(&Bsdf, Vec3, bool, u64) -> f64,
+) -> (f64, f64) {
+    let alpha = sidak_alpha(runs.len() * directions.len());
+    let (mut seed, mut lo, mut hi) = (first_seed, 1.0f64, 0.0f64);
+    for (bsdf, front) in runs {
         for &wo in directions {
-            let p = chi2_p_value(bsdf, wo, seed);
+            let p = p_value(bsdf, wo, *front, seed);
             seed += 1;
-            assert!(p > alpha, "{bsdf:?} at {wo:?}: p = {p:e} < {alpha:e}");
+            lo = lo.min(p);
+            hi = hi.max(p);
+            assert!(
+                p > alpha,
+                "{bsdf:?} at {wo:?} (front {front}): p = {p:e} < {alpha:e}"
+            );
         }
     }
+    (lo, hi)
 }
 
 /// The p-value of `bsdf`'s sampling for ω_o = `wo`, against its pdf averaged over each point's

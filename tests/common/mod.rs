@@ -100,6 +100,13 @@ pub fn region_mean(image: &snell::film::Image, (x0, x1): (u32, u32), (y0, y1): (
     (sum / ((x1 - x0) * (y1 - y0)) as f64).as_vec3()
 }
 
+/// How far above Mitsuba's own 64 spp relative MSE Snell's may be. That figure is one render
+/// (one seed) of Mitsuba's `llvm_ad_rgb`; Mitsuba 3.9.1's `scalar_rgb`, rendering the same
+/// scene with four other seeds, lands 3-6% above it (`smooth_meshes`: 0.0265-0.0272 against
+/// 0.0257), so the figure itself is only known to within about that. Snell's images at 64 spp
+/// are at most 7% above it (four of the eight scenes are above it at all).
+pub const RELMSE_NOISE_MARGIN: f64 = 1.10;
+
 /// The agreement check of issue #17 for one of `../shared/scenes/mitsuba/features/`: Snell
 /// renders the scene at 64 spp (two independent halves of 32, seeds 1 and 2) and, against
 /// Mitsuba 3.9.1's reference (`refs/<name>.exr`, its halves for its own noise):
@@ -113,13 +120,6 @@ pub fn region_mean(image: &snell::film::Image, (x0, x1): (u32, u32), (y0, y1): (
 ///
 /// Returns the figures, for the closing note: (mean ratio per channel, worst tile in
 /// standard errors, relative MSE, Mitsuba's relative MSE).
-/// How far above Mitsuba's own 64 spp relative MSE Snell's may be. That figure is one render
-/// (one seed) of Mitsuba's `llvm_ad_rgb`; Mitsuba 3.9.1's `scalar_rgb`, rendering the same
-/// scene with four other seeds, lands 3-6% above it (`smooth_meshes`: 0.0265-0.0272 against
-/// 0.0257), so the figure itself is only known to within about that. Snell's images at 64 spp
-/// are 1-7% above it in the scenes that pass (the closing note of #17 lists them).
-pub const RELMSE_NOISE_MARGIN: f64 = 1.10;
-
 pub fn check_feature_scene(name: &str) -> (Vec3, f64, f64, f64) {
     use snell::film::{compare, read_exr};
     let dir =
