@@ -14,7 +14,7 @@
 //! | [`accel`] | the set of shapes a ray is traced against: brute force and the BVH |
 //! | [`optics`] | reflection, refraction, Fresnel |
 //! | [`materials`] | how surfaces scatter light: one BSDF per file, and materials made at the hit |
-//! | [`textures`] | values that vary over a surface: images and the checkerboard |
+//! | [`textures`] | values that vary over a surface: images, the checkerboard, a mesh's colours |
 //! | [`lights`] | point lights, area lights, the environment |
 //! | [`camera`] | the pinhole camera |
 //! | [`sampling`] | random numbers, samplers, pixel filters, warps |

@@ -318,7 +318,8 @@ pub fn render_aov(scene: &Scene, settings: &RenderSettings, aov: Aov) -> Image {
                 Aov::Albedo => {
                     let front = hit.front_facing(ray.dir);
                     let wo = -ray.dir.normalize();
-                    let (bsdf, _, _) = scene.materials[hit.material as usize].at(&hit, front, wo);
+                    let (bsdf, _, _) =
+                        scene.materials[hit.material as usize].at(&hit, &scene.shapes, front, wo);
                     bsdf.diffuse_reflectance()
                 }
             }

@@ -91,7 +91,7 @@ impl Scene {
         let mut t_start = 0.0;
         for _ in 0..MASK_LAYERS {
             let s = self.shapes.surface(&r, &hit, true);
-            if self.materials[s.material as usize].blocks(&s, ray.dir) {
+            if self.materials[s.material as usize].blocks(&s, &self.shapes, ray.dir) {
                 hit.t += t_start;
                 return Some(hit);
             }

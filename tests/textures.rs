@@ -4,7 +4,7 @@
 //! the bad-input errors of textures.
 
 use snell::params::{Param, Params, Sources, Value};
-use snell::textures::{Texture, TextureCache};
+use snell::textures::{Texture, TextureCache, TexturePoint};
 use snell::Vec3;
 use std::path::Path;
 
@@ -144,7 +144,7 @@ fn bitmap_values_are_mitsubas() {
     for &(file, raw, filter, wrap, lookups) in MITSUBA {
         let t = bitmap(file, raw, filter, wrap, &mut cache);
         for &[u, v, r, g, b] in lookups {
-            let got = t.eval(glam::Vec2::new(u, v));
+            let got = t.eval(&TexturePoint::uv(glam::Vec2::new(u, v)));
             let want = Vec3::new(r, g, b);
             assert!(
                 (got - want).abs().max_element() <= 2e-4,
@@ -234,11 +234,11 @@ fn bitmap_gradient_is_mitsubas() {
     ] {
         let uv = glam::Vec2::new(u, v);
         assert!(
-            (t.eval_1(uv) - h).abs() < 1e-5,
+            (t.eval_1(&TexturePoint::uv(uv)) - h).abs() < 1e-5,
             "{} against {h}",
-            t.eval_1(uv)
+            t.eval_1(&TexturePoint::uv(uv))
         );
-        let g = t.eval_1_grad(uv);
+        let g = t.eval_1_grad(&TexturePoint::uv(uv));
         assert!(
             (g - glam::Vec2::new(du, dv)).length() < 2e-3 * (du * du + dv * dv).sqrt(),
             "{g} against ({du}, {dv})"

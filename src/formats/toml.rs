@@ -381,6 +381,7 @@ impl Checker<'_> {
             p.finish(false, &mut warnings)?;
         }
         self.warnings.extend(warnings);
+        crate::textures::mesh_attribute::check_shapes(&materials, &shapes, &self.sources)?;
         Ok(LoadedScene {
             scene: Scene::new(camera, materials, lights, shapes),
             settings: RenderSettings { image, integrator },

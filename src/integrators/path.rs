@@ -318,7 +318,7 @@ impl PathIntegrator {
                 vertex.terminator = Terminator::NONE;
             }
             Some(_) => {
-                let (bsdf, frame, terminator) = material.at(&hit, front, wo);
+                let (bsdf, frame, terminator) = material.at(&hit, &scene.shapes, front, wo);
                 vertex.made = true;
                 vertex.made_bsdf = bsdf;
                 vertex.frame = frame;

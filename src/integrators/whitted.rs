@@ -65,7 +65,7 @@ impl WhittedIntegrator {
         let (bsdf, frame) = match material.surface {
             None => (&material.bsdf, hit.shading_frame(front)),
             Some(_) => {
-                made = material.at(&hit, front, wo);
+                made = material.at(&hit, &scene.shapes, front, wo);
                 (&made.0, made.1)
             }
         };

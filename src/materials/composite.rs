@@ -29,7 +29,7 @@ use super::Bsdf;
 use crate::geometry::ShadingFrame;
 use crate::params::{Loc, Params, SceneError};
 use crate::shapes::SurfaceHit;
-use crate::textures::Texture;
+use crate::textures::{Texture, TexturePoint};
 use glam::Vec3;
 
 /// A BSDF made at each hit.
@@ -101,10 +101,12 @@ impl Surface {
 
     /// The BSDF and shading frame at `hit`, seen from the side `front` along `wo`, with
     /// `frame` the hit's own shading frame on that side, and the shadowing of a bump or
-    /// normal map; `u` is a uniform number for the choices of blends.
+    /// normal map; `u` is a uniform number for the choices of blends. Textures are looked up
+    /// at `tex`, the hit's point for them.
     pub fn at(
         &self,
         hit: &SurfaceHit,
+        tex: &TexturePoint,
         front: bool,
         wo: Vec3,
         frame: ShadingFrame,
@@ -115,7 +117,7 @@ impl Surface {
             Surface::Textured { bsdf, textures } => {
                 let mut b = *bsdf;
                 for (slot, t) in textures {
-                    b.set_textured(*slot, t.eval(hit.uv));
+                    b.set_textured(*slot, t.eval(tex));
                 }
                 (b, frame, Terminator::NONE)
             }
@@ -124,32 +126,32 @@ impl Surface {
                 first,
                 second,
             } => {
-                let w = weight.eval_1(hit.uv).clamp(0.0, 1.0);
+                let w = weight.eval_1(tex).clamp(0.0, 1.0);
                 if u < w {
-                    second.at(hit, front, wo, frame, u / w)
+                    second.at(hit, tex, front, wo, frame, u / w)
                 } else {
-                    first.at(hit, front, wo, frame, ((u - w) / (1.0 - w)).min(1.0))
+                    first.at(hit, tex, front, wo, frame, ((u - w) / (1.0 - w)).min(1.0))
                 }
             }
             Surface::TwoSided { front: f, back } => {
                 if front {
-                    f.at(hit, front, wo, frame, u)
+                    f.at(hit, tex, front, wo, frame, u)
                 } else {
-                    back.at(hit, front, wo, frame, u)
+                    back.at(hit, tex, front, wo, frame, u)
                 }
             }
             Surface::NormalMap { normals, inner } => {
                 // the map is written in the front side's shading frame (x along dp/du)
-                let local = normals.eval(hit.uv) * 2.0 - Vec3::ONE;
+                let local = normals.eval(tex) * 2.0 - Vec3::ONE;
                 let base = ShadingFrame::with_tangent(hit.shading_normal, hit.dpdu).frame();
-                perturbed(inner, hit, front, wo, u, base.to_world(local))
+                perturbed(inner, hit, tex, front, wo, u, base.to_world(local))
             }
             Surface::BumpMap {
                 height,
                 scale,
                 inner,
             } => {
-                let g = height.eval_1_grad(hit.uv) * *scale;
+                let g = height.eval_1_grad(tex) * *scale;
                 let n0 = hit.shading_normal;
                 let dpdu = hit.dpdu + n0 * (g.x - n0.dot(hit.dpdu));
                 let dpdv = hit.dpdv + n0 * (g.y - n0.dot(hit.dpdv));
@@ -158,7 +160,36 @@ impl Surface {
                 if n.dot(hit.geo_normal) < 0.0 {
                     n = -n;
                 }
-                perturbed(inner, hit, front, wo, u, n)
+                perturbed(inner, hit, tex, front, wo, u, n)
+            }
+        }
+    }
+
+    /// Adds every texture of the surface and of the surfaces it wraps to `all`.
+    pub fn collect_textures<'a>(&'a self, all: &mut Vec<&'a Texture>) {
+        match self {
+            Surface::Plain(_) => {}
+            Surface::Textured { textures, .. } => all.extend(textures.iter().map(|(_, t)| t)),
+            Surface::Blend {
+                weight,
+                first,
+                second,
+            } => {
+                all.push(weight);
+                first.collect_textures(all);
+                second.collect_textures(all);
+            }
+            Surface::TwoSided { front, back } => {
+                front.collect_textures(all);
+                back.collect_textures(all);
+            }
+            Surface::NormalMap { normals, inner } => {
+                all.push(normals);
+                inner.collect_textures(all);
+            }
+            Surface::BumpMap { height, inner, .. } => {
+                all.push(height);
+                inner.collect_textures(all);
             }
         }
     }
@@ -234,6 +265,7 @@ impl Terminator {
 fn perturbed(
     inner: &Surface,
     hit: &SurfaceHit,
+    tex: &TexturePoint,
     front: bool,
     wo: Vec3,
     u: f32,
@@ -253,7 +285,7 @@ fn perturbed(
         alpha2: (0.125 * tan2).clamp(f32::MIN_POSITIVE, 1.0),
     };
     let frame = ShadingFrame::with_tangent(n, base.s);
-    let (bsdf, frame, _) = inner.at(hit, front, wo, frame, u);
+    let (bsdf, frame, _) = inner.at(hit, tex, front, wo, frame, u);
     (bsdf, frame, terminator)
 }
 
@@ -432,11 +464,17 @@ mod tests {
         let seconds = (0..n)
             .filter(|&i| {
                 let u = (i as f32 + 0.5) / n as f32;
-                s.at(&hit(), true, Vec3::Z, ShadingFrame::new(Vec3::Z), u)
-                    .0
-                    .diffuse_reflectance()
-                    .x
-                    > 0.5
+                s.at(
+                    &hit(),
+                    &TexturePoint::uv(hit().uv),
+                    true,
+                    Vec3::Z,
+                    ShadingFrame::new(Vec3::Z),
+                    u,
+                )
+                .0
+                .diffuse_reflectance()
+                .x > 0.5
             })
             .count();
         assert_eq!(seconds, 2500);
@@ -450,19 +488,40 @@ mod tests {
             normals: Texture::Constant(Vec3::new(0.5, 0.5, 1.0)),
             inner: diffuse(0.5),
         };
-        let (_, f, _) = flat.at(&hit(), true, Vec3::Z, ShadingFrame::new(Vec3::Z), 0.5);
+        let (_, f, _) = flat.at(
+            &hit(),
+            &TexturePoint::uv(hit().uv),
+            true,
+            Vec3::Z,
+            ShadingFrame::new(Vec3::Z),
+            0.5,
+        );
         assert!((f.n - Vec3::Z).length() < 1e-6);
         let tilted = Surface::NormalMap {
             normals: Texture::Constant(Vec3::new(1.0, 0.5, 1.0)),
             inner: diffuse(0.5),
         };
-        let (_, f, _) = tilted.at(&hit(), true, Vec3::Z, ShadingFrame::new(Vec3::Z), 0.5);
+        let (_, f, _) = tilted.at(
+            &hit(),
+            &TexturePoint::uv(hit().uv),
+            true,
+            Vec3::Z,
+            ShadingFrame::new(Vec3::Z),
+            0.5,
+        );
         assert!(
             (f.n - Vec3::new(1.0, 0.0, 1.0).normalize()).length() < 1e-6,
             "{}",
             f.n
         );
-        let (_, back, _) = tilted.at(&hit(), false, -Vec3::Z, ShadingFrame::new(-Vec3::Z), 0.5);
+        let (_, back, _) = tilted.at(
+            &hit(),
+            &TexturePoint::uv(hit().uv),
+            false,
+            -Vec3::Z,
+            ShadingFrame::new(-Vec3::Z),
+            0.5,
+        );
         assert!((back.n + f.n).length() < 1e-6);
     }
 
@@ -486,7 +545,14 @@ mod tests {
         };
         let base = ShadingFrame::with_tangent(hit.shading_normal, hit.dpdu).frame();
         let wo = base.to_world(Vec3::new(0.0, 0.565_685, 0.824_621));
-        let (_, frame, terminator) = s.at(&hit, true, wo, hit.shading_frame(true), 0.5);
+        let (_, frame, terminator) = s.at(
+            &hit,
+            &TexturePoint::uv(hit.uv),
+            true,
+            wo,
+            hit.shading_frame(true),
+            0.5,
+        );
         let a = (1.0f32 - 0.09).sqrt();
         for (local, mitsuba) in [
             (Vec3::Z, 0.206_128),

@@ -78,7 +78,8 @@ pub use thindielectric::ThinDielectric;
 
 use crate::geometry::ShadingFrame;
 use crate::params::{Params, SceneError};
-use crate::shapes::SurfaceHit;
+use crate::shapes::{Shapes, SurfaceHit};
+use crate::textures::{Texture, TexturePoint};
 use glam::Vec3;
 
 /// A surface material: how it scatters light, from which sides, and what it emits.
@@ -155,10 +156,12 @@ impl Material {
     /// make them at the hit.
     /// The third part is the shadowing a bump or normal map adds, for the integrators to
     /// apply to f ([`composite::Terminator`]).
+    /// `shapes` is the geometry `hit` lies on (for textures that read a mesh's own values).
     #[inline(always)]
     pub fn at(
         &self,
         hit: &SurfaceHit,
+        shapes: &Shapes,
         front: bool,
         wo: Vec3,
     ) -> (Bsdf, ShadingFrame, composite::Terminator) {
@@ -167,12 +170,22 @@ impl Material {
             None => (self.bsdf, frame, composite::Terminator::NONE),
             Some(s) => s.at(
                 hit,
+                &TexturePoint::of_hit(hit, shapes),
                 front,
                 wo,
                 frame,
                 composite::hash_to_unit(hit.point, wo),
             ),
         }
+    }
+
+    /// Every texture of the material (its parameters', its wrappers' and its opacity).
+    pub fn textures(&self) -> Vec<&Texture> {
+        let mut all: Vec<&Texture> = self.opacity.iter().collect();
+        if let Some(s) = &self.surface {
+            s.collect_textures(&mut all);
+        }
+        all
     }
 
     /// Whether hits compute texture coordinates and dp/du for this material.
@@ -182,13 +195,14 @@ impl Material {
             || self.opacity.is_some()
     }
 
-    /// Whether the surface is there for the ray along `dir` at `hit` (always, unless masked).
+    /// Whether the surface is there for the ray along `dir` at `hit` on `shapes` (always,
+    /// unless masked).
     #[inline]
-    pub fn blocks(&self, hit: &SurfaceHit, dir: Vec3) -> bool {
+    pub fn blocks(&self, hit: &SurfaceHit, shapes: &Shapes, dir: Vec3) -> bool {
         match &self.opacity {
             None => true,
             Some(t) => {
-                let alpha = t.eval_1(hit.uv);
+                let alpha = t.eval_1(&TexturePoint::of_hit(hit, shapes));
                 alpha >= 1.0 || (alpha > 0.0 && composite::hash_to_unit(hit.point, dir) < alpha)
             }
         }

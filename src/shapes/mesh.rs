@@ -110,6 +110,7 @@ fn mesh_files_from_params(
                 super::meshio::load_mesh(&path, material)
             }
             .map_err(|err| p.error(&loc, err.to_string()))?;
+            warnings.extend(loaded.warnings);
             if loaded.degenerate > 0 {
                 warnings.push(format!(
                     "warning: {}: skipped {} degenerate triangles",
@@ -271,7 +272,32 @@ pub struct TriangleMesh {
     /// Per-vertex texture coordinates, or empty: then a triangle's texture coordinates are
     /// its barycentrics (u of p_B, v of p_C), as in Mitsuba.
     pub uvs: Vec<Vec2>,
+    /// Mitsuba's `vertex_color` attribute: an RGB colour per vertex (a PLY file's `r, g, b`
+    /// or `red, green, blue`), or empty.
+    pub vertex_colors: Vec<Vec3>,
+    /// Mitsuba's `face_color` attribute: an RGB colour per triangle (that of the file's face
+    /// it comes from), or empty.
+    pub face_colors: Vec<Vec3>,
     pub material: u32,
+}
+
+/// A colour attribute of a mesh, as Mitsuba names them for its `mesh_attribute` texture.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ColorAttribute {
+    /// `vertex_color`: interpolated over a triangle with the hit's barycentrics.
+    Vertex,
+    /// `face_color`: constant over each triangle.
+    Face,
+}
+
+impl ColorAttribute {
+    /// Mitsuba's name of the attribute.
+    pub fn name(self) -> &'static str {
+        match self {
+            ColorAttribute::Vertex => "vertex_color",
+            ColorAttribute::Face => "face_color",
+        }
+    }
 }
 
 impl TriangleMesh {
@@ -287,6 +313,30 @@ impl TriangleMesh {
 
     pub fn len(&self) -> usize {
         self.indices.len()
+    }
+
+    /// Whether the mesh has the colour attribute `a`.
+    pub fn has_color(&self, a: ColorAttribute) -> bool {
+        match a {
+            ColorAttribute::Vertex => !self.vertex_colors.is_empty(),
+            ColorAttribute::Face => !self.face_colors.is_empty(),
+        }
+    }
+
+    /// The colour attribute `a` at `point` on triangle `i` (zero if the mesh has none): a
+    /// vertex colour interpolated as Mitsuba's `Mesh::eval_attribute` does,
+    /// (1 - b1 - b2) c_A + b1 c_B + b2 c_C, with the barycentrics (b1, b2) of the point (recomputed here, so
+    /// that hits need not carry them: only this texture reads them).
+    pub fn color_at(&self, a: ColorAttribute, i: usize, point: Vec3) -> Vec3 {
+        match a {
+            ColorAttribute::Face => self.face_colors.get(i).copied().unwrap_or(Vec3::ZERO),
+            ColorAttribute::Vertex if self.vertex_colors.is_empty() => Vec3::ZERO,
+            ColorAttribute::Vertex => {
+                let (b1, b2) = self.triangle(i).barycentrics(point);
+                let [a, b, c] = self.indices[i].map(|k| self.vertex_colors[k as usize]);
+                (1.0 - b1 - b2) * a + b1 * b + b2 * c
+            }
+        }
     }
 
     pub fn is_empty(&self) -> bool {

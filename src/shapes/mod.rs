@@ -32,7 +32,7 @@ pub mod sphere;
 pub mod triangle;
 
 pub use disk::Disk;
-pub use mesh::{MeshSampler, TriangleMesh};
+pub use mesh::{ColorAttribute, MeshSampler, TriangleMesh};
 pub use plane::Plane;
 pub use sphere::Sphere;
 pub use triangle::Triangle;

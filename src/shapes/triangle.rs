@@ -66,6 +66,20 @@ impl Triangle {
         })
     }
 
+    /// The barycentrics (b1, b2) of a point `p` in the triangle's plane,
+    /// p = (1 - b1 - b2) A + b1 B + b2 C: the least-squares solution of the 2 x 2 system of the edges (Ericson,
+    /// "Real-Time Collision Detection", 2005, section 3.4), (0, 0) if degenerate.
+    pub fn barycentrics(&self, p: Vec3) -> (f32, f32) {
+        let (e1, e2, d) = (self.b - self.a, self.c - self.a, p - self.a);
+        let (d11, d12, d22) = (e1.dot(e1), e1.dot(e2), e2.dot(e2));
+        let (dp1, dp2) = (d.dot(e1), d.dot(e2));
+        let det = d11 * d22 - d12 * d12;
+        if det <= 0.0 || !det.is_finite() {
+            return (0.0, 0.0);
+        }
+        ((d22 * dp1 - d12 * dp2) / det, (d11 * dp2 - d12 * dp1) / det)
+    }
+
     /// The unnormalised front normal n = v_AB x v_AC (see the module notes on the slides'
     /// n = v_AC x v_AB); its length is twice the triangle's area.
     #[inline]
@@ -141,6 +155,20 @@ mod tests {
 
     fn down_at(x: f32, y: f32) -> Ray {
         Ray::new(Vec3::new(x, y, 2.0), -Vec3::Z)
+    }
+
+    #[test]
+    fn barycentrics_invert_point_at() {
+        let t = Triangle::new(
+            Vec3::new(0.3, -1.0, 2.0),
+            Vec3::new(2.0, 0.5, -1.0),
+            Vec3::new(-1.0, 1.5, 0.25),
+        );
+        for (u, v) in [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (0.2, 0.3), (0.7, 0.1)] {
+            let (b1, b2) = t.barycentrics(t.point_at(u, v));
+            assert_relative_eq!(b1, u, epsilon = 1e-5);
+            assert_relative_eq!(b2, v, epsilon = 1e-5);
+        }
     }
 
     #[test]

@@ -1,6 +1,7 @@
-//! Textures: values that vary over a surface, looked up by its texture coordinates (u, v).
+//! Textures: values that vary over a surface, looked up by its texture coordinates (u, v)
+//! or, for a mesh's own colours, by the point on its triangle ([`TexturePoint`]).
 //!
-//! [`Texture`] declares once what every kind answers: its colour at (u, v) ([`Texture::eval`]),
+//! [`Texture`] declares once what every kind answers: its colour at a point ([`Texture::eval`]),
 //! its value as one number ([`Texture::eval_1`]: a one-channel image's value, else the
 //! luminance, as Mitsuba 3's `eval_1`) and the gradient of that number in (u, v)
 //! ([`Texture::eval_1_grad`], for bump maps). A material holds the textures of its parameters
@@ -11,18 +12,58 @@
 //! | constant | here | a plain value |
 //! | image | [`bitmap`] | `bitmap` (PNG, JPEG, EXR, Radiance HDR) |
 //! | two-colour checkerboard | [`checkerboard`] | `checkerboard` |
+//! | a mesh's vertex or face colours | [`mesh_attribute`] | `mesh_attribute` |
 //!
 //! Each kind reads its parameters through [`crate::params`], so both scene formats take the
 //! same ones; an image used by several textures is read once ([`TextureCache`]).
 
 pub mod bitmap;
 pub mod checkerboard;
+pub mod mesh_attribute;
 
 pub use bitmap::{Bitmap, FilterType, TextureCache, WrapMode};
 pub use checkerboard::Checkerboard;
+pub use mesh_attribute::MeshAttribute;
 
 use crate::params::{Params, SceneError};
+use crate::shapes::{PrimitiveId, Shapes, SurfaceHit, TriangleMesh};
 use glam::{Mat4, Vec2, Vec3};
+
+/// Where a texture is looked up: the hit's texture coordinates, and for a mesh's attributes
+/// the triangle hit and the point on it.
+#[derive(Clone, Copy, Debug)]
+pub struct TexturePoint<'a> {
+    pub uv: Vec2,
+    /// The mesh and the index of its triangle, if a mesh was hit.
+    pub triangle: Option<(&'a TriangleMesh, u32)>,
+    pub point: Vec3,
+}
+
+impl<'a> TexturePoint<'a> {
+    /// A point known by its texture coordinates only (not on a mesh).
+    pub fn uv(uv: Vec2) -> TexturePoint<'static> {
+        TexturePoint {
+            uv,
+            triangle: None,
+            point: Vec3::ZERO,
+        }
+    }
+
+    /// The point of `hit`, on the geometry of `shapes`.
+    #[inline]
+    pub fn of_hit(hit: &SurfaceHit, shapes: &'a Shapes) -> Self {
+        TexturePoint {
+            uv: hit.uv,
+            triangle: match hit.prim {
+                PrimitiveId::Triangle { mesh, index } => {
+                    Some((&shapes.meshes[mesh as usize], index))
+                }
+                PrimitiveId::Shape(_) => None,
+            },
+            point: hit.point,
+        }
+    }
+}
 
 /// A texture: one variant per kind.
 #[derive(Clone, Debug, PartialEq)]
@@ -30,6 +71,7 @@ pub enum Texture {
     Constant(Vec3),
     Bitmap(Bitmap),
     Checkerboard(Checkerboard),
+    MeshAttribute(MeshAttribute),
 }
 
 /// Luminance weights of linear sRGB (ITU-R BT.709), as Mitsuba's `luminance`.
@@ -81,7 +123,7 @@ impl UvTransform {
 
 impl Texture {
     /// The names of the kinds, as both scene formats write them.
-    pub const KINDS: &'static [&'static str] = &["bitmap", "checkerboard"];
+    pub const KINDS: &'static [&'static str] = &["bitmap", "checkerboard", "mesh_attribute"];
 
     /// The texture of the kind `p` names, built from its parameters; images are read through
     /// `cache`.
@@ -89,37 +131,55 @@ impl Texture {
         Ok(match p.kind.as_str() {
             "bitmap" => Texture::Bitmap(Bitmap::from_params(p, cache)?),
             "checkerboard" => Texture::Checkerboard(Checkerboard::from_params(p)?),
+            "mesh_attribute" => Texture::MeshAttribute(MeshAttribute::from_params(p)?),
             _ => return Err(p.unknown_kind(Self::KINDS)),
         })
     }
 
-    /// The colour at texture coordinates `uv`.
+    /// The colour at `at`.
     #[inline]
-    pub fn eval(&self, uv: Vec2) -> Vec3 {
+    pub fn eval(&self, at: &TexturePoint) -> Vec3 {
         match self {
             Texture::Constant(c) => *c,
-            Texture::Bitmap(t) => t.eval(uv),
-            Texture::Checkerboard(t) => t.eval(uv),
+            Texture::Bitmap(t) => t.eval(at.uv),
+            Texture::Checkerboard(t) => t.eval(at.uv),
+            Texture::MeshAttribute(t) => at
+                .triangle
+                .map_or(Vec3::ZERO, |(mesh, i)| t.eval(mesh, i, at.point)),
         }
     }
 
-    /// The value as one number: a one-channel image's own, else the luminance.
+    /// The value as one number: a one-channel image's own, else the luminance (of a mesh
+    /// attribute too, where Mitsuba accepts one-channel attributes only).
     #[inline]
-    pub fn eval_1(&self, uv: Vec2) -> f32 {
+    pub fn eval_1(&self, at: &TexturePoint) -> f32 {
         match self {
             Texture::Constant(c) => luminance(*c),
-            Texture::Bitmap(t) => t.eval_1(uv),
-            Texture::Checkerboard(t) => luminance(t.eval_1(uv)),
+            Texture::Bitmap(t) => t.eval_1(at.uv),
+            Texture::Checkerboard(t) => luminance(t.eval_1(at.uv)),
+            Texture::MeshAttribute(_) => luminance(self.eval(at)),
         }
     }
 
-    /// The gradient of [`Texture::eval_1`] with respect to (u, v) (zero for constants and for
-    /// the checkerboard's flat squares).
+    /// The gradient of [`Texture::eval_1`] with respect to (u, v) (zero for constants, for
+    /// the checkerboard's flat squares and for mesh attributes, which vary over the
+    /// triangle rather than in (u, v)).
     #[inline]
-    pub fn eval_1_grad(&self, uv: Vec2) -> Vec2 {
+    pub fn eval_1_grad(&self, at: &TexturePoint) -> Vec2 {
         match self {
-            Texture::Bitmap(t) => t.eval_1_grad(uv),
-            Texture::Constant(_) | Texture::Checkerboard(_) => Vec2::ZERO,
+            Texture::Bitmap(t) => t.eval_1_grad(at.uv),
+            Texture::Constant(_) | Texture::Checkerboard(_) | Texture::MeshAttribute(_) => {
+                Vec2::ZERO
+            }
+        }
+    }
+
+    /// The mesh attribute the texture reads, if it is one (for [`crate::scene::Scene`] to
+    /// check that the meshes of its material have it).
+    pub fn mesh_attribute(&self) -> Option<&MeshAttribute> {
+        match self {
+            Texture::MeshAttribute(t) => Some(t),
+            _ => None,
         }
     }
 

@@ -109,6 +109,7 @@ pub fn load_mitsuba(path: &Path, options: &MitsubaOptions) -> Result<LoadedScene
         doc.sources
             .error(&doc.root.loc, "the scene needs a <sensor>")
     })?;
+    crate::textures::mesh_attribute::check_shapes(&b.materials, &b.shapes, &doc.sources)?;
     let scene = Scene::new(camera, b.materials, b.lights, b.shapes);
     Ok(LoadedScene {
         scene,

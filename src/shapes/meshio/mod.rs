@@ -73,11 +73,13 @@ pub struct LoadedMesh {
     pub source_face: Vec<u32>,
 }
 
-/// The meshes of a file and how many degenerate triangles were skipped.
+/// The meshes of a file, how many degenerate triangles were skipped, and warnings about
+/// the file.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Loaded {
     pub meshes: Vec<LoadedMesh>,
     pub degenerate: usize,
+    pub warnings: Vec<String>,
 }
 
 impl LoadedMesh {
@@ -98,6 +100,7 @@ impl LoadedMesh {
                 normals,
                 uvs,
                 material,
+                ..TriangleMesh::default()
             },
             source_face,
         }
@@ -124,6 +127,7 @@ impl Loaded {
                 faces.source_face,
             )],
             degenerate: faces.degenerate,
+            warnings: Vec::new(),
         }
     }
 

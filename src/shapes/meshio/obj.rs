@@ -131,5 +131,9 @@ pub fn load_obj(path: &Path, material: u32) -> Result<Loaded, MeshError> {
             source_face,
         ));
     }
-    Ok(Loaded { meshes, degenerate })
+    Ok(Loaded {
+        meshes,
+        degenerate,
+        warnings: Vec::new(),
+    })
 }

@@ -3,8 +3,9 @@
 //!
 //! Read: `element vertex` with `x, y, z` (any numeric type), optional normals `nx, ny, nz`
 //! and texture coordinates (`u, v`, `s, t` or `texture_u, texture_v`); `element face` with a
-//! list `vertex_indices` or `vertex_index` of any integer types. Other elements and
-//! properties are skipped.
+//! list `vertex_indices` or `vertex_index` of any integer types; colours of vertices and of
+//! faces (`r, g, b` or `red, green, blue`), Mitsuba's `vertex_color` and `face_color`
+//! attributes. Other elements and properties are skipped.
 
 use super::{FaceSink, Loaded, MeshError};
 use glam::{Vec2, Vec3};
@@ -22,6 +23,17 @@ struct PlyVertex {
     n: [f64; 3],
     /// (u, v), (s, t) and (texture_u, texture_v), whichever the file has.
     uv: [[f64; 2]; 3],
+    color: [f64; 3],
+}
+
+/// The slot of a colour property (`r`/`red`, `g`/`green`, `b`/`blue`), if `name` is one.
+fn color_channel(name: &str) -> Option<usize> {
+    match name {
+        "r" | "red" => Some(0),
+        "g" | "green" => Some(1),
+        "b" | "blue" => Some(2),
+        _ => None,
+    }
 }
 
 impl PlyVertex {
@@ -39,7 +51,10 @@ impl PlyVertex {
             "t" => &mut self.uv[1][1],
             "texture_u" => &mut self.uv[2][0],
             "texture_v" => &mut self.uv[2][1],
-            _ => return PropertyAccessResult::Ignored,
+            _ => match color_channel(name) {
+                Some(c) => &mut self.color[c],
+                None => return PropertyAccessResult::Ignored,
+            },
         };
         *slot = x;
         PropertyAccessResult::Set
@@ -71,6 +86,7 @@ struct PlyFace {
     first: [i64; 3],
     rest: Vec<i64>,
     len: usize,
+    color: [f64; 3],
 }
 
 impl PlyFace {
@@ -84,6 +100,16 @@ impl PlyFace {
         }
         self.rest = list.iter().skip(3).map(|&x| x.into()).collect();
         PropertyAccessResult::Set
+    }
+
+    fn set(&mut self, name: &str, x: f64) -> PropertyAccessResult {
+        match color_channel(name) {
+            Some(c) => {
+                self.color[c] = x;
+                PropertyAccessResult::Set
+            }
+            None => PropertyAccessResult::Ignored,
+        }
     }
 
     fn indices(&self) -> impl Iterator<Item = i64> + '_ {
@@ -109,6 +135,8 @@ impl PropertyAccess for PlyFace {
     }
     list_setters!(set_list_char: i8, set_list_uchar: u8, set_list_short: i16,
         set_list_ushort: u16, set_list_int: i32, set_list_uint: u32);
+    scalar_setters!(set_char: i8, set_uchar: u8, set_short: i16, set_ushort: u16,
+        set_int: i32, set_uint: u32, set_float: f32, set_double: f64);
 }
 
 /// Any other element: read past, property by property, and dropped.
@@ -138,6 +166,24 @@ fn check_scalar(file: &Path, el: &ElementDef, name: &str) -> Result<bool, MeshEr
             }),
         },
     }
+}
+
+/// Whether `el` has a colour (all three of `r, g, b` or of `red, green, blue`, scalars), and
+/// whether any of its channels is an integer type.
+fn color_properties(file: &Path, el: &ElementDef) -> Result<(bool, bool), MeshError> {
+    for names in [["r", "g", "b"], ["red", "green", "blue"]] {
+        let mut all = true;
+        for n in names {
+            all &= check_scalar(file, el, n)?;
+        }
+        if all {
+            let integer = names.iter().any(
+                |n| matches!(&el.properties[*n].data_type, PropertyType::Scalar(t) if is_int(t)),
+            );
+            return Ok((true, integer));
+        }
+    }
+    Ok((false, false))
 }
 
 fn read_error(file: &Path, e: std::io::Error) -> MeshError {
@@ -202,6 +248,15 @@ pub fn load_ply(path: &Path, material: u32) -> Result<Loaded, MeshError> {
             break;
         }
     }
+    let (vertex_colors, mut integer_colors) = color_properties(path, vdef)?;
+    let face_colors = match header.elements.get("face") {
+        Some(fdef) => {
+            let (has, integer) = color_properties(path, fdef)?;
+            integer_colors |= has && integer;
+            has
+        }
+        None => false,
+    };
     let face_key = match header.elements.get("face") {
         None => None,
         Some(fdef) => {
@@ -226,7 +281,7 @@ pub fn load_ply(path: &Path, material: u32) -> Result<Loaded, MeshError> {
 
     // the elements in the file's order, each read by the parser for its kind
     let mut verts: Vec<PlyVertex> = Vec::new();
-    let mut faces: Vec<PlyFace> = Vec::new();
+    let mut faces_read: Vec<PlyFace> = Vec::new();
     for (name, def) in &header.elements {
         let r = match name.as_str() {
             "vertex" => Parser::<PlyVertex>::new()
@@ -234,7 +289,7 @@ pub fn load_ply(path: &Path, material: u32) -> Result<Loaded, MeshError> {
                 .map(|v| verts = v),
             "face" => Parser::<PlyFace>::new()
                 .read_payload_for_element(&mut reader, def, &header)
-                .map(|f| faces = f),
+                .map(|f| faces_read = f),
             _ => Parser::<Skipped>::new()
                 .read_payload_for_element(&mut reader, def, &header)
                 .map(|_| ()),
@@ -250,6 +305,7 @@ pub fn load_ply(path: &Path, material: u32) -> Result<Loaded, MeshError> {
     let mut positions = Vec::with_capacity(verts.len());
     let mut normals = Vec::new();
     let mut uvs = Vec::new();
+    let mut colors = Vec::new();
     let f = |x: [f64; 3]| Vec3::new(x[0] as f32, x[1] as f32, x[2] as f32);
     for (i, el) in verts.iter().enumerate() {
         let p = f(el.p);
@@ -267,19 +323,22 @@ pub fn load_ply(path: &Path, material: u32) -> Result<Loaded, MeshError> {
         if let Some(k) = uv_slot {
             uvs.push(Vec2::new(el.uv[k][0] as f32, el.uv[k][1] as f32));
         }
+        if vertex_colors {
+            colors.push(f(el.color));
+        }
     }
     drop(verts);
 
     let mut sink = FaceSink::new(&positions);
     if let (Some(fdef), Some(_)) = (header.elements.get("face"), face_key) {
-        if faces.len() != fdef.count {
+        if faces_read.len() != fdef.count {
             return Err(MeshError::Truncated {
                 file: path.to_path_buf(),
-                detail: format!("{} of {} faces", faces.len(), fdef.count),
+                detail: format!("{} of {} faces", faces_read.len(), fdef.count),
             });
         }
         let mut poly = Vec::new();
-        for (i, face) in faces.iter().enumerate() {
+        for (i, face) in faces_read.iter().enumerate() {
             if face.len < 3 {
                 return Err(MeshError::ShortFace {
                     file: path.to_path_buf(),
@@ -305,5 +364,26 @@ pub fn load_ply(path: &Path, material: u32) -> Result<Loaded, MeshError> {
         }
     }
     let faces = sink.finish();
-    Ok(Loaded::one_mesh(positions, normals, uvs, material, faces))
+    let face_color: Vec<Vec3> = if face_colors {
+        faces
+            .source_face
+            .iter()
+            .map(|&k| f(faces_read[k as usize].color))
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let mut loaded = Loaded::one_mesh(positions, normals, uvs, material, faces);
+    let mesh = &mut loaded.meshes[0].mesh;
+    mesh.vertex_colors = colors;
+    mesh.face_colors = face_color;
+    if integer_colors {
+        // as Mitsuba 3.9.1 (src/shapes/ply.cpp) the values are kept as they are, not scaled
+        // to [0, 1], and it warns
+        loaded.warnings.push(format!(
+            "warning: {}: colours of integer type are used as they are (Mitsuba does not scale them to [0, 1])",
+            path.display()
+        ));
+    }
+    Ok(loaded)
 }
