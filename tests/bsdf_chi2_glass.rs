@@ -24,13 +24,13 @@ fn glass(kind: MicrofacetKind, alpha: f32, visible: bool, eta: f32) -> Bsdf {
     })
 }
 
-/// cos θ_o = 1, 0.7 and 0.05 (grazing), at different azimuths.
-fn directions() -> [Vec3; 3] {
+/// cos θ_o = 1, 0.7, 0.2 and 0.05 (grazing), at different azimuths.
+fn directions() -> [Vec3; 4] {
     let at = |cos: f32, phi: f32| {
         let sin = (1.0 - cos * cos).sqrt();
         Vec3::new(sin * phi.cos(), sin * phi.sin(), cos)
     };
-    [Vec3::Z, at(0.7, 0.4), at(0.05, 2.0)]
+    [Vec3::Z, at(0.7, 0.4), at(0.2, 1.1), at(0.05, 2.0)]
 }
 
 /// The density `pdf` averaged over the sub-cell of the chi-square grid around `w` (n x n
@@ -70,11 +70,14 @@ fn refined(pdf: impl Fn(Vec3) -> f32, n: usize) -> impl Fn(Vec3) -> f32 {
 
 /// Every roughness and side for one distribution and sampling strategy: η 1.5 and 1.33 seen
 /// from outside, and 1.5 seen from inside (a relative index 1/1.5, with total internal
-/// reflection), at cos θ_o = 1 and 0.7. Left open: at cos θ_o = 0.2 and at grazing (0.05)
-/// the test fails (p from 1e-6 to 1e-25, or samples in cells whose sampled density is zero),
-/// most likely the transmitted lobe's square-root edge at the critical angle, which even the
-/// refined density does not resolve; grazing incidence is covered by the weight, density,
-/// energy and per-hemisphere tests below.
+/// reflection), at cos θ_o = 1, 0.7 and 0.2. Left open: at grazing (cos θ_o = 0.05) the test
+/// fails. Measured at α = 1, η = 1.5: the transmitted density jumps from 0 to about 5 at the
+/// edge of its support just below the horizon (where the facet that would refract ω_o there
+/// turns edge-on, m_z = 0), and the cells along that edge receive about 8% more samples than
+/// the density integrated over them 200 x 200 times predicts (1293 against 1200 in one
+/// cell, consistently over neighbouring cells), while each sample's own density equals
+/// `pdf`'s. Grazing incidence is covered by the weight, density, energy and per-hemisphere
+/// tests below.
 fn glass_passes(kind: MicrofacetKind, visible: bool, first_seed: u64) {
     let cases: Vec<(Bsdf, bool)> = [0.05, 0.3, 1.0]
         .iter()
@@ -86,17 +89,20 @@ fn glass_passes(kind: MicrofacetKind, visible: bool, first_seed: u64) {
     let frame = ShadingFrame::new(Vec3::Z);
     all_pass_by(
         &cases,
-        &directions()[..2],
+        &directions()[..3],
         first_seed,
         |bsdf, wo, front, seed| {
-            // the refined density: the plain midpoint rule cannot resolve the lobes' edges
+            // the refined density: the plain midpoint rule cannot resolve the lobes' edges,
+            // which grow sharper towards grazing incidence (at cos θ_o = 0.2 a 4 x 4
+            // refinement failed there; 8 x 8 passes)
+            let resolution = if wo.z < 0.5 { 8 } else { 4 };
             chi2(
                 |rng| {
                     let u = (rng.next_f32(), rng.next_f32());
                     bsdf.sample(&frame, wo, front, u, rng.next_f32())
                         .map(|s| s.wi)
                 },
-                refined(|wi| bsdf.pdf(&frame, wo, wi, front), 4),
+                refined(|wi| bsdf.pdf(&frame, wo, wi, front), resolution),
                 seed,
             )
         },
