@@ -2,15 +2,16 @@
 //! emitter inside a `<shape>`, the TOML format's `emission`).
 //!
 //! A point of it is sampled the way its shape says ([`Shape::sample`]: by area, or by the
-//! cone of directions a sphere subtends), a mesh's uniformly by area ([`MeshSampler`]); the
-//! radiance and its sidedness come from the material.
+//! cone of directions a sphere subtends), a mesh's by choosing a triangle by area and then a
+//! direction in the solid angle it subtends, or a point by area where that solid angle is
+//! tiny or huge ([`MeshSampler`]); the radiance and its sidedness come from the material.
 
 use super::EmitterSample;
 use crate::geometry::offset_ray_origin;
 use crate::materials::Material;
 use crate::params::{Params, SceneError};
 use crate::shapes::{
-    MeshSampler, SampleDensity, Shape, ShapeSample, Shapes, SurfaceHit, TriangleMesh,
+    MeshSampler, PrimitiveId, SampleDensity, Shape, ShapeSample, Shapes, SurfaceHit, TriangleMesh,
 };
 use glam::Vec3;
 
@@ -91,27 +92,28 @@ impl AreaLight {
         // a point `q` with normal `n_light`, sampled with area density `pdf_area`, and the
         // conversion below (one copy of it, not a closure called from several branches,
         // which LLVM kept out of line)
-        let (q, n_light, pdf_area) = match &self.source {
+        let sample = match &self.source {
             AreaSource::Mesh { mesh, sampler } => {
-                sampler.sample(&shapes.meshes[*mesh as usize], u_rest, u)
+                sampler.sample(&shapes.meshes[*mesh as usize], p, u_rest, u)
             }
-            AreaSource::Shape(i) => match shapes.analytic[*i as usize].shape.sample(p, u)? {
-                ShapeSample::Area { point, normal, pdf } => (point, normal, pdf),
-                ShapeSample::SolidAngle {
+            AreaSource::Shape(i) => shapes.analytic[*i as usize].shape.sample(p, u)?,
+        };
+        let (q, n_light, pdf_area) = match sample {
+            ShapeSample::Area { point, normal, pdf } => (point, normal, pdf),
+            ShapeSample::SolidAngle {
+                wi,
+                point,
+                normal,
+                pdf,
+            } => {
+                return Some(EmitterSample {
                     wi,
-                    point,
-                    normal,
-                    pdf,
-                } => {
-                    return Some(EmitterSample {
-                        wi,
-                        target: Some(offset_ray_origin(point, normal, p - point)),
-                        radiance: emitted(material, normal, wi),
-                        pdf: choice * pdf,
-                        choice,
-                    })
-                }
-            },
+                    target: Some(offset_ray_origin(point, normal, p - point)),
+                    radiance: emitted(material, normal, wi),
+                    pdf: choice * pdf,
+                    choice,
+                })
+            }
         };
         // from area to solid angle density: distance^2 / |cos|
         let d = q - p;
@@ -142,9 +144,14 @@ impl AreaLight {
         if cos == 0.0 {
             return 0.0;
         }
-        let density = match &self.source {
-            AreaSource::Mesh { sampler, .. } => SampleDensity::PerArea(sampler.area),
-            AreaSource::Shape(i) => shapes.analytic[*i as usize].shape.sample_density(p),
+        let density = match (&self.source, hit.prim) {
+            (AreaSource::Mesh { mesh, sampler }, PrimitiveId::Triangle { index, .. }) => {
+                let mesh = &shapes.meshes[*mesh as usize];
+                return choice
+                    * sampler.pdf(mesh, index as usize, p, hit.point, wi, hit.geo_normal);
+            }
+            (AreaSource::Mesh { .. }, PrimitiveId::Shape(_)) => SampleDensity::None,
+            (AreaSource::Shape(i), _) => shapes.analytic[*i as usize].shape.sample_density(p),
         };
         match density {
             SampleDensity::PerArea(area) => choice * dist2 / (cos * area),

@@ -223,6 +223,20 @@ impl Emitters {
         }
     }
 
+    /// Makes every emissive mesh sample its triangles by area only, as Mitsuba does (for
+    /// measuring what sampling them by solid angle saves).
+    pub fn sample_triangles_by_area(&mut self) {
+        for e in &mut self.list {
+            if let Emitter::Area(AreaLight {
+                source: AreaSource::Mesh { sampler, .. },
+                ..
+            }) = e
+            {
+                sampler.by_solid_angle = false;
+            }
+        }
+    }
+
     /// The density of the environment's direction sampling, the choice included (0 without).
     #[inline]
     pub fn environment_pdf(&self) -> f32 {
