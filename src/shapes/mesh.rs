@@ -555,7 +555,7 @@ fn unit_angle(a: Vec3, b: Vec3) -> f32 {
 /// area (by the cumulative areas `cdf`), then a point of it: by the solid angle it subtends
 /// from the receiver (J. Arvo 1995, [`spherical_triangle`]) where that is in
 /// [`spherical_triangle::MIN_SOLID_ANGLE`, `MAX_SOLID_ANGLE`], the receiver is near the
-/// triangle ([`NEAR`]) and `by_solid_angle` is set, else uniformly by area. `normals` are the triangles' unit geometric normals (0 for a
+/// triangle (nearer than its longest edge) and `by_solid_angle` is set, else uniformly by area. `normals` are the triangles' unit geometric normals (0 for a
 /// degenerate one), computed once rather than for every sample.
 ///
 /// Mitsuba samples triangles by area only; by solid angle the estimator loses the factor
@@ -619,7 +619,7 @@ impl MeshSampler {
     /// The directions from `p` to the vertices of triangle `t` and the solid angle they
     /// span, if the triangle is sampled that way from `p`: where the receiver is close
     /// enough for the factor distance^2 / cos of area sampling to vary much over the
-    /// triangle ([`NEAR`]; further away area sampling is nearly as good and cheaper), and
+    /// triangle (`NEAR`; further away area sampling is nearly as good and cheaper), and
     /// the solid angle is in
     /// [`spherical_triangle::MIN_SOLID_ANGLE`, `MAX_SOLID_ANGLE`].
     #[inline]
