@@ -5,7 +5,7 @@
 //! through [`crate::sampling::SampleRng`]; its samples are summed in index order by one thread. So the image is
 //! bit-identical whatever the number of threads or the order in which tiles finish.
 
-use crate::camera::PinholeCamera;
+use crate::camera::Camera;
 use crate::film::Image;
 use crate::geometry::Ray;
 use crate::integrators::path::{PathBatch, BATCH};
@@ -90,7 +90,7 @@ pub fn render(
 fn render_paths(
     scene: &Scene,
     settings: &RenderSettings,
-    camera: &PinholeCamera,
+    camera: &Camera,
     on_tile: &(dyn Fn() + Sync),
     path: PathSettings,
 ) -> ((Image, Image), RayCounts) {
@@ -214,7 +214,7 @@ impl SampleBatch {
 /// order, so the result does not depend on how the samples are grouped.
 fn pixel_mean(
     settings: &RenderSettings,
-    camera: &PinholeCamera,
+    camera: &Camera,
     samples: &mut SampleBatch,
     x: u32,
     y: u32,
@@ -243,7 +243,13 @@ fn pixel_mean(
             } else {
                 image.filter.place(u)
             };
-            *ray = camera.ray(x as f32 + dx, y as f32 + dy);
+            // a lens draws its numbers after the film position's; the others draw none
+            let lens = if camera.needs_lens_sample() {
+                rng.next_2d()
+            } else {
+                (0.5, 0.5)
+            };
+            *ray = camera.sample_ray(x as f32 + dx, y as f32 + dy, lens);
         }
         counts.camera += n as u64;
         radiance(&rays[..n], &mut rngs[..n], &mut l[..n], counts);

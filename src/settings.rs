@@ -2,7 +2,7 @@
 //! formats return them beside the [`crate::scene::Scene`], and the command line overrides
 //! them (`--spp`, `--integrator`, ...).
 
-use crate::camera::PinholeCamera;
+use crate::camera::Camera;
 use crate::integrators::Integrator;
 use crate::sampling::{PixelFilter, SamplerKind};
 use crate::scene::Scene;
@@ -53,7 +53,7 @@ pub struct RenderSettings {
 
 impl RenderSettings {
     /// The scene's camera for this image's size.
-    pub fn camera(&self, scene: &Scene) -> PinholeCamera {
-        PinholeCamera::new(&scene.camera, self.image.width, self.image.height)
+    pub fn camera(&self, scene: &Scene) -> Camera {
+        Camera::new(&scene.camera, self.image.width, self.image.height)
     }
 }

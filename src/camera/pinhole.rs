@@ -1,5 +1,6 @@
 //! The pinhole perspective camera.
 
+use super::Projection;
 use crate::geometry::Ray;
 use glam::Vec3;
 
@@ -64,6 +65,10 @@ pub struct PinholeCamera {
     height: f32,
     near: f32,
     far: f32,
+    /// Twice the principal point offset: the shift of the film centre in the units of
+    /// `2x/W - 1` and `1 - 2y/H`.
+    shift_x: f32,
+    shift_y: f32,
 }
 
 /// Where a camera is and where it looks, independent of the image size.
@@ -83,6 +88,11 @@ pub struct CameraFrame {
     /// planes; 0 and infinity for the TOML format).
     pub near_clip: f32,
     pub far_clip: f32,
+    /// How the film's points become rays: through a pinhole, a thin lens or orthographically.
+    pub projection: Projection,
+    /// Mitsuba's `principal_point_offset_x/y`: the shift of the image centre from the
+    /// viewing axis, in fractions of the image width (to the right) and height (downwards).
+    pub principal_point_offset: (f32, f32),
 }
 
 impl CameraFrame {
@@ -102,6 +112,8 @@ impl CameraFrame {
             fov_axis,
             near_clip: 0.0,
             far_clip: f32::INFINITY,
+            projection: Projection::Perspective,
+            principal_point_offset: (0.0, 0.0),
         }
     }
 }
@@ -121,16 +133,24 @@ impl PinholeCamera {
             height: height as f32,
             near: frame.near_clip,
             far: frame.far_clip,
+            shift_x: 2.0 * frame.principal_point_offset.0,
+            shift_y: 2.0 * frame.principal_point_offset.1,
         }
+    }
+
+    /// The unit direction through film position (x, y). With no principal point offset the
+    /// shifts are +0.0, which leaves every value bit for bit as it was without them.
+    #[inline]
+    pub fn direction(&self, x: f32, y: f32) -> Vec3 {
+        let u = 2.0 * x / self.width - 1.0 + self.shift_x;
+        let v = 1.0 - 2.0 * y / self.height - self.shift_y;
+        (self.forward + u * self.tan_x * self.right + v * self.tan_y * self.up).normalize()
     }
 
     /// The camera ray through film position (x, y), in pixels from the top-left corner.
     #[inline]
     pub fn ray(&self, x: f32, y: f32) -> Ray {
-        let u = 2.0 * x / self.width - 1.0;
-        let v = 1.0 - 2.0 * y / self.height;
-        let dir =
-            (self.forward + u * self.tan_x * self.right + v * self.tan_y * self.up).normalize();
+        let dir = self.direction(x, y);
         // the clip planes are perpendicular to the viewing direction
         let cos = dir.dot(self.forward);
         let mut ray = Ray::new(self.eye, dir);
@@ -202,6 +222,24 @@ mod tests {
         let r = c.ray(2.0, 1.0); // right edge, 45 degrees
         assert_relative_eq!(r.at(r.t_min).z, -0.5, max_relative = 1e-6);
         assert_relative_eq!(r.at(r.t_max).z, -10.0, max_relative = 1e-6);
+    }
+
+    /// Mitsuba 3.9.1 `perspective`, fov 90 on a 200 x 100 film, `principal_point_offset_x`
+    /// 0.1: the centre ray goes along camera (-0.2, 0, 1) (camera +x is left, so 0.2 of the
+    /// half-width 1 to the right); `principal_point_offset_y` 0.2: along (0, -0.2, 1) (the
+    /// half-height is 0.5: 0.2 of the image height down). Values printed by `sample_ray`.
+    #[test]
+    fn principal_point_offset_as_mitsuba() {
+        let mut f = CameraFrame::look_at(Vec3::ZERO, -Vec3::Z, Vec3::Y, 90.0, FovAxis::X);
+        f.principal_point_offset = (0.1, 0.0);
+        let d = PinholeCamera::new(&f, 200, 100).direction(100.0, 50.0);
+        assert_relative_eq!(d.x / -d.z, 0.2, max_relative = 1e-5);
+        let d = PinholeCamera::new(&f, 200, 100).direction(0.0, 0.0);
+        assert_relative_eq!(d.x / -d.z, -0.8, max_relative = 1e-5);
+        f.principal_point_offset = (0.0, 0.2);
+        let d = PinholeCamera::new(&f, 200, 100).direction(0.0, 0.0);
+        assert_relative_eq!(d.y / -d.z, 0.3, max_relative = 1e-5);
+        assert_relative_eq!(d.x / -d.z, -1.0, max_relative = 1e-5);
     }
 
     #[test]

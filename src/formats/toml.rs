@@ -13,7 +13,7 @@
 //! fields of the camera and image by the TOML reader, everything else by the kinds.
 
 use super::{Diagnostic, LoadedScene, SceneError};
-use crate::camera::{CameraFrame, FovAxis};
+use crate::camera::{CameraFrame, FovAxis, Projection};
 use crate::integrators::Integrator;
 use crate::lights::{light_from_params, ConstantEnvironment, Emitter};
 use crate::materials::composite::{self, Built};
@@ -57,8 +57,14 @@ struct CameraFile {
     eye: S<[f32; 3]>,
     look_at: S<[f32; 3]>,
     up: Option<S<[f32; 3]>>,
-    fov: S<f32>,
+    #[serde(rename = "type")]
+    kind: Option<S<String>>,
+    fov: Option<S<f32>>,
     fov_axis: Option<S<String>>,
+    /// The orthographic camera's view width in scene units.
+    width: Option<S<f32>>,
+    aperture_radius: Option<S<f32>>,
+    focus_distance: Option<S<f32>>,
 }
 
 #[derive(Deserialize)]
@@ -601,13 +607,88 @@ impl Checker<'_> {
             }
             None => Vec3::Y,
         };
-        let fov = self.finite(&f.fov, "fov")?;
-        if !(fov > 0.0 && fov < 180.0) {
+        let kind = f
+            .kind
+            .as_ref()
+            .map_or("perspective", |k| k.get_ref().as_str());
+        let kinds = ["perspective", "orthographic", "thinlens"];
+        if !kinds.contains(&kind) {
             return Err(self.error(
-                f.fov.span(),
-                format!("fov must be an angle in degrees between 0 and 180 (exclusive), not {fov}"),
+                f.kind.as_ref().unwrap().span(),
+                format!("unknown camera type `{kind}` (expected \"perspective\", \"orthographic\" or \"thinlens\")"),
             ));
         }
+        // the parameters of the other kinds are errors, not silently ignored
+        let foreign: [(&str, bool, &[&str]); 4] = [
+            ("fov", f.fov.is_some(), &["perspective", "thinlens"]),
+            ("width", f.width.is_some(), &["orthographic"]),
+            (
+                "aperture_radius",
+                f.aperture_radius.is_some(),
+                &["thinlens"],
+            ),
+            ("focus_distance", f.focus_distance.is_some(), &["thinlens"]),
+        ];
+        for (name, given, of) in foreign {
+            if given && !of.contains(&kind) {
+                let at = f.kind.as_ref().map_or(c.span(), |k| k.span());
+                return Err(self.error(
+                    at,
+                    format!(
+                        "a {kind} camera takes no `{name}` (it is for {})",
+                        of.join(", ")
+                    ),
+                ));
+            }
+        }
+        let positive = |v: &Option<S<f32>>, name: &str, zero_ok: bool| -> Result2<f32> {
+            let Some(v) = v else {
+                return Err(self.error(c.span(), format!("a {kind} camera needs `{name}`")));
+            };
+            let x = self.finite(v, name)?;
+            if x < 0.0 || (x == 0.0 && !zero_ok) {
+                let bound = if zero_ok {
+                    "at least 0"
+                } else {
+                    "greater than 0"
+                };
+                return Err(self.error(v.span(), format!("{name} must be {bound}, not {x}")));
+            }
+            Ok(x)
+        };
+        let (fov, projection) = match kind {
+            "orthographic" => {
+                let half = 0.5 * positive(&f.width, "width", false)?;
+                // the view's height follows the image's aspect, as Mitsuba's does
+                (
+                    90.0,
+                    Projection::Orthographic {
+                        scale: Vec3::new(half, half, 1.0),
+                    },
+                )
+            }
+            _ => {
+                let Some(fov_value) = &f.fov else {
+                    return Err(self.error(c.span(), format!("a {kind} camera needs `fov`")));
+                };
+                let fov = self.finite(fov_value, "fov")?;
+                if !(fov > 0.0 && fov < 180.0) {
+                    return Err(self.error(
+                        fov_value.span(),
+                        format!("fov must be an angle in degrees between 0 and 180 (exclusive), not {fov}"),
+                    ));
+                }
+                let projection = if kind == "thinlens" {
+                    Projection::ThinLens {
+                        aperture_radius: positive(&f.aperture_radius, "aperture_radius", true)?,
+                        focus_distance: positive(&f.focus_distance, "focus_distance", false)?,
+                    }
+                } else {
+                    Projection::Perspective
+                };
+                (fov, projection)
+            }
+        };
         let fov_axis = match &f.fov_axis {
             None => FovAxis::Y,
             Some(a) => match a.get_ref().as_str() {
@@ -621,6 +702,9 @@ impl Checker<'_> {
                 }
             },
         };
-        Ok(CameraFrame::look_at(eye, look_at, up, fov, fov_axis))
+        Ok(CameraFrame {
+            projection,
+            ..CameraFrame::look_at(eye, look_at, up, fov, fov_axis)
+        })
     }
 }

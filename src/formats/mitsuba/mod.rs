@@ -19,7 +19,7 @@
 //! | `<shape>` | `obj`, `ply`, `serialized`, `rectangle`, `cube`, `sphere`, `disk`; Snell's `plane`, `triangle`, `quad`, `box`, `mesh` |
 //! | `<bsdf>` | `diffuse`, `twosided`, `conductor`, `dielectric`; Snell's `phong`, `mirror`, `glass` |
 //! | `<emitter>` | `point`, `area` (inside a shape), `constant` |
-//! | `<sensor>` | `perspective`, with `<film type="hdrfilm">`, `<rfilter>` `box`/`tent`/`gaussian`, `<sampler>` `independent`/`stratified`/`ldsampler` (as `sobol`) |
+//! | `<sensor>` | `perspective`, `orthographic`, `thinlens`, with `<film type="hdrfilm">`, `<rfilter>` `box`/`tent`/`gaussian`, `<sampler>` `independent`/`stratified`/`ldsampler` (as `sobol`) |
 //! | `<integrator>` | `path`, `direct`, `moment` (its nested integrator's image); Snell's `whitted` |
 
 mod document;
@@ -31,7 +31,7 @@ pub use spectrum::spectrum_to_rgb;
 
 use self::document::{read_document, Document, Element};
 use self::properties::{canonical_name, plugin_params};
-use crate::camera::{CameraFrame, FovAxis};
+use crate::camera::{CameraFrame, FovAxis, Projection};
 use crate::formats::{LoadedScene, SceneError};
 use crate::integrators::{Integrator, PathSettings};
 use crate::lights::{light_from_params, AreaLight, Emitter};
@@ -235,15 +235,123 @@ impl<'a> Builder<'a> {
 
     fn sensor(&mut self, e: &'a Element, image: &mut ImageSettings) -> Result<CameraFrame> {
         let (mut p, objects) = plugin_params(self.doc, e, "sensor")?;
-        if p.kind != "perspective" {
-            return Err(p.unknown_kind(&["perspective"]));
+        let kinds = ["perspective", "orthographic", "thinlens"];
+        if !kinds.contains(&p.kind.as_str()) {
+            return Err(p.unknown_kind(&kinds));
         }
         let nested = self.nested(e, &mut p, objects, &["film", "sampler"])?;
-        // Mitsuba's default: a 50 mm lens on a 36 mm wide film
+        // the film first: the field of view of a focal length depends on its aspect
+        if let Some(film) = nested.get("film") {
+            self.film(film, image)?;
+        }
+        if let Some(sampler) = nested.get("sampler") {
+            self.sampler(sampler, image)?;
+        }
+        let orthographic = p.kind == "orthographic";
+        let (fov, fov_axis) = if orthographic {
+            (90.0, FovAxis::X)
+        } else {
+            Self::field_of_view(&mut p, e)?
+        };
+        let near_clip = p.float_or(&["near_clip"], 0.01)?;
+        let far_clip = p.float_or(&["far_clip"], 1e4)?;
+        if !(near_clip >= 0.0 && far_clip > near_clip) {
+            return Err(p.error(&e.loc, "the clip planes need 0 <= near_clip < far_clip"));
+        }
+        let projection = match p.kind.as_str() {
+            "thinlens" => {
+                let radius_loc = p.loc_of(&["aperture_radius"]);
+                let aperture_radius = p.non_negative_or(&["aperture_radius"], 0.0)?;
+                if radius_loc.is_none() {
+                    return Err(p.error_at_kind("a thinlens sensor needs an aperture_radius"));
+                }
+                // Mitsuba's default: the far clip plane
+                let focus_distance = p.positive_or(&["focus_distance"], far_clip)?;
+                Projection::ThinLens {
+                    aperture_radius,
+                    focus_distance,
+                }
+            }
+            _ => Projection::Perspective,
+        };
+        let principal_point_offset = if p.kind == "perspective" {
+            (
+                p.float_or(&["principal_point_offset_x"], 0.0)?,
+                p.float_or(&["principal_point_offset_y"], 0.0)?,
+            )
+        } else {
+            (0.0, 0.0)
+        };
+        let m = p.transform(&["to_world"])?.unwrap_or(Mat4::IDENTITY);
+        let axes = [m.x_axis, m.y_axis, m.z_axis].map(|a| a.truncate());
+        let [left, up, forward] = axes.map(|a| a.normalize_or_zero());
+        if left == Vec3::ZERO || up == Vec3::ZERO || forward == Vec3::ZERO {
+            return Err(p.error(&e.loc, "the sensor's to_world is degenerate"));
+        }
+        // the orthographic film's extent is the transform's scale (Mitsuba 3.9.1
+        // src/sensors/orthographic.cpp: the film is [-1, 1] x [-1/aspect, 1/aspect] in camera
+        // space)
+        let projection = if orthographic {
+            Projection::Orthographic {
+                scale: Vec3::from(axes.map(|a| a.length())),
+            }
+        } else {
+            projection
+        };
+        p.finish(self.lenient, &mut self.warnings)?;
+        Ok(CameraFrame {
+            eye: m.w_axis.truncate(),
+            forward,
+            // Mitsuba's camera +x points left: the image's right is -x
+            right: -left,
+            up,
+            fov,
+            fov_axis,
+            near_clip,
+            far_clip,
+            projection,
+            principal_point_offset,
+        })
+    }
+
+    /// The field of view of a perspective or thin lens sensor: `fov` along `fov_axis`, or
+    /// `focal_length` (default `50mm`) on a 36 x 24 mm film, which Mitsuba turns into a
+    /// diagonal field of view (Mitsuba 3.9.1 src/render/sensor.cpp `parse_fov`).
+    fn field_of_view(p: &mut Params, e: &Element) -> Result<(f32, FovAxis)> {
+        if p.has(&["fov"]) && p.has(&["focal_length"]) {
+            return Err(p.error(
+                &e.loc,
+                "give either a field of view (fov) or a focal length (focal_length), not both",
+            ));
+        }
+        if let Some(loc) = p.loc_of(&["focal_length"]) {
+            if p.has(&["fov_axis"]) {
+                return Err(p.error(&loc, "fov_axis applies to fov only, not to focal_length"));
+            }
+        }
+        if !p.has(&["fov"]) {
+            let (text, loc) = match p.string(&["focal_length"])? {
+                Some((t, loc)) => (t, Some(loc)),
+                None => ("50mm".to_string(), None),
+            };
+            let number = text.trim().strip_suffix("mm").unwrap_or(text.trim());
+            let f = match number.trim().parse::<f32>() {
+                Ok(f) if f > 0.0 && f.is_finite() => f,
+                _ => {
+                    return Err(p.error(
+                        &loc.unwrap_or_else(|| e.loc.clone()),
+                        format!("focal_length must be a length in mm greater than 0, like \"50mm\", not `{text}`"),
+                    ))
+                }
+            };
+            let diagonal = (36.0f32 * 36.0 + 24.0 * 24.0).sqrt();
+            let fov = 2.0 * (diagonal / (2.0 * f)).atan().to_degrees();
+            return Ok((fov, FovAxis::Diagonal));
+        }
         let fov = p.float_or(&["fov"], 39.597755)?;
         if !(fov > 0.0 && fov < 180.0) {
             return Err(p.error(
-                &e.loc,
+                &p.loc_of(&["fov"]).unwrap_or_else(|| e.loc.clone()),
                 format!("fov must be between 0 and 180 degrees, not {fov}"),
             ));
         }
@@ -265,36 +373,7 @@ impl<'a> Builder<'a> {
                 }
             },
         };
-        let near_clip = p.float_or(&["near_clip"], 0.01)?;
-        let far_clip = p.float_or(&["far_clip"], 1e4)?;
-        if !(near_clip >= 0.0 && far_clip > near_clip) {
-            return Err(p.error(&e.loc, "the clip planes need 0 <= near_clip < far_clip"));
-        }
-        let m = p.transform(&["to_world"])?.unwrap_or(Mat4::IDENTITY);
-        let left = m.x_axis.truncate().normalize_or_zero();
-        let up = m.y_axis.truncate().normalize_or_zero();
-        let forward = m.z_axis.truncate().normalize_or_zero();
-        if left == Vec3::ZERO || up == Vec3::ZERO || forward == Vec3::ZERO {
-            return Err(p.error(&e.loc, "the sensor's to_world is degenerate"));
-        }
-        if let Some(film) = nested.get("film") {
-            self.film(film, image)?;
-        }
-        if let Some(sampler) = nested.get("sampler") {
-            self.sampler(sampler, image)?;
-        }
-        p.finish(self.lenient, &mut self.warnings)?;
-        Ok(CameraFrame {
-            eye: m.w_axis.truncate(),
-            forward,
-            // Mitsuba's camera +x points left: the image's right is -x
-            right: -left,
-            up,
-            fov,
-            fov_axis,
-            near_clip,
-            far_clip,
-        })
+        Ok((fov, fov_axis))
     }
 
     fn film(&mut self, e: &'a Element, image: &mut ImageSettings) -> Result<()> {
