@@ -3,10 +3,12 @@
 //!
 //! Determinism: a pixel's value depends only on the scene and on (seed, pixel, sample index)
 //! through [`crate::sampling::SampleRng`]; its samples are summed in index order by one thread. So the image is
-//! bit-identical whatever the number of threads or the order in which tiles finish.
+//! bit-identical whatever the number of threads or the order in which tiles finish. Splatted
+//! samples (a filter wider than a pixel) go into a block per tile, and the blocks are added in
+//! tile order ([`SplatBlock`]), which keeps that.
 
 use crate::camera::Camera;
-use crate::film::Image;
+use crate::film::{Image, SplatBlock};
 use crate::geometry::Ray;
 use crate::integrators::path::{PathBatch, BATCH};
 use crate::integrators::{Integrator, PathIntegrator, PathSettings, RayCounts};
@@ -43,24 +45,15 @@ pub fn render(
 ) -> RenderOutput {
     let camera = settings.camera(scene);
     let (pixels, rays) = match settings.integrator {
-        Integrator::Whitted(w) => render_tiles(
+        Integrator::Whitted(w) => render_samples(
             settings,
+            &camera,
             on_tile,
-            SampleBatch::new,
-            |samples, x, y, counts| {
-                pixel_mean(
-                    settings,
-                    &camera,
-                    samples,
-                    x,
-                    y,
-                    counts,
-                    |rays, rngs, out, counts| {
-                        for ((ray, rng), out) in rays.iter().zip(rngs).zip(out) {
-                            *out = w.compute_color(scene, ray, rng, counts);
-                        }
-                    },
-                )
+            || (),
+            |_, rays, rngs, out, counts| {
+                for ((ray, rng), out) in rays.iter().zip(rngs).zip(out) {
+                    *out = w.compute_color(scene, ray, rng, counts);
+                }
             },
         ),
         Integrator::Path(path) => render_paths(scene, settings, &camera, on_tile, path),
@@ -95,12 +88,38 @@ fn render_paths(
     path: PathSettings,
 ) -> ((Image, Image), RayCounts) {
     let p = PathIntegrator::new(path);
-    let scratch = || (SampleBatch::new(), PathBatch::new());
+    render_samples(
+        settings,
+        camera,
+        on_tile,
+        PathBatch::new,
+        |paths, rays, rngs, out, counts| p.radiance_batch(scene, paths, rays, rngs, out, counts),
+    )
+}
+
+/// Every pixel's filtered mean and its variance, the radiance of up to [`BATCH`] samples at
+/// once from `radiance` (with integrator working memory made by `scratch`, one per tile):
+/// splatted through the filter ([`render_splatted`]) when the settings splat it, or each
+/// sample in its own pixel ([`pixel_mean`]: the box filter, or filter importance sampling).
+fn render_samples<S, R>(
+    settings: &RenderSettings,
+    camera: &Camera,
+    on_tile: &(dyn Fn() + Sync),
+    scratch: impl Fn() -> S + Sync,
+    radiance: R,
+) -> ((Image, Image), RayCounts)
+where
+    R: Fn(&mut S, &[Ray], &mut [Sampler], &mut [Vec3], &mut RayCounts) + Sync,
+{
+    let image = &settings.image;
+    if image.filter.splats(image.filter_mode) {
+        return render_splatted(settings, camera, on_tile, scratch, radiance);
+    }
     render_tiles(
         settings,
         on_tile,
-        scratch,
-        |(samples, paths), x, y, counts| {
+        || (SampleBatch::new(), scratch()),
+        |(samples, memory), x, y, counts| {
             pixel_mean(
                 settings,
                 camera,
@@ -108,10 +127,135 @@ fn render_paths(
                 x,
                 y,
                 counts,
-                |rays, rngs, out, counts| p.radiance_batch(scene, paths, rays, rngs, out, counts),
+                |rays, rngs, out, counts| radiance(memory, rays, rngs, out, counts),
             )
         },
     )
+}
+
+/// The tiles of the settings' window: the top-left pixel of each, relative to the window, in
+/// the fixed order in which their results are assembled.
+fn tiles(settings: &RenderSettings) -> Vec<(u32, u32)> {
+    let [_, _, w, h] = settings.image.window();
+    let tiles_x = w.div_ceil(TILE_SIZE);
+    (0..h.div_ceil(TILE_SIZE))
+        .flat_map(|ty| (0..tiles_x).map(move |tx| (tx * TILE_SIZE, ty * TILE_SIZE)))
+        .collect()
+}
+
+/// How many tiles are rendered in parallel before their blocks are added into the image (in
+/// tile order): bounds the memory the blocks take.
+const SPLAT_TILES_AT_ONCE: usize = 256;
+
+/// The image splatted through the filter, as Mitsuba renders it: every sample of a pixel is
+/// uniform over the pixel and adds its radiance, weighted by the filter, to every pixel the
+/// filter reaches ([`SplatBlock`]). Each tile splats into its own block (the tile and a
+/// border); the blocks are added in tile order, so the result does not depend on the thread
+/// schedule.
+fn render_splatted<S, R>(
+    settings: &RenderSettings,
+    camera: &Camera,
+    on_tile: &(dyn Fn() + Sync),
+    scratch: impl Fn() -> S + Sync,
+    radiance: R,
+) -> ((Image, Image), RayCounts)
+where
+    R: Fn(&mut S, &[Ray], &mut [Sampler], &mut [Vec3], &mut RayCounts) + Sync,
+{
+    let [wx, wy, w, h] = settings.image.window();
+    let filter = settings.image.filter;
+    let border = SplatBlock::border(filter);
+    let mut film = SplatBlock::new(wx as i32, wy as i32, w, h, filter);
+    let mut rays = RayCounts::default();
+    for chunk in tiles(settings).chunks(SPLAT_TILES_AT_ONCE) {
+        let blocks: Vec<(SplatBlock, RayCounts)> = chunk
+            .par_iter()
+            .map(|&(x0, y0)| {
+                let (tw, th) = ((x0 + TILE_SIZE).min(w) - x0, (y0 + TILE_SIZE).min(h) - y0);
+                let mut block = SplatBlock::new(
+                    (wx + x0) as i32 - border as i32,
+                    (wy + y0) as i32 - border as i32,
+                    tw + 2 * border,
+                    th + 2 * border,
+                    filter,
+                );
+                let mut counts = RayCounts::default();
+                let mut samples = SampleBatch::new();
+                let mut memory = scratch();
+                for y in y0..y0 + th {
+                    for x in x0..x0 + tw {
+                        pixel_splat(
+                            settings,
+                            camera,
+                            &mut samples,
+                            (wx + x, wy + y),
+                            &mut block,
+                            &mut counts,
+                            |rays, rngs, out, counts| {
+                                radiance(&mut memory, rays, rngs, out, counts)
+                            },
+                        );
+                    }
+                }
+                on_tile();
+                (block, counts)
+            })
+            .collect();
+        for (block, counts) in &blocks {
+            film.add(block);
+            rays.add(counts);
+        }
+    }
+    (film.develop(), rays)
+}
+
+/// Traces the samples of pixel (x, y), each uniform over the pixel (the pixel centre for one
+/// stratified sample) as Mitsuba places them, and splats their radiance into `block`. A sample
+/// that is NaN or infinite is dropped and counted in `counts.dropped`.
+fn pixel_splat(
+    settings: &RenderSettings,
+    camera: &Camera,
+    samples: &mut SampleBatch,
+    (x, y): (u32, u32),
+    block: &mut SplatBlock,
+    counts: &mut RayCounts,
+    mut radiance: impl FnMut(&[Ray], &mut [Sampler], &mut [Vec3], &mut RayCounts),
+) {
+    let image = &settings.image;
+    let spp = image.spp;
+    let pixel = PixelSampler::new(image.sampler, image.seed, x, y, spp);
+    let centre_only = spp == 1 && image.sampler == SamplerKind::Stratified;
+    let SampleBatch {
+        rays,
+        rngs,
+        radiance: l,
+        positions,
+    } = samples;
+    for first in (0..spp).step_by(BATCH) {
+        let n = (spp - first).min(BATCH as u32) as usize;
+        for i in 0..n {
+            let rng = &mut rngs[i];
+            *rng = pixel.sample(first + i as u32);
+            let u = rng.next_2d();
+            let (dx, dy) = if centre_only { (0.5, 0.5) } else { u };
+            positions[i] = (x as f32 + dx, y as f32 + dy);
+            let lens = if camera.needs_lens_sample() {
+                rng.next_2d()
+            } else {
+                (0.5, 0.5)
+            };
+            rays[i] = camera.sample_ray(positions[i].0, positions[i].1, lens);
+        }
+        counts.camera += n as u64;
+        radiance(&rays[..n], &mut rngs[..n], &mut l[..n], counts);
+        for (l, &pos) in l[..n].iter().zip(&positions[..n]) {
+            if l.is_finite() {
+                block.put(pos, *l);
+            } else {
+                counts.dropped += 1;
+            }
+        }
+    }
 }
 
 /// Runs `pixel` for every pixel of the settings' window, tile by tile in parallel, and
@@ -128,10 +272,7 @@ where
     P: PixelValue,
 {
     let [wx, wy, w, h] = settings.image.window();
-    let tiles_x = w.div_ceil(TILE_SIZE);
-    let tiles: Vec<(u32, u32)> = (0..h.div_ceil(TILE_SIZE))
-        .flat_map(|ty| (0..tiles_x).map(move |tx| (tx * TILE_SIZE, ty * TILE_SIZE)))
-        .collect();
+    let tiles = tiles(settings);
     let rendered: Vec<(Vec<P>, RayCounts)> = tiles
         .par_iter()
         .map(|&(x0, y0)| {
@@ -194,6 +335,8 @@ struct SampleBatch {
     rays: [Ray; BATCH],
     rngs: [Sampler; BATCH],
     radiance: [Vec3; BATCH],
+    /// The film positions of the samples, when they are splatted.
+    positions: [(f32, f32); BATCH],
 }
 
 impl SampleBatch {
@@ -202,6 +345,7 @@ impl SampleBatch {
             rays: [Ray::new(Vec3::ZERO, Vec3::Z); BATCH],
             rngs: [Sampler::new(SamplerKind::Independent, 0, 0, 0, 0, 1); BATCH],
             radiance: [Vec3::ZERO; BATCH],
+            positions: [(0.0, 0.0); BATCH],
         })
     }
 }
@@ -231,6 +375,7 @@ fn pixel_mean(
         rays,
         rngs,
         radiance: l,
+        ..
     } = samples;
     for first in (0..spp).step_by(BATCH) {
         let n = (spp - first).min(BATCH as u32) as usize;

@@ -4,7 +4,7 @@
 
 use crate::camera::Camera;
 use crate::integrators::Integrator;
-use crate::sampling::{PixelFilter, SamplerKind};
+use crate::sampling::{FilterMode, PixelFilter, SamplerKind};
 use crate::scene::Scene;
 
 /// The image to render.
@@ -17,6 +17,9 @@ pub struct ImageSettings {
     pub seed: u64,
     /// The pixel reconstruction filter.
     pub filter: PixelFilter,
+    /// How the filter is applied: splatted (Mitsuba's way, the default) or by filter
+    /// importance sampling.
+    pub filter_mode: FilterMode,
     /// How the samples of a pixel are placed.
     pub sampler: SamplerKind,
     /// Render only this window of the image: x, y of its top-left pixel, width, height.
@@ -31,6 +34,7 @@ impl Default for ImageSettings {
             spp: 1,
             seed: 0,
             filter: PixelFilter::Box,
+            filter_mode: FilterMode::Splat,
             sampler: SamplerKind::Stratified,
             crop: None,
         }

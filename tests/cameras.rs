@@ -254,3 +254,86 @@ fn bad_camera_parameters() {
         .collect();
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
 }
+
+/// The figure `tests/refs/filter_refs.py` wrote for `scene`: Mitsuba's own relative MSE at
+/// 64 spp against its reference (the mean over four seeds).
+fn mitsuba_relmse(scene: &str) -> f64 {
+    let json = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("tests/refs/{scene}.json")),
+    )
+    .unwrap();
+    let key = "\"mitsuba_64spp_relmse\":";
+    let at = json.find(key).unwrap() + key.len();
+    json[at..]
+        .trim_start()
+        .split([',', '\n'])
+        .next()
+        .unwrap()
+        .trim()
+        .parse()
+        .unwrap()
+}
+
+/// Splatting as Mitsuba does (issue #18, item 4): on the Cornell box with a tent and with a
+/// Gaussian filter, Snell's relative MSE at 64 spp (the mean over seeds 1-4, as Mitsuba's
+/// figure) is no larger than Mitsuba 3.9.1's own, and the channel means agree within 1%;
+/// filter importance sampling, kept as an option, is the noisier (each sample lands in one
+/// pixel only).
+#[test]
+fn splatted_filters_are_as_noisy_as_mitsuba() {
+    use snell::film::{compare, read_exr};
+    use snell::sampling::FilterMode;
+    let refs = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/refs");
+    for scene in ["cbox_tent", "cbox_gaussian"] {
+        let loaded = snell::formats::load_scene(&refs.join(format!("{scene}.xml"))).unwrap();
+        let reference = read_exr(&refs.join(format!("{scene}.exr"))).unwrap();
+        let relmse = |mode: FilterMode, seed: u64| {
+            let mut settings = loaded.settings;
+            settings.image.spp = 64;
+            settings.image.seed = seed;
+            settings.image.filter_mode = mode;
+            let image = snell::render::render(&loaded.scene, &settings, &|| {}).image;
+            let c = compare(&image, &reference, 16);
+            assert!(
+                c.mean_deviation <= 0.01,
+                "{scene}: means {} vs {}",
+                c.mean,
+                c.reference_mean
+            );
+            c.relative_mse
+        };
+        let splat = (1..=4).map(|s| relmse(FilterMode::Splat, s)).sum::<f64>() / 4.0;
+        let importance = relmse(FilterMode::Importance, 1);
+        let mitsuba = mitsuba_relmse(scene);
+        eprintln!(
+            "{scene}: relative MSE at 64 spp {splat:.4e} splatted, {importance:.4e} by filter importance sampling (seed 1); Mitsuba's {mitsuba:.4e} ({:.3}x and {:.2}x)",
+            splat / mitsuba,
+            importance / mitsuba
+        );
+        assert!(
+            splat <= mitsuba,
+            "{scene}: {splat} above Mitsuba's {mitsuba}"
+        );
+        assert!(importance > 1.5 * mitsuba);
+    }
+}
+
+/// Splatted images are bit-identical on 1 and 2 threads (the tiles' blocks are added in tile
+/// order), also for a crop window, a sample count that is not a multiple of the batch and a
+/// thin lens camera.
+#[test]
+fn splatting_is_deterministic_across_threads() {
+    let refs = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/refs");
+    let mut loaded = snell::formats::load_scene(&refs.join("cbox_gaussian.xml")).unwrap();
+    loaded.settings.image.spp = 7;
+    let a = common::bits(&common::render_on_threads(&loaded, 1));
+    assert_eq!(a, common::bits(&common::render_on_threads(&loaded, 2)));
+    loaded.settings.image.crop = Some([5, 37, 50, 41]);
+    loaded.settings.image.filter = snell::sampling::PixelFilter::Lanczos { lobes: 3 };
+    loaded.scene.camera.projection = Projection::ThinLens {
+        aperture_radius: 0.1,
+        focus_distance: 3.0,
+    };
+    let a = common::bits(&common::render_on_threads(&loaded, 1));
+    assert_eq!(a, common::bits(&common::render_on_threads(&loaded, 2)));
+}

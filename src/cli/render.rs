@@ -6,7 +6,7 @@ use snell::film::OutputFile;
 use snell::formats::{load_scene_with, LoadedScene, MitsubaOptions};
 use snell::integrators::Integrator;
 use snell::render::{render, render_aov, tile_count, Aov};
-use snell::sampling::SamplerKind;
+use snell::sampling::{FilterMode, SamplerKind};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -42,6 +42,11 @@ pub struct RenderArgs {
     /// (padded Owen-scrambled Sobol points) or independent (overrides the scene's).
     #[arg(long)]
     sampler: Option<String>,
+    /// How the pixel filter is applied: splat (each sample weighted into every pixel the
+    /// filter covers, as Mitsuba does; the default) or importance (filter importance sampling:
+    /// each sample in one pixel) (overrides the scene's).
+    #[arg(long)]
+    filter_mode: Option<String>,
     /// Write a first-hit quantity instead of rendering: position, normal, distance, depth, albedo
     /// (one ray through each pixel centre; use an .exr output).
     #[arg(long)]
@@ -106,6 +111,9 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
     }
     if let Some(name) = &args.sampler {
         settings.image.sampler = SamplerKind::from_name(name)?;
+    }
+    if let Some(name) = &args.filter_mode {
+        settings.image.filter_mode = FilterMode::from_name(name)?;
     }
     if let Some(name) = &args.integrator {
         settings.integrator = Integrator::by_name(name, args.max_depth).ok_or_else(|| {

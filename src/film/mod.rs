@@ -1,10 +1,13 @@
-//! The film: the image being rendered, and its output as PNG or EXR.
+//! The film: the image being rendered (the splatting of samples through the reconstruction
+//! filter in [`block`]), and its output as PNG or EXR.
 
+pub mod block;
 pub mod compare;
 pub mod image;
 pub mod input;
 pub mod output;
 
+pub use block::SplatBlock;
 pub use compare::{compare, error_image, Comparison};
 pub use image::Image;
 pub use input::read_exr;

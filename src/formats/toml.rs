@@ -19,7 +19,7 @@ use crate::lights::{light_from_params, ConstantEnvironment, Emitter};
 use crate::materials::composite::{self, Built};
 use crate::materials::{Bsdf, Diffuse, Material};
 use crate::params::{Loc, Param, Params, Sources, Value};
-use crate::sampling::{PixelFilter, SamplerKind};
+use crate::sampling::{FilterMode, PixelFilter, SamplerKind};
 use crate::scene::Scene;
 use crate::settings::{ImageSettings, RenderSettings};
 use crate::shapes::Shapes;
@@ -76,6 +76,7 @@ struct ImageFile {
     seed: Option<u64>,
     sampler: Option<S<String>>,
     filter: Option<S<String>>,
+    filter_mode: Option<S<String>>,
 }
 
 /// The shapes again, for their `transform` lists alone: read with the positions of each step
@@ -574,15 +575,25 @@ impl Checker<'_> {
                 "box" => PixelFilter::Box,
                 "tent" => PixelFilter::Tent { radius: 1.0 },
                 "gaussian" => PixelFilter::Gaussian { stddev: 0.5 },
+                "mitchell" => PixelFilter::Mitchell {
+                    b: 1.0 / 3.0,
+                    c: 1.0 / 3.0,
+                },
+                "catmullrom" => PixelFilter::Mitchell { b: 0.0, c: 0.5 },
+                "lanczos" => PixelFilter::Lanczos { lobes: 3 },
                 other => {
                     return Err(self.error(
                         fl.span(),
                         format!(
-                            "unknown filter `{other}` (expected \"box\", \"tent\" or \"gaussian\")"
+                            "unknown filter `{other}` (expected \"box\", \"tent\", \"gaussian\", \"mitchell\", \"catmullrom\" or \"lanczos\")"
                         ),
                     ))
                 }
             };
+        }
+        if let Some(m) = &f.filter_mode {
+            image.filter_mode =
+                FilterMode::from_name(m.get_ref()).map_err(|e| self.error(m.span(), e))?;
         }
         Ok(image)
     }

@@ -11,6 +11,6 @@ pub(crate) mod sincos;
 pub mod sobol;
 pub mod warp;
 
-pub use pixel::{stratify, PixelFilter, SamplerKind};
+pub use pixel::{stratify, FilterMode, PixelFilter, SamplerKind};
 pub use rng::SampleRng;
 pub use sampler::{PixelSampler, Sampler};

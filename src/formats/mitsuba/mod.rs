@@ -19,7 +19,7 @@
 //! | `<shape>` | `obj`, `ply`, `serialized`, `rectangle`, `cube`, `sphere`, `disk`; Snell's `plane`, `triangle`, `quad`, `box`, `mesh` |
 //! | `<bsdf>` | `diffuse`, `twosided`, `conductor`, `dielectric`; Snell's `phong`, `mirror`, `glass` |
 //! | `<emitter>` | `point`, `area` (inside a shape), `constant` |
-//! | `<sensor>` | `perspective`, `orthographic`, `thinlens`, with `<film type="hdrfilm">`, `<rfilter>` `box`/`tent`/`gaussian`, `<sampler>` `independent`/`stratified`/`ldsampler` (as `sobol`) |
+//! | `<sensor>` | `perspective`, `orthographic`, `thinlens`, with `<film type="hdrfilm">`, `<rfilter>` `box`/`tent`/`gaussian`/`mitchell`/`catmullrom`/`lanczos` (splatted as Mitsuba's), `<sampler>` `independent`/`stratified`/`ldsampler` (as `sobol`) |
 //! | `<integrator>` | `path`, `direct`, `moment` (its nested integrator's image); Snell's `whitted` |
 
 mod document;
@@ -415,7 +415,15 @@ impl<'a> Builder<'a> {
     }
 
     fn rfilter(&mut self, e: &'a Element) -> Result<PixelFilter> {
-        let mut p = self.plugin(e, "rfilter", &["box", "tent", "gaussian"])?;
+        let kinds = [
+            "box",
+            "tent",
+            "gaussian",
+            "mitchell",
+            "catmullrom",
+            "lanczos",
+        ];
+        let mut p = self.plugin(e, "rfilter", &kinds)?;
         let filter = match p.kind.as_str() {
             "tent" => PixelFilter::Tent {
                 radius: p.positive_or(&["radius"], 1.0)?,
@@ -423,6 +431,25 @@ impl<'a> Builder<'a> {
             "gaussian" => PixelFilter::Gaussian {
                 stddev: p.positive_or(&["stddev"], 0.5)?,
             },
+            // Mitsuba 3.9.1 src/rfilters/mitchell.cpp and catmullrom.cpp
+            "mitchell" => PixelFilter::Mitchell {
+                b: p.float_or(&["B", "b"], 1.0 / 3.0)?,
+                c: p.float_or(&["C", "c"], 1.0 / 3.0)?,
+            },
+            "catmullrom" => PixelFilter::Mitchell { b: 0.0, c: 0.5 },
+            "lanczos" => {
+                let loc = p.loc_of(&["lobes"]);
+                let lobes = p.integer(&["lobes"])?.unwrap_or(3);
+                if !(1..=16).contains(&lobes) {
+                    return Err(p.error(
+                        &loc.unwrap_or_else(|| e.loc.clone()),
+                        format!("lobes must lie between 1 and 16, not {lobes}"),
+                    ));
+                }
+                PixelFilter::Lanczos {
+                    lobes: lobes as u32,
+                }
+            }
             _ => PixelFilter::Box,
         };
         p.finish(self.lenient, &mut self.warnings)?;
