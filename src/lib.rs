@@ -16,10 +16,10 @@
 //! | [`materials`] | how surfaces scatter light: one BSDF per file, and materials made at the hit |
 //! | [`textures`] | values that vary over a surface: images and the checkerboard |
 //! | [`lights`] | point lights, area lights, the environment |
-//! | [`camera`] | the pinhole camera |
+//! | [`camera`] | the cameras: pinhole perspective, orthographic, thin lens |
 //! | [`sampling`] | random numbers, samplers, pixel filters, warps |
 //! | [`integrators`] | COMPUTECOLOR (the Whitted integrator) and the path tracer |
-//! | [`film`] | the image and its output as PNG and EXR |
+//! | [`film`] | the image, splatting samples through the reconstruction filter, its output as PNG and EXR |
 //! | [`scene`] | the scene as data |
 //! | [`settings`] | how to render it: integrator, samples, seed, resolution |
 //! | [`params`] | the one parameter layer: typed, located values that every kind builds itself from |

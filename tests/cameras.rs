@@ -337,3 +337,82 @@ fn splatting_is_deterministic_across_threads() {
     let a = common::bits(&common::render_on_threads(&loaded, 1));
     assert_eq!(a, common::bits(&common::render_on_threads(&loaded, 2)));
 }
+
+/// The filters' parameters from Mitsuba XML (Mitsuba's names and defaults), and the errors of
+/// bad ones in both formats.
+#[test]
+fn filter_parameters_and_errors() {
+    use snell::sampling::{FilterMode, PixelFilter};
+    let load = |name: &str, rfilter: &str| {
+        let path = dir(name).join("s.xml");
+        let text = format!(
+            "<scene version=\"3.0.0\">\n    <sensor type=\"perspective\">\n        <film type=\"hdrfilm\">\n            {rfilter}\n        </film>\n    </sensor>\n</scene>\n"
+        );
+        std::fs::write(&path, text).unwrap();
+        snell::formats::load_scene(&path)
+            .map(|l| l.settings.image.filter)
+            .map_err(|e| {
+                let folder = format!("{}/", dir(name).display());
+                e.to_string().lines().next().unwrap().replace(&folder, "")
+            })
+    };
+    assert_eq!(
+        load("mitchell", r#"<rfilter type="mitchell"/>"#),
+        Ok(PixelFilter::Mitchell {
+            b: 1.0 / 3.0,
+            c: 1.0 / 3.0
+        })
+    );
+    assert_eq!(
+        load(
+            "mitchellbc",
+            r#"<rfilter type="mitchell"><float name="B" value="0.5"/><float name="C" value="0.25"/></rfilter>"#
+        ),
+        Ok(PixelFilter::Mitchell { b: 0.5, c: 0.25 })
+    );
+    assert_eq!(
+        load("catmullrom", r#"<rfilter type="catmullrom"/>"#),
+        Ok(PixelFilter::Mitchell { b: 0.0, c: 0.5 })
+    );
+    assert_eq!(
+        load(
+            "lanczos",
+            r#"<rfilter type="lanczos"><integer name="lobes" value="2"/></rfilter>"#
+        ),
+        Ok(PixelFilter::Lanczos { lobes: 2 })
+    );
+    // no rfilter: Mitsuba's default Gaussian
+    assert_eq!(
+        load("default", ""),
+        Ok(PixelFilter::Gaussian { stddev: 0.5 })
+    );
+    assert_eq!(
+        load(
+            "lobes0",
+            r#"<rfilter type="lanczos"><integer name="lobes" value="0"/></rfilter>"#
+        ),
+        Err("s.xml:4:66: lobes must lie between 1 and 16, not 0".to_string())
+    );
+    assert_eq!(
+        load(
+            "stddev",
+            r#"<rfilter type="gaussian"><float name="stddev" value="-1"/></rfilter>"#
+        ),
+        Err("s.xml:4:66: stddev must be greater than 0, not -1".to_string())
+    );
+    let text = "[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\nfov = 40\n[image]\nfilter = \"catmullrom\"\nfilter_mode = \"importance\"\n";
+    let s = parse_scene(Path::new("s.toml"), text).unwrap();
+    assert_eq!(
+        s.settings.image.filter,
+        PixelFilter::Mitchell { b: 0.0, c: 0.5 }
+    );
+    assert_eq!(s.settings.image.filter_mode, FilterMode::Importance);
+    let bad = "[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\nfov = 40\n[image]\nfilter_mode = \"scatter\"\n";
+    let e = parse_scene(Path::new("s.toml"), bad)
+        .unwrap_err()
+        .to_string();
+    assert_eq!(
+        e.lines().next().unwrap(),
+        "s.toml:6:15: unknown filter mode `scatter` (expected splat or importance)"
+    );
+}
