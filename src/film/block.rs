@@ -160,16 +160,18 @@ mod tests {
     use super::*;
 
     /// A sample reaches exactly the pixels whose centres are within the radius, with the
-    /// product of the two axes' weights; a constant signal develops to itself wherever
-    /// weight arrived.
+    /// product of the two axes' weights (the tent discretised as Mitsuba's: 1 - floor(31 d) / 31
+    /// at distance d); a constant signal develops to itself wherever weight arrived.
     #[test]
     fn splat_footprint_and_weights() {
         let tent = PixelFilter::Tent { radius: 1.0 };
         let mut b = SplatBlock::new(10, 20, 4, 4, tent);
         b.put((11.75, 21.5), Vec3::ONE);
-        // centres 10.5, 11.5, 12.5 are within 1 of 11.75 (0.25 and 0.75 away); row 21.5 only
+        // the centres 11.5 and 12.5 are within 1 of 11.75 (0.25 and 0.75 away); row 21.5
+        // only (its weight at distance 0 is 1)
         let w: Vec<f32> = b.sums.iter().map(|s| s.weight).collect();
-        let expect_row = [0.0, 0.75, 0.25, 0.0];
+        let tent31 = |d: f32| 1.0 - (d * 31.0).floor() / 31.0;
+        let expect_row = [0.0, tent31(0.25), tent31(0.75), 0.0];
         for y in 0..4 {
             for x in 0..4 {
                 let e = if y == 1 { expect_row[x] } else { 0.0 };
@@ -192,7 +194,7 @@ mod tests {
         // adding a block into a larger one moves its sums to the same image pixels
         let mut all = SplatBlock::new(0, 0, 30, 30, tent);
         all.add(&b);
-        assert!((all.sums[21 * 30 + 11].weight - 0.75).abs() < 1e-6);
+        assert!((all.sums[21 * 30 + 11].weight - tent31(0.25)).abs() < 1e-6);
         assert_eq!(SplatBlock::border(tent), 1);
         assert_eq!(SplatBlock::border(PixelFilter::Box), 0);
         assert_eq!(SplatBlock::border(PixelFilter::Gaussian { stddev: 0.5 }), 2);
