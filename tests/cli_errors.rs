@@ -184,7 +184,14 @@ fn missing_field() {
 
 #[test]
 fn missing_camera_field() {
-    check("missing-fov", "fov = 40\n", "", 1, 1, "missing field `fov`");
+    check(
+        "missing-fov",
+        "fov = 40\n",
+        "",
+        1,
+        1,
+        "a perspective camera needs `fov`",
+    );
 }
 
 #[test]
