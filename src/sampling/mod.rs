@@ -12,6 +12,6 @@ pub mod sobol;
 pub mod spherical_triangle;
 pub mod warp;
 
-pub use pixel::{stratify, PixelFilter, SamplerKind};
+pub use pixel::{stratify, FilterMode, PixelFilter, SamplerKind};
 pub use rng::SampleRng;
 pub use sampler::{PixelSampler, Sampler};
