@@ -922,7 +922,11 @@ mod tests {
                 material: 0,
             })
             .collect();
-        Shapes { meshes, analytic }
+        Shapes {
+            meshes,
+            analytic,
+            ..Shapes::default()
+        }
     }
 
     /// The default tree is the empty one: no hits, and no node followed (a derived default

@@ -1,4 +1,5 @@
-//! Brute force: test the ray against every primitive.
+//! Brute force: test the ray against every primitive (an instance's primitives with the ray
+//! carried into its group's space).
 
 use crate::geometry::Ray;
 use crate::shapes::{PrimitiveHit, PrimitiveId, Shapes};
@@ -35,6 +36,19 @@ pub fn intersect(shapes: &Shapes, ray: &Ray) -> Option<PrimitiveHit> {
             }
         }
     }
+    for (i, inst) in shapes.instances.iter().enumerate() {
+        let group = &shapes.groups[inst.group as usize];
+        if let Some(h) = intersect(&group.shapes, &inst.ray_to_object(&ray)) {
+            ray.t_max = h.t;
+            best = Some(PrimitiveHit {
+                prim: PrimitiveId::Instanced {
+                    instance: i as u32,
+                    prim: group.encode(h.prim),
+                },
+                ..h
+            });
+        }
+    }
     best
 }
 
@@ -48,4 +62,10 @@ pub fn occluded(shapes: &Shapes, ray: &Ray) -> bool {
             .meshes
             .iter()
             .any(|m| (0..m.len()).any(|i| m.triangle(i).intersect(ray).is_some()))
+        || shapes.instances.iter().any(|inst| {
+            occluded(
+                &shapes.groups[inst.group as usize].shapes,
+                &inst.ray_to_object(ray),
+            )
+        })
 }

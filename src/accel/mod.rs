@@ -7,6 +7,9 @@
 //!   [`watertight`]. The other analytic shapes (infinite planes have no bounds, disks are
 //!   rare) are tested beside it (`Shapes::intersect_listed`). `bvh_packet` traverses it with
 //!   eight rays at once, for rays that travel together (a pixel's samples).
+//! * [`two_level`] is for scenes with instances (`shapes::instance`): the scene's tree, one
+//!   tree per shape group, and a top-level tree over the instances, whose rays are carried
+//!   into their group's space. Scenes without instances never use it.
 //! * [`recording`] answers through another structure and writes every query down, so that
 //!   a render's rays can be traced again alone (`snell bench render --floor`).
 
@@ -18,6 +21,7 @@ pub(crate) mod bvh_traverse;
 pub mod linear;
 pub(crate) mod memory;
 pub mod recording;
+pub mod two_level;
 pub mod watertight;
 
 use crate::geometry::Ray;
@@ -28,6 +32,7 @@ pub use bvh_packet::{lanes, PACKET};
 pub use bvh_stats::TreeStats;
 use recording::Recording;
 use std::sync::Arc;
+use two_level::TwoLevel;
 
 /// The structure a scene's rays are traced through.
 #[derive(Clone, Debug, Default)]
@@ -39,12 +44,36 @@ pub enum Accel {
     Bvh(Box<Bvh>),
     /// Another structure whose queries are written down (`recording`): for benchmarks.
     Recording(Arc<Recording>),
+    /// The scene's BVH, its shape groups' and a top-level tree over its instances
+    /// (`two_level`): only for scenes with instances.
+    TwoLevel(Box<TwoLevel>),
 }
 
 impl Accel {
-    /// Builds the BVH for `shapes` (in parallel on the current rayon pool).
+    /// Builds the BVH for `shapes` (in parallel on the current rayon pool), within a
+    /// two-level structure if they have instances.
     pub fn build(shapes: &Shapes) -> Self {
+        if shapes.instances.is_empty() {
+            Self::build_one_level(shapes)
+        } else {
+            Accel::TwoLevel(Box::new(TwoLevel::build(shapes)))
+        }
+    }
+
+    /// The BVH over the shapes of `shapes` (not its instances).
+    pub fn build_one_level(shapes: &Shapes) -> Self {
         Accel::Bvh(Box::new(Bvh::build(shapes)))
+    }
+
+    /// Bytes of the structure (the shapes' own vertex and index buffers not included): see
+    /// `Bvh::bytes` and `TwoLevel::bytes`.
+    pub fn bytes(&self, shapes: &Shapes) -> usize {
+        match self {
+            Accel::Linear => 0,
+            Accel::Bvh(bvh) => bvh.bytes(),
+            Accel::Recording(r) => r.inner.bytes(shapes),
+            Accel::TwoLevel(t) => t.bytes(shapes),
+        }
     }
 
     /// The brute-force reference.
@@ -64,6 +93,7 @@ impl Accel {
                 let best = bvh.outside.intersect(shapes, &mut ray);
                 bvh.intersect(shapes, &ray).or(best)
             }
+            Accel::TwoLevel(t) => t.intersect(shapes, ray),
         }
     }
 
@@ -74,6 +104,7 @@ impl Accel {
             Accel::Linear => linear::occluded(shapes, ray),
             Accel::Bvh(bvh) => bvh.outside.occluded(shapes, ray) || bvh.occluded(shapes, ray),
             Accel::Recording(r) => r.occluded(shapes, ray),
+            Accel::TwoLevel(t) => t.occluded(shapes, ray),
         }
     }
 
@@ -110,6 +141,7 @@ impl Accel {
                 let tree = bvh.intersect8(&shortened, active);
                 std::array::from_fn(|l| tree[l].or(unbounded[l]))
             }
+            Accel::TwoLevel(t) => t.intersect8(shapes, rays, active),
         }
     }
 
@@ -122,6 +154,7 @@ impl Accel {
             Accel::Recording(r) => return r.occluded8(shapes, rays, active),
             Accel::Linear => return lanes_where(active, |l| linear::occluded(shapes, &rays[l])),
             Accel::Bvh(bvh) => bvh,
+            Accel::TwoLevel(t) => return t.occluded8(shapes, rays, active),
         };
         let mut blocked = 0u32;
         if !bvh.outside.is_empty() {

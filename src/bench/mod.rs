@@ -159,6 +159,7 @@ fn primitive_index(prim: PrimitiveId) -> u32 {
     match prim {
         PrimitiveId::Triangle { index, .. } => index,
         PrimitiveId::Shape(i) => i,
+        PrimitiveId::Instanced { prim, .. } => prim,
     }
 }
 
@@ -264,7 +265,7 @@ pub fn run(
     let n_tri: usize = setup.shapes.meshes.iter().map(|m| m.len()).sum();
     let (bvh_bytes, bvh_triangles) = match &accel {
         Accel::Bvh(b) => (b.bytes(), b.triangles.max(1)),
-        Accel::Linear | Accel::Recording(_) => (0, n_tri.max(1)),
+        Accel::Linear | Accel::Recording(_) | Accel::TwoLevel(_) => (0, n_tri.max(1)),
     };
     let mesh_bytes: usize = setup
         .shapes

@@ -182,6 +182,8 @@ impl Emitters {
                 self.mesh_emitter.get(mesh as usize).copied().flatten()
             }
             PrimitiveId::Shape(i) => self.shape_emitter.get(i as usize).copied().flatten(),
+            // shape groups hold no emitters (as in Mitsuba: `shapes::instance`)
+            PrimitiveId::Instanced { .. } => None,
         }
     }
 

@@ -19,19 +19,25 @@
 //! | disk | [`disk`] | no: tested beside the tree |
 //! | triangle (the lecture's test) | [`triangle`] | as part of a mesh |
 //! | triangle mesh (OBJ, PLY, Mitsuba's serialized, quads, boxes) | [`mesh`] | yes |
+//! | cylinder (Mitsuba's, no caps) | [`cylinder`] | no: tested beside the tree |
+//! | shape group and its instances (Mitsuba's `shapegroup`, `instance`) | [`instance`] | the group in a tree of its own, the instances in a top-level tree (`accel::two_level`) |
 //!
 //! A new analytic shape is one new file and one line in [`Shape`] (and in each `match` of its
 //! one delegating `impl`); the acceleration structure tests it beside the tree until it is
 //! given a block of its own there.
 
+pub mod cylinder;
 pub mod disk;
+pub mod instance;
 pub mod mesh;
 pub mod meshio;
 pub mod plane;
 pub mod sphere;
 pub mod triangle;
 
+pub use cylinder::Cylinder;
 pub use disk::Disk;
+pub use instance::{Instance, ShapeGroup};
 pub use mesh::{MeshSampler, TriangleMesh};
 pub use plane::Plane;
 pub use sphere::Sphere;
@@ -55,7 +61,11 @@ pub const KINDS: &[&str] = &[
     "obj",
     "ply",
     "serialized",
+    "cylinder",
 ];
+
+/// The kinds that make instancing, which the scene formats read themselves.
+pub const INSTANCING_KINDS: &[&str] = &["shapegroup", "instance"];
 
 /// An analytic shape (all but triangle meshes).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -63,6 +73,7 @@ pub enum Shape {
     Sphere(Sphere),
     Plane(Plane),
     Disk(Disk),
+    Cylinder(Cylinder),
 }
 
 /// The local geometry of a shape at a point of its surface.
@@ -128,6 +139,7 @@ impl Shape {
             Shape::Sphere(s) => s.intersect(ray),
             Shape::Plane(s) => s.intersect(ray),
             Shape::Disk(s) => s.intersect(ray),
+            Shape::Cylinder(s) => s.intersect(ray),
         }
     }
 
@@ -139,6 +151,7 @@ impl Shape {
             Shape::Sphere(s) => s.surface(ray, t, uv),
             Shape::Plane(s) => s.surface(ray, t, uv),
             Shape::Disk(s) => s.surface(ray, t, uv),
+            Shape::Cylinder(s) => s.surface(ray, t, uv),
         }
     }
 
@@ -149,6 +162,7 @@ impl Shape {
             Shape::Sphere(s) => Some(s.sample(p, u)),
             Shape::Plane(_) => None,
             Shape::Disk(s) => Some(s.sample(u)),
+            Shape::Cylinder(s) => Some(s.sample(u)),
         }
     }
 
@@ -159,16 +173,19 @@ impl Shape {
             Shape::Sphere(s) => s.sample_density(p),
             Shape::Plane(_) => SampleDensity::None,
             Shape::Disk(s) => SampleDensity::PerArea(s.area()),
+            Shape::Cylinder(s) => SampleDensity::PerArea(s.area()),
         }
     }
 }
 
-/// Which primitive a ray hit: an analytic shape of [`Shapes::analytic`] or a triangle of a
-/// mesh.
+/// Which primitive a ray hit: an analytic shape of [`Shapes::analytic`], a triangle of a
+/// mesh, or a primitive of an instance's group (`prim` numbered by
+/// [`ShapeGroup::encode`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PrimitiveId {
     Shape(u32),
     Triangle { mesh: u32, index: u32 },
+    Instanced { instance: u32, prim: u32 },
 }
 
 /// A candidate hit: the distance, the triangle barycentrics (0 for other shapes) and the
@@ -247,6 +264,9 @@ pub struct Shapes {
     /// The analytic shapes, in the scene's order.
     pub analytic: Vec<WithMaterial<Shape>>,
     pub meshes: Vec<TriangleMesh>,
+    /// The shape groups, seen only through their instances.
+    pub groups: Vec<ShapeGroup>,
+    pub instances: Vec<Instance>,
 }
 
 impl Shapes {
@@ -262,6 +282,7 @@ impl Shapes {
             "sphere" => Sphere::from_params(p)?.into(),
             "plane" => Plane::from_params(p)?.into(),
             "disk" => Disk::from_params(p)?.into(),
+            "cylinder" => Cylinder::from_params(p)?.into(),
             kind if KINDS.contains(&kind) => {
                 let meshes = mesh::meshes_from_params(p, material, warnings)?;
                 self.meshes.extend(meshes);
@@ -348,6 +369,11 @@ impl Shapes {
                 let m = &self.meshes[mesh as usize];
                 m.surface(index as usize, hit.t, hit.u, hit.v, mesh, uv)
             }
+            PrimitiveId::Instanced { instance, prim } => {
+                let inst = &self.instances[instance as usize];
+                let group = &self.groups[inst.group as usize];
+                inst.surface(group, ray, hit, instance, prim, uv)
+            }
         }
     }
 }
@@ -367,5 +393,11 @@ impl From<Plane> for Shape {
 impl From<Disk> for Shape {
     fn from(s: Disk) -> Self {
         Shape::Disk(s)
+    }
+}
+
+impl From<Cylinder> for Shape {
+    fn from(s: Cylinder) -> Self {
+        Shape::Cylinder(s)
     }
 }

@@ -16,7 +16,7 @@
 //!
 //! | element | plugins |
 //! | --- | --- |
-//! | `<shape>` | `obj`, `ply`, `serialized`, `rectangle`, `cube`, `sphere`, `disk`; Snell's `plane`, `triangle`, `quad`, `box`, `mesh` |
+//! | `<shape>` | `obj`, `ply`, `serialized`, `rectangle`, `cube`, `sphere`, `disk`, `cylinder`, `shapegroup`, `instance`; Snell's `plane`, `triangle`, `quad`, `box`, `mesh` |
 //! | `<bsdf>` | `diffuse`, `twosided`, `conductor`, `dielectric`; Snell's `phong`, `mirror`, `glass` |
 //! | `<emitter>` | `point`, `area` (inside a shape), `constant` |
 //! | `<sensor>` | `perspective`, with `<film type="hdrfilm">`, `<rfilter>` `box`/`tent`/`gaussian`, `<sampler>` `independent`/`stratified`/`ldsampler` (as `sobol`) |
@@ -41,7 +41,7 @@ use crate::params::{Param, Params, Value};
 use crate::sampling::{PixelFilter, SamplerKind};
 use crate::scene::Scene;
 use crate::settings::{ImageSettings, RenderSettings};
-use crate::shapes::Shapes;
+use crate::shapes::{Instance, ShapeGroup, Shapes, INSTANCING_KINDS};
 use crate::textures::{Texture, TextureCache};
 use glam::{Mat4, Vec3};
 use std::collections::HashMap;
@@ -70,6 +70,8 @@ pub fn load_mitsuba(path: &Path, options: &MitsubaOptions) -> Result<LoadedScene
         material_of: HashMap::new(),
         shapes: Shapes::default(),
         lights: Vec::new(),
+        group_of: HashMap::new(),
+        in_group: false,
     };
     let mut camera = None;
     let mut image = ImageSettings {
@@ -129,6 +131,10 @@ struct Builder<'a> {
     shapes: Shapes,
     /// The lights that are not shapes, in the document's order.
     lights: Vec<Emitter>,
+    /// Index in `shapes.groups` of each shapegroup element already built, by its position.
+    group_of: HashMap<(usize, usize), u32>,
+    /// Whether the shapes being read belong to a shapegroup.
+    in_group: bool,
 }
 
 impl<'a> Builder<'a> {
@@ -495,8 +501,21 @@ impl<'a> Builder<'a> {
 
     fn shape(&mut self, e: &'a Element) -> Result<()> {
         let (mut p, objects) = plugin_params(self.doc, e, "shape")?;
+        if INSTANCING_KINDS.contains(&p.kind.as_str()) {
+            if self.in_group {
+                // Mitsuba 3.9.1 src/render/shapegroup.cpp: "Nested instancing is not permitted"
+                return Err(p.error_at_kind(format!(
+                    "a shapegroup cannot hold a {} (nested instancing is not permitted)",
+                    p.kind
+                )));
+            }
+            if p.kind == "shapegroup" {
+                return self.group(e).map(|_| ());
+            }
+            return self.instance(p, objects);
+        }
         if !crate::shapes::KINDS.contains(&p.kind.as_str()) {
-            return Err(p.unknown_kind(crate::shapes::KINDS));
+            return Err(p.unknown_kind(&[crate::shapes::KINDS, INSTANCING_KINDS].concat()));
         }
         p.also_takes("<bsdf>");
         p.also_takes("<emitter>");
@@ -530,6 +549,14 @@ impl<'a> Builder<'a> {
             }
         };
         if let Some(em) = emitter {
+            if self.in_group {
+                // Mitsuba 3.9.1 src/render/shapegroup.cpp: "Instancing of emitters is not
+                // supported"
+                return Err(p.error(
+                    &em.loc,
+                    "a shape in a shapegroup cannot be an emitter (instancing of emitters is not supported)",
+                ));
+            }
             let mut ep = self.plugin(em, "emitter", &["area"])?;
             let radiance = AreaLight::radiance_from_params(&mut ep)?;
             ep.finish(self.lenient, &mut self.warnings)?;
@@ -540,6 +567,74 @@ impl<'a> Builder<'a> {
         self.shapes
             .add_from_params(&mut p, material, &mut self.warnings)?;
         p.finish(self.lenient, &mut self.warnings)
+    }
+
+    /// The shapegroup element `e`, built the first time it is met (where it is written, or
+    /// where an instance refers to it first): its index in `shapes.groups`.
+    fn group(&mut self, e: &'a Element) -> Result<u32> {
+        let key = (e.loc.file, e.loc.span.start);
+        if let Some(&g) = self.group_of.get(&key) {
+            return Ok(g);
+        }
+        let (mut p, objects) = plugin_params(self.doc, e, "shape")?;
+        p.also_takes("<shape>");
+        let outer = std::mem::take(&mut self.shapes);
+        self.in_group = true;
+        let mut read = Ok(());
+        for o in objects {
+            read = if o.tag == "shape" {
+                self.shape(o)
+            } else {
+                self.unsupported_object(e, o)
+            };
+            if read.is_err() {
+                break;
+            }
+        }
+        self.in_group = false;
+        let inner = std::mem::replace(&mut self.shapes, outer);
+        read?;
+        let name = e.attr("id").map_or_else(String::new, |a| a.value.clone());
+        let group = ShapeGroup::new(name, inner).map_err(|m| p.error_at_kind(m))?;
+        p.finish(self.lenient, &mut self.warnings)?;
+        self.shapes.groups.push(group);
+        let g = (self.shapes.groups.len() - 1) as u32;
+        self.group_of.insert(key, g);
+        Ok(g)
+    }
+
+    /// Mitsuba's `instance`: the shapegroup it refers to, placed by its `to_world`, which
+    /// must be invertible.
+    fn instance(&mut self, mut p: Params<'a>, objects: Vec<&'a Element>) -> Result<()> {
+        p.also_takes("<ref> to a shapegroup");
+        let mut group = None;
+        for o in objects {
+            let is_group = o.tag == "shape" && o.attr("type").is_some_and(|t| t.value == "shapegroup");
+            if !is_group {
+                return Err(p.error(
+                    &o.loc,
+                    format!("an instance takes a <ref> to a shapegroup, not a <{}>", o.tag),
+                ));
+            }
+            if group.is_some() {
+                return Err(p.error(&o.loc, "an instance refers to one shapegroup only"));
+            }
+            group = Some(self.group(o)?);
+        }
+        let Some(group) = group else {
+            return Err(p.error_at_kind("an instance needs a <ref id=\"...\"/> to a shapegroup"));
+        };
+        let loc = p.loc_of(&["to_world"]).unwrap_or_else(|| p.kind_loc.clone());
+        let to_world = p.to_world()?;
+        let instance = Instance::new(group, &to_world).ok_or_else(|| {
+            p.error(
+                &loc,
+                "the instance's to_world is singular (not invertible): rays cannot be carried into its shapegroup",
+            )
+        })?;
+        p.finish(self.lenient, &mut self.warnings)?;
+        self.shapes.instances.push(instance);
+        Ok(())
     }
 
     fn emitter(&mut self, e: &'a Element) -> Result<()> {
