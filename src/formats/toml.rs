@@ -22,7 +22,7 @@ use crate::params::{Loc, Param, Params, Sources, Value};
 use crate::sampling::{PixelFilter, SamplerKind};
 use crate::scene::Scene;
 use crate::settings::{ImageSettings, RenderSettings};
-use crate::shapes::Shapes;
+use crate::shapes::{Instance, ShapeGroup, Shapes};
 use crate::textures::{Texture, TextureCache};
 use glam::{Mat4, Vec3};
 use serde::Deserialize;
@@ -49,6 +49,18 @@ struct SceneFile {
     shapes: Vec<S<Table>>,
     #[serde(default)]
     lights: Vec<S<Table>>,
+    /// Shape groups, placed by `type = "instance"` shapes.
+    #[serde(default)]
+    groups: Vec<S<GroupFile>>,
+}
+
+/// A shape group: its name and its shapes, seen only through instances.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct GroupFile {
+    id: S<String>,
+    #[serde(default)]
+    shapes: Vec<S<Table>>,
 }
 
 #[derive(Deserialize)]
@@ -76,6 +88,14 @@ struct ImageFile {
 /// (a generic value has none inside it).
 #[derive(Deserialize)]
 struct TransformsFile {
+    #[serde(default)]
+    shapes: Vec<ShapeTransform>,
+    #[serde(default)]
+    groups: Vec<GroupTransforms>,
+}
+
+#[derive(Deserialize)]
+struct GroupTransforms {
     #[serde(default)]
     shapes: Vec<ShapeTransform>,
 }
@@ -367,10 +387,55 @@ impl Checker<'_> {
         }
 
         let mut shapes = Shapes::default();
+        let mut group_names = BTreeMap::new();
+        for (g, group) in file.groups.iter().enumerate() {
+            let id = &group.get_ref().id;
+            if group_names
+                .insert(id.get_ref().clone(), g as u32)
+                .is_some()
+            {
+                return Err(self.error(id.span(), format!("a second group `{}`", id.get_ref())));
+            }
+            let ops = transforms.groups.get(g).map_or(&[][..], |t| &t.shapes[..]);
+            let mut inner = Shapes::default();
+            for (i, table) in group.get_ref().shapes.iter().enumerate() {
+                let ops = ops.get(i).and_then(|s| s.transform.as_ref());
+                let transform = ops.map(|ops| self.transform(ops)).transpose()?;
+                let mut p = self.params("shape", table, &["material"], transform)?;
+                if p.kind == "instance" {
+                    return Err(p.error_at_kind(
+                        "a group cannot hold an instance (nested instancing is not permitted)",
+                    ));
+                }
+                let material = self.material_of(table, &names)?;
+                if materials[material as usize].emission != Vec3::ZERO {
+                    // as Mitsuba's shapegroup: "Instancing of emitters is not supported"
+                    return Err(p.error_at_kind(
+                        "a shape in a group cannot emit light (instancing of emitters is not supported)",
+                    ));
+                }
+                inner.add_from_params(&mut p, material, &mut warnings)?;
+                p.finish(false, &mut warnings)?;
+            }
+            let group = ShapeGroup::new(id.get_ref().clone(), inner)
+                .map_err(|m| self.error(id.span(), m))?;
+            shapes.groups.push(group);
+        }
         for (i, table) in file.shapes.iter().enumerate() {
             let ops = transforms.shapes.get(i).and_then(|s| s.transform.as_ref());
             let transform = ops.map(|ops| self.transform(ops)).transpose()?;
-            let mut p = self.params("shape", table, &["material"], transform)?;
+            let is_instance = table
+                .get_ref()
+                .iter()
+                .any(|(k, v)| k.get_ref() == "type" && v.get_ref().as_str() == Some("instance"));
+            let own: &[&str] = if is_instance { &["group"] } else { &["material"] };
+            let mut p = self.params("shape", table, own, transform)?;
+            if is_instance {
+                let instance = self.instance(&mut p, table, &group_names)?;
+                shapes.instances.push(instance);
+                p.finish(false, &mut warnings)?;
+                continue;
+            }
             let material = self.material_of(table, &names)?;
             shapes.add_from_params(&mut p, material, &mut warnings)?;
             p.finish(false, &mut warnings)?;
@@ -467,6 +532,57 @@ impl Checker<'_> {
             ));
         }
         Ok(c)
+    }
+
+    /// A `type = "instance"` shape: the group its `group` names, placed by its `transform`,
+    /// which must be invertible.
+    fn instance(
+        &self,
+        p: &mut Params,
+        table: &S<Table>,
+        groups: &BTreeMap<String, u32>,
+    ) -> Result2<Instance> {
+        let find = |key: &str| {
+            table
+                .get_ref()
+                .iter()
+                .find(|(k, _)| k.get_ref() == key)
+                .map(|(_, v)| v)
+        };
+        if let Some(m) = find("material") {
+            return Err(self.error(
+                m.span(),
+                "an instance has no material of its own: its group's shapes have theirs",
+            ));
+        }
+        let Some(name) = find("group") else {
+            return Err(p.error_at_kind("an instance needs `group`, the id of a [[groups]] entry"));
+        };
+        let toml::Value::String(n) = name.get_ref() else {
+            return Err(self.error(name.span(), "`group` must be the id of a group"));
+        };
+        let group = groups.get(n).copied().ok_or_else(|| {
+            let known: Vec<&str> = groups.keys().map(String::as_str).collect();
+            self.error(
+                name.span(),
+                format!(
+                    "unknown group `{n}` (the file defines: {})",
+                    if known.is_empty() {
+                        "none".to_owned()
+                    } else {
+                        known.join(", ")
+                    }
+                ),
+            )
+        })?;
+        let at = p.loc_of(&["to_world"]).unwrap_or_else(|| p.kind_loc.clone());
+        let to_world = p.to_world()?;
+        Instance::new(group, &to_world).ok_or_else(|| {
+            p.error(
+                &at,
+                "the instance's transform is singular (not invertible): rays cannot be carried into its group",
+            )
+        })
     }
 
     /// The index of the material a shape's `material` names (0, the default grey, without).
