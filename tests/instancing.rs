@@ -24,7 +24,11 @@ fn blob(n: usize) -> TriangleMesh {
         for j in 0..=n {
             let (u, v) = (j as f32 / n as f32, i as f32 / n as f32);
             let (theta, phi) = (v * std::f32::consts::PI, u * std::f32::consts::TAU);
-            let d = Vec3::new(theta.sin() * phi.cos(), theta.cos(), theta.sin() * phi.sin());
+            let d = Vec3::new(
+                theta.sin() * phi.cos(),
+                theta.cos(),
+                theta.sin() * phi.sin(),
+            );
             let r = 1.0 + 0.15 * (5.0 * phi).sin() * (3.0 * theta).sin();
             positions.push(d * r);
             normals.push(d);
@@ -80,10 +84,18 @@ fn a_thousand_instances_cost_one_mesh_and_hit_as_the_flattened_scene() {
         shapes.instances.push(Instance::new(0, &m).unwrap());
         let inverse_transpose = glam::Mat3::from_mat4(m).inverse().transpose();
         flat.meshes.push(TriangleMesh {
-            positions: mesh.positions.iter().map(|&p| m.transform_point3(p)).collect(),
+            positions: mesh
+                .positions
+                .iter()
+                .map(|&p| m.transform_point3(p))
+                .collect(),
             // not renormalised: interpolated, they then give the transformed interpolated
             // normal, which is what an instance's normal is (Mitsuba's too)
-            normals: mesh.normals.iter().map(|&n| inverse_transpose * n).collect(),
+            normals: mesh
+                .normals
+                .iter()
+                .map(|&n| inverse_transpose * n)
+                .collect(),
             ..mesh.clone()
         });
         transforms.push(m);
@@ -120,9 +132,13 @@ fn a_thousand_instances_cost_one_mesh_and_hit_as_the_flattened_scene() {
     for _ in 0..20_000 {
         // from anywhere around the block of instances towards one of them
         let o = Vec3::splat(13.5) + rng.in_cube(20.0);
-        let target = transforms[(rng.f() * 1000.0) as usize % 1000].transform_point3(rng.in_cube(1.0));
+        let target =
+            transforms[(rng.f() * 1000.0) as usize % 1000].transform_point3(rng.in_cube(1.0));
         let ray = Ray::new(o, target - o);
-        let (a, b) = (two_level.intersect(&shapes, &ray), flattened.intersect(&flat, &ray));
+        let (a, b) = (
+            two_level.intersect(&shapes, &ray),
+            flattened.intersect(&flat, &ray),
+        );
         let (a, b) = match (a, b) {
             (None, None) => {
                 misses += 1;
@@ -140,7 +156,9 @@ fn a_thousand_instances_cost_one_mesh_and_hit_as_the_flattened_scene() {
         let PrimitiveId::Triangle { mesh: copy, index } = b.prim else {
             panic!("{:?}", b.prim)
         };
-        if instance != copy || shapes.groups[0].decode(prim) != (PrimitiveId::Triangle { mesh: 0, index }) {
+        if instance != copy
+            || shapes.groups[0].decode(prim) != (PrimitiveId::Triangle { mesh: 0, index })
+        {
             // a ray through a shared edge or a grazing one may take the neighbour
             differ += 1;
             continue;
@@ -196,10 +214,20 @@ fn cylinder_hits_equal_mitsubas() {
         let t = c.intersect(&ray).expect("a hit");
         assert!((t - v[6]).abs() < 1e-5 * v[6].max(1.0), "t {t} {}", v[6]);
         let s = c.surface(&ray, t, true);
-        assert!((s.point - v3(&v[7..])).length() < 1e-5, "{:?} {:?}", s.point, &v[7..10]);
+        assert!(
+            (s.point - v3(&v[7..])).length() < 1e-5,
+            "{:?} {:?}",
+            s.point,
+            &v[7..10]
+        );
         assert!((s.normal - v3(&v[10..])).length() < 1e-5);
         assert!((s.uv - glam::Vec2::new(v[13], v[14])).length() < 1e-5);
-        assert!((s.dpdu - v3(&v[15..])).length() < 1e-4, "{:?} {:?}", s.dpdu, &v[15..18]);
+        assert!(
+            (s.dpdu - v3(&v[15..])).length() < 1e-4,
+            "{:?} {:?}",
+            s.dpdu,
+            &v[15..18]
+        );
         assert!((s.dpdv - v3(&v[18..])).length() < 1e-5);
         n += 1;
     }
@@ -215,17 +243,24 @@ fn cylinder_hits_equal_mitsubas() {
         // the roots of |(o + t d - w0) x a|^2 = r^2, in f64
         let (o64, d64, a64) = ((o - w0).as_dvec3(), d.as_dvec3(), a.as_dvec3());
         let (oc, dc) = (o64.cross(a64), d64.cross(a64));
-        let (qa, qb, qc) = (dc.dot(dc), 2.0 * oc.dot(dc), oc.dot(oc) - (r as f64).powi(2));
+        let (qa, qb, qc) = (
+            dc.dot(dc),
+            2.0 * oc.dot(dc),
+            oc.dot(oc) - (r as f64).powi(2),
+        );
         let disc = qb * qb - 4.0 * qa * qc;
         let want = if disc < 0.0 {
             None
         } else {
-            [(-qb - disc.sqrt()) / (2.0 * qa), (-qb + disc.sqrt()) / (2.0 * qa)]
-                .into_iter()
-                .find(|&t| {
-                    let z = (o64 + t * d64).dot(a64);
-                    t > 1e-6 && (0.0..=length as f64).contains(&z)
-                })
+            [
+                (-qb - disc.sqrt()) / (2.0 * qa),
+                (-qb + disc.sqrt()) / (2.0 * qa),
+            ]
+            .into_iter()
+            .find(|&t| {
+                let z = (o64 + t * d64).dot(a64);
+                t > 1e-6 && (0.0..=length as f64).contains(&z)
+            })
         };
         let got = c.intersect(&Ray::new(o, d));
         match (got, want) {
@@ -365,30 +400,67 @@ fn check_error(name: &str, file: &str, text: &str, line: usize, col: usize, mess
     assert_eq!(out.status.code(), Some(2), "{name}: {stderr}");
     let at = format!("{file}:{line}:{col}: ");
     assert!(stderr.contains(&at), "{name}: expected `{at}` in\n{stderr}");
-    assert!(stderr.contains(message), "{name}: expected `{message}` in\n{stderr}");
-    assert!(!dir.join("out.exr").exists(), "{name}: an image was written");
+    assert!(
+        stderr.contains(message),
+        "{name}: expected `{message}` in\n{stderr}"
+    );
+    assert!(
+        !dir.join("out.exr").exists(),
+        "{name}: an image was written"
+    );
 }
 
 fn xml(body: &str) -> String {
     format!("<scene version=\"3.0.0\">\n{SENSOR}\n{body}</scene>\n")
 }
 
-const GROUP: &str = "    <shape type=\"shapegroup\" id=\"g\">\n        <shape type=\"sphere\"/>\n    </shape>\n";
+const GROUP: &str =
+    "    <shape type=\"shapegroup\" id=\"g\">\n        <shape type=\"sphere\"/>\n    </shape>\n";
 
 #[test]
 fn a_singular_instance_transform_is_an_error() {
     let text = xml(&format!("{GROUP}    <shape type=\"instance\"><ref id=\"g\"/>\n        <transform name=\"to_world\"><scale x=\"0\"/></transform></shape>\n"));
-    check_error("singular", "s.xml", &text, 10, 9, "the transform must be finite and invertible");
+    check_error(
+        "singular",
+        "s.xml",
+        &text,
+        10,
+        9,
+        "the transform must be finite and invertible",
+    );
     let toml = "[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\nfov = 40\n[[groups]]\nid = \"g\"\n[[groups.shapes]]\ntype = \"sphere\"\n[[shapes]]\ntype = \"instance\"\ngroup = \"g\"\ntransform = [{ scale = [1, 0, 1] }]\n";
-    check_error("singular_toml", "s.toml", toml, 12, 13, "the transform must be finite and invertible");
+    check_error(
+        "singular_toml",
+        "s.toml",
+        toml,
+        12,
+        13,
+        "the transform must be finite and invertible",
+    );
 }
 
 #[test]
 fn an_instance_of_an_unknown_id_is_an_error() {
-    let text = xml(&format!("{GROUP}    <shape type=\"instance\"><ref id=\"nope\"/></shape>\n"));
-    check_error("unknown", "s.xml", &text, 9, 37, "<ref id=\"nope\"> refers to no element with that id");
+    let text = xml(&format!(
+        "{GROUP}    <shape type=\"instance\"><ref id=\"nope\"/></shape>\n"
+    ));
+    check_error(
+        "unknown",
+        "s.xml",
+        &text,
+        9,
+        37,
+        "<ref id=\"nope\"> refers to no element with that id",
+    );
     let toml = "[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\nfov = 40\n[[groups]]\nid = \"g\"\n[[groups.shapes]]\ntype = \"sphere\"\n[[shapes]]\ntype = \"instance\"\ngroup = \"nope\"\n";
-    check_error("unknown_toml", "s.toml", toml, 11, 9, "unknown group `nope` (the file defines: g)");
+    check_error(
+        "unknown_toml",
+        "s.toml",
+        toml,
+        11,
+        9,
+        "unknown group `nope` (the file defines: g)",
+    );
 }
 
 /// Mitsuba 3.9.1 refuses emitters in a shapegroup ("Instancing of emitters is not supported",
@@ -396,9 +468,47 @@ fn an_instance_of_an_unknown_id_is_an_error() {
 #[test]
 fn an_emitter_or_an_instance_in_a_shapegroup_is_an_error() {
     let text = xml("    <shape type=\"shapegroup\" id=\"g\">\n        <shape type=\"sphere\">\n            <emitter type=\"area\"><rgb name=\"radiance\" value=\"1, 1, 1\"/></emitter>\n        </shape>\n    </shape>\n");
-    check_error("emitter", "s.xml", &text, 8, 13, "instancing of emitters is not supported");
+    check_error(
+        "emitter",
+        "s.xml",
+        &text,
+        8,
+        13,
+        "instancing of emitters is not supported",
+    );
     let text = xml(&format!("{GROUP}    <shape type=\"shapegroup\" id=\"h\">\n        <shape type=\"instance\"><ref id=\"g\"/></shape>\n    </shape>\n"));
-    check_error("nested", "s.xml", &text, 10, 22, "nested instancing is not permitted");
+    check_error(
+        "nested",
+        "s.xml",
+        &text,
+        10,
+        22,
+        "nested instancing is not permitted",
+    );
     let toml = "[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\nfov = 40\n[materials.lamp]\ntype = \"diffuse\"\nemission = [1, 1, 1]\n[[groups]]\nid = \"g\"\n[[groups.shapes]]\ntype = \"sphere\"\nmaterial = \"lamp\"\n";
-    check_error("emitter_toml", "s.toml", toml, 11, 8, "instancing of emitters is not supported");
+    check_error(
+        "emitter_toml",
+        "s.toml",
+        toml,
+        11,
+        8,
+        "instancing of emitters is not supported",
+    );
+}
+
+/// An emissive cylinder (sampled by area) lighting a two-sided diffuse one on a floor,
+/// against Mitsuba 3.9.1's render at 256 spp (`tests/refs/cylinder_light.py`): channel means
+/// within 1%.
+#[test]
+fn a_cylinder_light_renders_as_mitsubas() {
+    let refs = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/refs");
+    let loaded = snell::formats::load_scene(&refs.join("cylinder_light.xml")).unwrap();
+    let image = snell::render::render(&loaded.scene, &loaded.settings, &|| {}).image;
+    let reference = snell::film::read_exr(&refs.join("cylinder_light.exr")).unwrap();
+    let c = snell::film::compare(&image, &reference, 16);
+    eprintln!(
+        "cylinder light: means {:?} of Mitsuba's",
+        c.mean / c.reference_mean
+    );
+    assert!(c.mean_deviation < 0.01, "{}", c.mean_deviation);
 }

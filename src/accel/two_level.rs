@@ -92,7 +92,11 @@ impl TwoLevel {
 
     /// The closest hit in the ray's interval: the scene's own shapes, then the instances
     /// nearer than that.
-    #[inline]
+    ///
+    /// Never inlined, nor are the other queries: `Accel`'s queries, inlined into the
+    /// integrators, keep only a call for this variant, and the code of scenes without
+    /// instances stays as it was.
+    #[inline(never)]
     pub fn intersect(&self, shapes: &Shapes, ray: &Ray) -> Option<PrimitiveHit> {
         let mut ray = *ray;
         let best = self.scene.intersect(shapes, &ray);
@@ -103,13 +107,14 @@ impl TwoLevel {
     }
 
     /// Whether anything lies in the ray's interval.
-    #[inline]
+    #[inline(never)]
     pub fn occluded(&self, shapes: &Shapes, ray: &Ray) -> bool {
         self.scene.occluded(shapes, ray) || self.occluded_instances(shapes, ray)
     }
 
     /// [`TwoLevel::intersect`] for the rays of `rays` in `active`: the scene's tree as a
     /// packet, the instances one ray at a time.
+    #[inline(never)]
     pub fn intersect8(
         &self,
         shapes: &Shapes,
@@ -130,9 +135,13 @@ impl TwoLevel {
     }
 
     /// [`TwoLevel::occluded`] for the rays of `rays` in `active`: the mask of those blocked.
+    #[inline(never)]
     pub fn occluded8(&self, shapes: &Shapes, rays: &[Ray; PACKET], active: u32) -> u32 {
         let blocked = self.scene.occluded8(shapes, rays, active);
-        blocked | lanes_where(active & !blocked, |l| self.occluded_instances(shapes, &rays[l]))
+        blocked
+            | lanes_where(active & !blocked, |l| {
+                self.occluded_instances(shapes, &rays[l])
+            })
     }
 
     /// The closest instance hit in the ray's interval, shortening `ray.t_max` to each found.
@@ -212,7 +221,11 @@ impl TwoLevel {
                 }
                 (Some(a), Some(b)) => a <= b,
             };
-            let (near, far) = if near_left { (left, right) } else { (right, left) };
+            let (near, far) = if near_left {
+                (left, right)
+            } else {
+                (right, left)
+            };
             stack[top] = far;
             stack[top + 1] = near;
             top += 2;
@@ -294,7 +307,9 @@ mod tests {
         group.push(Sphere::new(Vec3::new(0.1, 0.0, 0.0), 0.05), 2);
         let mut shapes = Shapes::default();
         shapes.push(Sphere::new(Vec3::new(0.0, 0.0, 0.0), 0.2), 0);
-        shapes.groups.push(ShapeGroup::new("g".into(), group).unwrap());
+        shapes
+            .groups
+            .push(ShapeGroup::new("g".into(), group).unwrap());
         for _ in 0..60 {
             let m = Mat4::from_translation(point(&mut s) * 1.5)
                 * Mat4::from_axis_angle(point(&mut s).normalize(), point(&mut s).x * 3.0)

@@ -168,6 +168,14 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
         if let snell::accel::Accel::Bvh(bvh) = scene.accel() {
             eprintln!("BVH         {}", bvh.statistics());
         }
+        if let snell::accel::Accel::TwoLevel(_) = scene.accel() {
+            eprintln!(
+                "instances   {} of {} groups, {} bytes of BVHs (each group's once)",
+                scene.shapes.instances.len(),
+                scene.shapes.groups.len(),
+                scene.accel().bytes(&scene.shapes)
+            );
+        }
         eprintln!(
             "rendering   {:>10.3} s on {} threads",
             seconds,

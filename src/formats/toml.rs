@@ -390,10 +390,7 @@ impl Checker<'_> {
         let mut group_names = BTreeMap::new();
         for (g, group) in file.groups.iter().enumerate() {
             let id = &group.get_ref().id;
-            if group_names
-                .insert(id.get_ref().clone(), g as u32)
-                .is_some()
-            {
+            if group_names.insert(id.get_ref().clone(), g as u32).is_some() {
                 return Err(self.error(id.span(), format!("a second group `{}`", id.get_ref())));
             }
             let ops = transforms.groups.get(g).map_or(&[][..], |t| &t.shapes[..]);
@@ -428,7 +425,11 @@ impl Checker<'_> {
                 .get_ref()
                 .iter()
                 .any(|(k, v)| k.get_ref() == "type" && v.get_ref().as_str() == Some("instance"));
-            let own: &[&str] = if is_instance { &["group"] } else { &["material"] };
+            let own: &[&str] = if is_instance {
+                &["group"]
+            } else {
+                &["material"]
+            };
             let mut p = self.params("shape", table, own, transform)?;
             if is_instance {
                 let instance = self.instance(&mut p, table, &group_names)?;
@@ -575,7 +576,9 @@ impl Checker<'_> {
                 ),
             )
         })?;
-        let at = p.loc_of(&["to_world"]).unwrap_or_else(|| p.kind_loc.clone());
+        let at = p
+            .loc_of(&["to_world"])
+            .unwrap_or_else(|| p.kind_loc.clone());
         let to_world = p.to_world()?;
         Instance::new(group, &to_world).ok_or_else(|| {
             p.error(

@@ -241,7 +241,10 @@ mod tests {
         let above = Ray::new(Vec3::new(-3.0, 0.0, 1.5), Vec3::X);
         assert_eq!(c.intersect(&above), None);
         // down the axis, nothing
-        assert_eq!(c.intersect(&Ray::new(Vec3::new(0.0, 0.0, -1.0), Vec3::Z)), None);
+        assert_eq!(
+            c.intersect(&Ray::new(Vec3::new(0.0, 0.0, -1.0), Vec3::Z)),
+            None
+        );
     }
 
     /// A ray entering through the open end hits the inside of the wall.
@@ -261,8 +264,14 @@ mod tests {
         let m = Mat4::from_translation(Vec3::new(1.0, 2.0, 3.0))
             * Mat4::from_rotation_x(0.7)
             * Mat4::from_scale(Vec3::splat(2.0));
-        let c = Cylinder::new(&m, Vec3::new(0.1, 0.0, 0.0), Vec3::new(0.3, 1.0, 0.5), 0.4, false)
-            .unwrap();
+        let c = Cylinder::new(
+            &m,
+            Vec3::new(0.1, 0.0, 0.0),
+            Vec3::new(0.3, 1.0, 0.5),
+            0.4,
+            false,
+        )
+        .unwrap();
         assert!((c.area() - TAU * 0.8 * 2.0 * Vec3::new(0.2, 1.0, 0.5).length()).abs() < 1e-4);
         let b = c.bounds();
         for i in 0..100 {

@@ -169,7 +169,7 @@ impl Instance {
 
     /// The world-space surface at the hit `hit` of `ray` on this instance's `group`, whose
     /// `prim` is `PrimitiveId::Instanced { instance, .. }`.
-    #[inline(never)]
+    #[inline]
     pub fn surface(
         &self,
         group: &ShapeGroup,
@@ -226,10 +226,7 @@ mod tests {
         for id in 0..6 {
             assert_eq!(g.encode(g.decode(id)), id);
         }
-        assert_eq!(
-            g.decode(3),
-            PrimitiveId::Triangle { mesh: 2, index: 0 }
-        );
+        assert_eq!(g.decode(3), PrimitiveId::Triangle { mesh: 2, index: 0 });
         assert_eq!(g.decode(5), PrimitiveId::Shape(0));
     }
 }

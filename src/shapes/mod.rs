@@ -370,11 +370,32 @@ impl Shapes {
                 m.surface(index as usize, hit.t, hit.u, hit.v, mesh, uv)
             }
             PrimitiveId::Instanced { instance, prim } => {
-                let inst = &self.instances[instance as usize];
-                let group = &self.groups[inst.group as usize];
-                inst.surface(group, ray, hit, instance, prim, uv)
+                self.instance_surface(ray, hit, instance, prim, uv)
             }
         }
+    }
+
+    /// [`Shapes::surface`] of a hit on an instance: out of line, so that scenes without
+    /// instances keep only a call in their inlined `surface`.
+    #[cold]
+    #[inline(never)]
+    fn instance_surface(
+        &self,
+        ray: &Ray,
+        hit: &PrimitiveHit,
+        instance: u32,
+        prim: u32,
+        uv: bool,
+    ) -> SurfaceHit {
+        let inst = &self.instances[instance as usize];
+        inst.surface(
+            &self.groups[inst.group as usize],
+            ray,
+            hit,
+            instance,
+            prim,
+            uv,
+        )
     }
 }
 

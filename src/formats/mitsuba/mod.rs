@@ -609,11 +609,15 @@ impl<'a> Builder<'a> {
         p.also_takes("<ref> to a shapegroup");
         let mut group = None;
         for o in objects {
-            let is_group = o.tag == "shape" && o.attr("type").is_some_and(|t| t.value == "shapegroup");
+            let is_group =
+                o.tag == "shape" && o.attr("type").is_some_and(|t| t.value == "shapegroup");
             if !is_group {
                 return Err(p.error(
                     &o.loc,
-                    format!("an instance takes a <ref> to a shapegroup, not a <{}>", o.tag),
+                    format!(
+                        "an instance takes a <ref> to a shapegroup, not a <{}>",
+                        o.tag
+                    ),
                 ));
             }
             if group.is_some() {
@@ -624,7 +628,9 @@ impl<'a> Builder<'a> {
         let Some(group) = group else {
             return Err(p.error_at_kind("an instance needs a <ref id=\"...\"/> to a shapegroup"));
         };
-        let loc = p.loc_of(&["to_world"]).unwrap_or_else(|| p.kind_loc.clone());
+        let loc = p
+            .loc_of(&["to_world"])
+            .unwrap_or_else(|| p.kind_loc.clone());
         let to_world = p.to_world()?;
         let instance = Instance::new(group, &to_world).ok_or_else(|| {
             p.error(
