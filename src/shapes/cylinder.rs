@@ -173,7 +173,11 @@ impl Cylinder {
     /// The surface at the hit `t` (the point moved onto the surface along the normal, as
     /// Mitsuba does against round-off), with Mitsuba's texture coordinates and derivatives if
     /// `uv`.
-    #[inline(always)]
+    ///
+    /// Never inlined, nor is `sample`: cylinders are rare, and inlined into the path
+    /// tracer's loop (through `Shape::surface` and the lights' sampling) their code made the
+    /// loop of scenes without cylinders execute more instructions (cachegrind).
+    #[inline(never)]
     pub fn surface(&self, ray: &Ray, t: f32, uv: bool) -> SurfacePoint {
         let l = self.local(ray.at(t) - self.origin);
         let rho = (l.x * l.x + l.y * l.y).sqrt();
@@ -201,7 +205,7 @@ impl Cylinder {
     }
 
     /// A point uniform by area: φ = 2π u.1, z = length u.0 (Mitsuba's `sample_position`).
-    #[inline(always)]
+    #[inline(never)]
     pub fn sample(&self, u: (f32, f32)) -> ShapeSample {
         let (sin_phi, cos_phi) = (TAU * u.1).sin_cos();
         let (point, normal) = self.at(cos_phi, sin_phi, u.0 * self.length);
