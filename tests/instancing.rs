@@ -234,7 +234,7 @@ fn cylinder_hits_equal_mitsubas() {
     assert_eq!(n, 64);
     // analytic: the world-space axis and radius
     let (w0, w1) = (to_world.transform_point3(p0), to_world.transform_point3(p1));
-    let (a, length, r) = ((w1 - w0).normalize(), (w1 - w0).length(), 0.35 * 1.7);
+    let (a, length, r) = ((w1 - w0).normalize(), (w1 - w0).length(), 0.35f64 * 1.7);
     let mut rng = Rng::new(5);
     let mut hits = 0;
     for _ in 0..10_000 {
@@ -243,11 +243,7 @@ fn cylinder_hits_equal_mitsubas() {
         // the roots of |(o + t d - w0) x a|^2 = r^2, in f64
         let (o64, d64, a64) = ((o - w0).as_dvec3(), d.as_dvec3(), a.as_dvec3());
         let (oc, dc) = (o64.cross(a64), d64.cross(a64));
-        let (qa, qb, qc) = (
-            dc.dot(dc),
-            2.0 * oc.dot(dc),
-            oc.dot(oc) - (r as f64).powi(2),
-        );
+        let (qa, qb, qc) = (dc.dot(dc), 2.0 * oc.dot(dc), oc.dot(oc) - r.powi(2));
         let disc = qb * qb - 4.0 * qa * qc;
         let want = if disc < 0.0 {
             None

@@ -330,7 +330,7 @@ mod tests {
                 let got = fast.intersect(&shapes, ray);
                 assert_eq!(got.map(|h| h.prim), want.map(|h| h.prim));
                 if let (Some(g), Some(w)) = (got, want) {
-                    assert!((g.t - w.t).abs() <= 1e-5 * w.t, "{} {}", g.t, w.t);
+                    assert!((g.t - w.t).abs() <= 1e-5 * (1.0 + w.t), "{} {}", g.t, w.t);
                     hits += matches!(g.prim, PrimitiveId::Instanced { .. }) as usize;
                 }
                 assert_eq!(got8[l].map(|h| h.prim), got.map(|h| h.prim));

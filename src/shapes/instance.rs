@@ -214,7 +214,7 @@ mod tests {
     /// Numbers and primitives convert both ways, over meshes (one empty) and shapes.
     #[test]
     fn group_numbers_name_their_primitives() {
-        let tri = vec![Vec3::ZERO, Vec3::X, Vec3::Y];
+        let tri = [Vec3::ZERO, Vec3::X, Vec3::Y];
         let mut shapes = Shapes::default();
         shapes.meshes.push(TriangleMesh::soup(tri.repeat(3), 0));
         shapes.meshes.push(TriangleMesh::soup(Vec::new(), 0));
