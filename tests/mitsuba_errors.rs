@@ -84,7 +84,7 @@ fn unknown_plugin() {
     let xml = "<scene version=\"3.0.0\">\n    SENSOR\n    <shape type=\"torus\"/>\n</scene>\n";
     assert_eq!(
         error("plugin", &[("s.xml", xml)]),
-        "s.xml:7:18: unknown shape plugin `torus` (supported: sphere, plane, disk, rectangle, cube, triangle, quad, box, mesh, obj, ply, serialized)"
+        "s.xml:7:18: unknown shape plugin `torus` (supported: sphere, plane, disk, rectangle, cube, triangle, quad, box, mesh, obj, ply, serialized, cylinder, shapegroup, instance)"
     );
 }
 

@@ -437,6 +437,9 @@ impl Checker<'_> {
                 p.finish(false, &mut warnings)?;
                 continue;
             }
+            if !crate::shapes::KINDS.contains(&p.kind.as_str()) {
+                return Err(p.unknown_kind(&[crate::shapes::KINDS, &["instance"]].concat()));
+            }
             let material = self.material_of(table, &names)?;
             shapes.add_from_params(&mut p, material, &mut warnings)?;
             p.finish(false, &mut warnings)?;
