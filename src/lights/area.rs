@@ -150,7 +150,10 @@ impl AreaLight {
                 return choice
                     * sampler.pdf(mesh, index as usize, p, hit.point, wi, hit.geo_normal);
             }
-            (AreaSource::Mesh { .. }, PrimitiveId::Shape(_)) => SampleDensity::None,
+            // instances never emit
+            (AreaSource::Mesh { .. }, PrimitiveId::Shape(_) | PrimitiveId::Instanced { .. }) => {
+                SampleDensity::None
+            }
             (AreaSource::Shape(i), _) => shapes.analytic[*i as usize].shape.sample_density(p),
         };
         match density {

@@ -72,7 +72,16 @@ pub fn check_shapes(
             .filter_map(|t| t.mesh_attribute())
             .collect()
     };
-    for mesh in &shapes.meshes {
+    let groups = shapes.groups.iter().map(|g| &g.shapes);
+    let meshes = shapes
+        .meshes
+        .iter()
+        .chain(groups.clone().flat_map(|s| &s.meshes));
+    let analytic = shapes
+        .analytic
+        .iter()
+        .chain(groups.flat_map(|s| &s.analytic));
+    for mesh in meshes {
         if let Some(a) = attributes_of(mesh.material)
             .into_iter()
             .find(|a| !mesh.has_color(a.attribute))
@@ -91,7 +100,7 @@ pub fn check_shapes(
             ));
         }
     }
-    for s in &shapes.analytic {
+    for s in analytic {
         if let Some(a) = attributes_of(s.material).first() {
             return Err(sources.error(
                 &a.loc,

@@ -49,18 +49,31 @@ impl<'a> TexturePoint<'a> {
         }
     }
 
-    /// The point of `hit`, on the geometry of `shapes`.
+    /// The point of `hit`, on the geometry of `shapes` (on an instance's mesh, the point in
+    /// the group's own space).
     #[inline]
     pub fn of_hit(hit: &SurfaceHit, shapes: &'a Shapes) -> Self {
+        let (triangle, point) = match hit.prim {
+            PrimitiveId::Triangle { mesh, index } => {
+                (Some((&shapes.meshes[mesh as usize], index)), hit.point)
+            }
+            PrimitiveId::Shape(_) => (None, hit.point),
+            PrimitiveId::Instanced { instance, prim } => {
+                let instance = &shapes.instances[instance as usize];
+                let group = &shapes.groups[instance.group as usize];
+                match group.decode(prim) {
+                    PrimitiveId::Triangle { mesh, index } => (
+                        Some((&group.shapes.meshes[mesh as usize], index)),
+                        instance.to_object.transform_point3(hit.point),
+                    ),
+                    _ => (None, hit.point),
+                }
+            }
+        };
         TexturePoint {
             uv: hit.uv,
-            triangle: match hit.prim {
-                PrimitiveId::Triangle { mesh, index } => {
-                    Some((&shapes.meshes[mesh as usize], index))
-                }
-                PrimitiveId::Shape(_) => None,
-            },
-            point: hit.point,
+            triangle,
+            point,
         }
     }
 }
