@@ -48,6 +48,7 @@ fn blob(n: usize) -> TriangleMesh {
         normals,
         uvs,
         material: 1,
+        ..TriangleMesh::default()
     }
 }
 
