@@ -74,6 +74,22 @@ impl AreaLight {
         shape.sample_density(Vec3::ZERO) != SampleDensity::None
     }
 
+    /// The emitted power: π L A for a surface of area A emitting the radiance L from one
+    /// side, twice that from both.
+    pub fn power(&self, shapes: &Shapes, materials: &[Material]) -> Vec3 {
+        let m = &materials[self.material as usize];
+        let area = match &self.source {
+            AreaSource::Mesh { sampler, .. } => sampler.area,
+            AreaSource::Shape(i) => match &shapes.analytic[*i as usize].shape {
+                Shape::Sphere(s) => 4.0 * std::f32::consts::PI * s.radius * s.radius,
+                Shape::Disk(d) => d.area(),
+                Shape::Plane(_) => 0.0,
+            },
+        };
+        let sides = if m.emission_two_sided { 2.0 } else { 1.0 };
+        m.emission * (std::f32::consts::PI * area * sides)
+    }
+
     /// Light arriving at `p` from a point of the surface, which was chosen with probability
     /// `choice`; `u_rest` picks a mesh's triangle, `u` the point.
     #[allow(clippy::too_many_arguments)]

@@ -28,6 +28,13 @@ impl ConstantEnvironment {
         ))
     }
 
+    /// The power entering a scene bounded by a sphere of radius `radius`: the irradiance π L
+    /// on each point of the sphere times its area 4π r^2 (pbrt-v4's `UniformInfiniteLight::Phi`).
+    pub fn power(&self, radius: f32) -> Vec3 {
+        let pi = std::f32::consts::PI;
+        self.radiance * (pi * 4.0 * pi * radius * radius)
+    }
+
     /// A uniform direction; the shadow ray towards it is unbounded.
     #[inline(always)]
     pub fn sample(&self, choice: f32, u: (f32, f32)) -> EmitterSample {

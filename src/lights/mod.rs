@@ -5,14 +5,21 @@
 //! | point | [`point`] | the lecture's point light: a delta light, reached by shadow rays only |
 //! | area | [`area`] | an emissive shape or mesh, sampled by area or by solid angle (the shape's choice) |
 //! | environment | [`environment`] | the constant radiance of rays that leave the scene |
+//! | directional | [`directional`] | Mitsuba's `directional`: irradiance from one direction (delta) |
+//! | spot | [`spot`] | Mitsuba's `spot`: a point light with a falloff cone and an optional texture (delta) |
+//! | projector | [`projector`] | Mitsuba's `projector`: a pinhole projecting an image (delta) |
 //!
 //! [`Emitter`] declares what every light answers, once: a sampled direction towards it with
 //! the radiance arriving from there ([`EmitterSample`]), and the density with which that
 //! sampling would have chosen a direction found otherwise (by BSDF sampling, for multiple
 //! importance sampling). [`Emitters`] is a scene's list of them.
 //!
-//! Next event estimation picks one emitter uniformly (as Mitsuba does when no sampling weights
-//! are given) and a point or direction on it.
+//! Next event estimation picks one emitter in proportion to its power (Mitsuba picks
+//! uniformly), from a [`DiscreteDistribution`] over the emitters' [`Emitter::power`], and a
+//! point or direction on it; [`Emitters::pdf`] and [`Emitters::environment_pdf`] include the
+//! same probability of the choice, for MIS. A scene with one emitter, or emitters without
+//! power, picks as before (uniformly, bit for bit); [`Emitters::pick_uniformly`] restores
+//! Mitsuba's uniform choice, to measure what the power saves.
 //!
 //! A new kind of light is one new file and one line in [`Emitter`] (and in each `match` of
 //! its delegating `impl`).
@@ -20,13 +27,21 @@
 pub mod area;
 pub mod environment;
 pub mod point;
+pub mod directional;
+pub mod spot;
+pub mod projector;
 
 pub use area::{AreaLight, AreaSource};
 pub use environment::ConstantEnvironment;
 pub use point::PointLight;
+pub use directional::DirectionalLight;
+pub use spot::SpotLight;
+pub use projector::Projector;
 
 use crate::materials::Material;
 use crate::params::{Params, SceneError};
+use crate::sampling::DiscreteDistribution;
+use crate::textures::Texture;
 use crate::shapes::{PrimitiveId, Shapes, SurfaceHit};
 use glam::Vec3;
 
@@ -36,10 +51,13 @@ pub enum Emitter {
     Point(PointLight),
     Area(AreaLight),
     Environment(ConstantEnvironment),
+    Directional(DirectionalLight),
+    Spot(SpotLight),
+    Projector(Projector),
 }
 
 /// The names of the light kinds, as both scene formats write them.
-pub const KINDS: &[&str] = &["point", "constant", "area"];
+pub const KINDS: &[&str] = &["point", "constant", "area", "directional", "spot", "projector"];
 
 /// The light of the kind `p` names, built from its parameters: every kind but the area light,
 /// which belongs to the shape that emits (and is made from it by [`Emitters::new`]).
@@ -47,6 +65,9 @@ pub fn light_from_params(p: &mut Params) -> Result<Emitter, SceneError> {
     Ok(match p.kind.as_str() {
         "point" => Emitter::Point(PointLight::from_params(p)?),
         "constant" => Emitter::Environment(ConstantEnvironment::from_params(p)?),
+        "directional" => Emitter::Directional(DirectionalLight::from_params(p)?),
+        "spot" => Emitter::Spot(SpotLight::from_params(p)?),
+        "projector" => Emitter::Projector(Projector::from_params(p)?),
         "area" => {
             return Err(p.error_at_kind(
                 "an area light belongs to the shape that emits: an <emitter> inside its <shape> (Mitsuba), a material's `emission` (TOML)",
@@ -92,6 +113,9 @@ impl Emitter {
             Emitter::Point(l) => Some(l.sample_emitter(p, choice)),
             Emitter::Area(l) => l.sample(choice, shapes, materials, p, u_rest, u),
             Emitter::Environment(l) => Some(l.sample(choice, u)),
+            Emitter::Directional(l) => Some(l.sample(choice)),
+            Emitter::Spot(l) => Some(l.sample(p, choice)),
+            Emitter::Projector(l) => Some(l.sample(p, choice)),
         }
     }
 
@@ -106,6 +130,7 @@ impl Emitter {
         match self {
             Emitter::Point(_) => true,
             Emitter::Area(_) | Emitter::Environment(_) => false,
+            Emitter::Directional(_) | Emitter::Spot(_) | Emitter::Projector(_) => true,
         }
     }
 
@@ -114,6 +139,21 @@ impl Emitter {
         match self {
             Emitter::Environment(e) => e.radiance,
             Emitter::Point(_) | Emitter::Area(_) => Vec3::ZERO,
+            Emitter::Directional(_) | Emitter::Spot(_) | Emitter::Projector(_) => Vec3::ZERO,
+        }
+    }
+
+    /// The power the emitter sends into a scene bounded by a sphere of radius `radius` (W per
+    /// RGB channel; an estimate for the environment and textured lights), by which next
+    /// event estimation picks it.
+    pub fn power(&self, shapes: &Shapes, materials: &[Material], radius: f32) -> Vec3 {
+        match self {
+            Emitter::Point(l) => l.power(),
+            Emitter::Area(l) => l.power(shapes, materials),
+            Emitter::Environment(l) => l.power(radius),
+            Emitter::Directional(l) => l.power(radius),
+            Emitter::Spot(l) => l.power(),
+            Emitter::Projector(l) => l.power(),
         }
     }
 }
@@ -125,6 +165,9 @@ pub struct Emitters {
     mesh_emitter: Vec<Option<u32>>,
     shape_emitter: Vec<Option<u32>>,
     environment: Option<u32>,
+    /// The choice of an emitter in proportion to its power; `None`: uniform (one emitter, no
+    /// power anywhere, or [`Emitters::pick_uniformly`]).
+    by_power: Option<DiscreteDistribution>,
 }
 
 impl Emitters {
@@ -167,7 +210,23 @@ impl Emitters {
             e.list
                 .push(Emitter::Environment(ConstantEnvironment::new(environment)));
         }
+        e.by_power = power_choice(&e.list, shapes, materials);
         e
+    }
+
+    /// Picks emitters uniformly from now on, as Mitsuba does (to compare with the choice by
+    /// power).
+    pub fn pick_uniformly(&mut self) {
+        self.by_power = None;
+    }
+
+    /// The probability with which `sample` picks emitter `index`.
+    #[inline]
+    pub fn choice_pmf(&self, index: usize) -> f32 {
+        match &self.by_power {
+            None => 1.0 / self.list.len() as f32,
+            Some(d) => d.pmf(index),
+        }
     }
 
     pub fn is_empty(&self) -> bool {
@@ -203,11 +262,16 @@ impl Emitters {
         if n == 0 {
             return None;
         }
-        let scaled = u_choice * n as f32;
-        let index = (scaled as usize).min(n - 1);
         // the rest of the choice number is still uniform: it picks the triangle of a mesh
-        let u_rest = (scaled - index as f32).clamp(0.0, 1.0);
-        self.list[index].sample(1.0 / n as f32, shapes, materials, p, u_rest, u)
+        let (index, choice, u_rest) = match &self.by_power {
+            None => {
+                let scaled = u_choice * n as f32;
+                let index = (scaled as usize).min(n - 1);
+                (index, 1.0 / n as f32, (scaled - index as f32).clamp(0.0, 1.0))
+            }
+            Some(d) => d.sample(u_choice),
+        };
+        self.list[index].sample(choice, shapes, materials, p, u_rest, u)
     }
 
     /// The solid-angle density with which `sample` at `p` picks the point `hit` (found along
@@ -216,10 +280,11 @@ impl Emitters {
         let Some(index) = self.of_primitive(hit.prim) else {
             return 0.0;
         };
-        let choice = 1.0 / self.list.len() as f32;
+        let choice = self.choice_pmf(index as usize);
         match &self.list[index as usize] {
             Emitter::Area(l) => l.pdf(choice, shapes, p, wi, hit),
             Emitter::Point(_) | Emitter::Environment(_) => 0.0,
+            Emitter::Directional(_) | Emitter::Spot(_) | Emitter::Projector(_) => 0.0,
         }
     }
 
@@ -227,8 +292,78 @@ impl Emitters {
     #[inline]
     pub fn environment_pdf(&self) -> f32 {
         match self.environment {
-            Some(_) => ConstantEnvironment::PDF / self.list.len() as f32,
+            Some(i) => ConstantEnvironment::PDF * self.choice_pmf(i as usize),
             None => 0.0,
         }
     }
+}
+
+/// The choice of one of `list` in proportion to its power (the mean over the RGB channels),
+/// or `None` for a uniform choice: one emitter (bit for bit as before), or no power anywhere.
+fn power_choice(
+    list: &[Emitter],
+    shapes: &Shapes,
+    materials: &[Material],
+) -> Option<DiscreteDistribution> {
+    if list.len() < 2 {
+        return None;
+    }
+    let radius = scene_radius(shapes);
+    let weights: Vec<f64> = list
+        .iter()
+        .map(|e| {
+            let w = e.power(shapes, materials, radius).as_dvec3().element_sum() / 3.0;
+            if w.is_finite() {
+                w.max(0.0)
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    DiscreteDistribution::new(&weights)
+}
+
+/// The radius of a sphere around the scene's shapes (Mitsuba's bounding sphere of the
+/// scene's box, for the power of distant lights): the meshes' boxes, the spheres' and the
+/// disks' (by the radius of a round disk of the same area: an estimate), 1 if empty.
+fn scene_radius(shapes: &Shapes) -> f32 {
+    use crate::geometry::Aabb;
+    use crate::shapes::Shape;
+    let mut b = Aabb::EMPTY;
+    for m in &shapes.meshes {
+        if !m.is_empty() {
+            b = b.union(m.bounds());
+        }
+    }
+    for s in &shapes.analytic {
+        let (c, r) = match &s.shape {
+            Shape::Sphere(s) => (s.center, s.radius),
+            Shape::Disk(d) => (d.center, (d.area() / std::f32::consts::PI).sqrt()),
+            Shape::Plane(_) => continue,
+        };
+        b = b.grow(c - Vec3::splat(r)).grow(c + Vec3::splat(r));
+    }
+    if b.is_empty() {
+        return 1.0;
+    }
+    let r = 0.5 * (b.max - b.min).length();
+    if r > 0.0 && r.is_finite() {
+        r
+    } else {
+        1.0
+    }
+}
+
+/// The mean of a texture over [0, 1]^2 (on a 64 x 64 grid of texel centres), for the power
+/// of the lights that project one.
+pub(crate) fn texture_mean(t: &Texture) -> Vec3 {
+    const N: u32 = 64;
+    let mut sum = glam::DVec3::ZERO;
+    for j in 0..N {
+        for i in 0..N {
+            let uv = glam::Vec2::new((i as f32 + 0.5) / N as f32, (j as f32 + 0.5) / N as f32);
+            sum += t.eval(uv).as_dvec3();
+        }
+    }
+    (sum / (N * N) as f64).as_vec3()
 }

@@ -57,6 +57,11 @@ impl PointLight {
         }
     }
 
+    /// The emitted power, 4π I.
+    pub fn power(&self) -> Vec3 {
+        self.intensity * (4.0 * std::f32::consts::PI)
+    }
+
     /// The light's sample for next event estimation, chosen with probability `choice`: a
     /// delta light, density 0.
     #[inline(always)]

@@ -9,8 +9,10 @@ pub(crate) mod rng;
 pub(crate) mod sampler;
 pub(crate) mod sincos;
 pub mod sobol;
+pub mod discrete;
 pub mod warp;
 
+pub use discrete::DiscreteDistribution;
 pub use pixel::{stratify, PixelFilter, SamplerKind};
 pub use rng::SampleRng;
 pub use sampler::{PixelSampler, Sampler};

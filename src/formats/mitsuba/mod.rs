@@ -18,7 +18,7 @@
 //! | --- | --- |
 //! | `<shape>` | `obj`, `ply`, `serialized`, `rectangle`, `cube`, `sphere`, `disk`; Snell's `plane`, `triangle`, `quad`, `box`, `mesh` |
 //! | `<bsdf>` | `diffuse`, `twosided`, `conductor`, `dielectric`; Snell's `phong`, `mirror`, `glass` |
-//! | `<emitter>` | `point`, `area` (inside a shape), `constant` |
+//! | `<emitter>` | `point`, `area` (inside a shape), `constant`, `directional`, `spot`, `projector` |
 //! | `<sensor>` | `perspective`, with `<film type="hdrfilm">`, `<rfilter>` `box`/`tent`/`gaussian`, `<sampler>` `independent`/`stratified`/`ldsampler` (as `sobol`) |
 //! | `<integrator>` | `path`, `direct`, `moment` (its nested integrator's image); Snell's `whitted` |
 
@@ -543,7 +543,14 @@ impl<'a> Builder<'a> {
     }
 
     fn emitter(&mut self, e: &'a Element) -> Result<()> {
-        let mut p = self.plugin(e, "emitter", crate::lights::KINDS)?;
+        let (mut p, objects) = plugin_params(self.doc, e, "emitter")?;
+        if !crate::lights::KINDS.contains(&p.kind.as_str()) {
+            return Err(p.unknown_kind(crate::lights::KINDS));
+        }
+        // the spot's `texture` and the projector's `irradiance`
+        for o in self.textures_as_params(e, &mut p, objects)? {
+            self.unsupported_object(e, o)?;
+        }
         self.lights.push(light_from_params(&mut p)?);
         p.finish(self.lenient, &mut self.warnings)
     }
