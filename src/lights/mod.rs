@@ -15,7 +15,8 @@
 //! importance sampling). [`Emitters`] is a scene's list of them.
 //!
 //! Next event estimation picks one emitter in proportion to its power (Mitsuba picks
-//! uniformly), from a [`DiscreteDistribution`] over the emitters' [`Emitter::power`], and a
+//! uniformly), from a [`DiscreteDistribution`] over the emitters' [`Emitter::power`] (the
+//! lights at infinity get a fixed share each, as pbrt-v4's: see `power_choice`), and a
 //! point or direction on it; [`Emitters::pdf`] and [`Emitters::environment_pdf`] include the
 //! same probability of the choice, for MIS. A scene with one emitter, or emitters without
 //! power, picks as before (uniformly, bit for bit); [`Emitters::pick_uniformly`] restores
@@ -140,6 +141,15 @@ impl Emitter {
             Emitter::Environment(e) => e.radiance,
             Emitter::Point(_) | Emitter::Area(_) => Vec3::ZERO,
             Emitter::Directional(_) | Emitter::Spot(_) | Emitter::Projector(_) => Vec3::ZERO,
+        }
+    }
+
+    /// Whether the light is at infinity (no position: it comes from directions).
+    pub fn is_infinite(&self) -> bool {
+        match self {
+            Emitter::Environment(_) | Emitter::Directional(_) => true,
+            Emitter::Point(_) | Emitter::Area(_) => false,
+            Emitter::Spot(_) | Emitter::Projector(_) => false,
         }
     }
 
@@ -298,8 +308,16 @@ impl Emitters {
     }
 }
 
-/// The choice of one of `list` in proportion to its power (the mean over the RGB channels),
-/// or `None` for a uniform choice: one emitter (bit for bit as before), or no power anywhere.
+/// The choice of one of `list` for next event estimation, or `None` for a uniform choice
+/// (one emitter, bit for bit as before; no power anywhere; or every emitter the same weight).
+///
+/// The lights at infinity (directional, environment) get one share each, and the bounded
+/// lights one share together, which they split in proportion to their power (the mean over
+/// the RGB channels): pbrt-v4's `BVHLightSampler` (src/pbrt/lightsamplers.h, `PMF`: an
+/// infinite light's probability is 1 / (infinite lights + 1)). An infinite light's power
+/// depends on the scene's extent rather than on how much of it the light reaches, and
+/// picking by it starved a spot next to a directional light (`features/spot_directional`:
+/// relative MSE 0.029 against 0.0077 picking uniformly at 64 spp).
 fn power_choice(
     list: &[Emitter],
     shapes: &Shapes,
@@ -309,17 +327,33 @@ fn power_choice(
         return None;
     }
     let radius = scene_radius(shapes);
+    let power = |e: &Emitter| {
+        let w = e.power(shapes, materials, radius).as_dvec3().element_sum() / 3.0;
+        if w.is_finite() {
+            w.max(0.0)
+        } else {
+            0.0
+        }
+    };
+    let infinite = list.iter().filter(|e| e.is_infinite()).count();
+    let bounded: f64 = list.iter().filter(|e| !e.is_infinite()).map(power).sum();
+    if !(bounded > 0.0) {
+        return None;
+    }
+    let share = 1.0 / (infinite + 1) as f64;
     let weights: Vec<f64> = list
         .iter()
         .map(|e| {
-            let w = e.power(shapes, materials, radius).as_dvec3().element_sum() / 3.0;
-            if w.is_finite() {
-                w.max(0.0)
+            if e.is_infinite() {
+                share
             } else {
-                0.0
+                share * power(e) / bounded
             }
         })
         .collect();
+    if weights.iter().all(|&w| w == weights[0]) {
+        return None;
+    }
     DiscreteDistribution::new(&weights)
 }
 
