@@ -78,6 +78,8 @@ struct ImageFile {
 struct TransformsFile {
     #[serde(default)]
     shapes: Vec<ShapeTransform>,
+    #[serde(default)]
+    lights: Vec<ShapeTransform>,
 }
 
 #[derive(Deserialize)]
@@ -375,8 +377,10 @@ impl Checker<'_> {
             shapes.add_from_params(&mut p, material, &mut warnings)?;
             p.finish(false, &mut warnings)?;
         }
-        for table in &file.lights {
-            let mut p = self.params("light", table, &[], None)?;
+        for (i, table) in file.lights.iter().enumerate() {
+            let ops = transforms.lights.get(i).and_then(|s| s.transform.as_ref());
+            let transform = ops.map(|ops| self.transform(ops)).transpose()?;
+            let mut p = self.params("light", table, &[], transform)?;
             lights.push(light_from_params(&mut p)?);
             p.finish(false, &mut warnings)?;
         }
