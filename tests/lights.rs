@@ -285,3 +285,60 @@ fn bad_lights() {
     };
     assert_eq!((at(9.0), at(11.0)), (1.0, 0.0));
 }
+
+/// An area light whose `radiance` is a bitmap (tests/scenes/textured_area.xml, seen directly
+/// and lighting a floor and a sphere) against Mitsuba 3.9.1's 1024 spp image: channel means
+/// within 1%, and at 64 spp a relative MSE no larger than Mitsuba's own at 64 spp (0.00122,
+/// its scalar_rgb render with seed 7 against the same reference) with 10% for noise.
+#[test]
+fn textured_area_light_agrees_with_mitsuba() {
+    use snell::film::{compare, read_exr};
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let loaded = load_scene(&root.join("tests/scenes/textured_area.xml")).unwrap();
+    let image = render(&loaded, &loaded.scene, 64, 1);
+    let reference = read_exr(&root.join("tests/refs/textured_area.exr")).unwrap();
+    let c = compare(&image, &reference, 16);
+    let ratio = c.mean / c.reference_mean;
+    eprintln!("textured_area: means {ratio} of Mitsuba's, relative MSE {:.5}", c.relative_mse);
+    assert!((ratio - glam::DVec3::ONE).abs().max_element() < 0.01, "{ratio}");
+    assert!(c.relative_mse < 0.00122 * 1.1, "{}", c.relative_mse);
+}
+
+/// The TOML format's textured `emission`: a material whose emission is a texture table.
+#[test]
+fn toml_textured_emission() {
+    let tiles = features().join("textures/tiles.png");
+    let toml = format!(
+        r#"
+[camera]
+eye = [0, 0, 3]
+look_at = [0, 0, 0]
+fov = 40
+
+[image]
+width = 16
+height = 12
+spp = 4
+
+[materials.lamp]
+type = "diffuse"
+reflectance = [0, 0, 0]
+emission = {{ texture = "bitmap", filename = "{}" }}
+
+[[shapes]]
+type = "rectangle"
+material = "lamp"
+"#,
+        tiles.display()
+    );
+    let loaded = load("emission.toml", &toml).unwrap();
+    let scene = &loaded.scene;
+    assert!(scene.materials.iter().any(|m| m.emission_texture.is_some()));
+    assert!(scene.needs_uv);
+    assert_eq!(scene.emitters.list.len(), 1);
+    // the rectangle fills the middle of the image: its pixels differ, as the texture does
+    let image = render(&loaded, scene, 4, 1);
+    let centre = image.get(8, 6);
+    assert!(centre.max_element() > 0.0);
+    assert!((0..16).any(|x| image.get(x, 6) != centre));
+}

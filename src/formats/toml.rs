@@ -363,7 +363,7 @@ impl Checker<'_> {
                 .iter()
                 .find(|(k, _)| k.get_ref() == "emission")
             {
-                material.emission = self.emission(e)?;
+                (material.emission, material.emission_texture) = self.emission(e)?;
             }
             materials.push(material);
         }
@@ -456,10 +456,18 @@ impl Checker<'_> {
         Ok(b)
     }
 
-    /// A material's `emission`: three numbers, not negative.
-    fn emission(&self, e: &S<toml::Value>) -> Result2<Vec3> {
-        let Value::Vector(c) = self.value("emission", e)? else {
-            return Err(self.error(e.span(), "emission must be three numbers [r, g, b]"));
+    /// A material's `emission`: three numbers, not negative, or a texture (then the colour
+    /// is 1 and the texture gives the radiance).
+    fn emission(&self, e: &S<toml::Value>) -> Result2<(Vec3, Option<Texture>)> {
+        let c = match self.value("emission", e)? {
+            Value::Vector(c) => c,
+            Value::Texture(t) => return Ok((Vec3::ONE, Some(t))),
+            _ => {
+                return Err(self.error(
+                    e.span(),
+                    "emission must be three numbers [r, g, b] or a texture",
+                ))
+            }
         };
         if !c.is_finite() || c.min_element() < 0.0 {
             return Err(self.error(
@@ -470,7 +478,7 @@ impl Checker<'_> {
                 ),
             ));
         }
-        Ok(c)
+        Ok((c, None))
     }
 
     /// The index of the material a shape's `material` names (0, the default grey, without).

@@ -298,7 +298,7 @@ impl PathIntegrator {
                 let pdf = emitters.pdf(&scene.shapes, path.prev_point, -wo, &hit);
                 power_heuristic(path.prev_pdf, pdf)
             };
-            path.radiance += path.beta * material.emission * w;
+            path.radiance += path.beta * material.emission_at(hit.uv) * w;
         }
         if depth >= self.max_depth() || !material.scatters_on(front) {
             path.alive = false;

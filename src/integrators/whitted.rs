@@ -71,7 +71,7 @@ impl WhittedIntegrator {
         };
         // An area light emits from its front side only.
         let mut color = if front || material.emission_two_sided {
-            material.emission
+            material.emission_at(hit.uv)
         } else {
             Vec3::ZERO
         };

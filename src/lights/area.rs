@@ -3,16 +3,21 @@
 //!
 //! A point of it is sampled the way its shape says ([`Shape::sample`]: by area, or by the
 //! cone of directions a sphere subtends), a mesh's uniformly by area ([`MeshSampler`]); the
-//! radiance and its sidedness come from the material.
+//! radiance and its sidedness come from the material. A textured radiance (Mitsuba's `area`
+//! emitter with a texture as `radiance`, Mitsuba 3.9.1 src/emitters/area.cpp) is looked up at
+//! the texture coordinates of the sampled point, as a ray that hits it looks it up at the
+//! hit's; those lights are their own sources ([`AreaSource::TexturedShape`],
+//! [`AreaSource::TexturedMesh`]), so that the untextured ones sample as before.
 
 use super::EmitterSample;
-use crate::geometry::offset_ray_origin;
+use crate::geometry::{offset_ray_origin, Ray};
 use crate::materials::Material;
 use crate::params::{Params, SceneError};
 use crate::shapes::{
     MeshSampler, SampleDensity, Shape, ShapeSample, Shapes, SurfaceHit, TriangleMesh,
 };
-use glam::Vec3;
+use crate::textures::Texture;
+use glam::{Vec2, Vec3};
 
 /// What emits.
 #[derive(Clone, Debug, PartialEq)]
@@ -21,6 +26,10 @@ pub enum AreaSource {
     Shape(u32),
     /// The triangle mesh of this index, with its table for sampling by area.
     Mesh { mesh: u32, sampler: MeshSampler },
+    /// An analytic shape whose material's emission is a texture.
+    TexturedShape(u32),
+    /// A triangle mesh whose material's emission is a texture.
+    TexturedMesh { mesh: u32, sampler: MeshSampler },
 }
 
 /// An emissive surface.
@@ -43,27 +52,47 @@ fn emitted(m: &Material, n_light: Vec3, wi: Vec3) -> Vec3 {
     }
 }
 
+/// As [`emitted`], for a textured emission at texture coordinates `uv`.
+#[inline]
+fn emitted_at(m: &Material, n_light: Vec3, wi: Vec3, uv: Vec2) -> Vec3 {
+    if n_light.dot(wi) < 0.0 || m.emission_two_sided {
+        m.emission_at(uv)
+    } else {
+        Vec3::ZERO
+    }
+}
+
 impl AreaLight {
-    /// The radiance of an area emitter: `radiance` (default 1).
-    pub fn radiance_from_params(p: &mut Params) -> Result<Vec3, SceneError> {
-        p.color_or(&["radiance"], Vec3::ONE)
+    /// The radiance of an area emitter: `radiance` (default 1), a colour or a texture (then
+    /// the colour is 1 and the texture is returned too).
+    pub fn radiance_from_params(p: &mut Params) -> Result<(Vec3, Option<Texture>), SceneError> {
+        if let Some((t, _)) = p.take_texture(&["radiance"])? {
+            return Ok((Vec3::ONE, Some(t)));
+        }
+        Ok((p.color_or(&["radiance"], Vec3::ONE)?, None))
     }
 
-    /// The light of mesh `index` (not empty) of the scene.
-    pub fn mesh(index: u32, mesh: &TriangleMesh, material: u32) -> Self {
+    /// The light of mesh `index` (not empty) of the scene, whose emission is textured or not.
+    pub fn mesh(index: u32, mesh: &TriangleMesh, material: u32, textured: bool) -> Self {
+        let (mesh, sampler) = (index, MeshSampler::new(mesh));
         AreaLight {
-            source: AreaSource::Mesh {
-                mesh: index,
-                sampler: MeshSampler::new(mesh),
+            source: if textured {
+                AreaSource::TexturedMesh { mesh, sampler }
+            } else {
+                AreaSource::Mesh { mesh, sampler }
             },
             material,
         }
     }
 
-    /// The light of the analytic shape `index` of the scene.
-    pub fn shape(index: u32, material: u32) -> Self {
+    /// The light of the analytic shape `index` of the scene, whose emission is textured or not.
+    pub fn shape(index: u32, material: u32, textured: bool) -> Self {
         AreaLight {
-            source: AreaSource::Shape(index),
+            source: if textured {
+                AreaSource::TexturedShape(index)
+            } else {
+                AreaSource::Shape(index)
+            },
             material,
         }
     }
@@ -79,15 +108,21 @@ impl AreaLight {
     pub fn power(&self, shapes: &Shapes, materials: &[Material]) -> Vec3 {
         let m = &materials[self.material as usize];
         let area = match &self.source {
-            AreaSource::Mesh { sampler, .. } => sampler.area,
-            AreaSource::Shape(i) => match &shapes.analytic[*i as usize].shape {
+            AreaSource::Mesh { sampler, .. } | AreaSource::TexturedMesh { sampler, .. } => {
+                sampler.area
+            }
+            AreaSource::Shape(i) | AreaSource::TexturedShape(i) => match &shapes.analytic[*i as usize].shape {
                 Shape::Sphere(s) => 4.0 * std::f32::consts::PI * s.radius * s.radius,
                 Shape::Disk(d) => d.area(),
                 Shape::Plane(_) => 0.0,
             },
         };
         let sides = if m.emission_two_sided { 2.0 } else { 1.0 };
-        m.emission * (std::f32::consts::PI * area * sides)
+        let texture = m
+            .emission_texture
+            .as_ref()
+            .map_or(Vec3::ONE, super::texture_mean);
+        m.emission * texture * (std::f32::consts::PI * area * sides)
     }
 
     /// Light arriving at `p` from a point of the surface, which was chosen with probability
@@ -128,6 +163,9 @@ impl AreaLight {
                     })
                 }
             },
+            AreaSource::TexturedShape(_) | AreaSource::TexturedMesh { .. } => {
+                return self.sample_textured(choice, shapes, material, p, u_rest, u)
+            }
         };
         // from area to solid angle density: distance^2 / |cos|
         let d = q - p;
@@ -150,6 +188,74 @@ impl AreaLight {
         })
     }
 
+    /// [`AreaLight::sample`] for a textured emission: the radiance at the sampled point's
+    /// texture coordinates (a mesh's from its triangle's, a shape's from its surface there).
+    #[inline(never)]
+    fn sample_textured(
+        &self,
+        choice: f32,
+        shapes: &Shapes,
+        material: &Material,
+        p: Vec3,
+        u_rest: f32,
+        u: (f32, f32),
+    ) -> Option<EmitterSample> {
+        let (q, n_light, pdf, uv) = match &self.source {
+            AreaSource::TexturedMesh { mesh, sampler } => {
+                let m = &shapes.meshes[*mesh as usize];
+                let (t, b1, b2) = sampler.sample_triangle(u_rest, u);
+                let s = m.surface(t, 0.0, b1, b2, *mesh, true);
+                (s.point, sampler.normal(t), 1.0 / sampler.area, s.uv)
+            }
+            AreaSource::TexturedShape(i) => {
+                let shape = &shapes.analytic[*i as usize].shape;
+                let sample = shape.sample(p, u)?;
+                let (point, normal, pdf, per_area) = match sample {
+                    ShapeSample::Area { point, normal, pdf } => (point, normal, pdf, true),
+                    ShapeSample::SolidAngle {
+                        point, normal, pdf, ..
+                    } => (point, normal, pdf, false),
+                };
+                // the texture coordinates there, from the shape's own parametrisation
+                let d = point - p;
+                let dist = d.length();
+                if dist == 0.0 {
+                    return None;
+                }
+                let uv = shape.surface(&Ray::new(p, d / dist), dist, true).uv;
+                if !per_area {
+                    let wi = d / dist;
+                    return Some(EmitterSample {
+                        wi,
+                        target: Some(offset_ray_origin(point, normal, p - point)),
+                        radiance: emitted_at(material, normal, wi, uv),
+                        pdf: choice * pdf,
+                        choice,
+                    });
+                }
+                (point, normal, pdf, uv)
+            }
+            AreaSource::Shape(_) | AreaSource::Mesh { .. } => unreachable!("not textured"),
+        };
+        let d = q - p;
+        let dist2 = d.length_squared();
+        if dist2 == 0.0 {
+            return None;
+        }
+        let wi = d * (1.0 / dist2.sqrt());
+        let cos = n_light.dot(wi).abs();
+        if cos == 0.0 {
+            return None;
+        }
+        Some(EmitterSample {
+            wi,
+            target: Some(offset_ray_origin(q, n_light, -d)),
+            radiance: emitted_at(material, n_light, wi, uv),
+            pdf: choice * pdf * dist2 / cos,
+            choice,
+        })
+    }
+
     /// The solid-angle density with which `sample` at `p`, chosen with probability `choice`,
     /// picks the point `hit` of the light (found along the unit direction `wi`).
     pub fn pdf(&self, choice: f32, shapes: &Shapes, p: Vec3, wi: Vec3, hit: &SurfaceHit) -> f32 {
@@ -159,8 +265,12 @@ impl AreaLight {
             return 0.0;
         }
         let density = match &self.source {
-            AreaSource::Mesh { sampler, .. } => SampleDensity::PerArea(sampler.area),
-            AreaSource::Shape(i) => shapes.analytic[*i as usize].shape.sample_density(p),
+            AreaSource::Mesh { sampler, .. } | AreaSource::TexturedMesh { sampler, .. } => {
+                SampleDensity::PerArea(sampler.area)
+            }
+            AreaSource::Shape(i) | AreaSource::TexturedShape(i) => {
+                shapes.analytic[*i as usize].shape.sample_density(p)
+            }
         };
         match density {
             SampleDensity::PerArea(area) => choice * dist2 / (cos * area),

@@ -199,10 +199,11 @@ impl Emitters {
                 .cloned(),
         );
         let emits = |m: u32| materials[m as usize].emission != Vec3::ZERO;
+        let textured = |m: u32| materials[m as usize].emission_texture.is_some();
         for (i, m) in shapes.meshes.iter().enumerate() {
             let slot = (emits(m.material) && !m.is_empty()).then(|| {
                 e.list
-                    .push(Emitter::Area(AreaLight::mesh(i as u32, m, m.material)));
+                    .push(Emitter::Area(AreaLight::mesh(i as u32, m, m.material, textured(m.material))));
                 (e.list.len() - 1) as u32
             });
             e.mesh_emitter.push(slot);
@@ -210,7 +211,7 @@ impl Emitters {
         for (i, s) in shapes.analytic.iter().enumerate() {
             let slot = (emits(s.material) && AreaLight::can_sample(&s.shape)).then(|| {
                 e.list
-                    .push(Emitter::Area(AreaLight::shape(i as u32, s.material)));
+                    .push(Emitter::Area(AreaLight::shape(i as u32, s.material, textured(s.material))));
                 (e.list.len() - 1) as u32
             });
             e.shape_emitter.push(slot);

@@ -102,6 +102,9 @@ pub struct Material {
     /// Whether the emission leaves both sides (Snell's TOML format) or only the front
     /// (Mitsuba's area lights).
     pub emission_two_sided: bool,
+    /// The emitted radiance as a texture (an area light's textured `radiance`), looked up at
+    /// the surface's (u, v); `emission` is then 1, marking the surface as emissive.
+    pub emission_texture: Option<crate::textures::Texture>,
 }
 
 impl Material {
@@ -114,6 +117,7 @@ impl Material {
             two_sided: true,
             emission: Vec3::ZERO,
             emission_two_sided: true,
+            emission_texture: None,
         }
     }
 
@@ -131,6 +135,7 @@ impl Material {
             two_sided,
             emission: Vec3::ZERO,
             emission_two_sided: two_sided,
+            emission_texture: None,
         }
     }
 
@@ -180,6 +185,17 @@ impl Material {
         self.bsdf.needs_uv()
             || self.surface.as_ref().is_some_and(|s| s.needs_uv())
             || self.opacity.is_some()
+            || self.emission_texture.is_some()
+    }
+
+    /// The radiance emitted at texture coordinates `uv` (where it is emitted at all: see
+    /// `emission_two_sided`).
+    #[inline(always)]
+    pub fn emission_at(&self, uv: glam::Vec2) -> Vec3 {
+        match &self.emission_texture {
+            None => self.emission,
+            Some(t) => self.emission * t.eval(uv),
+        }
     }
 
     /// Whether the surface is there for the ray along `dir` at `hit` (always, unless masked).

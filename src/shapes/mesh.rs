@@ -543,6 +543,23 @@ impl MeshSampler {
         let q = mesh.triangle(t).point_at(b1, b2);
         (q, self.normals[t], 1.0 / self.area)
     }
+
+    /// The triangle and barycentrics of the point `sample` picks with the same numbers (for
+    /// area lights that need more of the surface there: a textured emission's uv).
+    pub fn sample_triangle(&self, u_choice: f32, u: (f32, f32)) -> (usize, f32, f32) {
+        let target = u_choice * self.area;
+        let t = self
+            .cdf
+            .partition_point(|&c| c < target)
+            .min(self.cdf.len() - 1);
+        let (b1, b2) = uniform_triangle(u);
+        (t, b1, b2)
+    }
+
+    /// The unit geometric normal of triangle `t`.
+    pub fn normal(&self, t: usize) -> Vec3 {
+        self.normals[t]
+    }
 }
 
 #[cfg(test)]

@@ -530,11 +530,18 @@ impl<'a> Builder<'a> {
             }
         };
         if let Some(em) = emitter {
-            let mut ep = self.plugin(em, "emitter", &["area"])?;
-            let radiance = AreaLight::radiance_from_params(&mut ep)?;
+            let (mut ep, objects) = plugin_params(self.doc, em, "emitter")?;
+            if ep.kind != "area" {
+                return Err(ep.unknown_kind(&["area"]));
+            }
+            for o in self.textures_as_params(em, &mut ep, objects)? {
+                self.unsupported_object(em, o)?;
+            }
+            let (radiance, texture) = AreaLight::radiance_from_params(&mut ep)?;
             ep.finish(self.lenient, &mut self.warnings)?;
             let mut m = self.materials[material as usize].clone();
             m.emission = radiance;
+            m.emission_texture = texture;
             material = self.add_material(m);
         }
         self.shapes
