@@ -190,7 +190,11 @@ impl AreaLight {
 
     /// [`AreaLight::sample`] for a textured emission: the radiance at the sampled point's
     /// texture coordinates (a mesh's from its triangle's, a shape's from its surface there).
-    #[inline(never)]
+    ///
+    /// Inlined too: called out of line, its result came back through memory, and so did that
+    /// of every `sample` (the Cornell box's render took 1.7% more instructions than before
+    /// textured lights, 0.6% inlined; callgrind, 96 x 96 at 8 spp).
+    #[inline(always)]
     fn sample_textured(
         &self,
         choice: f32,

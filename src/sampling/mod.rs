@@ -1,4 +1,6 @@
-//! Random numbers and the positions of the samples inside a pixel.
+//! Random numbers and the positions of the samples inside a pixel; the warps of uniform
+//! numbers to the distributions renderers sample ([`warp`], [`discrete`]: one of n items by
+//! weight).
 //!
 //! Determinism: every sample's random numbers derive from (seed, pixel, sample index) alone,
 //! never from a shared generator, so an image does not depend on how many threads rendered it
