@@ -94,7 +94,10 @@ fn lights_match_mitsuba_values() {
             let s = light
                 .sample(1.0, &scene.shapes, &scene.materials, p, 0.5, (0.5, 0.5))
                 .unwrap();
-            let (wi, value) = (Vec3::new(row[3], row[4], row[5]), Vec3::new(row[7], row[8], row[9]));
+            let (wi, value) = (
+                Vec3::new(row[3], row[4], row[5]),
+                Vec3::new(row[7], row[8], row[9]),
+            );
             let close = |a: f32, b: f32| (a - b).abs() <= 1e-4 * b.abs().max(1e-2);
             assert!(
                 (0..3).all(|k| close(s.radiance[k], value[k])),
@@ -148,17 +151,33 @@ irradiance = [0.6, 0.7, 1.0]
     };
     // the first rows of tests/refs/light_values.txt
     let s = at(0, Vec3::new(-0.3, 0.0, 0.0));
-    assert!((s.radiance - Vec3::new(3.407155, 2.981261, 2.555366)).abs().max_element() < 1e-4);
+    assert!(
+        (s.radiance - Vec3::new(3.407155, 2.981261, 2.555366))
+            .abs()
+            .max_element()
+            < 1e-4
+    );
     let s = at(1, Vec3::ZERO);
     assert_eq!(s.radiance, Vec3::new(0.6, 0.7, 1.0));
-    assert!((s.wi - Vec3::new(-0.4866643, 0.811107, 0.3244428)).abs().max_element() < 1e-6);
+    assert!(
+        (s.wi - Vec3::new(-0.4866643, 0.811107, 0.3244428))
+            .abs()
+            .max_element()
+            < 1e-6
+    );
 }
 
 fn many_lights() -> LoadedScene {
-    load_scene(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/bench/many_lights.toml")).unwrap()
+    load_scene(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/bench/many_lights.toml"))
+        .unwrap()
 }
 
-fn render(loaded: &LoadedScene, scene: &snell::scene::Scene, spp: u32, seed: u64) -> snell::film::Image {
+fn render(
+    loaded: &LoadedScene,
+    scene: &snell::scene::Scene,
+    spp: u32,
+    seed: u64,
+) -> snell::film::Image {
     let mut settings = loaded.settings;
     settings.image.spp = spp;
     settings.image.seed = seed;
@@ -177,9 +196,15 @@ fn choice_follows_power() {
     let total: f32 = (0..33).map(|i| e.choice_pmf(i)).sum();
     assert!((total - 1.0).abs() < 1e-6);
     let point = 4.0 * std::f32::consts::PI * 0.005;
-    let sphere = 2.0 * std::f32::consts::PI * 4.0 * std::f32::consts::PI * 0.0625 * (40.0 + 38.0 + 34.0) / 3.0;
+    let sphere =
+        2.0 * std::f32::consts::PI * 4.0 * std::f32::consts::PI * 0.0625 * (40.0 + 38.0 + 34.0)
+            / 3.0;
     let expected = sphere / (sphere + 32.0 * point);
-    assert!((e.choice_pmf(area) - expected).abs() < 1e-5, "{}", e.choice_pmf(area));
+    assert!(
+        (e.choice_pmf(area) - expected).abs() < 1e-5,
+        "{}",
+        e.choice_pmf(area)
+    );
     let mut uniform = loaded.scene.emitters.clone();
     uniform.pick_uniformly();
     assert_eq!(uniform.choice_pmf(area), 1.0 / 33.0);
@@ -195,8 +220,14 @@ fn sample_and_pdf_agree() {
     let mut checked = 0;
     for k in 0..200 {
         let u_choice = (k as f32 + 0.5) / 200.0;
-        let u = ((k * 7 % 13) as f32 / 13.0 + 0.03, (k * 5 % 11) as f32 / 11.0 + 0.04);
-        let Some(s) = scene.emitters.sample(&scene.shapes, &scene.materials, p, u_choice, u) else {
+        let u = (
+            (k * 7 % 13) as f32 / 13.0 + 0.03,
+            (k * 5 % 11) as f32 / 11.0 + 0.04,
+        );
+        let Some(s) = scene
+            .emitters
+            .sample(&scene.shapes, &scene.materials, p, u_choice, u)
+        else {
             continue;
         };
         if s.pdf == 0.0 {
@@ -230,8 +261,14 @@ fn power_choice_is_unbiased() {
     let loaded = many_lights();
     let mut uniform = loaded.scene.clone();
     uniform.emitters.pick_uniformly();
-    let (pm, pe) = mean_and_error(&render(&loaded, &loaded.scene, 16, 1), &render(&loaded, &loaded.scene, 16, 2));
-    let (um, ue) = mean_and_error(&render(&loaded, &uniform, 16, 3), &render(&loaded, &uniform, 16, 4));
+    let (pm, pe) = mean_and_error(
+        &render(&loaded, &loaded.scene, 16, 1),
+        &render(&loaded, &loaded.scene, 16, 2),
+    );
+    let (um, ue) = mean_and_error(
+        &render(&loaded, &uniform, 16, 3),
+        &render(&loaded, &uniform, 16, 4),
+    );
     let z = (pm - um).abs() / (pe * pe + ue * ue).powf(0.5);
     eprintln!("power {pm} ± {pe}, uniform {um} ± {ue}: {z} standard errors");
     assert!(z.max_element() < 4.0, "{z}");
@@ -260,13 +297,34 @@ fn power_choice_saves_noise() {
 #[test]
 fn bad_lights() {
     let cases = [
-        (r#"<emitter type="spot"><float name="cutoff_angle" value="0"/></emitter>"#, "s.xml:5:56: cutoff_angle must be in (0, 180] degrees, not 0"),
-        (r#"<emitter type="spot"><float name="cutoff_angle" value="-10"/></emitter>"#, "s.xml:5:56: cutoff_angle must be in (0, 180] degrees, not -10"),
-        (r#"<emitter type="spot"><float name="beam_width" value="-1"/></emitter>"#, "s.xml:5:54: beam_width must not be negative, not -1"),
-        (r#"<emitter type="directional"><rgb name="irradiance" value="1, -1, 1"/></emitter>"#, "s.xml:5:59: irradiance must be finite and not negative, not [1.0, -1.0, 1.0]"),
-        (r#"<emitter type="directional"><vector name="direction" value="0, 0, 0"/></emitter>"#, "s.xml:5:29: direction must not be the zero vector"),
-        (r#"<emitter type="projector"><float name="fov" value="30"/></emitter>"#, "s.xml:5:16: a projector needs the parameter `irradiance`"),
-        (r#"<emitter type="projector"><rgb name="irradiance" value="1"/><float name="fov" value="180"/></emitter>"#, "s.xml:5:86: fov must be between 0 and 180 degrees, not 180"),
+        (
+            r#"<emitter type="spot"><float name="cutoff_angle" value="0"/></emitter>"#,
+            "s.xml:5:56: cutoff_angle must be in (0, 180] degrees, not 0",
+        ),
+        (
+            r#"<emitter type="spot"><float name="cutoff_angle" value="-10"/></emitter>"#,
+            "s.xml:5:56: cutoff_angle must be in (0, 180] degrees, not -10",
+        ),
+        (
+            r#"<emitter type="spot"><float name="beam_width" value="-1"/></emitter>"#,
+            "s.xml:5:54: beam_width must not be negative, not -1",
+        ),
+        (
+            r#"<emitter type="directional"><rgb name="irradiance" value="1, -1, 1"/></emitter>"#,
+            "s.xml:5:59: irradiance must be finite and not negative, not [1.0, -1.0, 1.0]",
+        ),
+        (
+            r#"<emitter type="directional"><vector name="direction" value="0, 0, 0"/></emitter>"#,
+            "s.xml:5:29: direction must not be the zero vector",
+        ),
+        (
+            r#"<emitter type="projector"><float name="fov" value="30"/></emitter>"#,
+            "s.xml:5:16: a projector needs the parameter `irradiance`",
+        ),
+        (
+            r#"<emitter type="projector"><rgb name="irradiance" value="1"/><float name="fov" value="180"/></emitter>"#,
+            "s.xml:5:86: fov must be between 0 and 180 degrees, not 180",
+        ),
     ];
     for (xml, expected) in cases {
         assert_eq!(load("bad", xml).err().unwrap(), expected);
@@ -281,7 +339,11 @@ fn bad_lights() {
     let s = &loaded.scene;
     let at = |deg: f32| {
         let d = Vec3::new(deg.to_radians().sin(), 0.0, deg.to_radians().cos());
-        s.emitters.list[0].sample(1.0, &s.shapes, &s.materials, d, 0.5, (0.5, 0.5)).unwrap().radiance.x
+        s.emitters.list[0]
+            .sample(1.0, &s.shapes, &s.materials, d, 0.5, (0.5, 0.5))
+            .unwrap()
+            .radiance
+            .x
     };
     assert_eq!((at(9.0), at(11.0)), (1.0, 0.0));
 }
@@ -299,8 +361,14 @@ fn textured_area_light_agrees_with_mitsuba() {
     let reference = read_exr(&root.join("tests/refs/textured_area.exr")).unwrap();
     let c = compare(&image, &reference, 16);
     let ratio = c.mean / c.reference_mean;
-    eprintln!("textured_area: means {ratio} of Mitsuba's, relative MSE {:.5}", c.relative_mse);
-    assert!((ratio - glam::DVec3::ONE).abs().max_element() < 0.01, "{ratio}");
+    eprintln!(
+        "textured_area: means {ratio} of Mitsuba's, relative MSE {:.5}",
+        c.relative_mse
+    );
+    assert!(
+        (ratio - glam::DVec3::ONE).abs().max_element() < 0.01,
+        "{ratio}"
+    );
     assert!(c.relative_mse < 0.00122 * 1.1, "{}", c.relative_mse);
 }
 

@@ -111,11 +111,13 @@ impl AreaLight {
             AreaSource::Mesh { sampler, .. } | AreaSource::TexturedMesh { sampler, .. } => {
                 sampler.area
             }
-            AreaSource::Shape(i) | AreaSource::TexturedShape(i) => match &shapes.analytic[*i as usize].shape {
-                Shape::Sphere(s) => 4.0 * std::f32::consts::PI * s.radius * s.radius,
-                Shape::Disk(d) => d.area(),
-                Shape::Plane(_) => 0.0,
-            },
+            AreaSource::Shape(i) | AreaSource::TexturedShape(i) => {
+                match &shapes.analytic[*i as usize].shape {
+                    Shape::Sphere(s) => 4.0 * std::f32::consts::PI * s.radius * s.radius,
+                    Shape::Disk(d) => d.area(),
+                    Shape::Plane(_) => 0.0,
+                }
+            }
         };
         let sides = if m.emission_two_sided { 2.0 } else { 1.0 };
         let texture = m

@@ -30,10 +30,7 @@ impl DirectionalLight {
                     "give a directional light either a direction or a to_world, not both",
                 ))
             }
-            (_, true) => p
-                .to_world()?
-                .transform_vector3(Vec3::Z)
-                .normalize_or_zero(),
+            (_, true) => p.to_world()?.transform_vector3(Vec3::Z).normalize_or_zero(),
             _ => p
                 .direction(&["direction"])?
                 .map_or(Vec3::Z, |d| d.normalize()),

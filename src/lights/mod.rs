@@ -26,24 +26,24 @@
 //! its delegating `impl`).
 
 pub mod area;
+pub mod directional;
 pub mod environment;
 pub mod point;
-pub mod directional;
-pub mod spot;
 pub mod projector;
+pub mod spot;
 
 pub use area::{AreaLight, AreaSource};
+pub use directional::DirectionalLight;
 pub use environment::ConstantEnvironment;
 pub use point::PointLight;
-pub use directional::DirectionalLight;
-pub use spot::SpotLight;
 pub use projector::Projector;
+pub use spot::SpotLight;
 
 use crate::materials::Material;
 use crate::params::{Params, SceneError};
 use crate::sampling::DiscreteDistribution;
-use crate::textures::Texture;
 use crate::shapes::{PrimitiveId, Shapes, SurfaceHit};
+use crate::textures::Texture;
 use glam::Vec3;
 
 /// One light source.
@@ -58,7 +58,14 @@ pub enum Emitter {
 }
 
 /// The names of the light kinds, as both scene formats write them.
-pub const KINDS: &[&str] = &["point", "constant", "area", "directional", "spot", "projector"];
+pub const KINDS: &[&str] = &[
+    "point",
+    "constant",
+    "area",
+    "directional",
+    "spot",
+    "projector",
+];
 
 /// The light of the kind `p` names, built from its parameters: every kind but the area light,
 /// which belongs to the shape that emits (and is made from it by [`Emitters::new`]).
@@ -202,16 +209,23 @@ impl Emitters {
         let textured = |m: u32| materials[m as usize].emission_texture.is_some();
         for (i, m) in shapes.meshes.iter().enumerate() {
             let slot = (emits(m.material) && !m.is_empty()).then(|| {
-                e.list
-                    .push(Emitter::Area(AreaLight::mesh(i as u32, m, m.material, textured(m.material))));
+                e.list.push(Emitter::Area(AreaLight::mesh(
+                    i as u32,
+                    m,
+                    m.material,
+                    textured(m.material),
+                )));
                 (e.list.len() - 1) as u32
             });
             e.mesh_emitter.push(slot);
         }
         for (i, s) in shapes.analytic.iter().enumerate() {
             let slot = (emits(s.material) && AreaLight::can_sample(&s.shape)).then(|| {
-                e.list
-                    .push(Emitter::Area(AreaLight::shape(i as u32, s.material, textured(s.material))));
+                e.list.push(Emitter::Area(AreaLight::shape(
+                    i as u32,
+                    s.material,
+                    textured(s.material),
+                )));
                 (e.list.len() - 1) as u32
             });
             e.shape_emitter.push(slot);
@@ -278,7 +292,11 @@ impl Emitters {
             None => {
                 let scaled = u_choice * n as f32;
                 let index = (scaled as usize).min(n - 1);
-                (index, 1.0 / n as f32, (scaled - index as f32).clamp(0.0, 1.0))
+                (
+                    index,
+                    1.0 / n as f32,
+                    (scaled - index as f32).clamp(0.0, 1.0),
+                )
             }
             Some(d) => d.sample(u_choice),
         };
@@ -338,7 +356,7 @@ fn power_choice(
     };
     let infinite = list.iter().filter(|e| e.is_infinite()).count();
     let bounded: f64 = list.iter().filter(|e| !e.is_infinite()).map(power).sum();
-    if !(bounded > 0.0) {
+    if bounded <= 0.0 {
         return None;
     }
     let share = 1.0 / (infinite + 1) as f64;

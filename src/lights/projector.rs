@@ -109,21 +109,22 @@ impl Projector {
             };
             return Ok((fov, axis));
         }
-        let millimetres = match p.string(&["focal_length"])? {
-            None => 50.0,
-            Some((s, loc)) => {
-                let number = s.trim().trim_end_matches("mm").trim();
-                match number.parse::<f32>() {
-                    Ok(f) if f > 0.0 && f.is_finite() => f,
-                    _ => {
-                        return Err(p.error(
+        let millimetres =
+            match p.string(&["focal_length"])? {
+                None => 50.0,
+                Some((s, loc)) => {
+                    let number = s.trim().trim_end_matches("mm").trim();
+                    match number.parse::<f32>() {
+                        Ok(f) if f > 0.0 && f.is_finite() => f,
+                        _ => return Err(p.error(
                             &loc,
-                            format!("focal_length must be a length in mm such as \"50mm\", not `{s}`"),
-                        ))
+                            format!(
+                                "focal_length must be a length in mm such as \"50mm\", not `{s}`"
+                            ),
+                        )),
                     }
                 }
-            }
-        };
+            };
         let diagonal = (36.0f32 * 36.0 + 24.0 * 24.0).sqrt();
         let fov = 2.0 * (diagonal / (2.0 * millimetres)).atan().to_degrees();
         Ok((fov, FovAxis::Diagonal))

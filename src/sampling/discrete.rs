@@ -17,7 +17,7 @@ impl DiscreteDistribution {
     /// or sum to zero (nothing to pick in proportion to).
     pub fn new(weights: &[f64]) -> Option<Self> {
         let total: f64 = weights.iter().sum();
-        if weights.is_empty() || !(total > 0.0) || !total.is_finite() {
+        if weights.is_empty() || !total.is_finite() || total <= 0.0 {
             return None;
         }
         let mut cdf = Vec::with_capacity(weights.len() + 1);

@@ -6,12 +6,12 @@
 //! never from a shared generator, so an image does not depend on how many threads rendered it
 //! or in which order.
 
+pub mod discrete;
 pub(crate) mod pixel;
 pub(crate) mod rng;
 pub(crate) mod sampler;
 pub(crate) mod sincos;
 pub mod sobol;
-pub mod discrete;
 pub mod warp;
 
 pub use discrete::DiscreteDistribution;
