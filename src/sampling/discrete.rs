@@ -47,7 +47,7 @@ impl DiscreteDistribution {
         self.pmf[i]
     }
 
-    /// The item whose interval [cdf[i], cdf[i + 1]) holds `u` in [0, 1), its probability,
+    /// The item whose interval `[cdf[i], cdf[i + 1])` holds `u` in \[0, 1), its probability,
     /// and `u` rescaled to [0, 1] within that interval (still uniform, for reuse). Items of
     /// probability 0 are never picked.
     #[inline]
