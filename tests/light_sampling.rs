@@ -30,7 +30,7 @@ fn light_mesh(s: &LoadedScene) -> (u32, Vec<[Vec3; 3]>) {
         .find_map(|e| match e {
             Emitter::Area(l) => match &l.source {
                 AreaSource::Mesh { mesh, .. } => Some(*mesh),
-                AreaSource::Shape(_) => None,
+                _ => None,
             },
             _ => None,
         })

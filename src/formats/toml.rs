@@ -99,6 +99,8 @@ struct TransformsFile {
     shapes: Vec<ShapeTransform>,
     #[serde(default)]
     groups: Vec<GroupTransforms>,
+    #[serde(default)]
+    lights: Vec<ShapeTransform>,
 }
 
 #[derive(Deserialize)]
@@ -388,7 +390,7 @@ impl Checker<'_> {
                 .iter()
                 .find(|(k, _)| k.get_ref() == "emission")
             {
-                material.emission = self.emission(e)?;
+                (material.emission, material.emission_texture) = self.emission(e)?;
             }
             materials.push(material);
         }
@@ -451,8 +453,10 @@ impl Checker<'_> {
             shapes.add_from_params(&mut p, material, &mut warnings)?;
             p.finish(false, &mut warnings)?;
         }
-        for table in &file.lights {
-            let mut p = self.params("light", table, &[], None)?;
+        for (i, table) in file.lights.iter().enumerate() {
+            let ops = transforms.lights.get(i).and_then(|s| s.transform.as_ref());
+            let transform = ops.map(|ops| self.transform(ops)).transpose()?;
+            let mut p = self.params("light", table, &[], transform)?;
             lights.push(light_from_params(&mut p)?);
             p.finish(false, &mut warnings)?;
         }
@@ -529,10 +533,18 @@ impl Checker<'_> {
         Ok(b)
     }
 
-    /// A material's `emission`: three numbers, not negative.
-    fn emission(&self, e: &S<toml::Value>) -> Result2<Vec3> {
-        let Value::Vector(c) = self.value("emission", e)? else {
-            return Err(self.error(e.span(), "emission must be three numbers [r, g, b]"));
+    /// A material's `emission`: three numbers, not negative, or a texture (then the colour
+    /// is 1 and the texture gives the radiance).
+    fn emission(&self, e: &S<toml::Value>) -> Result2<(Vec3, Option<Texture>)> {
+        let c = match self.value("emission", e)? {
+            Value::Vector(c) => c,
+            Value::Texture(t) => return Ok((Vec3::ONE, Some(t))),
+            _ => {
+                return Err(self.error(
+                    e.span(),
+                    "emission must be three numbers [r, g, b] or a texture",
+                ))
+            }
         };
         if !c.is_finite() || c.min_element() < 0.0 {
             return Err(self.error(
@@ -543,7 +555,7 @@ impl Checker<'_> {
                 ),
             ));
         }
-        Ok(c)
+        Ok((c, None))
     }
 
     /// A `type = "instance"` shape: the group its `group` names, placed by its `transform`,

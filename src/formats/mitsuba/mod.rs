@@ -18,7 +18,7 @@
 //! | --- | --- |
 //! | `<shape>` | `obj`, `ply`, `serialized`, `rectangle`, `cube`, `sphere`, `disk`, `cylinder`, `shapegroup`, `instance`; Snell's `plane`, `triangle`, `quad`, `box`, `mesh` |
 //! | `<bsdf>` | `diffuse`, `twosided`, `conductor`, `dielectric`; Snell's `phong`, `mirror`, `glass` |
-//! | `<emitter>` | `point`, `area` (inside a shape), `constant` |
+//! | `<emitter>` | `point`, `area` (inside a shape), `constant`, `directional`, `spot`, `projector` |
 //! | `<sensor>` | `perspective`, `orthographic`, `thinlens`, with `<film type="hdrfilm">`, `<rfilter>` `box`/`tent`/`gaussian`/`mitchell`/`catmullrom`/`lanczos` (splatted as Mitsuba's), `<sampler>` `independent`/`stratified`/`ldsampler` (as `sobol`) |
 //! | `<integrator>` | `path`, `direct`, `moment` (its nested integrator's image); Snell's `whitted` |
 
@@ -659,16 +659,23 @@ impl<'a> Builder<'a> {
             if self.in_group {
                 // Mitsuba 3.9.1 src/render/shapegroup.cpp: "Instancing of emitters is not
                 // supported"
-                return Err(p.error(
+                return Err(self.doc.sources.error(
                     &em.loc,
                     "a shape in a shapegroup cannot be an emitter (instancing of emitters is not supported)",
                 ));
             }
-            let mut ep = self.plugin(em, "emitter", &["area"])?;
-            let radiance = AreaLight::radiance_from_params(&mut ep)?;
+            let (mut ep, objects) = plugin_params(self.doc, em, "emitter")?;
+            if ep.kind != "area" {
+                return Err(ep.unknown_kind(&["area"]));
+            }
+            for o in self.textures_as_params(em, &mut ep, objects)? {
+                self.unsupported_object(em, o)?;
+            }
+            let (radiance, texture) = AreaLight::radiance_from_params(&mut ep)?;
             ep.finish(self.lenient, &mut self.warnings)?;
             let mut m = self.materials[material as usize].clone();
             m.emission = radiance;
+            m.emission_texture = texture;
             material = self.add_material(m);
         }
         self.shapes
@@ -751,7 +758,14 @@ impl<'a> Builder<'a> {
     }
 
     fn emitter(&mut self, e: &'a Element) -> Result<()> {
-        let mut p = self.plugin(e, "emitter", crate::lights::KINDS)?;
+        let (mut p, objects) = plugin_params(self.doc, e, "emitter")?;
+        if !crate::lights::KINDS.contains(&p.kind.as_str()) {
+            return Err(p.unknown_kind(crate::lights::KINDS));
+        }
+        // the spot's `texture` and the projector's `irradiance`
+        for o in self.textures_as_params(e, &mut p, objects)? {
+            self.unsupported_object(e, o)?;
+        }
         self.lights.push(light_from_params(&mut p)?);
         p.finish(self.lenient, &mut self.warnings)
     }
