@@ -7,7 +7,7 @@ use crate::accel::recording::{RayLog, Recording};
 use crate::accel::{Accel, PACKET};
 use crate::camera::CameraFrame;
 use crate::geometry::{offset_ray_origin, Ray};
-use crate::lights::{Emitter, Emitters};
+use crate::lights::{Emitter, Emitters, EnvironmentMap};
 use crate::materials::Material;
 use crate::shapes::{PrimitiveHit, Shapes, SurfaceHit};
 use glam::Vec3;
@@ -17,8 +17,13 @@ use std::sync::{Arc, Mutex};
 #[derive(Clone, Debug)]
 pub struct Scene {
     pub camera: CameraFrame,
-    /// Radiance of rays that hit nothing: the sum of the environment lights.
+    /// Radiance of rays that hit nothing: the sum of the constant environment lights (the
+    /// environment maps add theirs, [`Scene::environment_maps`]).
     pub background: Vec3,
+    /// The environment maps (also in `emitters`, which samples them): what they add to the
+    /// background depends on the direction. Empty in most scenes, whose escaping rays then
+    /// read `background` alone.
+    pub environment_maps: Vec<EnvironmentMap>,
     pub materials: Vec<Material>,
     pub shapes: Shapes,
     /// Every light source: the scene's lights and the emissive shapes.
@@ -49,6 +54,13 @@ impl Scene {
             .iter()
             .fold(Vec3::ZERO, |sum, l| sum + l.environment_radiance());
         let emitters = Emitters::new(&shapes, &materials, &lights, background);
+        let environment_maps = lights
+            .iter()
+            .filter_map(|l| match l {
+                Emitter::EnvironmentMap(m) => Some(m.clone()),
+                _ => None,
+            })
+            .collect();
         let needs_uv = materials.iter().any(|m| m.needs_uv());
         let has_masks = materials.iter().any(|m| m.opacity.is_some());
         Scene {
@@ -58,10 +70,17 @@ impl Scene {
             build_seconds,
             camera,
             background,
+            environment_maps,
             materials,
             shapes,
             accel,
         }
+    }
+
+    /// The radiance that the environment maps send back along a ray leaving the scene along
+    /// `dir` (the constant `background` not included).
+    pub fn environment_map_radiance(&self, dir: Vec3) -> Vec3 {
+        self.environment_maps.iter().map(|m| m.eval(dir)).sum()
     }
 
     /// The closest surface along `ray`, if any.

@@ -72,12 +72,14 @@ struct ImageFile {
     filter: Option<S<String>>,
 }
 
-/// The shapes again, for their `transform` lists alone: read with the positions of each step
-/// (a generic value has none inside it).
+/// The shapes and lights again, for their `transform` lists alone: read with the positions of
+/// each step (a generic value has none inside it).
 #[derive(Deserialize)]
 struct TransformsFile {
     #[serde(default)]
     shapes: Vec<ShapeTransform>,
+    #[serde(default)]
+    lights: Vec<ShapeTransform>,
 }
 
 #[derive(Deserialize)]
@@ -375,9 +377,11 @@ impl Checker<'_> {
             shapes.add_from_params(&mut p, material, &mut warnings)?;
             p.finish(false, &mut warnings)?;
         }
-        for table in &file.lights {
-            let mut p = self.params("light", table, &[], None)?;
-            lights.push(light_from_params(&mut p)?);
+        for (i, table) in file.lights.iter().enumerate() {
+            let ops = transforms.lights.get(i).and_then(|l| l.transform.as_ref());
+            let transform = ops.map(|ops| self.transform(ops)).transpose()?;
+            let mut p = self.params("light", table, &[], transform)?;
+            lights.push(light_from_params(&mut p, &mut self.textures.borrow_mut())?);
             p.finish(false, &mut warnings)?;
         }
         self.warnings.extend(warnings);

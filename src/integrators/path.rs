@@ -285,6 +285,9 @@ impl PathIntegrator {
                 };
                 path.radiance += path.beta * scene.background * w;
             }
+            if !scene.environment_maps.is_empty() && !hide {
+                path.radiance += path.beta * Self::environment_maps(scene, path, ray.dir);
+            }
             path.alive = false;
             return false;
         };
@@ -326,6 +329,25 @@ impl PathIntegrator {
             }
         }
         true
+    }
+
+    /// The radiance of the environment maps along `dir`, where the path leaves the scene,
+    /// weighted by MIS against their sampling by next event estimation (weight 1 after a
+    /// delta bounce or for the camera ray). Out of line: most scenes have no map.
+    #[inline(never)]
+    fn environment_maps(scene: &Scene, path: &PathState, dir: Vec3) -> Vec3 {
+        let choice = 1.0 / scene.emitters.list.len() as f32;
+        let mut sum = Vec3::ZERO;
+        for map in &scene.environment_maps {
+            let l = map.eval(dir);
+            let w = if path.prev_delta {
+                1.0
+            } else {
+                power_heuristic(path.prev_pdf, choice * map.pdf(dir))
+            };
+            sum += l * w;
+        }
+        sum
     }
 
     /// The BSDF at the vertex `v`.

@@ -53,6 +53,9 @@ impl WhittedIntegrator {
         counts: &mut RayCounts,
     ) -> Vec3 {
         let Some(hit) = scene.intersect(ray) else {
+            if !scene.environment_maps.is_empty() {
+                return scene.background + scene.environment_map_radiance(ray.dir);
+            }
             return scene.background;
         };
         let material = &scene.materials[hit.material as usize];
@@ -100,7 +103,8 @@ impl WhittedIntegrator {
 
     /// Σ over point lights of f(ω_o, ω_i) (I / r^2) cos θ, for the lights a shadow ray reaches;
     /// and, beyond the lecture, one sampled point of each area light, f L cos θ / pdf. (The
-    /// environment is not sampled: the Whitted integrator sees it only along its rays.)
+    /// environment, constant or a map, is not sampled: the Whitted integrator sees it only
+    /// along its rays.)
     #[allow(clippy::too_many_arguments)]
     fn direct_light(
         &self,

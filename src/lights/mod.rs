@@ -5,6 +5,7 @@
 //! | point | [`point`] | the lecture's point light: a delta light, reached by shadow rays only |
 //! | area | [`area`] | an emissive shape or mesh, sampled by area or by solid angle (the shape's choice) |
 //! | environment | [`environment`] | the constant radiance of rays that leave the scene |
+//! | envmap | [`envmap`] | an equirectangular image of the radiance of rays that leave the scene |
 //!
 //! [`Emitter`] declares what every light answers, once: a sampled direction towards it with
 //! the radiance arriving from there ([`EmitterSample`]), and the density with which that
@@ -19,15 +20,18 @@
 
 pub mod area;
 pub mod environment;
+pub mod envmap;
 pub mod point;
 
 pub use area::{AreaLight, AreaSource};
 pub use environment::ConstantEnvironment;
+pub use envmap::EnvironmentMap;
 pub use point::PointLight;
 
 use crate::materials::Material;
 use crate::params::{Params, SceneError};
 use crate::shapes::{PrimitiveId, Shapes, SurfaceHit};
+use crate::textures::TextureCache;
 use glam::Vec3;
 
 /// One light source.
@@ -36,14 +40,19 @@ pub enum Emitter {
     Point(PointLight),
     Area(AreaLight),
     Environment(ConstantEnvironment),
+    EnvironmentMap(EnvironmentMap),
 }
 
 /// The names of the light kinds, as both scene formats write them.
-pub const KINDS: &[&str] = &["point", "constant", "area"];
+pub const KINDS: &[&str] = &["point", "constant", "area", "envmap"];
 
 /// The light of the kind `p` names, built from its parameters: every kind but the area light,
-/// which belongs to the shape that emits (and is made from it by [`Emitters::new`]).
-pub fn light_from_params(p: &mut Params) -> Result<Emitter, SceneError> {
+/// which belongs to the shape that emits (and is made from it by [`Emitters::new`]). Images
+/// (`envmap`) are read through `textures`.
+pub fn light_from_params(
+    p: &mut Params,
+    textures: &mut TextureCache,
+) -> Result<Emitter, SceneError> {
     Ok(match p.kind.as_str() {
         "point" => Emitter::Point(PointLight::from_params(p)?),
         "constant" => Emitter::Environment(ConstantEnvironment::from_params(p)?),
@@ -52,6 +61,7 @@ pub fn light_from_params(p: &mut Params) -> Result<Emitter, SceneError> {
                 "an area light belongs to the shape that emits: an <emitter> inside its <shape> (Mitsuba), a material's `emission` (TOML)",
             ))
         }
+        "envmap" => Emitter::EnvironmentMap(EnvironmentMap::from_params(p, textures)?),
         _ => return Err(p.unknown_kind(KINDS)),
     })
 }
@@ -92,6 +102,7 @@ impl Emitter {
             Emitter::Point(l) => Some(l.sample_emitter(p, choice)),
             Emitter::Area(l) => l.sample(choice, shapes, materials, p, u_rest, u),
             Emitter::Environment(l) => Some(l.sample(choice, u)),
+            Emitter::EnvironmentMap(l) => l.sample(choice, u),
         }
     }
 
@@ -106,6 +117,7 @@ impl Emitter {
         match self {
             Emitter::Point(_) => true,
             Emitter::Area(_) | Emitter::Environment(_) => false,
+            Emitter::EnvironmentMap(_) => false,
         }
     }
 
@@ -114,6 +126,7 @@ impl Emitter {
         match self {
             Emitter::Environment(e) => e.radiance,
             Emitter::Point(_) | Emitter::Area(_) => Vec3::ZERO,
+            Emitter::EnvironmentMap(_) => Vec3::ZERO,
         }
     }
 }
@@ -220,6 +233,7 @@ impl Emitters {
         match &self.list[index as usize] {
             Emitter::Area(l) => l.pdf(choice, shapes, p, wi, hit),
             Emitter::Point(_) | Emitter::Environment(_) => 0.0,
+            Emitter::EnvironmentMap(_) => 0.0,
         }
     }
 

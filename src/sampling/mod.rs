@@ -4,6 +4,7 @@
 //! never from a shared generator, so an image does not depend on how many threads rendered it
 //! or in which order.
 
+pub mod distribution2d;
 pub(crate) mod pixel;
 pub(crate) mod rng;
 pub(crate) mod sampler;

@@ -75,6 +75,43 @@ pub fn uniform_triangle(u: (f32, f32)) -> (f32, f32) {
     (1.0 - s, u.1 * s)
 }
 
+/// A point of [0, 1) with density proportional to (1 - x) a + x b (a, b >= 0, not both 0):
+/// the inverse of its distribution, x = u (a + b) / (a + sqrt((1 - u) a^2 + u b^2)), the
+/// root of the quadratic written without the cancellation of the textbook form (pbrt-v4,
+/// section A.5.1 "Sampling a linear function").
+#[inline]
+pub fn linear(u: f32, a: f32, b: f32) -> f32 {
+    if a == b {
+        return u;
+    }
+    let x = u * (a + b) / (a + ((1.0 - u) * a * a + u * b * b).sqrt());
+    x.clamp(0.0, 1.0 - f32::EPSILON / 2.0)
+}
+
+/// A point of the unit square with density proportional to the bilinear interpolant of the
+/// corner values `w` = [w(0, 0), w(1, 0), w(0, 1), w(1, 1)] (non-negative, not all 0): y from
+/// its marginal, linear in y, then x from the conditional, linear in x (pbrt-v4, section A.5.2
+/// "Sampling a bilinear function").
+#[inline]
+pub fn bilinear(u: (f32, f32), w: [f32; 4]) -> (f32, f32) {
+    let y = linear(u.1, w[0] + w[1], w[2] + w[3]);
+    let x = linear(u.0, w[0] + (w[2] - w[0]) * y, w[1] + (w[3] - w[1]) * y);
+    (x, y)
+}
+
+/// The density of [`bilinear`] at (x, y): the interpolant over its mean.
+#[inline]
+pub fn bilinear_pdf(p: (f32, f32), w: [f32; 4]) -> f32 {
+    let sum = w[0] + w[1] + w[2] + w[3];
+    if sum <= 0.0 {
+        return 0.0;
+    }
+    let (x, y) = p;
+    let top = w[0] + (w[1] - w[0]) * x;
+    let bottom = w[2] + (w[3] - w[2]) * x;
+    4.0 * (top + (bottom - top) * y) / sum
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -117,5 +154,42 @@ mod tests {
         }
         assert!((cos_sum / n as f64 - 2.0 / 3.0).abs() < 0.003);
         assert!((upper as f64 / n as f64 - 0.25).abs() < 0.003);
+    }
+
+    /// The linear and bilinear warps: the mean of x under the density (1 - x) a + x b is
+    /// (a + 2b) / (3 (a + b)); the bilinear warp's points have its density (means of x, y).
+    #[test]
+    fn linear_and_bilinear_warps_have_their_densities() {
+        let mut rng = SampleRng::new(5, 0, 0, 0);
+        let n = 200_000;
+        for (a, b) in [(1.0f32, 3.0f32), (0.0, 1.0), (2.0, 0.0), (0.5, 0.5)] {
+            let mean: f64 = (0..n)
+                .map(|_| linear(rng.next_f32(), a, b) as f64)
+                .sum::<f64>()
+                / n as f64;
+            let expected = (a + 2.0 * b) as f64 / (3.0 * (a + b) as f64);
+            assert!(
+                (mean - expected).abs() < 0.003,
+                "{a} {b}: {mean} vs {expected}"
+            );
+        }
+        let w = [0.0, 1.0, 2.0, 5.0];
+        let (mut mx, mut my) = (0.0f64, 0.0f64);
+        for _ in 0..n {
+            let (x, y) = bilinear((rng.next_f32(), rng.next_f32()), w);
+            assert!(bilinear_pdf((x, y), w) > 0.0 || (x, y) == (0.0, 0.0));
+            (mx, my) = (mx + x as f64, my + y as f64);
+        }
+        // the expected means, by the midpoint rule on a fine grid
+        let (mut ex, mut ey) = (0.0f64, 0.0f64);
+        let k = 400;
+        for i in 0..k {
+            for j in 0..k {
+                let (x, y) = ((i as f32 + 0.5) / k as f32, (j as f32 + 0.5) / k as f32);
+                let p = bilinear_pdf((x, y), w) as f64 / (k * k) as f64;
+                (ex, ey) = (ex + x as f64 * p, ey + y as f64 * p);
+            }
+        }
+        assert!((mx / n as f64 - ex).abs() < 0.003 && (my / n as f64 - ey).abs() < 0.003);
     }
 }

@@ -18,7 +18,7 @@
 //! | --- | --- |
 //! | `<shape>` | `obj`, `ply`, `serialized`, `rectangle`, `cube`, `sphere`, `disk`; Snell's `plane`, `triangle`, `quad`, `box`, `mesh` |
 //! | `<bsdf>` | `diffuse`, `twosided`, `conductor`, `dielectric`; Snell's `phong`, `mirror`, `glass` |
-//! | `<emitter>` | `point`, `area` (inside a shape), `constant` |
+//! | `<emitter>` | `point`, `area` (inside a shape), `constant`, `envmap` |
 //! | `<sensor>` | `perspective`, with `<film type="hdrfilm">`, `<rfilter>` `box`/`tent`/`gaussian`, `<sampler>` `independent`/`stratified`/`ldsampler` (as `sobol`) |
 //! | `<integrator>` | `path`, `direct`, `moment` (its nested integrator's image); Snell's `whitted` |
 
@@ -544,7 +544,8 @@ impl<'a> Builder<'a> {
 
     fn emitter(&mut self, e: &'a Element) -> Result<()> {
         let mut p = self.plugin(e, "emitter", crate::lights::KINDS)?;
-        self.lights.push(light_from_params(&mut p)?);
+        let light = light_from_params(&mut p, &mut self.textures)?;
+        self.lights.push(light);
         p.finish(self.lenient, &mut self.warnings)
     }
 }
