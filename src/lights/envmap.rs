@@ -142,14 +142,17 @@ impl EnvironmentMap {
         )
     }
 
-    /// The position in texels of (u, v) for the lookup: half a texel back in u, both taken
-    /// into [0, 1) (as Mitsuba's `uv -= floor(uv)`).
+    /// The position in texels of (u, v) for the lookup: half a texel back in u, taken into
+    /// [0, 1) (as Mitsuba's `uv -= floor(uv)`); v in [0, 1] as it is (straight down is the
+    /// last row, as Mitsuba gives it).
     #[inline]
     fn texel_position(&self, uv: Vec2) -> Vec2 {
         let t = &*self.map.texels;
-        let mut uv = uv - Vec2::new(0.5 / t.width as f32, 0.0);
-        uv -= uv.floor();
-        uv * Vec2::new(t.width as f32, (t.height - 1) as f32)
+        let u = uv.x - 0.5 / t.width as f32;
+        Vec2::new(
+            (u - u.floor()) * t.width as f32,
+            uv.y * (t.height - 1) as f32,
+        )
     }
 
     /// The direction in the map's frame of the unit world direction `w`.

@@ -121,6 +121,24 @@ pub const RELMSE_NOISE_MARGIN: f64 = 1.10;
 /// Returns the figures, for the closing note: (mean ratio per channel, worst tile in
 /// standard errors, relative MSE, Mitsuba's relative MSE).
 pub fn check_feature_scene(name: &str) -> (Vec3, f64, f64, f64) {
+    check_feature_scene_by(name, false)
+}
+
+/// [`check_feature_scene`] for a scene whose light comes partly along heavy-tailed paths that
+/// both renderers can only find by BSDF sampling (a caustic: a small bright sun seen in a
+/// mirror from a rough metal, `envmap`): two halves of 32 spp mostly miss them, so their
+/// differences underestimate the noise of a tile and the tile test fails for Mitsuba's own
+/// 64 spp images too (scalar_rgb, seeds 1 and 2: 11.2 standard errors on `envmap`'s worst
+/// tile). There each pixel's variance at 64 spp is taken as the larger of ours and the
+/// reference's halves' scaled to 64 spp (each half of `spp` / 2 samples: (A - B)^2 spp / 256,
+/// `spp` from `refs/<name>.json`), which the reference's thousands of samples estimate well;
+/// and a tile's standard error is at least 1e-4 of the image's mean (not 1e-6), above the
+/// rounding of the reference in tiles without noise.
+pub fn check_feature_scene_heavy_tailed(name: &str) -> (Vec3, f64, f64, f64) {
+    check_feature_scene_by(name, true)
+}
+
+fn check_feature_scene_by(name: &str, heavy_tailed: bool) -> (Vec3, f64, f64, f64) {
     use snell::film::{compare, read_exr};
     let dir =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/scenes/mitsuba/features");
@@ -135,6 +153,18 @@ pub fn check_feature_scene(name: &str) -> (Vec3, f64, f64, f64) {
         .trim()
         .parse()
         .unwrap();
+    let reference_spp: f64 = {
+        let key = "\"spp\":";
+        let at = json.find(key).expect("spp") + key.len();
+        json[at..]
+            .trim_start()
+            .split([',', '\n', '}'])
+            .next()
+            .unwrap()
+            .trim()
+            .parse()
+            .unwrap()
+    };
     let loaded = snell::formats::load_scene(&dir.join(format!("{name}.xml"))).unwrap();
     let half = |seed: u64| {
         let mut settings = loaded.settings;
@@ -168,13 +198,22 @@ pub fn check_feature_scene(name: &str) -> (Vec3, f64, f64, f64) {
                     // the mean of two halves has variance (A - B)^2 / 4, per pixel
                     let h = (a.get(x, y) - b.get(x, y)).as_dvec3();
                     let r = (ref_a.get(x, y) - ref_b.get(x, y)).as_dvec3();
-                    var += (h * h + r * r) / 4.0;
+                    let ours = if heavy_tailed {
+                        (h * h / 4.0).max(r * r * (reference_spp / 256.0))
+                    } else {
+                        h * h / 4.0
+                    };
+                    var += ours + r * r / 4.0;
                     n += 1.0;
                 }
             }
             let (d, se) = (d / n, (var / (n * n)).powf(0.5));
+            // a tile without noise (the sky seen directly, where the map is constant) is
+            // still off by the rounding of the reference's sum of 4096 samples in f32: on
+            // `envmap`'s sky 1.3e-5 of the image's mean, for Mitsuba's own scalar_rgb too
+            let floor = if heavy_tailed { 1e-4 } else { 1e-6 };
             for k in 0..3 {
-                let z = d[k].abs() / se[k].max(1e-6 * reference.mean().max_element() as f64);
+                let z = d[k].abs() / se[k].max(floor * reference.mean().max_element() as f64);
                 worst = worst.max(z);
             }
         }
