@@ -302,7 +302,7 @@ fn build_time_of_a_4k_map() {
         assert!(map.pdf(Vec3::X) > 0.0);
     }
     eprintln!(
-        "the sampling table of a {w} x {h} envmap: built in {:.1} ms (best of 3, one thread)",
+        "the sampling table of a {w} x {h} envmap: built in {:.1} ms (best of 3)",
         best * 1e3
     );
 }

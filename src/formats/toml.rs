@@ -4,7 +4,7 @@
 //! What is the TOML format's own is read here: the camera (`eye`, `look_at`, `up`, `fov`), the
 //! `[image]` settings, the `background`, materials named by their table's key and referred to
 //! by a shape's `material`, a material's `emission` (its surfaces are area lights), the list
-//! form of a shape's `transform`, and that every surface is two-sided. Each
+//! form of a shape's or light's `transform`, and that every surface is two-sided. Each
 //! `[integrator]`, `[materials.NAME]`, `[[shapes]]` and `[[lights]]` table is turned into the
 //! parameters of [`crate::params`] (its `type` and its keys, each with its position), from
 //! which the kind builds itself, exactly as from a Mitsuba scene.

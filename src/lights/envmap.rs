@@ -36,6 +36,7 @@ use crate::sampling::warp;
 use crate::textures::bitmap::Texels;
 use crate::textures::TextureCache;
 use glam::{Mat3, Mat4, Vec2, Vec3};
+use rayon::prelude::*;
 use std::f32::consts::PI;
 use std::sync::Arc;
 
@@ -178,7 +179,7 @@ impl EnvironmentMap {
     pub fn pdf(&self, dir: Vec3) -> f32 {
         let d = self.to_local(dir.normalize());
         let sin_theta = (d.x * d.x + d.z * d.z).sqrt();
-        if !(sin_theta > 0.0) {
+        if sin_theta.is_nan() || sin_theta <= 0.0 {
             return 0.0;
         }
         let st = self.texel_position(Self::direction_to_uv(d));
@@ -224,7 +225,7 @@ impl EnvironmentMap {
             u_map -= 1.0;
         }
         let (sin_theta, cos_theta) = sin_cos_turns(p.y * 0.5);
-        if !(sin_theta > 0.0) {
+        if sin_theta.is_nan() || sin_theta <= 0.0 {
             return None;
         }
         let (sin_phi, cos_phi) = sin_cos_turns(u_map);
@@ -245,24 +246,23 @@ impl EnvironmentMap {
 /// least 0) times cos θ_j - cos θ_(j+1), the solid angle of its band over 2π.
 fn cell_values(t: &Texels) -> Vec<f32> {
     let (w, h) = (t.width as usize, t.height as usize);
-    let luminance_row = |j: usize| -> Vec<f32> {
-        (0..w)
-            .map(|i| EnvironmentMap::texel(t, i, j).dot(LUMINANCE).max(0.0))
-            .collect()
-    };
-    let mut values = Vec::with_capacity(w * (h - 1));
-    let mut upper = luminance_row(0);
+    let luminance = |i: usize, j: usize| EnvironmentMap::texel(t, i, j).dot(LUMINANCE).max(0.0);
     let band = |j: usize| (j as f64 * std::f64::consts::PI / (h - 1) as f64).cos();
-    for j in 0..h - 1 {
-        let lower = luminance_row(j + 1);
-        let solid_angle = (band(j) - band(j + 1)) as f32;
-        for i in 0..w {
-            let next = if i + 1 == w { 0 } else { i + 1 };
-            let mean = 0.25 * (upper[i] + upper[next] + lower[i] + lower[next]);
-            values.push(mean * solid_angle);
-        }
-        upper = lower;
-    }
+    let mut values = vec![0.0f32; w * (h - 1)];
+    // row by row in parallel (a 4096 x 2048 map: 8 million cells)
+    values
+        .par_chunks_exact_mut(w)
+        .enumerate()
+        .for_each(|(j, row)| {
+            let solid_angle = (band(j) - band(j + 1)) as f32;
+            let corners = |i: usize| luminance(i, j) + luminance(i, j + 1);
+            let mut left = corners(0);
+            for (i, v) in row.iter_mut().enumerate() {
+                let right = corners(i + 1);
+                *v = 0.25 * (left + right) * solid_angle;
+                left = right;
+            }
+        });
     values
 }
 

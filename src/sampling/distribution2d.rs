@@ -9,6 +9,7 @@
 //! gives `None`). Each row's cumulative sums are built in `f64` and kept in `f32`.
 
 use glam::Vec2;
+use rayon::prelude::*;
 
 /// A piecewise-constant density over [0, 1]^2.
 #[derive(Clone, PartialEq)]
@@ -86,13 +87,12 @@ impl Distribution2D {
             }
         }
         let mut conditional_cdf = vec![0.0f32; (width + 1) * height];
-        let mut row_sums = Vec::with_capacity(height);
-        for (row, cdf) in values
-            .chunks_exact(width)
-            .zip(conditional_cdf.chunks_exact_mut(width + 1))
-        {
-            row_sums.push(cumulate(row, cdf) as f32);
-        }
+        // the rows are independent: built in parallel, each the same whatever the threads
+        let row_sums: Vec<f32> = values
+            .par_chunks_exact(width)
+            .zip(conditional_cdf.par_chunks_exact_mut(width + 1))
+            .map(|(row, cdf)| cumulate(row, cdf) as f32)
+            .collect();
         let mut marginal_cdf = vec![0.0f32; height + 1];
         let total = cumulate(&row_sums, &mut marginal_cdf);
         Distribution2D {
@@ -170,7 +170,7 @@ mod tests {
         let d = Distribution2D::new(w, h, values.clone());
         let sum: f32 = values.iter().sum();
         assert!((d.integral() - sum / 12.0).abs() < 1e-6);
-        let mut counts = vec![0u32; 12];
+        let mut counts = [0u32; 12];
         let mut rng = SampleRng::new(7, 0, 0, 0);
         let n = 200_000;
         for _ in 0..n {
