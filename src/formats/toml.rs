@@ -4,7 +4,7 @@
 //! What is the TOML format's own is read here: the camera (`eye`, `look_at`, `up`, `fov`), the
 //! `[image]` settings, the `background`, materials named by their table's key and referred to
 //! by a shape's `material`, a material's `emission` (its surfaces are area lights), the list
-//! form of a shape's `transform`, and that every surface is two-sided. Each
+//! form of a shape's or light's `transform`, and that every surface is two-sided. Each
 //! `[integrator]`, `[materials.NAME]`, `[[shapes]]` and `[[lights]]` table is turned into the
 //! parameters of [`crate::params`] (its `type` and its keys, each with its position), from
 //! which the kind builds itself, exactly as from a Mitsuba scene.
@@ -91,8 +91,8 @@ struct ImageFile {
     filter_mode: Option<S<String>>,
 }
 
-/// The shapes again, for their `transform` lists alone: read with the positions of each step
-/// (a generic value has none inside it).
+/// The shapes and lights again, for their `transform` lists alone: read with the positions of
+/// each step (a generic value has none inside it).
 #[derive(Deserialize)]
 struct TransformsFile {
     #[serde(default)]
@@ -454,10 +454,10 @@ impl Checker<'_> {
             p.finish(false, &mut warnings)?;
         }
         for (i, table) in file.lights.iter().enumerate() {
-            let ops = transforms.lights.get(i).and_then(|s| s.transform.as_ref());
+            let ops = transforms.lights.get(i).and_then(|l| l.transform.as_ref());
             let transform = ops.map(|ops| self.transform(ops)).transpose()?;
             let mut p = self.params("light", table, &[], transform)?;
-            lights.push(light_from_params(&mut p)?);
+            lights.push(light_from_params(&mut p, &mut self.textures.borrow_mut())?);
             p.finish(false, &mut warnings)?;
         }
         self.warnings.extend(warnings);

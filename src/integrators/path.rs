@@ -24,6 +24,7 @@ use super::mis::power_heuristic;
 use super::{PathSettings, RayCounts};
 use crate::accel::{lanes, PACKET};
 use crate::geometry::{spawn_ray, spawn_ray_to, Ray, ShadingFrame};
+use crate::lights::Emitter;
 use crate::materials::composite::Terminator;
 use crate::materials::Bsdf;
 use crate::sampling::Sampler;
@@ -285,6 +286,9 @@ impl PathIntegrator {
                 };
                 path.radiance += path.beta * scene.background * w;
             }
+            if !scene.environment_maps.is_empty() && !hide {
+                path.radiance += path.beta * Self::environment_maps(scene, path, ray.dir);
+            }
             path.alive = false;
             return false;
         };
@@ -326,6 +330,29 @@ impl PathIntegrator {
             }
         }
         true
+    }
+
+    /// The radiance of the environment maps along `dir`, where the path leaves the scene,
+    /// weighted by MIS against their sampling by next event estimation (weight 1 after a
+    /// delta bounce or for the camera ray). Out of line: most scenes have no map.
+    #[inline(never)]
+    fn environment_maps(scene: &Scene, path: &PathState, dir: Vec3) -> Vec3 {
+        let mut sum = Vec3::ZERO;
+        for (i, e) in scene.emitters.list.iter().enumerate() {
+            let Emitter::EnvironmentMap(map) = e else {
+                continue;
+            };
+            let l = map.eval(dir);
+            let w = if path.prev_delta {
+                1.0
+            } else {
+                // the probability with which next event estimation picks this map
+                let choice = scene.emitters.choice_pmf(i);
+                power_heuristic(path.prev_pdf, choice * map.pdf(dir))
+            };
+            sum += l * w;
+        }
+        sum
     }
 
     /// The BSDF at the vertex `v`.

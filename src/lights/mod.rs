@@ -8,6 +8,7 @@
 //! | directional | [`directional`] | Mitsuba's `directional`: irradiance from one direction (delta) |
 //! | spot | [`spot`] | Mitsuba's `spot`: a point light with a falloff cone and an optional texture (delta) |
 //! | projector | [`projector`] | Mitsuba's `projector`: a pinhole projecting an image (delta) |
+//! | envmap | [`envmap`] | an equirectangular image of the radiance of rays that leave the scene |
 //!
 //! [`Emitter`] declares what every light answers, once: a sampled direction towards it with
 //! the radiance arriving from there ([`EmitterSample`]), and the density with which that
@@ -28,6 +29,7 @@
 pub mod area;
 pub mod directional;
 pub mod environment;
+pub mod envmap;
 pub mod point;
 pub mod projector;
 pub mod spot;
@@ -35,6 +37,7 @@ pub mod spot;
 pub use area::{AreaLight, AreaSource};
 pub use directional::DirectionalLight;
 pub use environment::ConstantEnvironment;
+pub use envmap::EnvironmentMap;
 pub use point::PointLight;
 pub use projector::Projector;
 pub use spot::SpotLight;
@@ -43,7 +46,7 @@ use crate::materials::Material;
 use crate::params::{Params, SceneError};
 use crate::sampling::DiscreteDistribution;
 use crate::shapes::{PrimitiveId, Shapes, SurfaceHit};
-use crate::textures::{Texture, TexturePoint};
+use crate::textures::{Texture, TextureCache, TexturePoint};
 use glam::Vec3;
 
 /// One light source.
@@ -55,6 +58,7 @@ pub enum Emitter {
     Directional(DirectionalLight),
     Spot(SpotLight),
     Projector(Projector),
+    EnvironmentMap(EnvironmentMap),
 }
 
 /// The names of the light kinds, as both scene formats write them.
@@ -65,11 +69,16 @@ pub const KINDS: &[&str] = &[
     "directional",
     "spot",
     "projector",
+    "envmap",
 ];
 
 /// The light of the kind `p` names, built from its parameters: every kind but the area light,
-/// which belongs to the shape that emits (and is made from it by [`Emitters::new`]).
-pub fn light_from_params(p: &mut Params) -> Result<Emitter, SceneError> {
+/// which belongs to the shape that emits (and is made from it by [`Emitters::new`]). Images
+/// (`envmap`) are read through `textures`.
+pub fn light_from_params(
+    p: &mut Params,
+    textures: &mut TextureCache,
+) -> Result<Emitter, SceneError> {
     Ok(match p.kind.as_str() {
         "point" => Emitter::Point(PointLight::from_params(p)?),
         "constant" => Emitter::Environment(ConstantEnvironment::from_params(p)?),
@@ -81,6 +90,7 @@ pub fn light_from_params(p: &mut Params) -> Result<Emitter, SceneError> {
                 "an area light belongs to the shape that emits: an <emitter> inside its <shape> (Mitsuba), a material's `emission` (TOML)",
             ))
         }
+        "envmap" => Emitter::EnvironmentMap(EnvironmentMap::from_params(p, textures)?),
         _ => return Err(p.unknown_kind(KINDS)),
     })
 }
@@ -124,6 +134,7 @@ impl Emitter {
             Emitter::Directional(l) => Some(l.sample(choice)),
             Emitter::Spot(l) => Some(l.sample(p, choice)),
             Emitter::Projector(l) => Some(l.sample(p, choice)),
+            Emitter::EnvironmentMap(l) => l.sample(choice, u),
         }
     }
 
@@ -139,6 +150,7 @@ impl Emitter {
             Emitter::Point(_) => true,
             Emitter::Area(_) | Emitter::Environment(_) => false,
             Emitter::Directional(_) | Emitter::Spot(_) | Emitter::Projector(_) => true,
+            Emitter::EnvironmentMap(_) => false,
         }
     }
 
@@ -148,6 +160,7 @@ impl Emitter {
             Emitter::Environment(e) => e.radiance,
             Emitter::Point(_) | Emitter::Area(_) => Vec3::ZERO,
             Emitter::Directional(_) | Emitter::Spot(_) | Emitter::Projector(_) => Vec3::ZERO,
+            Emitter::EnvironmentMap(_) => Vec3::ZERO,
         }
     }
 
@@ -157,6 +170,7 @@ impl Emitter {
             Emitter::Environment(_) | Emitter::Directional(_) => true,
             Emitter::Point(_) | Emitter::Area(_) => false,
             Emitter::Spot(_) | Emitter::Projector(_) => false,
+            Emitter::EnvironmentMap(_) => true,
         }
     }
 
@@ -171,6 +185,8 @@ impl Emitter {
             Emitter::Directional(l) => l.power(radius),
             Emitter::Spot(l) => l.power(),
             Emitter::Projector(l) => l.power(),
+            // at infinity: picked with a fixed share, whatever its power
+            Emitter::EnvironmentMap(_) => Vec3::ZERO,
         }
     }
 }
@@ -316,6 +332,7 @@ impl Emitters {
             Emitter::Area(l) => l.pdf(choice, shapes, p, wi, hit),
             Emitter::Point(_) | Emitter::Environment(_) => 0.0,
             Emitter::Directional(_) | Emitter::Spot(_) | Emitter::Projector(_) => 0.0,
+            Emitter::EnvironmentMap(_) => 0.0,
         }
     }
 

@@ -7,6 +7,7 @@
 //! or in which order.
 
 pub mod discrete;
+pub mod distribution2d;
 pub(crate) mod pixel;
 pub(crate) mod rng;
 pub(crate) mod sampler;

@@ -18,7 +18,7 @@
 //! | --- | --- |
 //! | `<shape>` | `obj`, `ply`, `serialized`, `rectangle`, `cube`, `sphere`, `disk`, `cylinder`, `shapegroup`, `instance`; Snell's `plane`, `triangle`, `quad`, `box`, `mesh` |
 //! | `<bsdf>` | `diffuse`, `twosided`, `conductor`, `dielectric`; Snell's `phong`, `mirror`, `glass` |
-//! | `<emitter>` | `point`, `area` (inside a shape), `constant`, `directional`, `spot`, `projector` |
+//! | `<emitter>` | `point`, `area` (inside a shape), `constant`, `directional`, `spot`, `projector`, `envmap` |
 //! | `<sensor>` | `perspective`, `orthographic`, `thinlens`, with `<film type="hdrfilm">`, `<rfilter>` `box`/`tent`/`gaussian`/`mitchell`/`catmullrom`/`lanczos` (splatted as Mitsuba's), `<sampler>` `independent`/`stratified`/`ldsampler` (as `sobol`) |
 //! | `<integrator>` | `path`, `direct`, `moment` (its nested integrator's image); Snell's `whitted` |
 
@@ -766,7 +766,8 @@ impl<'a> Builder<'a> {
         for o in self.textures_as_params(e, &mut p, objects)? {
             self.unsupported_object(e, o)?;
         }
-        self.lights.push(light_from_params(&mut p)?);
+        let light = light_from_params(&mut p, &mut self.textures)?;
+        self.lights.push(light);
         p.finish(self.lenient, &mut self.warnings)
     }
 }
