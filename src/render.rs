@@ -11,7 +11,7 @@ use crate::camera::Camera;
 use crate::film::{Image, SplatBlock};
 use crate::geometry::Ray;
 use crate::integrators::path::{PathBatch, BATCH};
-use crate::integrators::{Integrator, PathIntegrator, PathSettings, RayCounts};
+use crate::integrators::{Integrator, PathIntegrator, PathSettings, RayCounts, WhittedIntegrator};
 use crate::sampling::{PixelSampler, Sampler, SamplerKind};
 use crate::scene::Scene;
 use crate::settings::RenderSettings;
@@ -45,17 +45,12 @@ pub fn render(
 ) -> RenderOutput {
     let camera = settings.camera(scene);
     let (pixels, rays) = match settings.integrator {
-        Integrator::Whitted(w) => render_samples(
-            settings,
-            &camera,
-            on_tile,
-            || (),
-            |_, rays, rngs, out, counts| {
-                for ((ray, rng), out) in rays.iter().zip(rngs).zip(out) {
-                    *out = w.compute_color(scene, ray, rng, counts);
-                }
-            },
-        ),
+        Integrator::Whitted(w) => match w.stack_bytes() {
+            None => render_whitted(scene, settings, &camera, on_tile, w),
+            Some(bytes) => on_deep_stacks(bytes, || {
+                render_whitted(scene, settings, &camera, on_tile, w)
+            }),
+        },
         Integrator::Path(path) => render_paths(scene, settings, &camera, on_tile, path),
         // direct light = two path segments, no Russian roulette
         Integrator::Direct { hide_emitters } => render_paths(
@@ -75,6 +70,40 @@ pub fn render(
         image,
         variance,
         rays,
+    }
+}
+
+/// Every pixel's mean and variance with the Whitted integrator `w`.
+fn render_whitted(
+    scene: &Scene,
+    settings: &RenderSettings,
+    camera: &Camera,
+    on_tile: &(dyn Fn() + Sync),
+    w: WhittedIntegrator,
+) -> ((Image, Image), RayCounts) {
+    render_samples(
+        settings,
+        camera,
+        on_tile,
+        || (),
+        |_, rays, rngs, out, counts| {
+            for ((ray, rng), out) in rays.iter().zip(rngs).zip(out) {
+                *out = w.compute_color(scene, ray, rng, counts);
+            }
+        },
+    )
+}
+
+/// Runs `work` on as many threads as the current pool has, each with a stack of `bytes`
+/// (a deep Whitted recursion); on the current pool if the threads cannot be made.
+fn on_deep_stacks<T: Send>(bytes: usize, work: impl FnOnce() -> T + Send) -> T {
+    match rayon::ThreadPoolBuilder::new()
+        .num_threads(rayon::current_num_threads())
+        .stack_size(bytes)
+        .build()
+    {
+        Ok(pool) => pool.install(work),
+        Err(_) => work(),
     }
 }
 

@@ -4,6 +4,7 @@
 
 use crate::camera::Camera;
 use crate::integrators::Integrator;
+use crate::params::limits::{MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE};
 use crate::sampling::{FilterMode, PixelFilter, SamplerKind};
 use crate::scene::Scene;
 
@@ -45,6 +46,26 @@ impl ImageSettings {
     /// The window that is rendered: the crop window, or the whole image.
     pub fn window(&self) -> [u32; 4] {
         self.crop.unwrap_or([0, 0, self.width, self.height])
+    }
+
+    /// What is wrong with the image's size, checked before any film is allocated: a side of
+    /// 0 or above [`MAX_IMAGE_SIDE`], or a rendered window of more than [`MAX_IMAGE_PIXELS`].
+    pub fn size_error(&self) -> Option<String> {
+        for (name, side) in [("width", self.width), ("height", self.height)] {
+            if side == 0 || side > MAX_IMAGE_SIDE {
+                return Some(format!(
+                    "the image {name} must lie between 1 and {MAX_IMAGE_SIDE} pixels, not {side}"
+                ));
+            }
+        }
+        let [_, _, w, h] = self.window();
+        let pixels = w as u64 * h as u64;
+        (pixels > MAX_IMAGE_PIXELS).then(|| {
+            format!(
+                "the image has {pixels} pixels ({w} x {h}), more than the {MAX_IMAGE_PIXELS} one \
+                 render may have: render it in pieces with a crop window"
+            )
+        })
     }
 }
 

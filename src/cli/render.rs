@@ -20,8 +20,8 @@ pub struct RenderArgs {
     /// Samples per pixel (overrides the scene's).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
     spp: Option<u32>,
-    /// Worker threads (default: one per core).
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+    /// Worker threads (default: one per core; at most 1024).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=snell::params::limits::MAX_THREADS as i64))]
     threads: Option<u32>,
     /// Random seed (overrides the scene's).
     #[arg(long)]
@@ -125,6 +125,10 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
     } else if let Some(d) = args.max_depth {
         settings.integrator = settings.integrator.with_max_depth(d);
     }
+    if let Some(message) = settings.image.size_error() {
+        return Err(format!("{}: {message}", args.scene.display()));
+    }
+    settings.integrator.check()?;
     // reserve the output before spending time on the render
     let output = OutputFile::create(&args.output).map_err(|e| e.to_string())?;
 
@@ -159,6 +163,13 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
     let seconds = start.elapsed().as_secs_f64();
     bar.finish_and_clear();
     output.commit(&out.image).map_err(|e| e.to_string())?;
+    if out.rays.budget_cut > 0 {
+        eprintln!(
+            "warning: {} camera rays reached the Whitted integrator's budget of {} rays each (glass splits every ray in two: 2^max_depth rays) and were cut; a lower max_depth avoids it",
+            out.rays.budget_cut,
+            snell::integrators::whitted::RAY_BUDGET
+        );
+    }
     if args.quiet && out.rays.dropped > 0 {
         eprintln!(
             "warning: {} samples were NaN or infinite and dropped",

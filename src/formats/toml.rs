@@ -130,10 +130,7 @@ struct TransformOp {
 /// Reads and loads the TOML scene file at `path`, with the warnings to show (degenerate
 /// triangles skipped in mesh files).
 pub fn load_toml_scene(path: &Path) -> Result<LoadedScene, SceneError> {
-    let source = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
-        path: path.to_owned(),
-        source,
-    })?;
+    let source = crate::params::read_scene_text(path)?;
     parse_scene(path, &source)
 }
 
@@ -729,6 +726,16 @@ impl Checker<'_> {
         if let Some(m) = &f.filter_mode {
             image.filter_mode =
                 FilterMode::from_name(m.get_ref()).map_err(|e| self.error(m.span(), e))?;
+        }
+        if let Some(message) = image.size_error() {
+            // at the side that is too large, else at the width
+            let side = (f.height.as_ref())
+                .filter(|h| *h.get_ref() > image.width)
+                .or(f.width.as_ref())
+                .or(f.height.as_ref());
+            if let Some(side) = side {
+                return Err(self.error(side.span(), message));
+            }
         }
         Ok(image)
     }

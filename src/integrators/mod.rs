@@ -25,6 +25,9 @@ pub struct RayCounts {
     pub shadow: u64,
     /// Samples dropped because they were NaN or infinite.
     pub dropped: u64,
+    /// Camera rays of the Whitted integrator whose tree of rays reached its budget
+    /// ([`whitted::RAY_BUDGET`]) and was cut.
+    pub budget_cut: u64,
 }
 
 impl RayCounts {
@@ -37,6 +40,7 @@ impl RayCounts {
         self.secondary += o.secondary;
         self.shadow += o.shadow;
         self.dropped += o.dropped;
+        self.budget_cut += o.budget_cut;
     }
 }
 
@@ -104,7 +108,7 @@ impl Integrator {
     pub fn from_params(p: &mut Params) -> Result<Self, SceneError> {
         Ok(match p.kind.as_str() {
             "whitted" => Integrator::Whitted(WhittedIntegrator {
-                max_depth: integer_in(p, "max_depth", 8, 0, u32::MAX as i64)? as u32,
+                max_depth: integer_in(p, "max_depth", 8, 0, whitted::MAX_DEPTH as i64)? as u32,
                 ambient: p.color_or(&["ambient"], Vec3::ZERO)?,
             }),
             "path" => Integrator::Path(PathSettings {
@@ -166,6 +170,19 @@ impl Integrator {
                 Integrator::Path(p)
             }
             direct => direct,
+        }
+    }
+
+    /// What is wrong with settings given on the command line (which the scene formats
+    /// check as they read them).
+    pub fn check(&self) -> Result<(), String> {
+        match self {
+            Integrator::Whitted(w) if w.max_depth > whitted::MAX_DEPTH => Err(format!(
+                "the Whitted integrator's max_depth must lie between 0 and {}, not {}",
+                whitted::MAX_DEPTH,
+                w.max_depth
+            )),
+            _ => Ok(()),
         }
     }
 

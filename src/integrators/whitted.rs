@@ -12,6 +12,13 @@
 //!
 //! The recursion stops at `max_depth`: a ray of depth `max_depth` is shaded but spawns no
 //! further rays.
+//!
+//! Two guards keep a hostile scene from crashing or hanging it (issue #19), neither of which
+//! a scene of the lecture reaches: `max_depth` is at most [`MAX_DEPTH`], and a recursion that
+//! deep runs on threads with a stack to match ([`WhittedIntegrator::stack_bytes`]); and one
+//! camera ray spawns at most [`RAY_BUDGET`] rays, because glass splits every ray in two and
+//! so asks for 2^max_depth of them (a ray that would exceed the budget is not traced, and the
+//! sample is counted in `RayCounts::budget_cut`).
 
 use super::RayCounts;
 use crate::geometry::{spawn_ray, spawn_ray_to, Ray, ShadingFrame};
@@ -31,6 +38,21 @@ pub struct WhittedIntegrator {
     pub ambient: Vec3,
 }
 
+/// The deepest recursion a scene may ask for: a mirror of reflectance 0.99 has sent all but
+/// 2e-44 of the light back after 10,000 bounces.
+pub const MAX_DEPTH: u32 = 10_000;
+
+/// The most rays one camera ray may spawn: 2^14, a full tree of refractions and reflections
+/// 13 levels deep; the lecture's scenes (max_depth up to 8) spawn at most 2^9.
+pub const RAY_BUDGET: u32 = 1 << 14;
+
+/// The stack one level of the recursion takes, with room to spare: measured at about 1.4 KiB
+/// (two facing mirrors overflow a 2 MiB thread stack at a depth between 1,000 and 2,000).
+const STACK_PER_LEVEL: usize = 4 << 10;
+
+/// The depth up to which the recursion fits in a thread's default stack of 2 MiB, with room.
+const DEPTH_IN_DEFAULT_STACK: u32 = 256;
+
 impl Default for WhittedIntegrator {
     fn default() -> Self {
         WhittedIntegrator {
@@ -41,7 +63,13 @@ impl Default for WhittedIntegrator {
 }
 
 impl WhittedIntegrator {
-    /// The radiance arriving along `ray` (COMPUTECOLOR).
+    /// The stack a render thread needs for this depth, if more than a thread's default.
+    pub fn stack_bytes(&self) -> Option<usize> {
+        (self.max_depth > DEPTH_IN_DEFAULT_STACK)
+            .then(|| (1 << 20) + self.max_depth as usize * STACK_PER_LEVEL)
+    }
+
+    /// The radiance arriving along the camera ray `ray` (COMPUTECOLOR).
     ///
     /// `rng` supplies the points sampled on area lights (the lecture's scenes have none, and
     /// then the result does not depend on it).
@@ -51,6 +79,23 @@ impl WhittedIntegrator {
         ray: &Ray,
         rng: &mut Sampler,
         counts: &mut RayCounts,
+    ) -> Vec3 {
+        let mut budget = RAY_BUDGET;
+        let color = self.trace(scene, ray, rng, counts, &mut budget);
+        if budget == 0 {
+            counts.budget_cut += 1;
+        }
+        color
+    }
+
+    /// COMPUTECOLOR of `ray`, spawning at most `budget` more rays.
+    fn trace(
+        &self,
+        scene: &Scene,
+        ray: &Ray,
+        rng: &mut Sampler,
+        counts: &mut RayCounts,
+        budget: &mut u32,
     ) -> Vec3 {
         let Some(hit) = scene.intersect(ray) else {
             if !scene.environment_maps.is_empty() {
@@ -93,10 +138,27 @@ impl WhittedIntegrator {
             return color;
         }
         if let Some(k_r) = bsdf.mirror_reflectance(wo.dot(n)) {
-            color += k_r * self.reflected(scene, &hit, wo, n, n_geo, ray.depth, rng, counts);
+            let wr = reflect(wo, n);
+            let l_r = self.spawn(
+                scene,
+                spawn_ray(hit.point, n_geo, wr, ray.depth),
+                rng,
+                counts,
+                budget,
+            );
+            color += k_r * l_r;
         }
         if let Some(transmission) = bsdf.transmission() {
-            color += self.transmit(scene, &hit, transmission, wo, ray.depth, rng, counts);
+            color += self.transmit(
+                scene,
+                &hit,
+                transmission,
+                wo,
+                ray.depth,
+                rng,
+                counts,
+                budget,
+            );
         }
         color
     }
@@ -174,22 +236,22 @@ impl WhittedIntegrator {
         sum
     }
 
-    /// COMPUTECOLOR of the mirror ray ω_r = 2 (ω_o . n) n - ω_o.
-    #[allow(clippy::too_many_arguments)]
-    fn reflected(
+    /// COMPUTECOLOR of a reflected or refracted ray, if the budget has a ray left (else
+    /// black). The mirror ray is ω_r = 2 (ω_o . n) n - ω_o (`optics::reflect`).
+    fn spawn(
         &self,
         scene: &Scene,
-        hit: &SurfaceHit,
-        wo: Vec3,
-        n: Vec3,
-        n_geo: Vec3,
-        depth: u32,
+        ray: Ray,
         rng: &mut Sampler,
         counts: &mut RayCounts,
+        budget: &mut u32,
     ) -> Vec3 {
-        let wr = reflect(wo, n);
+        if *budget == 0 {
+            return Vec3::ZERO;
+        }
+        *budget -= 1;
         counts.secondary += 1;
-        self.compute_color(scene, &spawn_ray(hit.point, n_geo, wr, depth), rng, counts)
+        self.trace(scene, &ray, rng, counts, budget)
     }
 
     /// Refraction through a transparent surface, entering or leaving it, with total internal
@@ -210,27 +272,18 @@ impl WhittedIntegrator {
         depth: u32,
         rng: &mut Sampler,
         counts: &mut RayCounts,
+        budget: &mut u32,
     ) -> Vec3 {
         let n_out = hit.shading_normal;
         let n_geo_out = hit.geo_normal;
         match refract_at_interface(wo, n_out, tr.ior) {
             Refraction::TotalInternalReflection { dir } => {
-                counts.secondary += 1;
-                self.compute_color(
-                    scene,
-                    &spawn_ray(hit.point, n_geo_out, dir, depth),
-                    rng,
-                    counts,
-                )
+                let ray = spawn_ray(hit.point, n_geo_out, dir, depth);
+                self.spawn(scene, ray, rng, counts, budget)
             }
             Refraction::Transmitted { dir, eta } => {
-                counts.secondary += 1;
-                let l_t = self.compute_color(
-                    scene,
-                    &spawn_ray(hit.point, n_geo_out, dir, depth),
-                    rng,
-                    counts,
-                );
+                let ray = spawn_ray(hit.point, n_geo_out, dir, depth);
+                let l_t = self.spawn(scene, ray, rng, counts, budget);
                 let transmitted = tr.tint * l_t * (eta * eta);
                 if !tr.fresnel {
                     return transmitted;
@@ -242,14 +295,9 @@ impl WhittedIntegrator {
                 };
                 let f = fresnel_dielectric(wo.dot(n_out).abs(), eta_i, eta_t);
                 let n_side = if wo.dot(n_out) >= 0.0 { n_out } else { -n_out };
-                counts.secondary += 1;
                 let wr = reflect(wo, n_side);
-                let l_r = self.compute_color(
-                    scene,
-                    &spawn_ray(hit.point, n_geo_out, wr, depth),
-                    rng,
-                    counts,
-                );
+                let ray = spawn_ray(hit.point, n_geo_out, wr, depth);
+                let l_r = self.spawn(scene, ray, rng, counts, budget);
                 f * l_r + (1.0 - f) * transmitted
             }
         }

@@ -24,27 +24,52 @@ pub struct Diagnostic {
 impl Diagnostic {
     /// A message about the bytes `span` of `source`, the text of `file`.
     pub fn at(file: &Path, source: &str, span: Range<usize>, message: impl Into<String>) -> Self {
-        let start = span.start.min(source.len());
+        // a span that does not fall on character boundaries (a parser's byte position inside
+        // a multi-byte character) is widened to the characters it touches
+        let start = char_boundary_at_or_before(source, span.start);
         let line_start = source[..start].rfind('\n').map_or(0, |i| i + 1);
         let line_end = source[start..]
             .find('\n')
             .map_or(source.len(), |i| start + i);
         let line = source[..start].matches('\n').count() + 1;
         let column = source[line_start..start].chars().count() + 1;
-        let end = span.end.clamp(start, line_end);
+        let end = char_boundary_at_or_after(source, span.end.clamp(start, line_end));
         let width = source[start..end].chars().count().max(1);
         Diagnostic {
             file: file.to_owned(),
             line,
             column,
             message: message.into(),
-            source_line: source[line_start..line_end]
-                .trim_end_matches('\r')
+            // a CRLF line ends in `\r`, which is not quoted
+            source_line: (source[line_start..line_end].strip_suffix('\r'))
+                .unwrap_or(&source[line_start..line_end])
                 .to_owned(),
             width,
         }
     }
 }
+
+/// The last character boundary of `s` at or before byte `i` (clamped to the text).
+fn char_boundary_at_or_before(s: &str, i: usize) -> usize {
+    let mut i = i.min(s.len());
+    while !s.is_char_boundary(i) {
+        i -= 1;
+    }
+    i
+}
+
+/// The first character boundary of `s` at or after byte `i` (clamped to the text).
+fn char_boundary_at_or_after(s: &str, i: usize) -> usize {
+    let mut i = i.min(s.len());
+    while !s.is_char_boundary(i) {
+        i += 1;
+    }
+    i
+}
+
+/// The most characters of a line an error quotes: a longer line (a whole scene on one line)
+/// is quoted around the caret, its cut ends marked `...`.
+const QUOTE_CHARS: usize = 160;
 
 impl fmt::Display for Diagnostic {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -58,13 +83,36 @@ impl fmt::Display for Diagnostic {
             self.column,
             self.message
         )?;
+        let chars = self.source_line.chars().count();
+        let caret = self.column - 1;
+        let width = self.width.min(QUOTE_CHARS / 2);
+        // the window of the line that is quoted: all of it if it fits, else a stretch that
+        // starts a little before the caret
+        let first = if chars <= QUOTE_CHARS {
+            0
+        } else {
+            caret
+                .saturating_sub(QUOTE_CHARS / 4)
+                .min(chars - QUOTE_CHARS)
+        };
+        let last = (first + QUOTE_CHARS).min(chars);
+        let quoted: String = self
+            .source_line
+            .chars()
+            .skip(first)
+            .take(last - first)
+            .collect();
+        let (before, after) = (
+            if first > 0 { "..." } else { "" },
+            if last < chars { "..." } else { "" },
+        );
         writeln!(f, "{pad} |")?;
-        writeln!(f, "{number} | {}", self.source_line)?;
+        writeln!(f, "{number} | {before}{quoted}{after}")?;
         write!(
             f,
             "{pad} | {}{}",
-            " ".repeat(self.column - 1),
-            "^".repeat(self.width)
+            " ".repeat(before.len() + caret - first),
+            "^".repeat(width)
         )
     }
 }
@@ -167,6 +215,28 @@ impl Sources {
     }
 }
 
+/// Reads the scene file `path` (TOML or XML, an included file too), at most
+/// [`MAX_SCENE_FILE_BYTES`](super::limits::MAX_SCENE_FILE_BYTES): a file that cannot be read
+/// is [`SceneError::Io`], one that is not UTF-8 an error at its first invalid byte.
+pub fn read_scene_text(path: &Path) -> Result<String, SceneError> {
+    use super::limits::{read_text_bounded, TextError, MAX_SCENE_FILE_BYTES};
+    match read_text_bounded(path, MAX_SCENE_FILE_BYTES) {
+        Ok(text) => Ok(text),
+        Err(TextError::Io(source)) => Err(SceneError::Io {
+            path: path.to_path_buf(),
+            source,
+        }),
+        Err(TextError::InvalidUtf8 { text, at }) => {
+            Err(SceneError::Invalid(Box::new(Diagnostic::at(
+                path,
+                &text,
+                at..at + 1,
+                "invalid UTF-8: a scene file is UTF-8 text",
+            ))))
+        }
+    }
+}
+
 /// The folder of `path` ("" for a bare file name: the current directory).
 fn parent(path: &Path) -> PathBuf {
     path.parent().map(Path::to_path_buf).unwrap_or_default()
@@ -200,5 +270,46 @@ mod tests {
             d.to_string(),
             "s.toml:2:10: radius must be > 0\n  |\n2 | radius = -1.5\n  |          ^^^^"
         );
+    }
+
+    /// Issue #19: a parser's byte position inside a multi-byte character (18 bytes of XML
+    /// that roxmltree reports at the `é`) names that character, and does not panic.
+    #[test]
+    fn span_inside_a_multibyte_character() {
+        let src = "<scen v=\"\"><e e=\u{e9}";
+        let d = Diagnostic::at(Path::new("s.xml"), src, 17..17, "expected a quote");
+        assert_eq!((d.line, d.column, d.width), (1, 17, 1));
+        let d = Diagnostic::at(Path::new("s.xml"), src, 12..17, "bad");
+        assert_eq!((d.column, d.width), (13, 5));
+    }
+
+    /// A line too long to quote whole (a scene on one line) is quoted around the caret.
+    #[test]
+    fn a_long_line_is_quoted_around_the_caret() {
+        let src = format!("{}<bad/>{}", "x".repeat(5000), "y".repeat(5000));
+        let d = Diagnostic::at(Path::new("s.xml"), &src, 5000..5006, "unknown element");
+        let text = d.to_string();
+        let lines: Vec<&str> = text.lines().collect();
+        assert!(lines[0].starts_with("s.xml:1:5001: "), "{text}");
+        assert!(
+            lines[2].len() < 200 && lines[2].contains("<bad/>"),
+            "{text}"
+        );
+        // the caret stands under `<bad/>`
+        let at = lines[2].find("<bad/>").unwrap();
+        assert_eq!(lines[3].find('^'), Some(at), "{text}");
+    }
+
+    proptest::proptest! {
+        /// Any span of any text (out of range, reversed, inside characters) gives a
+        /// diagnostic whose caret lies within the quoted line or just past its end (past a
+        /// trimmed `\r`).
+        #[test]
+        fn any_span_of_any_text(src in "[a\u{e9}\u{20ac}\u{1f600}\n\r ]{0,40}", a in 0usize..200, b in 0usize..200) {
+            let d = Diagnostic::at(Path::new("s"), &src, a..b, "m");
+            proptest::prop_assert!(d.column >= 1 && d.width >= 1);
+            proptest::prop_assert!(d.column - 1 <= d.source_line.chars().count() + 1);
+            let _ = d.to_string();
+        }
     }
 }

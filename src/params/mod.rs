@@ -15,8 +15,9 @@
 //! the TOML format's short one (giving both is an error).
 
 pub(crate) mod error;
+pub mod limits;
 
-pub use error::{Diagnostic, Loc, SceneError, Sources};
+pub use error::{read_scene_text, Diagnostic, Loc, SceneError, Sources};
 
 use glam::{Mat4, Vec3};
 

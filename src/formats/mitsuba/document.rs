@@ -47,6 +47,7 @@ pub fn read_document(path: &Path, defines: &[(String, String)]) -> Result<Docume
         sources: Sources::default(),
         params: defines.iter().cloned().collect(),
         stack: Vec::new(),
+        nesting: 0,
     };
     let root = reader.file(path, None, 0)?;
     if root.tag != "scene" {
@@ -96,7 +97,19 @@ struct Reader {
     params: HashMap<String, String>,
     /// The files being read, to detect cyclic includes.
     stack: Vec<PathBuf>,
+    /// How many elements enclose the one being read, counted through includes.
+    nesting: usize,
 }
+
+/// The deepest nesting of elements a scene may have, through includes. Real scenes nest a
+/// handful of levels (a shape, its BSDF wrappers, their textures); the reader, the loader and
+/// dropping the tree recurse once a level, so a limit keeps a hostile file from overflowing
+/// the stack (issue #19: 10,000 nested elements did).
+pub const MAX_NESTING: usize = 128;
+
+/// The most files one scene may read through `<include>`: a tree of includes of 1 KB
+/// otherwise expands to millions of shapes (issue #19).
+pub const MAX_INCLUDES: usize = 4096;
 
 impl Reader {
     /// Reads one file; `from` is the `<include>` that asked for it.
@@ -114,14 +127,17 @@ impl Reader {
                 format!("cyclic include: {} includes itself", path.display()),
             ));
         }
-        let text = std::fs::read_to_string(path).map_err(|source| match from {
-            Some(loc) => self
+        if let (Some(loc), true) = (from, self.sources.files.len() > MAX_INCLUDES) {
+            return Err(self.sources.error(
+                loc,
+                format!("more than {MAX_INCLUDES} files included: does an include tree multiply the scene?"),
+            ));
+        }
+        let text = crate::params::read_scene_text(path).map_err(|e| match (e, from) {
+            (SceneError::Io { source, .. }, Some(loc)) => self
                 .sources
                 .error(loc, format!("cannot read {}: {source}", path.display())),
-            None => SceneError::Io {
-                path: path.to_path_buf(),
-                source,
-            },
+            (e, _) => e,
         })?;
         let file = self.sources.files.len();
         self.sources.files.push((path.to_path_buf(), text));
@@ -154,6 +170,26 @@ impl Reader {
             file,
             span: node.range().start..node.range().start + 1 + node.tag_name().name().len(),
         };
+        if self.nesting >= MAX_NESTING {
+            return Err(self.sources.error(
+                &loc,
+                format!("elements nested more than {MAX_NESTING} deep"),
+            ));
+        }
+        self.nesting += 1;
+        let e = self.element_body(node, file, depth, loc);
+        self.nesting -= 1;
+        e
+    }
+
+    /// [`Reader::element`] once its nesting is checked.
+    fn element_body(
+        &mut self,
+        node: roxmltree::Node,
+        file: usize,
+        depth: usize,
+        loc: Loc,
+    ) -> Result<Element, SceneError> {
         let mut attrs = Vec::new();
         for a in node.attributes() {
             let aloc = Loc {

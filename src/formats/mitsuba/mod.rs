@@ -409,6 +409,9 @@ impl<'a> Builder<'a> {
         }
         image.crop = ((cx, cy, cw, ch) != (0, 0, width, height))
             .then_some([cx as u32, cy as u32, cw as u32, ch as u32]);
+        if let Some(message) = image.size_error() {
+            return Err(p.error(&e.loc, message));
+        }
         // The output format is chosen by the output file's extension; these describe Mitsuba's
         // own file and change no pixel value.
         for name in ["pixel_format", "component_format", "file_format"] {

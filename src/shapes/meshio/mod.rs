@@ -64,6 +64,29 @@ pub enum MeshError {
     UnknownFormat { file: PathBuf },
 }
 
+/// Checks that `file` is a regular file (a device such as `/dev/zero` never ends) of at most
+/// [`MAX_MESH_FILE_BYTES`](crate::params::limits::MAX_MESH_FILE_BYTES), and returns its length.
+pub(crate) fn check_mesh_file(file: &std::fs::File) -> std::io::Result<u64> {
+    use crate::params::limits::MAX_MESH_FILE_BYTES;
+    let meta = file.metadata()?;
+    if !meta.is_file() {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "not a regular file",
+        ));
+    }
+    if meta.len() > MAX_MESH_FILE_BYTES {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            format!(
+                "{} bytes, more than the {MAX_MESH_FILE_BYTES} a mesh file may have",
+                meta.len()
+            ),
+        ));
+    }
+    Ok(meta.len())
+}
+
 /// One mesh read from a file (with its texture coordinates where the file has them).
 #[derive(Clone, Debug, PartialEq)]
 pub struct LoadedMesh {

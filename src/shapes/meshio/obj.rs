@@ -53,10 +53,12 @@ fn scan_faces(path: &Path, text: &str) -> Result<(), MeshError> {
 
 /// Reads the OBJ file at `path`: one mesh per object or group, all with `material`.
 pub fn load_obj(path: &Path, material: u32) -> Result<Loaded, MeshError> {
-    let bytes = std::fs::read(path).map_err(|source| MeshError::Io {
-        file: path.to_path_buf(),
-        source,
-    })?;
+    let bytes =
+        crate::params::limits::read_bounded(path, crate::params::limits::MAX_MESH_FILE_BYTES)
+            .map_err(|source| MeshError::Io {
+                file: path.to_path_buf(),
+                source,
+            })?;
     let text = String::from_utf8_lossy(&bytes);
     scan_faces(path, &text)?;
     let options = tobj::LoadOptions {

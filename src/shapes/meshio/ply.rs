@@ -10,7 +10,9 @@
 use super::{FaceSink, Loaded, MeshError};
 use glam::{Vec2, Vec3};
 use ply_rs_bw::parser::{Parser, Reader};
-use ply_rs_bw::ply::{ElementDef, PropertyAccess, PropertyAccessResult, PropertyType, ScalarType};
+use ply_rs_bw::ply::{
+    ElementDef, Encoding, Header, PropertyAccess, PropertyAccessResult, PropertyType, ScalarType,
+};
 use std::path::Path;
 
 /// A vertex as the parser fills it: the properties this loader reads, by name, whatever their
@@ -186,6 +188,48 @@ fn color_properties(file: &Path, el: &ElementDef) -> Result<(bool, bool), MeshEr
     Ok((false, false))
 }
 
+/// The longest PLY header read.
+const MAX_HEADER_BYTES: u64 = 1 << 20;
+
+/// The fewest bytes one item of `el` takes in a file of `encoding`: binary scalars their
+/// size, a list at least its count; in ASCII each value at least a digit and a separator.
+fn min_item_bytes(el: &ElementDef, encoding: Encoding) -> u64 {
+    let size = |t: &ScalarType| match t {
+        ScalarType::Char | ScalarType::UChar => 1,
+        ScalarType::Short | ScalarType::UShort => 2,
+        ScalarType::Int | ScalarType::UInt | ScalarType::Float => 4,
+        ScalarType::Double => 8,
+    };
+    el.properties
+        .values()
+        .map(|p| match (encoding, &p.data_type) {
+            (Encoding::Ascii, _) => 2,
+            (_, PropertyType::Scalar(t)) => size(t),
+            (_, PropertyType::List(count, _)) => size(count),
+        })
+        .sum()
+}
+
+/// Refuses a header whose elements cannot fit in the `payload` bytes after it, before
+/// anything is allocated for them (issue #19: a header that declares 4 billion vertices).
+fn check_declared_sizes(path: &Path, header: &Header, payload: u64) -> Result<(), MeshError> {
+    let mut needed: u64 = 0;
+    for (name, el) in &header.elements {
+        let bytes = (el.count as u64).saturating_mul(min_item_bytes(el, header.encoding));
+        needed = needed.saturating_add(bytes);
+        if needed > payload {
+            return Err(MeshError::Truncated {
+                file: path.to_path_buf(),
+                detail: format!(
+                    "the header declares {} {name} elements, which take at least {bytes} bytes, but the file has {payload} bytes after its header",
+                    el.count
+                ),
+            });
+        }
+    }
+    Ok(())
+}
+
 fn read_error(file: &Path, e: std::io::Error) -> MeshError {
     let detail = e.to_string();
     let lower = detail.to_ascii_lowercase();
@@ -210,14 +254,32 @@ fn read_error(file: &Path, e: std::io::Error) -> MeshError {
 
 /// Reads the PLY file at `path` as one mesh with `material`.
 pub fn load_ply(path: &Path, material: u32) -> Result<Loaded, MeshError> {
-    let file = std::fs::File::open(path).map_err(|source| MeshError::Io {
+    let io = |source| MeshError::Io {
         file: path.to_path_buf(),
         source,
-    })?;
-    let mut reader = Reader::new(std::io::BufReader::with_capacity(1 << 20, file));
+    };
+    let file = std::fs::File::open(path).map_err(io)?;
+    let file_len = super::check_mesh_file(&file).map_err(io)?;
+    // the header is read through a window of MAX_HEADER_BYTES, so that a file without an
+    // `end_header` (or `/dev/zero` through a link) cannot make a line without end
+    let buffered = std::io::BufReader::with_capacity(1 << 20, file);
+    let mut reader = Reader::new(std::io::Read::take(buffered, MAX_HEADER_BYTES));
     let header = Parser::<Skipped>::new()
         .read_header(&mut reader)
-        .map_err(|e| read_error(path, std::io::Error::from(e)))?;
+        .map_err(|e| {
+            if reader.get_ref().limit() == 0 {
+                MeshError::Malformed {
+                    file: path.to_path_buf(),
+                    format: "PLY",
+                    detail: format!("no `end_header` in the first {MAX_HEADER_BYTES} bytes"),
+                }
+            } else {
+                read_error(path, std::io::Error::from(e))
+            }
+        })?;
+    let header_len = MAX_HEADER_BYTES - reader.get_ref().limit();
+    check_declared_sizes(path, &header, file_len.saturating_sub(header_len))?;
+    reader.get_mut().set_limit(u64::MAX);
     let missing = |what: &str| MeshError::Missing {
         file: path.to_path_buf(),
         what: what.to_string(),

@@ -1,0 +1,110 @@
+//! The limits on what a scene may ask for, in one place: each is checked before anything of
+//! that size is allocated, and an error that hits one names it (issue #19: hostile files made
+//! Snell allocate until the machine ran out of memory, or overflow its stack).
+//!
+//! The numbers are far above what real scenes use (the largest public Mitsuba 3 scenes have
+//! films of a few thousand pixels a side, a few levels of nesting, and meshes of a few
+//! gigabytes), so none of them needs to be raised to render a real scene. The ones whose size
+//! a user chooses on purpose (the image, the samples) say so in their message.
+
+use std::io::Read;
+use std::path::Path;
+
+/// The largest scene file (TOML or Mitsuba XML, each included file too): 256 MiB of text.
+pub const MAX_SCENE_FILE_BYTES: u64 = 256 << 20;
+
+/// The largest mesh file (OBJ, PLY, Mitsuba's serialized): 8 GiB (the largest public scanned
+/// meshes are about 1 GiB).
+pub const MAX_MESH_FILE_BYTES: u64 = 8 << 30;
+
+/// The largest image side, in pixels (pbrt-v4 and Mitsuba have no limit; 65,536 is the
+/// largest side a PNG viewer or an EXR tool commonly opens).
+pub const MAX_IMAGE_SIDE: u32 = 65_536;
+
+/// The most pixels an image may have: 2^28 (a 16k x 16k render), whose film (RGB, its weights
+/// and variance, f32) is about 7 GiB.
+pub const MAX_IMAGE_PIXELS: u64 = 1 << 28;
+
+/// The most worker threads (`--threads`): more than any machine has cores; asking the
+/// operating system for 100,000 threads fails after seconds of trying.
+pub const MAX_THREADS: usize = 1024;
+
+/// Reads the regular file `path` whole, refusing one larger than `max_bytes` (before reading
+/// it) and anything that is not a regular file (a device such as `/dev/zero` has no end).
+pub fn read_bounded(path: &Path, max_bytes: u64) -> std::io::Result<Vec<u8>> {
+    let file = std::fs::File::open(path)?;
+    let meta = file.metadata()?;
+    if !meta.is_file() {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "not a regular file",
+        ));
+    }
+    if meta.len() > max_bytes {
+        return Err(too_large(meta.len(), max_bytes));
+    }
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    // the file may grow while it is read: never read past the limit
+    file.take(max_bytes + 1).read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > max_bytes {
+        return Err(too_large(bytes.len() as u64, max_bytes));
+    }
+    Ok(bytes)
+}
+
+/// Why a text file could not be read.
+#[derive(Debug)]
+pub enum TextError {
+    Io(std::io::Error),
+    /// Not UTF-8: the text with invalid bytes replaced, and the byte offset of the first.
+    InvalidUtf8 {
+        text: String,
+        at: usize,
+    },
+}
+
+/// As [`read_bounded`], for a text file that must be UTF-8.
+pub fn read_text_bounded(path: &Path, max_bytes: u64) -> Result<String, TextError> {
+    let bytes = read_bounded(path, max_bytes).map_err(TextError::Io)?;
+    String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        // the text up to `at` is the same in the lossy copy, so `at` stays a position in it
+        let text = String::from_utf8_lossy(e.as_bytes()).into_owned();
+        TextError::InvalidUtf8 { text, at }
+    })
+}
+
+fn too_large(len: u64, max: u64) -> std::io::Error {
+    std::io::Error::new(
+        std::io::ErrorKind::InvalidInput,
+        format!("the file has {len} bytes, more than the {max} a file of this kind may have"),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn devices_are_not_read() {
+        let e = read_bounded(Path::new("/dev/zero"), 1 << 20).unwrap_err();
+        assert!(e.to_string().contains("not a regular file"), "{e}");
+    }
+
+    #[test]
+    fn a_file_over_the_limit_is_refused() {
+        let dir = std::env::temp_dir().join(format!("snell_limits_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("big.txt");
+        std::fs::write(&path, vec![b'a'; 100]).unwrap();
+        assert_eq!(read_bounded(&path, 100).unwrap().len(), 100);
+        let e = read_bounded(&path, 99).unwrap_err();
+        assert!(e.to_string().contains("100 bytes, more than the 99"), "{e}");
+        std::fs::write(&path, b"ab\n c\xff").unwrap();
+        match read_text_bounded(&path, 100) {
+            Err(TextError::InvalidUtf8 { at, .. }) => assert_eq!(at, 5),
+            other => panic!("{other:?}"),
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}

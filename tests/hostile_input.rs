@@ -1,0 +1,380 @@
+//! Hostile input (issue #19): each class of input that crashed Snell, hung it or made it
+//! allocate without bound is now a clear error (exit 2, no output, an existing file at the
+//! output path untouched) or, where the input is valid, a render that finishes. Each case is
+//! the one the issue found and a neighbour of it.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const SNELL: &str = env!("CARGO_BIN_EXE_snell");
+
+fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("snell-hostile-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+struct Run {
+    status: Option<i32>,
+    stderr: String,
+}
+
+/// Renders `dir/scene` to `dir/out.png` with `extra` arguments; a file is at the output path
+/// beforehand, so that a failed render can be seen to leave it alone.
+fn render_in(dir: &Path, scene: &str, extra: &[&str]) -> Run {
+    std::fs::write(dir.join("out.png"), b"old").unwrap();
+    let out = Command::new(SNELL)
+        .args(["render", "--quiet"])
+        .arg(dir.join(scene))
+        .arg("-o")
+        .arg(dir.join("out.png"))
+        .args(extra)
+        .output()
+        .unwrap();
+    Run {
+        status: out.status.code(),
+        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+    }
+}
+
+/// `scene` (bytes) as the file `name` in a fresh folder, rendered with `extra`.
+fn render_bytes(case: &str, name: &str, scene: &[u8], extra: &[&str]) -> (Run, PathBuf) {
+    let dir = temp_dir(case);
+    std::fs::write(dir.join(name), scene).unwrap();
+    (render_in(&dir, name, extra), dir)
+}
+
+/// An error: exit 2, `expect` in the message (and `at`, the file:line:col it names, if
+/// given), the old file at the output path untouched, no temporary file left.
+fn assert_refused(run: &Run, dir: &Path, at: Option<&str>, expect: &str) {
+    assert_eq!(run.status, Some(2), "{}", run.stderr);
+    assert!(run.stderr.contains(expect), "{}", run.stderr);
+    if let Some(at) = at {
+        assert!(run.stderr.contains(at), "expected {at} in {}", run.stderr);
+    }
+    assert!(!run.stderr.contains("panicked"), "{}", run.stderr);
+    assert_eq!(std::fs::read(dir.join("out.png")).unwrap(), b"old");
+    let left: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with('.') || n.contains("tmp"))
+        .collect();
+    assert!(left.is_empty(), "left behind: {left:?}");
+}
+
+const SPHERE: &str = r#"<shape type="sphere"><bsdf type="diffuse"/></shape>"#;
+
+fn xml(body: &str) -> String {
+    format!("<scene version=\"3.0.0\">\n{body}\n</scene>\n")
+}
+
+fn film(width: &str, height: &str) -> String {
+    format!(
+        r#"<sensor type="perspective"><film type="hdrfilm"><integer name="width" value="{width}"/><integer name="height" value="{height}"/></film></sensor>"#
+    )
+}
+
+/// 18 bytes whose syntax error lies at a two-byte character: the caret used to land inside
+/// it and panic. Also a character of four bytes and one at the very end.
+#[test]
+fn syntax_error_at_a_multibyte_character() {
+    for (case, text) in [
+        ("e-acute", "<scen v=\"\"><e e=\u{e9}"),
+        ("emoji", "<scene version=\"3.0.0\"><a b=\u{1f600}/></scene>"),
+        ("end", "<scene version=\"3.0.0\">\u{20ac}"),
+    ] {
+        let (run, dir) = render_bytes(case, "s.xml", text.as_bytes(), &[]);
+        assert_refused(&run, &dir, Some("s.xml:1:"), "malformed XML");
+    }
+}
+
+/// Elements nested 10,000 deep overflowed the stack; 128 is the limit, 100 still loads.
+#[test]
+fn deep_nesting() {
+    let nest = |n: usize| {
+        xml(&format!(
+            "<shape type=\"sphere\">{}{}</shape>",
+            "<bsdf type=\"twosided\">".repeat(n),
+            "</bsdf>".repeat(n)
+        ))
+    };
+    let (run, dir) = render_bytes("deep", "s.xml", nest(10_000).as_bytes(), &[]);
+    assert_refused(&run, &dir, Some("s.xml:2:"), "nested more than 128 deep");
+    // a long line is quoted around the caret, not whole
+    assert!(
+        run.stderr.len() < 2000,
+        "{} bytes of message",
+        run.stderr.len()
+    );
+    // 100 levels are read (and refused further on, for a twosided with no BSDF inside)
+    let (run, _) = render_bytes("deep100", "s.xml", nest(100).as_bytes(), &[]);
+    assert_eq!(run.status, Some(2), "{}", run.stderr);
+    assert!(!run.stderr.contains("nested more than"), "{}", run.stderr);
+}
+
+/// A tree of includes, each file including the next level ten times, would expand to
+/// millions of shapes: the number of files read is limited.
+#[test]
+fn include_trees_are_limited() {
+    let dir = temp_dir("includes");
+    let levels = 6;
+    for level in 0..levels {
+        let body = if level + 1 == levels {
+            SPHERE.to_owned()
+        } else {
+            format!("<include filename=\"l{}.xml\"/>\n", level + 1).repeat(10)
+        };
+        std::fs::write(dir.join(format!("l{level}.xml")), xml(&body)).unwrap();
+    }
+    let run = render_in(&dir, "l0.xml", &[]);
+    assert_refused(&run, &dir, None, "more than 4096 files included");
+}
+
+/// Integers beyond what a setting can hold are errors in the XML as in TOML, not cut to 32
+/// bits (2^32 samples rendered 0, a film 4294967328 wide rendered 32 wide).
+#[test]
+fn integers_out_of_range() {
+    let sampler = |spp: &str| {
+        xml(&format!(
+            r#"<sensor type="perspective"><sampler type="independent"><integer name="sample_count" value="{spp}"/></sampler><film type="hdrfilm"><integer name="width" value="4"/><integer name="height" value="4"/></film></sensor>{SPHERE}"#
+        ))
+    };
+    for (case, scene, message) in [
+        (
+            "spp2_32",
+            sampler("4294967296"),
+            "sample_count must lie between 1 and",
+        ),
+        ("spp0", sampler("0"), "sample_count must lie between 1 and"),
+        (
+            "wide",
+            xml(&format!("{}{SPHERE}", film("4294967328", "8"))),
+            "width must lie between",
+        ),
+        (
+            "depth",
+            xml(&format!(
+                r#"<integrator type="path"><integer name="max_depth" value="4294967297"/></integrator>{SPHERE}"#
+            )),
+            "max_depth must lie between -1 and",
+        ),
+        (
+            "seed",
+            xml(&format!(
+                r#"<sensor type="perspective"><sampler type="independent"><integer name="seed" value="-1"/></sampler></sensor>{SPHERE}"#
+            )),
+            "seed must lie between 0 and",
+        ),
+    ] {
+        let (run, dir) = render_bytes(case, "s.xml", scene.as_bytes(), &[]);
+        assert_refused(&run, &dir, Some("s.xml:2:"), message);
+    }
+}
+
+/// Images too large to allocate are refused before anything is allocated, from the scene
+/// (both formats) and from the command line.
+#[test]
+fn images_too_large() {
+    let huge = xml(&format!("{}{SPHERE}", film("100000", "100000")));
+    let (run, dir) = render_bytes("xml_huge", "s.xml", huge.as_bytes(), &[]);
+    assert_refused(
+        &run,
+        &dir,
+        Some("s.xml:2:"),
+        "must lie between 1 and 65536 pixels",
+    );
+    let big = xml(&format!("{}{SPHERE}", film("60000", "60000")));
+    let (run, dir) = render_bytes("xml_big", "s.xml", big.as_bytes(), &[]);
+    assert_refused(
+        &run,
+        &dir,
+        Some("s.xml:2:"),
+        "render it in pieces with a crop window",
+    );
+    let toml = "[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\nfov = 40\n[image]\nwidth = 8\nheight = 1000000000\n";
+    let (run, dir) = render_bytes("toml_huge", "s.toml", toml.as_bytes(), &[]);
+    assert_refused(
+        &run,
+        &dir,
+        Some("s.toml:7:10"),
+        "height must lie between 1 and 65536",
+    );
+    let small = xml(&format!("{}{SPHERE}", film("8", "8")));
+    let (run, dir) = render_bytes("cli_huge", "s.xml", small.as_bytes(), &["--width", "65537"]);
+    assert_refused(&run, &dir, None, "width must lie between 1 and 65536");
+}
+
+/// `--threads 100000` failed after 15 s of trying to make the threads.
+#[test]
+fn too_many_threads() {
+    let small = xml(&format!("{}{SPHERE}", film("8", "8")));
+    let (run, dir) = render_bytes(
+        "threads",
+        "s.xml",
+        small.as_bytes(),
+        &["--threads", "100000"],
+    );
+    assert_eq!(run.status, Some(2), "{}", run.stderr);
+    assert!(run.stderr.contains("not in 1..=1024"), "{}", run.stderr);
+    assert_eq!(std::fs::read(dir.join("out.png")).unwrap(), b"old");
+}
+
+/// A scene file that is not UTF-8 is an error at its first invalid byte.
+#[test]
+fn invalid_utf8() {
+    let (run, dir) = render_bytes("utf8_toml", "s.toml", b"[camera]\neye = \xff\n", &[]);
+    assert_refused(&run, &dir, Some("s.toml:2:7"), "invalid UTF-8");
+    let (run, dir) = render_bytes(
+        "utf8_xml",
+        "s.xml",
+        b"<scene version=\"3.0.0\">\n  \xc3(\n</scene>",
+        &[],
+    );
+    assert_refused(&run, &dir, Some("s.xml:2:3"), "invalid UTF-8");
+}
+
+fn mesh_scene(kind: &str, file: &str) -> String {
+    xml(&format!(
+        r#"<shape type="{kind}"><string name="filename" value="{file}"/></shape>"#
+    ))
+}
+
+/// Meshes that are devices (`/dev/zero`, `/dev/urandom`, through a link with the mesh's
+/// extension) were read until memory ran out.
+#[test]
+fn mesh_files_that_never_end() {
+    for (kind, device) in [
+        ("ply", "/dev/zero"),
+        ("obj", "/dev/urandom"),
+        ("serialized", "/dev/zero"),
+    ] {
+        let dir = temp_dir(&format!("dev_{kind}"));
+        let link = format!("device.{kind}");
+        std::os::unix::fs::symlink(device, dir.join(&link)).unwrap();
+        std::fs::write(dir.join("s.xml"), mesh_scene(kind, &link)).unwrap();
+        let run = render_in(&dir, "s.xml", &[]);
+        assert_refused(&run, &dir, Some("s.xml:2:"), "not a regular file");
+    }
+}
+
+/// A PLY header that declares more elements than the file can hold is refused before they
+/// are allocated; a header without `end_header` is refused after 1 MiB, not read forever.
+#[test]
+fn ply_headers_that_lie() {
+    let dir = temp_dir("ply_lies");
+    let header = |count: &str, format: &str| {
+        format!("ply\nformat {format} 1.0\nelement vertex {count}\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n")
+    };
+    let mut binary = header("4000000000", "binary_little_endian").into_bytes();
+    binary.extend_from_slice(&[0u8; 64]);
+    std::fs::write(dir.join("huge_bin.ply"), binary).unwrap();
+    std::fs::write(
+        dir.join("huge_ascii.ply"),
+        header("18446744073709551615", "ascii") + "0 0 0\n3 0 0 0\n",
+    )
+    .unwrap();
+    let mut endless = b"ply\nformat ascii 1.0\ncomment ".to_vec();
+    endless.extend(std::iter::repeat_n(b'x', 3 << 20));
+    std::fs::write(dir.join("endless.ply"), endless).unwrap();
+    for (file, message) in [
+        ("huge_bin.ply", "declares 4000000000 vertex elements"),
+        ("huge_ascii.ply", "vertex"),
+        ("endless.ply", "no `end_header` in the first 1048576 bytes"),
+    ] {
+        std::fs::write(dir.join("s.xml"), mesh_scene("ply", file)).unwrap();
+        let run = render_in(&dir, "s.xml", &[]);
+        assert_refused(&run, &dir, Some("s.xml:2:"), message);
+    }
+}
+
+/// Two facing mirrors with `max_depth` 2000 overflowed the Whitted integrator's stack; the
+/// recursion now runs on stacks sized for it, up to 10,000, and beyond that is an error.
+#[test]
+fn deep_whitted_recursion() {
+    let scene = r#"[camera]
+eye = [0.0, 0.0, 0.5]
+look_at = [0.0, 0.0, -1.0]
+fov = 30
+[image]
+width = 4
+height = 4
+[integrator]
+type = "whitted"
+max_depth = 5000
+[materials.mirror]
+type = "mirror"
+reflectance = [0.99, 0.99, 0.99]
+[[shapes]]
+type = "plane"
+point = [0, 0, -1]
+normal = [0, 0, 1]
+material = "mirror"
+[[shapes]]
+type = "plane"
+point = [0, 0, 1]
+normal = [0, 0, -1]
+material = "mirror"
+"#;
+    let (run, dir) = render_bytes("mirrors", "s.toml", scene.as_bytes(), &["--threads", "2"]);
+    assert_eq!(run.status, Some(0), "{}", run.stderr);
+    assert_ne!(std::fs::read(dir.join("out.png")).unwrap(), b"old");
+    let run = render_in(&dir, "s.toml", &["--max-depth", "10001"]);
+    assert_refused(&run, &dir, None, "max_depth must lie between 0 and 10000");
+    let deeper = scene.replace("max_depth = 5000", "max_depth = 20000");
+    std::fs::write(dir.join("s.toml"), deeper).unwrap();
+    let run = render_in(&dir, "s.toml", &[]);
+    assert_refused(
+        &run,
+        &dir,
+        Some("s.toml:10:13"),
+        "max_depth must lie between 0 and 10000",
+    );
+}
+
+/// Glass between two mirrors splits every ray in two at each of its faces: at max_depth 60
+/// that is 2^60 rays a pixel, a render that never ends. Each camera ray's tree is cut at
+/// the budget, and the render says so.
+#[test]
+fn branching_glass_is_cut_at_the_budget() {
+    let scene = r#"[camera]
+eye = [0.0, 0.0, 0.5]
+look_at = [0.0, 0.0, -1.0]
+fov = 30
+[image]
+width = 4
+height = 4
+[integrator]
+type = "whitted"
+max_depth = 60
+[materials.mirror]
+type = "mirror"
+reflectance = [0.99, 0.99, 0.99]
+[materials.glass]
+type = "dielectric"
+ior = 1.5
+[[shapes]]
+type = "plane"
+point = [0, 0, -1]
+normal = [0, 0, 1]
+material = "mirror"
+[[shapes]]
+type = "plane"
+point = [0, 0, 1]
+normal = [0, 0, -1]
+material = "mirror"
+[[shapes]]
+type = "sphere"
+center = [0, 0, 0]
+radius = 0.3
+material = "glass"
+"#;
+    let (run, _) = render_bytes("glass", "s.toml", scene.as_bytes(), &[]);
+    assert_eq!(run.status, Some(0), "{}", run.stderr);
+    assert!(
+        run.stderr
+            .contains("reached the Whitted integrator's budget of 16384 rays"),
+        "{}",
+        run.stderr
+    );
+}
