@@ -378,3 +378,172 @@ material = "glass"
         run.stderr
     );
 }
+
+fn scene_with_mesh(dir: &Path, file: &str, contents: &[u8]) -> Run {
+    std::fs::write(dir.join(file), contents).unwrap();
+    let kind = file.rsplit('.').next().unwrap();
+    let scene = xml(&format!(
+        "{}<shape type=\"{kind}\"><string name=\"filename\" value=\"{file}\"/></shape>",
+        film("4", "4")
+    ));
+    std::fs::write(dir.join("s.xml"), scene).unwrap();
+    render_in(dir, "s.xml", &[])
+}
+
+/// OBJ lines that `tobj` accepted silently or misread: an index of a texture coordinate or
+/// normal that does not exist, NaN and infinite numbers, too many or too few numbers, a word
+/// that is not a number; each is an error at the mesh file's line and column, quoted.
+#[test]
+fn obj_lines_that_were_accepted() {
+    let dir = temp_dir("obj_lines");
+    let tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+    for (body, at, message) in [
+        (
+            "f 1/5 2/5 3/5\n",
+            "m.obj:4:5",
+            "texture coordinate index 5 does not exist",
+        ),
+        (
+            "vn 0 0 1\nf 1//1 2//2 3//1\n",
+            "m.obj:5:11",
+            "normal index 2 does not exist",
+        ),
+        (
+            "vn nan 0 1\nf 1//1 2//1 3//1\n",
+            "m.obj:4:4",
+            "`nan` is not a finite number",
+        ),
+        ("vt 0 inf\n", "m.obj:4:6", "`inf` is not a finite number"),
+        ("v 1 2\n", "m.obj:4:1", "`v` needs 3 numbers"),
+        ("v 1 2 3 4 5\n", "m.obj:4:1", "not 5"),
+        ("v 1 x 3\n", "m.obj:4:5", "`x` is not a number"),
+        (
+            "f 1 2\n",
+            "m.obj:4:1",
+            "a face needs at least 3 vertices, not 2",
+        ),
+        (
+            "f 1 2 9\n",
+            "m.obj:4:7",
+            "position index 9 does not exist: 3 positions",
+        ),
+        ("f 1/1/1/1 2 3\n", "m.obj:4:3", "more than three indices"),
+    ] {
+        let run = scene_with_mesh(&dir, "m.obj", format!("{tri}{body}").as_bytes());
+        assert_refused(&run, &dir, Some(at), message);
+        assert!(
+            run.stderr.contains(" | "),
+            "the line is quoted: {}",
+            run.stderr
+        );
+    }
+    // vertex colours and negative indices are valid
+    let valid =
+        "v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\nvt 0 0\nvn 0 0 1\nf -3/-1/-1 -2/1/1 -1//1\n";
+    let run = scene_with_mesh(&dir, "m.obj", valid.as_bytes());
+    assert_eq!(run.status, Some(0), "{}", run.stderr);
+}
+
+/// PLY input that was accepted (values beyond an element's properties) or reported as a
+/// truncated file with a dump of the parser's state (a word that is not a number, `nan`,
+/// `inf`, a wrong first line, a bad header line): each is an error at its line and column.
+#[test]
+fn ply_lines_with_clear_errors() {
+    let dir = temp_dir("ply_lines");
+    let header = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+    for (body, at, message) in [
+        (
+            "0 0 0 7\n1 0 0\n0 1 0\n3 0 1 2\n",
+            "m.ply:10:7",
+            "a value after the element's 3 properties",
+        ),
+        (
+            "0 abc 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+            "m.ply:10:3",
+            "property `y` `abc` is not a finite number",
+        ),
+        (
+            "0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n",
+            "m.ply:11:3",
+            "`nan` is not a finite number",
+        ),
+        (
+            "0 0 0\n1 0 0\n0 1 -inf\n3 0 1 2\n",
+            "m.ply:12:5",
+            "`-inf` is not a finite number",
+        ),
+        (
+            "0 0 0\n1 0 0\n0 1 0\n3 0 1.5 2\n",
+            "m.ply:13:5",
+            "is not an integer",
+        ),
+        (
+            "0 0 0\n1 0 0\n0 1 0\n3 0 1\n",
+            "m.ply:13:6",
+            "the line ends before",
+        ),
+        ("0 0 0\n1 0 0\n", "m.ply", "truncated"),
+    ] {
+        let run = scene_with_mesh(&dir, "m.ply", format!("{header}{body}").as_bytes());
+        assert_refused(&run, &dir, Some(at), message);
+        assert!(!run.stderr.contains("ParseError"), "{}", run.stderr);
+    }
+    for (text, at, message) in [
+        (
+            "plyx\nformat ascii 1.0\nend_header\n",
+            "m.ply:1:1",
+            "a PLY file starts with the line `ply`",
+        ),
+        (
+            "ply\nformat ascii 1.0\nelement vertex x3\nend_header\n",
+            "m.ply:3:1",
+            "not a PLY header line",
+        ),
+    ] {
+        let run = scene_with_mesh(&dir, "m.ply", text.as_bytes());
+        assert_refused(&run, &dir, Some(at), message);
+        assert!(!run.stderr.contains("ParseError"), "{}", run.stderr);
+    }
+}
+
+/// `-D` on a TOML scene was ignored silently.
+#[test]
+fn defines_on_a_toml_scene() {
+    let toml = "[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\nfov = 40\n[image]\nwidth = 4\nheight = 4\n";
+    let (run, dir) = render_bytes("define_toml", "s.toml", toml.as_bytes(), &["-D", "spp=4"]);
+    assert_refused(&run, &dir, None, "a TOML scene has no $parameters to set");
+}
+
+/// An output path that is a folder is refused before rendering; an output name of 251
+/// characters (a valid name) is written, which failed when the temporary name was longer.
+#[test]
+fn output_paths() {
+    let toml = "[camera]\neye = [0, 0, 5]\nlook_at = [0, 0, 0]\nfov = 40\n[image]\nwidth = 4\nheight = 4\n";
+    let dir = temp_dir("outputs");
+    std::fs::write(dir.join("s.toml"), toml).unwrap();
+    std::fs::create_dir(dir.join("folder.png")).unwrap();
+    let out = Command::new(SNELL)
+        .args(["render", "--quiet"])
+        .arg(dir.join("s.toml"))
+        .arg("-o")
+        .arg(dir.join("folder.png"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("a folder is at that path"));
+    let long = format!("{}.png", "a".repeat(251));
+    let out = Command::new(SNELL)
+        .args(["render", "--quiet"])
+        .arg(dir.join("s.toml"))
+        .arg("-o")
+        .arg(dir.join(&long))
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(dir.join(&long).is_file());
+}

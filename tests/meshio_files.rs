@@ -271,55 +271,35 @@ fn obj_objects_polygons_and_degenerate() {
     assert_eq!(t.a.z, 1.0);
 }
 
+/// Bad OBJ lines are errors at their line and column (issue #19), found before `tobj`
+/// reads the file.
 #[test]
 fn obj_bad_cases() {
-    let e = load_mesh(&write("short.obj", b"v 0 0 0\nv 1 0 0\nf 1 2\n"), 0).unwrap_err();
+    let located = |name: &str, text: &[u8]| match load_mesh(&write(name, text), 0) {
+        Err(MeshError::Located(d)) => (d.line, d.column, d.message),
+        other => panic!("{name}: {other:?}"),
+    };
+    let (line, column, message) = located("short.obj", b"v 0 0 0\nv 1 0 0\nf 1 2\n");
+    assert_eq!((line, column), (3, 1));
+    assert!(message.contains("at least 3 vertices, not 2"), "{message}");
+    let (line, column, message) = located("range.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n");
+    assert_eq!((line, column), (4, 7));
     assert!(
-        matches!(
-            e,
-            MeshError::ShortFace {
-                item: 3,
-                count: 2,
-                ..
-            }
-        ),
-        "{e}"
+        message.contains("position index 4 does not exist: 3 positions"),
+        "{message}"
     );
+    let (line, column, message) = located("zero.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n");
+    assert_eq!((line, column), (4, 3));
     assert!(
-        e.to_string().contains("short.obj") && e.to_string().contains("line 3"),
-        "{e}"
+        message.contains("position index 0 does not exist"),
+        "{message}"
     );
-    let e = load_mesh(
-        &write("range.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"),
-        0,
-    )
-    .unwrap_err();
+    let (line, column, message) = located("nan.obj", b"v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n");
+    assert_eq!((line, column), (2, 3));
     assert!(
-        matches!(
-            e,
-            MeshError::IndexOutOfRange {
-                index: 4,
-                count: 3,
-                ..
-            }
-        ),
-        "{e}"
+        message.contains("`nan` is not a finite number"),
+        "{message}"
     );
-    let e = load_mesh(
-        &write("zero.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n"),
-        0,
-    )
-    .unwrap_err();
-    assert!(
-        matches!(e, MeshError::IndexOutOfRange { index: 0, .. }),
-        "{e}"
-    );
-    let e = load_mesh(
-        &write("nan.obj", b"v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n"),
-        0,
-    )
-    .unwrap_err();
-    assert!(matches!(e, MeshError::NanCoordinate { item: 1, .. }), "{e}");
 }
 
 /// Elements and properties the loader does not use are read past wherever they stand: a

@@ -131,6 +131,9 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
     settings.integrator.check()?;
     // reserve the output before spending time on the render
     let output = OutputFile::create(&args.output).map_err(|e| e.to_string())?;
+    output
+        .check_space(settings.image.width, settings.image.height)
+        .map_err(|e| e.to_string())?;
 
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(t) = args.threads {

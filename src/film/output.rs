@@ -58,11 +58,20 @@ impl OutputFile {
         let format = ImageFormat::from_path(target).ok_or_else(|| OutputError::UnknownFormat {
             path: target.to_owned(),
         })?;
-        let name = target
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        let temp = target.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
+        if target.is_dir() {
+            return Err(OutputError::Io {
+                path: target.to_owned(),
+                source: std::io::Error::new(
+                    std::io::ErrorKind::IsADirectory,
+                    "a folder is at that path",
+                ),
+            });
+        }
+        // a name of its own length, whatever the target's: a target name of 245 to 255
+        // bytes (the most a file system allows) made `.NAME.PID.tmp` too long
+        static COUNTER: std::sync::atomic::AtomicU32 = std::sync::atomic::AtomicU32::new(0);
+        let n = COUNTER.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let temp = target.with_file_name(format!(".snell-{}-{n}.tmp", std::process::id()));
         std::fs::File::create(&temp).map_err(|source| OutputError::Io {
             path: target.to_owned(),
             source,
@@ -77,6 +86,29 @@ impl OutputFile {
 
     pub fn path(&self) -> &Path {
         &self.target
+    }
+
+    /// Checks, before rendering, that the target's file system has room for an image of
+    /// `width` x `height` pixels as this format stores it at most (uncompressed), so that a
+    /// full disk is not found only once the render is done.
+    pub fn check_space(&self, width: u32, height: u32) -> Result<(), OutputError> {
+        let per_pixel = match self.format {
+            ImageFormat::Png => 3,
+            ImageFormat::Exr => 12,
+        };
+        let needed = width as u64 * height as u64 * per_pixel + (64 << 10);
+        match free_bytes(&self.temp) {
+            Some(free) if free < needed => Err(OutputError::Io {
+                path: self.target.clone(),
+                source: std::io::Error::new(
+                    std::io::ErrorKind::StorageFull,
+                    format!(
+                        "the image needs up to {needed} bytes, and its file system has {free} free"
+                    ),
+                ),
+            }),
+            _ => Ok(()),
+        }
     }
 
     /// Encodes `image` into the temporary file and renames it to the target.
@@ -146,6 +178,23 @@ impl Drop for OutputFile {
             let _ = std::fs::remove_file(&self.temp);
         }
     }
+}
+
+/// The bytes an unprivileged process may still write to the file system of `path`, if the
+/// system says.
+fn free_bytes(path: &Path) -> Option<u64> {
+    use std::os::unix::ffi::OsStrExt;
+    let c_path = std::ffi::CString::new(path.as_os_str().as_bytes()).ok()?;
+    let mut stat = std::mem::MaybeUninit::<libc::statvfs>::uninit();
+    // SAFETY: `c_path` is a NUL-terminated string that outlives the call, and `stat` points
+    // to writable memory of the size statvfs fills; it is read only if the call succeeded.
+    let ok = unsafe { libc::statvfs(c_path.as_ptr(), stat.as_mut_ptr()) } == 0;
+    if !ok {
+        return None;
+    }
+    // SAFETY: statvfs returned 0, so it filled `stat`.
+    let stat = unsafe { stat.assume_init() };
+    Some(stat.f_bavail.saturating_mul(stat.f_frsize))
 }
 
 /// Writes `image` to `path` in the format its extension names, atomically.

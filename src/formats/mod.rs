@@ -31,6 +31,15 @@ pub fn load_scene_with(path: &Path, options: &MitsubaOptions) -> Result<LoadedSc
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
     match ext.as_deref() {
+        // `-D` sets `$name`s, which only Mitsuba's format has: ignoring it would render
+        // something else than asked for
+        Some("toml") if !options.defines.is_empty() => Err(SceneError::Unsupported {
+            path: path.to_owned(),
+            message: format!(
+                "-D {}=...: a TOML scene has no $parameters to set (-D is for Mitsuba XML scenes)",
+                options.defines[0].0
+            ),
+        }),
         Some("toml") => load_toml_scene(path),
         Some("xml") => load_mitsuba(path, options),
         _ => Err(SceneError::UnknownFormat {

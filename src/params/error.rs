@@ -252,6 +252,9 @@ pub enum SceneError {
     },
     #[error("{}: unsupported scene format (expected a .toml or a Mitsuba .xml file)", path.display())]
     UnknownFormat { path: PathBuf },
+    /// An option that does not apply to this scene.
+    #[error("{}: {message}", path.display())]
+    Unsupported { path: PathBuf, message: String },
     #[error("{0}")]
     Invalid(Box<Diagnostic>),
 }

@@ -62,6 +62,9 @@ pub enum MeshError {
     Missing { file: PathBuf, what: String },
     #[error("{file}: unknown mesh format (expected .ply, .obj or .serialized)")]
     UnknownFormat { file: PathBuf },
+    /// An error at a line and column of a text mesh file, with the line quoted.
+    #[error("{0}")]
+    Located(Box<crate::params::Diagnostic>),
 }
 
 /// Checks that `file` is a regular file (a device such as `/dev/zero` never ends) of at most

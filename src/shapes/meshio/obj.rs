@@ -1,52 +1,135 @@
 //! Wavefront OBJ meshes, read with `tobj`: `v`, `vt`, `vn` and polygonal `f` lines (fan
 //! triangulated); every object and group becomes a mesh of its own.
 //!
-//! Before `tobj` parses the file we scan its face lines ourselves, so that a face with fewer
-//! than three vertices or an index out of range is reported with its line number.
+//! Before `tobj` parses the file we scan it ourselves ([`scan`]), so that what `tobj` would
+//! accept silently or misread is an error naming the line and column, with the line quoted:
+//! a face with fewer than three vertices, an index of a position, texture coordinate or
+//! normal that does not exist, a number that is not one (or is NaN or infinite), a vertex
+//! line with too few or too many numbers.
 
 use super::{FaceSink, Loaded, LoadedMesh, MeshError};
+use crate::params::Diagnostic;
 use glam::{Vec2, Vec3};
 use std::path::Path;
 
-/// Checks every `f` line: at least 3 vertices, position indices (1-based, or negative =
-/// relative to the end) within the vertices defined so far.
-fn scan_faces(path: &Path, text: &str) -> Result<(), MeshError> {
-    let mut vertices = 0i64;
-    for (lineno, line) in text.lines().enumerate() {
-        let mut words = line.split_whitespace();
-        match words.next() {
-            Some("v") => vertices += 1,
-            Some("f") => {
-                let refs: Vec<&str> = words.collect();
+/// The error at the bytes `span` of `text`, the file `path`.
+fn located(path: &Path, text: &str, span: std::ops::Range<usize>, message: String) -> MeshError {
+    MeshError::Located(Box::new(Diagnostic::at(path, text, span, message)))
+}
+
+/// The words of `line` (which starts at byte `start` of the file) with their byte ranges.
+fn words(line: &str, start: usize) -> impl Iterator<Item = (&str, std::ops::Range<usize>)> {
+    line.split_ascii_whitespace().map(move |w| {
+        let at = w.as_ptr() as usize - line.as_ptr() as usize + start;
+        (w, at..at + w.len())
+    })
+}
+
+/// Checks every line `tobj` reads: `v` (3 numbers, a 4th weight or 3 more for a colour),
+/// `vt` (1 to 3), `vn` (3), all finite; `f` with at least 3 references whose position,
+/// texture and normal indices (1-based, or negative = counted back from the last one
+/// defined) exist at that point of the file.
+fn scan(path: &Path, text: &str) -> Result<(), MeshError> {
+    // how many positions, texture coordinates and normals are defined so far
+    let mut defined = [0i64; 3];
+    let mut start = 0;
+    for line in text.split_inclusive('\n') {
+        let line_start = start;
+        start += line.len();
+        let mut ws = words(line, line_start);
+        let Some((keyword, kspan)) = ws.next() else {
+            continue;
+        };
+        let (kind, counts): (usize, &[usize]) = match keyword {
+            "v" => (0, &[3, 4, 6]),
+            "vt" => (1, &[1, 2, 3]),
+            "vn" => (2, &[3]),
+            "f" => {
+                let refs: Vec<_> = ws.collect();
                 if refs.len() < 3 {
-                    return Err(MeshError::ShortFace {
-                        file: path.to_path_buf(),
-                        element: "face on line".into(),
-                        item: lineno + 1,
-                        count: refs.len(),
-                    });
+                    return Err(located(
+                        path,
+                        text,
+                        kspan,
+                        format!("a face needs at least 3 vertices, not {}", refs.len()),
+                    ));
                 }
-                for r in refs {
-                    let first = r.split('/').next().unwrap_or("");
-                    let ix: i64 = first.parse().map_err(|_| MeshError::Malformed {
-                        file: path.to_path_buf(),
-                        format: "OBJ",
-                        detail: format!("line {}: bad vertex reference '{r}'", lineno + 1),
-                    })?;
-                    let zero_based = if ix < 0 { vertices + ix } else { ix - 1 };
-                    if ix == 0 || zero_based < 0 || zero_based >= vertices {
-                        return Err(MeshError::IndexOutOfRange {
-                            file: path.to_path_buf(),
-                            element: "face on line".into(),
-                            item: lineno + 1,
-                            index: ix,
-                            count: vertices as usize,
-                        });
+                for (r, span) in refs {
+                    if r.split('/').count() > 3 {
+                        return Err(located(
+                            path,
+                            text,
+                            span,
+                            format!("`{r}` has more than three indices (position/texture/normal)"),
+                        ));
+                    }
+                    let mut at = span.start;
+                    for (slot, part) in r.split('/').enumerate() {
+                        let part_span = at..at + part.len();
+                        at += part.len() + 1;
+                        // `1//3`: no texture coordinate; a position is required
+                        if part.is_empty() && slot > 0 {
+                            continue;
+                        }
+                        let names = ["position", "texture coordinate", "normal"];
+                        let Ok(ix) = part.parse::<i64>() else {
+                            return Err(located(
+                                path,
+                                text,
+                                part_span,
+                                format!("`{part}` is not a {} index", names[slot]),
+                            ));
+                        };
+                        let n = defined[slot];
+                        let zero_based = if ix < 0 { n + ix } else { ix - 1 };
+                        if ix == 0 || zero_based < 0 || zero_based >= n {
+                            return Err(located(
+                                path,
+                                text,
+                                part_span,
+                                format!(
+                                "{} index {ix} does not exist: {n} {}s are defined above this line",
+                                names[slot], names[slot]
+                            ),
+                            ));
+                        }
                     }
                 }
+                continue;
             }
-            _ => {}
+            _ => continue,
+        };
+        let mut count = 0;
+        for (w, span) in ws {
+            match w.parse::<f32>() {
+                Ok(x) if x.is_finite() => count += 1,
+                Ok(_) => {
+                    return Err(located(
+                        path,
+                        text,
+                        span,
+                        format!("`{w}` is not a finite number"),
+                    ))
+                }
+                // a comment may follow the numbers
+                Err(_) if w.starts_with('#') => break,
+                Err(_) => return Err(located(path, text, span, format!("`{w}` is not a number"))),
+            }
         }
+        if !counts.contains(&count) {
+            let expected = match kind {
+                0 => "3 numbers (x y z), 4 (x y z w) or 6 (x y z r g b)",
+                1 => "1 to 3 numbers (u v w)",
+                _ => "3 numbers (x y z)",
+            };
+            return Err(located(
+                path,
+                text,
+                kspan.start..line_start + line.trim_end().len(),
+                format!("`{keyword}` needs {expected}, not {count}"),
+            ));
+        }
+        defined[kind] += 1;
     }
     Ok(())
 }
@@ -60,7 +143,7 @@ pub fn load_obj(path: &Path, material: u32) -> Result<Loaded, MeshError> {
                 source,
             })?;
     let text = String::from_utf8_lossy(&bytes);
-    scan_faces(path, &text)?;
+    scan(path, &text)?;
     let options = tobj::LoadOptions {
         single_index: true,
         triangulate: true,

@@ -8,6 +8,7 @@
 //! attributes. Other elements and properties are skipped.
 
 use super::{FaceSink, Loaded, MeshError};
+use crate::params::Diagnostic;
 use glam::{Vec2, Vec3};
 use ply_rs_bw::parser::{Parser, Reader};
 use ply_rs_bw::ply::{
@@ -230,6 +231,142 @@ fn check_declared_sizes(path: &Path, header: &Header, payload: u64) -> Result<()
     Ok(())
 }
 
+/// Checks every line of an ASCII PLY's elements before ply-rs-bw reads them, which would
+/// ignore values beyond an element's properties and report a bad number as a truncated file
+/// with a dump of its parser's state: each line must hold exactly the element's values
+/// (a list's count, then that many), each a number of the property's type, finite.
+/// The header takes the first `header_len` bytes.
+fn check_ascii_payload(path: &Path, header: &Header, header_len: u64) -> Result<(), MeshError> {
+    use std::io::{BufRead, Read};
+    let io = |source| MeshError::Io {
+        file: path.to_path_buf(),
+        source,
+    };
+    let file = std::fs::File::open(path).map_err(io)?;
+    let mut lines = std::io::BufReader::new(file);
+    let mut head = Vec::new();
+    (&mut lines)
+        .take(header_len)
+        .read_to_end(&mut head)
+        .map_err(io)?;
+    let mut line = String::new();
+    let mut number = head.iter().filter(|&&b| b == b'\n').count();
+    for (name, el) in &header.elements {
+        for item in 0..el.count {
+            line.clear();
+            number += 1;
+            if lines.read_line(&mut line).map_err(io)? == 0 {
+                return Err(MeshError::Truncated {
+                    file: path.to_path_buf(),
+                    detail: format!("{item} of {} {name} elements", el.count),
+                });
+            }
+            let quoted = line.trim_end_matches(['\n', '\r']);
+            let error = |column: usize, width: usize, message: String| {
+                MeshError::Located(Box::new(Diagnostic {
+                    file: path.to_path_buf(),
+                    line: number,
+                    column,
+                    message,
+                    source_line: quoted.to_owned(),
+                    width,
+                }))
+            };
+            let mut values = quoted.split_ascii_whitespace().map(|w| {
+                let column = quoted[..w.as_ptr() as usize - quoted.as_ptr() as usize]
+                    .chars()
+                    .count()
+                    + 1;
+                (w, column)
+            });
+            for (prop, def) in &el.properties {
+                let (count_type, item_type) = match &def.data_type {
+                    PropertyType::Scalar(t) => (None, t),
+                    PropertyType::List(c, t) => (Some(c), t),
+                };
+                let mut read = |t: &ScalarType, what: &str| -> Result<f64, MeshError> {
+                    let Some((w, column)) = values.next() else {
+                        return Err(error(
+                            quoted.chars().count() + 1,
+                            1,
+                            format!("{name} {item}: the line ends before its {what}"),
+                        ));
+                    };
+                    let ok = if is_int(t) {
+                        w.parse::<i64>().ok().map(|x| x as f64)
+                    } else {
+                        w.parse::<f64>().ok().filter(|x| x.is_finite())
+                    };
+                    ok.ok_or_else(|| {
+                        let kind = if is_int(t) {
+                            "an integer"
+                        } else {
+                            "a finite number"
+                        };
+                        error(
+                            column,
+                            w.chars().count(),
+                            format!("{name} {item}: {what} `{w}` is not {kind}"),
+                        )
+                    })
+                };
+                match count_type {
+                    None => {
+                        read(item_type, &format!("property `{prop}`"))?;
+                    }
+                    Some(c) => {
+                        let n = read(c, &format!("list `{prop}`'s length"))?;
+                        for k in 0..n.max(0.0) as u64 {
+                            read(item_type, &format!("`{prop}` value {k}"))?;
+                        }
+                    }
+                }
+            }
+            if let Some((w, column)) = values.next() {
+                return Err(error(
+                    column,
+                    w.chars().count(),
+                    format!(
+                        "{name} {item}: a value after the element's {} properties",
+                        el.properties.len()
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// A header line ply-rs-bw cannot read, quoted, with what a header line may be.
+fn header_error(path: &Path, e: ply_rs_bw::parser::ParseError) -> MeshError {
+    use std::io::BufRead;
+    let Some(number) = e.line() else {
+        return read_error(path, std::io::Error::from(e));
+    };
+    let quoted = std::fs::File::open(path)
+        .ok()
+        .and_then(|f| {
+            std::io::BufReader::new(std::io::Read::take(f, MAX_HEADER_BYTES))
+                .lines()
+                .nth(number.saturating_sub(1))
+        })
+        .and_then(Result::ok)
+        .unwrap_or_default();
+    let message = if number == 1 {
+        "a PLY file starts with the line `ply`".to_owned()
+    } else {
+        "not a PLY header line: expected `format ascii|binary_little_endian|binary_big_endian 1.0`, `element NAME COUNT`, `property TYPE NAME`, `property list TYPE TYPE NAME`, `comment ...`, `obj_info ...` or `end_header`".to_owned()
+    };
+    MeshError::Located(Box::new(Diagnostic {
+        file: path.to_path_buf(),
+        line: number,
+        column: 1,
+        width: quoted.chars().count().max(1),
+        source_line: quoted,
+        message,
+    }))
+}
+
 fn read_error(file: &Path, e: std::io::Error) -> MeshError {
     let detail = e.to_string();
     let lower = detail.to_ascii_lowercase();
@@ -274,11 +411,14 @@ pub fn load_ply(path: &Path, material: u32) -> Result<Loaded, MeshError> {
                     detail: format!("no `end_header` in the first {MAX_HEADER_BYTES} bytes"),
                 }
             } else {
-                read_error(path, std::io::Error::from(e))
+                header_error(path, e)
             }
         })?;
     let header_len = MAX_HEADER_BYTES - reader.get_ref().limit();
     check_declared_sizes(path, &header, file_len.saturating_sub(header_len))?;
+    if header.encoding == Encoding::Ascii {
+        check_ascii_payload(path, &header, header_len)?;
+    }
     reader.get_mut().set_limit(u64::MAX);
     let missing = |what: &str| MeshError::Missing {
         file: path.to_path_buf(),
