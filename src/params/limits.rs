@@ -10,8 +10,10 @@
 use std::io::Read;
 use std::path::Path;
 
-/// The largest scene file (TOML or Mitsuba XML, each included file too): 256 MiB of text.
-pub const MAX_SCENE_FILE_BYTES: u64 = 256 << 20;
+/// The largest scene file (TOML or Mitsuba XML, each included file too): 64 MiB of text (a
+/// TOML parser holds a value of some 40 bytes for each number of an inline array, so a file
+/// of numbers takes some 20 times its size in memory).
+pub const MAX_SCENE_FILE_BYTES: u64 = 64 << 20;
 
 /// The largest mesh file (OBJ, PLY, Mitsuba's serialized): 8 GiB (the largest public scanned
 /// meshes are about 1 GiB).
