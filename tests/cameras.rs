@@ -183,6 +183,29 @@ fn perspective_parameters_as_mitsuba() {
     assert!((r.at(r.t_min).z - 1.0).abs() < 1e-5 && (r.at(r.t_max).z - 20.0).abs() < 1e-4);
 }
 
+/// The TOML camera's clip planes and principal point offset are Mitsuba's (the case above, in
+/// a camera looking down -z with +x to the right).
+#[test]
+fn toml_clip_planes_and_principal_point() {
+    let s = toml("fov = 90\nfov_axis = \"x\"\nprincipal_point_offset = [0.1, 0.2]\nnear_clip = 1\nfar_clip = 20").unwrap();
+    let r = s.settings.camera(&s.scene).ray(100.0, 50.0);
+    let d = r.dir / -r.dir.z;
+    assert!((d - Vec3::new(0.2, -0.2, -1.0)).length() < 1e-5, "{d}");
+    assert!((r.at(r.t_min).z - 4.0).abs() < 1e-5 && (r.at(r.t_max).z + 15.0).abs() < 1e-4);
+    // the defaults keep the TOML scenes as they were: rays from the eye, without end
+    let s = toml("fov = 90").unwrap();
+    let r = s.settings.camera(&s.scene).ray(100.0, 50.0);
+    assert_eq!((r.t_min, r.t_max), (0.0, f32::INFINITY));
+    for (camera, message) in [
+        ("fov = 40\nnear_clip = 2\nfar_clip = 1", "s.toml:5:13: the clip planes need 0 <= near_clip < far_clip"),
+        ("fov = 40\nnear_clip = -1", "s.toml:5:13: the clip planes need"),
+        ("type = \"thinlens\"\nfov = 40\naperture_radius = 0.1\nfocus_distance = 3\nprincipal_point_offset = [0.1, 0]", "a thinlens camera takes no `principal_point_offset`"),
+    ] {
+        let e = toml_error(camera);
+        assert!(e.contains(message), "{e}");
+    }
+}
+
 #[test]
 fn bad_camera_parameters() {
     let cases: [(String, &str); 10] = [

@@ -77,6 +77,12 @@ struct CameraFile {
     width: Option<S<f32>>,
     aperture_radius: Option<S<f32>>,
     focus_distance: Option<S<f32>>,
+    /// Mitsuba's clip planes: rays start and end at these distances along the view.
+    near_clip: Option<S<f32>>,
+    far_clip: Option<S<f32>>,
+    /// Mitsuba's `principal_point_offset_x/y` (perspective only): the image centre's shift
+    /// in fractions of the image width and height.
+    principal_point_offset: Option<S<[f32; 2]>>,
 }
 
 #[derive(Deserialize)]
@@ -772,7 +778,7 @@ impl Checker<'_> {
             ));
         }
         // the parameters of the other kinds are errors, not silently ignored
-        let foreign: [(&str, bool, &[&str]); 4] = [
+        let foreign: [(&str, bool, &[&str]); 5] = [
             ("fov", f.fov.is_some(), &["perspective", "thinlens"]),
             ("width", f.width.is_some(), &["orthographic"]),
             (
@@ -781,6 +787,11 @@ impl Checker<'_> {
                 &["thinlens"],
             ),
             ("focus_distance", f.focus_distance.is_some(), &["thinlens"]),
+            (
+                "principal_point_offset",
+                f.principal_point_offset.is_some(),
+                &["perspective"],
+            ),
         ];
         for (name, given, of) in foreign {
             if given && !of.contains(&kind) {
@@ -855,8 +866,45 @@ impl Checker<'_> {
                 }
             },
         };
+        // the TOML format's defaults (0 and infinity) keep its scenes as they were; Mitsuba's
+        // are 0.01 and 10000
+        let near_clip = match &f.near_clip {
+            Some(v) => self.finite(v, "near_clip")?,
+            None => 0.0,
+        };
+        let far_clip = match &f.far_clip {
+            Some(v) => self.finite(v, "far_clip")?,
+            None => f32::INFINITY,
+        };
+        if !(near_clip >= 0.0 && far_clip > near_clip) {
+            let at = f
+                .near_clip
+                .as_ref()
+                .or(f.far_clip.as_ref())
+                .map_or(c.span(), |v| v.span());
+            return Err(self.error(
+                at,
+                format!("the clip planes need 0 <= near_clip < far_clip, not {near_clip} and {far_clip}"),
+            ));
+        }
+        let principal_point_offset = match &f.principal_point_offset {
+            Some(v) => {
+                let [x, y] = *v.get_ref();
+                if !(x.is_finite() && y.is_finite()) {
+                    return Err(self.error(
+                        v.span(),
+                        "principal_point_offset must be two finite numbers",
+                    ));
+                }
+                (x, y)
+            }
+            None => (0.0, 0.0),
+        };
         Ok(CameraFrame {
             projection,
+            near_clip,
+            far_clip,
+            principal_point_offset,
             ..CameraFrame::look_at(eye, look_at, up, fov, fov_axis)
         })
     }
