@@ -6,12 +6,17 @@
 //! bit-identical whatever the number of threads or the order in which tiles finish. Splatted
 //! samples (a filter wider than a pixel) go into a block per tile, and the blocks are added in
 //! tile order ([`SplatBlock`]), which keeps that.
+//!
+//! An `aov` integrator's channels ([`render_channels`]) are its nested integrators' renders
+//! and first-hit passes through the same sample loop, three channels a pass, so they share
+//! its sample positions, filter and determinism.
 
 use crate::camera::Camera;
-use crate::film::{Image, SplatBlock};
+use crate::film::{ChannelImage, Image, SplatBlock};
 use crate::geometry::Ray;
+use crate::integrators::aov::first_hit_values;
 use crate::integrators::path::{PathBatch, BATCH};
-use crate::integrators::{Integrator, PathIntegrator, PathSettings, RayCounts};
+use crate::integrators::{AovIntegrator, Integrator, PathIntegrator, PathSettings, RayCounts};
 use crate::sampling::{PixelSampler, Sampler, SamplerKind};
 use crate::scene::Scene;
 use crate::settings::RenderSettings;
@@ -30,22 +35,29 @@ pub struct RenderOutput {
     pub rays: RayCounts,
 }
 
-/// The number of tiles of a render, for progress bars.
+/// The number of tiles of a render, for progress bars (an `aov` render's passes each count
+/// theirs).
 pub fn tile_count(settings: &RenderSettings) -> u64 {
     let [_, _, w, h] = settings.image.window();
-    (w.div_ceil(TILE_SIZE) * h.div_ceil(TILE_SIZE)) as u64
+    let passes = match &settings.integrator {
+        Integrator::Aov(aov) => aov.nested.len() + aov.first_hit_channel_count().div_ceil(3),
+        _ => 1,
+    };
+    (w.div_ceil(TILE_SIZE) * h.div_ceil(TILE_SIZE)) as u64 * passes as u64
 }
 
 /// Renders `scene` with `settings` on the current rayon thread pool, calling `on_tile` after
-/// each finished tile (from any thread).
+/// each finished tile (from any thread). The image of an `aov` integrator is its first nested
+/// integrator's (black without one: its `R G B` channels); [`render_channels`] renders all of
+/// its channels.
 pub fn render(
     scene: &Scene,
     settings: &RenderSettings,
     on_tile: &(dyn Fn() + Sync),
 ) -> RenderOutput {
     let camera = settings.camera(scene);
-    let (pixels, rays) = match settings.integrator {
-        Integrator::Whitted(w) => render_samples(
+    let (pixels, rays) = match &settings.integrator {
+        &Integrator::Whitted(w) => render_samples(
             settings,
             &camera,
             on_tile,
@@ -56,9 +68,9 @@ pub fn render(
                 }
             },
         ),
-        Integrator::Path(path) => render_paths(scene, settings, &camera, on_tile, path),
+        &Integrator::Path(path) => render_paths(scene, settings, &camera, on_tile, path),
         // direct light = two path segments, no Russian roulette
-        Integrator::Direct { hide_emitters } => render_paths(
+        &Integrator::Direct { hide_emitters } => render_paths(
             scene,
             settings,
             &camera,
@@ -69,12 +81,101 @@ pub fn render(
                 hide_emitters,
             },
         ),
+        Integrator::Aov(aov) => match aov.nested.first() {
+            Some(n) => return render(scene, &settings.with_integrator(&n.integrator), on_tile),
+            None => {
+                let [_, _, w, h] = settings.image.window();
+                ((Image::new(w, h), Image::new(w, h)), RayCounts::default())
+            }
+        },
     };
     let (image, variance) = pixels;
     RenderOutput {
         image,
         variance,
         rays,
+    }
+}
+
+/// The channels of an `aov` render, in Mitsuba's order ([`AovIntegrator::channel_names`]),
+/// and the rays it traced: each nested integrator rendered as it is alone (the same image bit
+/// for bit), then the first-hit channels ([`first_hit_values`]) three at a time through the
+/// sample loop of [`render_samples`] (the same sample positions, spp and filter as a render;
+/// one camera ray per sample and pass). A settings' integrator that is not `aov` gives its
+/// image as `R G B`.
+pub fn render_channels(
+    scene: &Scene,
+    settings: &RenderSettings,
+    on_tile: &(dyn Fn() + Sync),
+) -> (ChannelImage, RayCounts) {
+    let [_, _, w, h] = settings.image.window();
+    let mut out = ChannelImage::new(w, h);
+    let Integrator::Aov(aov) = &settings.integrator else {
+        let r = render(scene, settings, on_tile);
+        out.push_rgb("", &r.image);
+        return (out, r.rays);
+    };
+    let mut rays = RayCounts::default();
+    let nested: Vec<Image> = aov
+        .nested
+        .iter()
+        .map(|n| {
+            let r = render(scene, &settings.with_integrator(&n.integrator), on_tile);
+            rays.add(&r.rays);
+            r.image
+        })
+        .collect();
+    let camera = settings.camera(scene);
+    let channels = aov.first_hit_channels(scene);
+    let mut planes: Vec<Vec<f32>> = Vec::with_capacity(channels.len());
+    for three in channels.chunks(3) {
+        let ((image, _), counts) = render_samples(
+            settings,
+            &camera,
+            on_tile,
+            || (),
+            |_, rays, _, out, _| {
+                for (ray, o) in rays.iter().zip(out) {
+                    let mut v = [0.0; 3];
+                    first_hit_values(scene, ray, three, &mut v);
+                    *o = Vec3::from(v);
+                }
+            },
+        );
+        rays.add(&counts);
+        for c in 0..three.len() {
+            planes.push(image.pixels.iter().map(|p| p[c]).collect());
+        }
+    }
+    assemble_channels(aov, &nested, planes, &mut out);
+    (out, rays)
+}
+
+/// Puts the channels in Mitsuba's order: `R G B` (the first nested image, or black), each
+/// nested integrator's colour and alpha, then the AOVs (`planes` holds the alphas, then the
+/// AOVs' components, as [`AovIntegrator::first_hit_channels`] lists them).
+fn assemble_channels(
+    aov: &AovIntegrator,
+    nested: &[Image],
+    planes: Vec<Vec<f32>>,
+    out: &mut ChannelImage,
+) {
+    let names = aov.channel_names();
+    let mut names = names.into_iter();
+    let mut planes = planes.into_iter();
+    let black = Image::new(out.width, out.height);
+    out.push_rgb("", nested.first().unwrap_or(&black));
+    names.nth(2);
+    for (n, image) in aov.nested.iter().zip(nested) {
+        out.push_rgb(&format!("{}.", n.name), image);
+        names.nth(2);
+        out.push(
+            names.next().expect("a name per channel"),
+            planes.next().expect("an alpha"),
+        );
+    }
+    for (name, plane) in names.zip(planes) {
+        out.push(name, plane);
     }
 }
 

@@ -97,6 +97,16 @@ impl Scene {
         Some(self.shapes.surface(ray, &hit, self.needs_uv))
     }
 
+    /// The closest surface along `ray`, with its texture coordinates whatever the materials
+    /// read (for the `uv` AOV); otherwise as [`Scene::intersect`].
+    pub fn intersect_with_uv(&self, ray: &Ray) -> Option<SurfaceHit> {
+        let mut hit = self.accel.intersect(&self.shapes, ray)?;
+        if self.has_masks {
+            hit = self.through_masks(ray, hit)?;
+        }
+        Some(self.shapes.surface(ray, &hit, true))
+    }
+
     /// The first surface along `ray` from its hit `hit` on that is there: a masked surface
     /// lets the ray through with probability 1 - opacity (decided by a number hashed from
     /// the point and direction, `Material::blocks`), and the ray goes on from just past it.

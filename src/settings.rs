@@ -49,7 +49,7 @@ impl ImageSettings {
 }
 
 /// Everything about a render that is not the scene.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct RenderSettings {
     pub image: ImageSettings,
     pub integrator: Integrator,
@@ -59,5 +59,13 @@ impl RenderSettings {
     /// The scene's camera for this image's size.
     pub fn camera(&self, scene: &Scene) -> Camera {
         Camera::new(&scene.camera, self.image.width, self.image.height)
+    }
+
+    /// The same image with `integrator` (an `aov` integrator's nested ones).
+    pub fn with_integrator(&self, integrator: &Integrator) -> Self {
+        RenderSettings {
+            image: self.image,
+            integrator: integrator.clone(),
+        }
     }
 }

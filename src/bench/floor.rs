@@ -27,7 +27,7 @@ const CHUNK: usize = 256;
 /// The rays of a render of `scene` at `spp` samples a pixel, recorded on one thread.
 pub fn record(scene: &Scene, settings: &RenderSettings, spp: u32) -> Result<RayLog, String> {
     let mut scene = scene.clone();
-    let mut settings = *settings;
+    let mut settings = settings.clone();
     settings.image.spp = spp;
     let recording = scene.record_rays();
     let pool = rayon::ThreadPoolBuilder::new()

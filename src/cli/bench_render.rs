@@ -133,7 +133,7 @@ pub fn run(args: RenderBenchArgs) -> Result<(), String> {
         let reference = if reference_path.exists() {
             read_exr(&reference_path)?
         } else {
-            let mut high = settings;
+            let mut high = settings.clone();
             high.image.spp = args.reference_spp;
             high.image.seed = settings.image.seed + 1;
             eprintln!(
@@ -146,7 +146,7 @@ pub fn run(args: RenderBenchArgs) -> Result<(), String> {
             r
         };
         let relmse = compare(&image, &reference, 16).relative_mse;
-        let integrator = match settings.integrator {
+        let integrator = match &settings.integrator {
             Integrator::Path(p) => format!("path max_depth {}", p.max_depth),
             other => other.name().to_owned(),
         };

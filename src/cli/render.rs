@@ -2,10 +2,10 @@
 
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use snell::film::OutputFile;
+use snell::film::{ImageFormat, OutputFile, CHANNELS_NEED_EXR};
 use snell::formats::{load_scene_with, LoadedScene, MitsubaOptions};
 use snell::integrators::Integrator;
-use snell::render::{render, render_aov, tile_count, Aov};
+use snell::render::{render, render_aov, render_channels, tile_count, Aov};
 use snell::sampling::{FilterMode, SamplerKind};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -14,7 +14,8 @@ use std::time::Instant;
 pub struct RenderArgs {
     /// The scene file: Snell's TOML (see docs/scene-format.md) or a Mitsuba 3 XML scene.
     scene: PathBuf,
-    /// The image to write; the format follows the extension: .png or .exr.
+    /// The image to write; the format follows the extension: .png or .exr (an aov integrator's
+    /// channels need .exr).
     #[arg(short, long)]
     output: PathBuf,
     /// Samples per pixel (overrides the scene's).
@@ -125,6 +126,10 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
     } else if let Some(d) = args.max_depth {
         settings.integrator = settings.integrator.with_max_depth(d);
     }
+    let channels = aov.is_none() && matches!(settings.integrator, Integrator::Aov(_));
+    if channels && ImageFormat::from_path(&args.output) == Some(ImageFormat::Png) {
+        return Err(format!("{}: {CHANNELS_NEED_EXR}", args.output.display()));
+    }
     // reserve the output before spending time on the render
     let output = OutputFile::create(&args.output).map_err(|e| e.to_string())?;
 
@@ -155,20 +160,28 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
         bar
     };
     let start = Instant::now();
-    let out = pool.install(|| render(&scene, &settings, &|| bar.inc(1)));
+    let rays = if channels {
+        let (image, rays) = pool.install(|| render_channels(&scene, &settings, &|| bar.inc(1)));
+        bar.finish_and_clear();
+        output.commit_channels(&image).map_err(|e| e.to_string())?;
+        rays
+    } else {
+        let out = pool.install(|| render(&scene, &settings, &|| bar.inc(1)));
+        bar.finish_and_clear();
+        output.commit(&out.image).map_err(|e| e.to_string())?;
+        out.rays
+    };
     let seconds = start.elapsed().as_secs_f64();
-    bar.finish_and_clear();
-    output.commit(&out.image).map_err(|e| e.to_string())?;
-    if args.quiet && out.rays.dropped > 0 {
+    if args.quiet && rays.dropped > 0 {
         eprintln!(
             "warning: {} samples were NaN or infinite and dropped",
-            out.rays.dropped
+            rays.dropped
         );
     }
     if args.stats {
         let [_, _, w, h] = settings.image.window();
         let samples = w as f64 * h as f64 * settings.image.spp as f64;
-        let r = &out.rays;
+        let r = &rays;
         eprintln!(
             "loading     {:>10.3} s (of which building the BVH {:.3} s)",
             load_seconds, scene.build_seconds
@@ -208,7 +221,7 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
         eprintln!("dropped     {:>10} samples (NaN or infinite)", r.dropped);
     }
     if !args.quiet {
-        let rays = out.rays.total() as f64;
+        let total = rays.total() as f64;
         let [_, _, w, h] = settings.image.window();
         eprintln!(
             "{}: {}x{} at {} spp ({}) in {:.2} s (+{:.2} s loading), {:.2} M rays ({:.2} M camera, {:.2} M reflected/refracted, {:.2} M shadow), {:.2} M rays/s on {} threads, {} samples dropped (NaN or infinite)",
@@ -219,13 +232,13 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
             settings.integrator.name(),
             seconds,
             load_seconds,
-            rays / 1e6,
-            out.rays.camera as f64 / 1e6,
-            out.rays.secondary as f64 / 1e6,
-            out.rays.shadow as f64 / 1e6,
-            rays / seconds / 1e6,
+            total / 1e6,
+            rays.camera as f64 / 1e6,
+            rays.secondary as f64 / 1e6,
+            rays.shadow as f64 / 1e6,
+            total / seconds / 1e6,
             pool.current_num_threads(),
-            out.rays.dropped,
+            rays.dropped,
         );
     }
     Ok(())

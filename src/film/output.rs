@@ -7,7 +7,7 @@
 //! fails or is interrupted leaves only the temporary file's removal behind (on drop).
 
 use super::image::to_srgb8;
-use super::Image;
+use super::{ChannelImage, Image};
 use std::path::{Path, PathBuf};
 
 /// The image formats Snell writes.
@@ -79,6 +79,11 @@ impl OutputFile {
         &self.target
     }
 
+    /// The format the extension names.
+    pub fn format(&self) -> ImageFormat {
+        self.format
+    }
+
     /// Encodes `image` into the temporary file and renames it to the target.
     pub fn commit(mut self, image: &Image) -> Result<(), OutputError> {
         let encode_err = |message: String| OutputError::Encode {
@@ -147,6 +152,59 @@ impl Drop for OutputFile {
         }
     }
 }
+
+impl OutputFile {
+    /// Encodes the named channels of `image` as one OpenEXR layer (float32, the encoding of
+    /// [`OutputFile::commit`]) into the temporary file and renames it to the target. OpenEXR
+    /// stores the channels sorted by name, as Mitsuba's files have them. Only an `.exr`
+    /// target takes channels: a PNG is an error (Mitsuba's `hdrfilm` writes no PNG either).
+    pub fn commit_channels(mut self, image: &ChannelImage) -> Result<(), OutputError> {
+        use exr::prelude::{
+            AnyChannel, AnyChannels, Blocks, Compression, Encoding, FlatSamples, Image as ExrImage,
+            Layer, LayerAttributes, LineOrder, SmallVec, WritableImage,
+        };
+        if self.format != ImageFormat::Exr {
+            return Err(OutputError::Encode {
+                path: self.target.clone(),
+                message: CHANNELS_NEED_EXR.to_owned(),
+            });
+        }
+        let list: SmallVec<[AnyChannel<FlatSamples>; 4]> = image
+            .channels
+            .iter()
+            .map(|(name, values)| AnyChannel::new(name.as_str(), FlatSamples::F32(values.clone())))
+            .collect();
+        let encoding = Encoding {
+            compression: Compression::RLE,
+            blocks: Blocks::Tiles(exr::prelude::Vec2(64, 64)),
+            line_order: LineOrder::Increasing,
+        };
+        let layer = Layer::new(
+            (image.width as usize, image.height as usize),
+            LayerAttributes::default(),
+            encoding,
+            AnyChannels::sort(list),
+        );
+        ExrImage::from_layer(layer)
+            .write()
+            .non_parallel()
+            .to_file(&self.temp)
+            .map_err(|e| OutputError::Encode {
+                path: self.target.clone(),
+                message: e.to_string(),
+            })?;
+        std::fs::rename(&self.temp, &self.target).map_err(|source| OutputError::Io {
+            path: self.target.clone(),
+            source,
+        })?;
+        self.committed = true;
+        Ok(())
+    }
+}
+
+/// Why a multi-channel image cannot go to a PNG.
+pub const CHANNELS_NEED_EXR: &str =
+    "an aov render writes named channels, which only OpenEXR holds: use an .exr output (Mitsuba's hdrfilm writes no PNG either)";
 
 /// Writes `image` to `path` in the format its extension names, atomically.
 pub fn write_image(image: &Image, path: &Path) -> Result<(), OutputError> {

@@ -5,11 +5,15 @@
 //! tracer, [`path`] the path tracer (also the `direct` integrator, cut at two segments).
 //! Both read the scene through the same interfaces: `Scene::intersect` and `occluded`, the
 //! `Bsdf`'s `eval`, `pdf` and `sample` in the shading frame, and the `Emitter`s' `sample`.
+//! [`aov`] is Mitsuba's `aov` integrator: first-hit quantities as named channels, beside the
+//! images of nested integrators.
 
+pub mod aov;
 pub(crate) mod mis;
 pub mod path;
 pub mod whitted;
 
+pub use aov::AovIntegrator;
 pub use path::PathIntegrator;
 pub use whitted::WhittedIntegrator;
 
@@ -63,7 +67,7 @@ impl Default for PathSettings {
 }
 
 /// The integrator a scene asks for.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Integrator {
     /// Recursive ray tracing of the lecture.
     Whitted(WhittedIntegrator),
@@ -71,6 +75,8 @@ pub enum Integrator {
     Path(PathSettings),
     /// Direct lighting only: the path tracer with two segments.
     Direct { hide_emitters: bool },
+    /// First-hit AOVs as named channels, and nested integrators' images (Mitsuba's `aov`).
+    Aov(Box<AovIntegrator>),
 }
 
 /// A whole number of `p` in [min, max], `default` if not given.
@@ -94,13 +100,14 @@ fn integer_in(
 
 impl Integrator {
     /// The names of the kinds, as both scene formats write them.
-    pub const KINDS: &'static [&'static str] = &["whitted", "path", "direct"];
+    pub const KINDS: &'static [&'static str] = &["whitted", "path", "direct", "aov"];
 
     /// The integrator of the kind `p` names, built from its parameters: `whitted`
     /// (`max_depth` 8, `ambient` 0), `path` (Mitsuba's: `max_depth` -1 = unlimited,
     /// `rr_depth` 5, `hide_emitters`), `direct` (Mitsuba's, with one emitter and one BSDF
     /// sample: `emitter_samples`, `bsdf_samples`, `shading_samples` may only be 1;
-    /// `hide_emitters`).
+    /// `hide_emitters`), `aov` (Mitsuba's `aovs` string; nested integrators come from the
+    /// Mitsuba reader, which builds them itself with [`AovIntegrator::from_params`]).
     pub fn from_params(p: &mut Params) -> Result<Self, SceneError> {
         Ok(match p.kind.as_str() {
             "whitted" => Integrator::Whitted(WhittedIntegrator {
@@ -125,6 +132,7 @@ impl Integrator {
                     hide_emitters: p.boolean_or(&["hide_emitters"], false)?,
                 }
             }
+            "aov" => Integrator::Aov(Box::new(AovIntegrator::from_params(p, Vec::new())?)),
             _ => return Err(p.unknown_kind(Self::KINDS)),
         })
     }
@@ -165,7 +173,22 @@ impl Integrator {
                 p.max_depth = depth;
                 Integrator::Path(p)
             }
+            Integrator::Aov(mut a) => {
+                for n in &mut a.nested {
+                    n.integrator = n.integrator.clone().with_max_depth(depth);
+                }
+                Integrator::Aov(a)
+            }
             direct => direct,
+        }
+    }
+
+    /// Whether directly visible emitters (and the environment) are black.
+    pub fn hides_emitters(&self) -> bool {
+        match self {
+            Integrator::Path(p) => p.hide_emitters,
+            Integrator::Direct { hide_emitters } => *hide_emitters,
+            Integrator::Whitted(_) | Integrator::Aov(_) => false,
         }
     }
 
@@ -174,6 +197,7 @@ impl Integrator {
             Integrator::Whitted(_) => "whitted",
             Integrator::Path(_) => "path",
             Integrator::Direct { .. } => "direct",
+            Integrator::Aov(_) => "aov",
         }
     }
 }

@@ -20,7 +20,7 @@
 //! | `<bsdf>` | `diffuse`, `twosided`, `conductor`, `dielectric`; Snell's `phong`, `mirror`, `glass` |
 //! | `<emitter>` | `point`, `area` (inside a shape), `constant`, `directional`, `spot`, `projector`, `envmap` |
 //! | `<sensor>` | `perspective`, `orthographic`, `thinlens`, with `<film type="hdrfilm">`, `<rfilter>` `box`/`tent`/`gaussian`/`mitchell`/`catmullrom`/`lanczos` (splatted as Mitsuba's), `<sampler>` `independent`/`stratified`/`ldsampler` (as `sobol`) |
-//! | `<integrator>` | `path`, `direct`, `moment` (its nested integrator's image); Snell's `whitted` |
+//! | `<integrator>` | `path`, `direct`, `aov` (with nested integrators), `moment` (its nested integrator's image); Snell's `whitted` |
 
 mod document;
 mod properties;
@@ -33,7 +33,8 @@ use self::document::{read_document, Document, Element};
 use self::properties::{canonical_name, plugin_params};
 use crate::camera::{CameraFrame, FovAxis, Projection};
 use crate::formats::{LoadedScene, SceneError};
-use crate::integrators::{Integrator, PathSettings};
+use crate::integrators::aov::NestedIntegrator;
+use crate::integrators::{AovIntegrator, Integrator, PathSettings};
 use crate::lights::{light_from_params, AreaLight, Emitter};
 use crate::materials::composite::{self, Built};
 use crate::materials::{Bsdf, Diffuse, Material};
@@ -174,13 +175,49 @@ impl<'a> Builder<'a> {
     }
 
     fn integrator(&mut self, e: &'a Element) -> Result<Integrator> {
-        if e.attr("type").is_some_and(|t| t.value == "moment") {
-            return self.moment(e);
+        match e.attr("type").map(|t| t.value.as_str()) {
+            Some("moment") => return self.moment(e),
+            Some("aov") => return self.aov(e),
+            _ => {}
         }
         let mut p = self.plugin(e, "integrator", &[Integrator::KINDS, &["moment"]].concat())?;
         let integrator = Integrator::from_params(&mut p)?;
         p.finish(self.lenient, &mut self.warnings)?;
         Ok(integrator)
+    }
+
+    /// Mitsuba's `aov` integrator (src/integrators/aov.cpp) with its nested integrators, each
+    /// named by its `name` attribute or, unnamed, `_arg_N` (N counting the unnamed children,
+    /// as Mitsuba's parser names them). A nested `aov` is not supported.
+    fn aov(&mut self, e: &'a Element) -> Result<Integrator> {
+        let (mut p, objects) = plugin_params(self.doc, e, "integrator")?;
+        p.also_takes("<integrator>");
+        let mut nested = Vec::new();
+        let mut unnamed = 0;
+        for o in objects {
+            if o.tag != "integrator" {
+                self.unsupported_object(e, o)?;
+                continue;
+            }
+            if o.attr("type").is_some_and(|t| t.value == "aov") {
+                return Err(p.error(
+                    &o.loc,
+                    "an aov integrator cannot nest another aov integrator",
+                ));
+            }
+            let name = match o.attr("name") {
+                Some(a) => a.value.clone(),
+                None => {
+                    unnamed += 1;
+                    format!("_arg_{}", unnamed - 1)
+                }
+            };
+            let integrator = self.integrator(o)?;
+            nested.push(NestedIntegrator { name, integrator });
+        }
+        let aov = AovIntegrator::from_params(&mut p, nested)?;
+        p.finish(self.lenient, &mut self.warnings)?;
+        Ok(Integrator::Aov(Box::new(aov)))
     }
 
     /// Mitsuba's `moment` wrapper (src/integrators/moment.cpp): the image of its one nested
