@@ -277,6 +277,33 @@ mod tests {
         assert!(files.iter().all(|f| f == &files[0]));
     }
 
+    /// Named channels go to one EXR layer and come back by name (sorted, as OpenEXR keeps
+    /// them); a PNG target refuses them and leaves nothing.
+    #[test]
+    fn channels_round_trip_through_exr() {
+        let mut img = ChannelImage::new(3, 2);
+        img.push("R", vec![0.0, 1.0, 2.0, 3.0, 4.0, 5.0]);
+        img.push("dd.y.T", vec![4.5, 0.0, -1.0, 7.25, 1e-3, 2.0]);
+        img.push("my_image.A", vec![1.0, 0.0, 1.0, 1.0, 0.5, 0.0]);
+        let path = dir().join("channels.exr");
+        OutputFile::create(&path)
+            .unwrap()
+            .commit_channels(&img)
+            .unwrap();
+        let back = crate::film::read_exr_channels(&path).unwrap();
+        assert_eq!(back.names(), ["R", "dd.y.T", "my_image.A"]);
+        for (name, values) in &img.channels {
+            assert_eq!(back.channel(name).unwrap(), values.as_slice(), "{name}");
+        }
+        let png = dir().join("channels.png");
+        let e = OutputFile::create(&png)
+            .unwrap()
+            .commit_channels(&img)
+            .unwrap_err();
+        assert!(e.to_string().contains(CHANNELS_NEED_EXR));
+        assert!(!png.exists());
+    }
+
     #[test]
     fn bad_targets_fail_before_rendering() {
         assert!(matches!(
