@@ -231,8 +231,10 @@ fn noise_ratios(filter: &str, reference_file: &str) -> Vec<(&'static str, f64)> 
 /// 64 samples a pixel through the box filter, and through Mitsuba's Gaussian (splatted):
 /// the AOVs are filtered means of the samples as Mitsuba's film makes them. Measured ratios
 /// (fixed seeds): 0.83 .. 1.09 with the box filter, 0.87 .. 1.27 with the Gaussian; against
-/// the other filter's reference 2.0 .. 2.9 (box against Gaussian) and 7.7 .. 10.6, which the
-/// control below checks, so the bound 1.5 tells the filters apart.
+/// the other filter's reference 2.0 .. 2.9 (the box filter's AOVs against Mitsuba's Gaussian
+/// image, the control below) and 7.7 .. 10.6 (Gaussian against box), so the bound 1.5 tells
+/// the filters apart. The index AOV is left out: the rectangle's halves differ (see
+/// `pixel_centre_aovs_equal_mitsubas`).
 #[test]
 fn filtered_aovs_match_mitsuba() {
     for (filter, file) in [("box", "aov_box.exr"), ("gaussian", "aov_gaussian.exr")] {

@@ -288,7 +288,7 @@ fn splatted_filters_are_as_noisy_as_mitsuba() {
         let loaded = snell::formats::load_scene(&refs.join(format!("{scene}.xml"))).unwrap();
         let reference = read_exr(&refs.join(format!("{scene}.exr"))).unwrap();
         let relmse = |mode: FilterMode, seed: u64| {
-            let mut settings = loaded.settings;
+            let mut settings = loaded.settings.clone();
             settings.image.spp = 64;
             settings.image.seed = seed;
             settings.image.filter_mode = mode;

@@ -225,7 +225,7 @@ fn solid_angle_sampling_saves_noise() {
         let mut by_area = load_scene(&root(scene)).unwrap();
         by_area.scene.emitters.sample_triangles_by_area();
         let render = |l: &LoadedScene, spp: u32, seed: u64| {
-            let mut settings = l.settings;
+            let mut settings = l.settings.clone();
             settings.image.spp = spp;
             settings.image.seed = seed;
             snell::render::render(&l.scene, &settings, &|| {}).image

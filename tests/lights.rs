@@ -178,7 +178,7 @@ fn render(
     spp: u32,
     seed: u64,
 ) -> snell::film::Image {
-    let mut settings = loaded.settings;
+    let mut settings = loaded.settings.clone();
     settings.image.spp = spp;
     settings.image.seed = seed;
     snell::render::render(scene, &settings, &|| {}).image

@@ -159,7 +159,7 @@ fn direct_lighting_matches_mitsuba() {
         },
     ] {
         let mut s = scene("point_light");
-        s.settings.integrator = integrator;
+        s.settings.integrator = integrator.clone();
         assert_eq!(s.settings.image.spp, 64);
         let ours = render(&s.scene, &s.settings, &|| {}).image;
         let reference = read_exr(&shared("refs/point_light.exr")).unwrap();

@@ -167,7 +167,7 @@ fn check_feature_scene_by(name: &str, heavy_tailed: bool) -> (Vec3, f64, f64, f6
     };
     let loaded = snell::formats::load_scene(&dir.join(format!("{name}.xml"))).unwrap();
     let half = |seed: u64| {
-        let mut settings = loaded.settings;
+        let mut settings = loaded.settings.clone();
         settings.image.spp = 32;
         settings.image.seed = seed;
         snell::render::render(&loaded.scene, &settings, &|| {}).image
