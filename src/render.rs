@@ -100,7 +100,7 @@ pub fn render(
 /// The channels of an `aov` render, in Mitsuba's order ([`AovIntegrator::channel_names`]),
 /// and the rays it traced: each nested integrator rendered as it is alone (the same image bit
 /// for bit), then the first-hit channels ([`first_hit_values`]) three at a time through the
-/// sample loop of [`render_samples`] (the same sample positions, spp and filter as a render;
+/// sample loop of `render_samples` (the same sample positions, spp and filter as a render;
 /// one camera ray per sample and pass). A settings' integrator that is not `aov` gives its
 /// image as `R G B`.
 pub fn render_channels(

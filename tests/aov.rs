@@ -347,6 +347,11 @@ fn malformed_aovs_are_located_errors() {
             "s.xml:2:65: an aov integrator cannot nest another aov integrator",
         ),
         (
+            "nested_twice",
+            r#"<integrator type="aov"><string name="aovs" value="d:depth"/><integrator type="path" name="a"/><integrator type="direct" name="a"/></integrator>"#,
+            "s.xml:2:99: a nested integrator called `a` is written twice",
+        ),
+        (
             "nested_shape",
             r#"<integrator type="aov"><string name="aovs" value="d:depth"/><shape type="sphere"/></integrator>"#,
             "s.xml:2:65: unsupported <shape> in <integrator type=\"aov\">",

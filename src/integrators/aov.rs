@@ -133,6 +133,11 @@ impl AovIntegrator {
             )));
         };
         let mut aovs = Vec::new();
+        let mut written: Vec<String> = AovIntegrator {
+            aovs: Vec::new(),
+            nested: nested.clone(),
+        }
+        .channel_names();
         for (start, token) in tokens(&text) {
             let at = token_loc(&loc, &text, start, token.len());
             let mut parts = token.split(':');
@@ -154,22 +159,18 @@ impl AovIntegrator {
                     ),
                 ));
             };
+            // an EXR file holds one channel of a name
+            for suffix in kind.channel_suffixes() {
+                let channel = format!("{name}.{suffix}");
+                if written.contains(&channel) {
+                    return Err(p.error(&at, format!("the channel `{channel}` is written twice")));
+                }
+                written.push(channel);
+            }
             aovs.push(AovOutput {
                 name: name.to_owned(),
                 kind,
             });
-            let integrator = AovIntegrator {
-                aovs: aovs.clone(),
-                nested: nested.clone(),
-            };
-            let names = integrator.channel_names();
-            if let Some(dup) = names
-                .iter()
-                .enumerate()
-                .find(|(i, n)| names[..*i].contains(n))
-            {
-                return Err(p.error(&at, format!("the channel `{}` is written twice", dup.1)));
-            }
         }
         if aovs.is_empty() && nested.is_empty() {
             return Err(p.error(&loc, "the aovs string names no AOV"));

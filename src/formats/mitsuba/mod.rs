@@ -188,7 +188,8 @@ impl<'a> Builder<'a> {
 
     /// Mitsuba's `aov` integrator (src/integrators/aov.cpp) with its nested integrators, each
     /// named by its `name` attribute or, unnamed, `_arg_N` (N counting the unnamed children,
-    /// as Mitsuba's parser names them). A nested `aov` is not supported.
+    /// as Mitsuba 3.9.1 names them: path, direct name="dd", direct gave `_arg_0`, `dd`, `_arg_1`).
+    /// A nested `aov` is not supported.
     fn aov(&mut self, e: &'a Element) -> Result<Integrator> {
         let (mut p, objects) = plugin_params(self.doc, e, "integrator")?;
         p.also_takes("<integrator>");
@@ -212,6 +213,12 @@ impl<'a> Builder<'a> {
                     format!("_arg_{}", unnamed - 1)
                 }
             };
+            if nested.iter().any(|n: &NestedIntegrator| n.name == name) {
+                return Err(p.error(
+                    &o.loc,
+                    format!("a nested integrator called `{name}` is written twice"),
+                ));
+            }
             let integrator = self.integrator(o)?;
             nested.push(NestedIntegrator { name, integrator });
         }
