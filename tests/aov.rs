@@ -414,3 +414,36 @@ fn toml_aov_equals_the_older_first_hit_images() {
         }
     }
 }
+
+/// BSDFs without a diffuse colour: Mitsuba's albedo is its default π f(wi, n) (the glossy
+/// peak of a rough gold conductor and of a rough dielectric, aov_albedo.xml), which Snell's
+/// equals at the pixel centres: to 1e-4 but for the pixels at the spheres' rims (measured:
+/// 10 of 128 a channel, up to 0.3%, where the value falls steeply with the normal); where the
+/// camera sees nothing it is 0.
+#[test]
+fn albedo_of_rough_bsdfs_is_mitsubas_default() {
+    let s = load_scene_with(&refs().join("aov_albedo.xml"), &MitsubaOptions::default()).unwrap();
+    let ours = rendered(&s);
+    let theirs = reference("aov_albedo.exr");
+    let (mut lit, mut rim) = (0, 0);
+    for name in ["alb.R", "alb.G", "alb.B"] {
+        let (a, b) = (ours.channel(name).unwrap(), theirs.channel(name).unwrap());
+        for (i, (a, b)) in a.iter().zip(b).enumerate() {
+            let relative = (a - b).abs() / b.abs().max(1e-3);
+            assert!(relative < 5e-3, "{name} pixel {i}: {a} vs Mitsuba's {b}");
+            rim += (relative > 1e-4) as usize;
+            lit += (*b > 0.05) as usize;
+            assert_eq!(
+                *a == 0.0,
+                *b == 0.0,
+                "{name} pixel {i}: {a} vs Mitsuba's {b}"
+            );
+        }
+    }
+    eprintln!(
+        "{rim} of {} values differ by more than 1e-4, {lit} above 0.05",
+        3 * 128
+    );
+    assert!(rim <= 36, "{rim} values differ by more than 1e-4");
+    assert!(lit > 30, "{lit}");
+}

@@ -8,7 +8,7 @@
 //!
 //! | type | channels | value |
 //! | --- | --- | --- |
-//! | `albedo` | `.R .G .B` | the diffuse reflectance of the material there (textures evaluated) |
+//! | `albedo` | `.R .G .B` | the diffuse reflectance of the material there (textures evaluated; see [`diffuse_albedo`]) |
 //! | `depth` | `.T` | the distance along the camera ray from where it crosses the near clip plane (Mitsuba's `si.t`: its cameras start their rays there, with unit directions): the distance from the pinhole less `near_clip / cos θ`, not the z-depth |
 //! | `position` | `.X .Y .Z` | the world-space point |
 //! | `uv` | `.U .V` | the texture coordinates |
@@ -30,6 +30,7 @@
 
 use super::Integrator;
 use crate::geometry::Ray;
+use crate::materials::Bsdf;
 use crate::params::{Loc, Params, SceneError};
 use crate::scene::Scene;
 use crate::shapes::{PrimitiveId, SurfaceHit};
@@ -299,13 +300,22 @@ fn depth(hit: &SurfaceHit, ray: &Ray) -> f32 {
     (hit.t - ray.t_min) * ray.dir.length()
 }
 
-/// The diffuse reflectance of the material at `hit` (Mitsuba's `eval_diffuse_reflectance`;
-/// the same quantity as `snell render --aov albedo`).
+/// The diffuse reflectance of the material at `hit`, as Mitsuba 3.9.1's
+/// `BSDF::eval_diffuse_reflectance`: the diffuse colour of the BSDFs that override it (diffuse,
+/// plastics, principled: [`Bsdf::diffuse_reflectance`], as `snell render --aov albedo`), and
+/// for the others its default (include/mitsuba/render/bsdf.h), π times the BSDF evaluated from
+/// the camera direction into the shading normal: 0 for the smooth (delta) BSDFs, and the
+/// glossy peak of rough conductors and dielectrics.
 pub fn diffuse_albedo(scene: &Scene, hit: &SurfaceHit, ray: &Ray) -> glam::Vec3 {
     let front = hit.front_facing(ray.dir);
     let wo = -ray.dir.normalize();
-    let (bsdf, _, _) = scene.materials[hit.material as usize].at(hit, &scene.shapes, front, wo);
-    bsdf.diffuse_reflectance()
+    let (bsdf, frame, _) = scene.materials[hit.material as usize].at(hit, &scene.shapes, front, wo);
+    match bsdf {
+        Bsdf::RoughConductor(_) | Bsdf::RoughDielectric(_) => {
+            std::f32::consts::PI * bsdf.eval(&frame, wo, frame.n, front)
+        }
+        _ => bsdf.diffuse_reflectance(),
+    }
 }
 
 /// The triangle's index in its mesh; 0 for analytic shapes (Mitsuba's `si.prim_index`).

@@ -9,7 +9,9 @@ bitmap: R G B, the nested integrators' RGBA, then the AOVs):
   filter: every AOV is that of the ray through the centre, deterministic;
 - aov_box.exr: 64 independent samples a pixel, box filter;
 - aov_gaussian.exr: 64 independent samples a pixel, Gaussian filter (stddev 0.5), splatted;
-- aov_channels.txt: the film's channel names in its order (the EXR sorts them by name).
+- aov_channels.txt: the film's channel names in its order (the EXR sorts them by name);
+- aov_albedo.exr: the albedo AOV of aov_albedo.xml (rough conductor and dielectric) at the
+  pixel centres.
 """
 import os
 
@@ -48,6 +50,11 @@ def main():
     render("aov_gaussian", text, spp="64", sampler="independent", filter="gaussian")
     with open(os.path.join(HERE, "aov_channels.txt"), "w") as f:
         f.write("\n".join(names) + "\n")
+    with open(os.path.join(HERE, "aov_albedo.xml")) as f:
+        albedo = f.read()
+    one = '<integer name="sample_count" value="1"/>'
+    assert one in albedo
+    render("aov_albedo", albedo.replace(one, one + '<boolean name="jitter" value="false"/>'))
 
 
 if __name__ == "__main__":
