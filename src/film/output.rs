@@ -7,7 +7,7 @@
 //! fails or is interrupted leaves only the temporary file's removal behind (on drop).
 
 use super::image::to_srgb8;
-use super::Image;
+use super::{ChannelImage, Image};
 use std::path::{Path, PathBuf};
 
 /// The image formats Snell writes.
@@ -111,6 +111,11 @@ impl OutputFile {
         }
     }
 
+    /// The format the extension names.
+    pub fn format(&self) -> ImageFormat {
+        self.format
+    }
+
     /// Encodes `image` into the temporary file and renames it to the target.
     pub fn commit(mut self, image: &Image) -> Result<(), OutputError> {
         let encode_err = |message: String| OutputError::Encode {
@@ -197,6 +202,59 @@ fn free_bytes(path: &Path) -> Option<u64> {
     Some(stat.f_bavail.saturating_mul(stat.f_frsize))
 }
 
+impl OutputFile {
+    /// Encodes the named channels of `image` as one OpenEXR layer (float32, the encoding of
+    /// [`OutputFile::commit`]) into the temporary file and renames it to the target. OpenEXR
+    /// stores the channels sorted by name, as Mitsuba's files have them. Only an `.exr`
+    /// target takes channels: a PNG is an error (Mitsuba's `hdrfilm` writes no PNG either).
+    pub fn commit_channels(mut self, image: &ChannelImage) -> Result<(), OutputError> {
+        use exr::prelude::{
+            AnyChannel, AnyChannels, Blocks, Compression, Encoding, FlatSamples, Image as ExrImage,
+            Layer, LayerAttributes, LineOrder, SmallVec, WritableImage,
+        };
+        if self.format != ImageFormat::Exr {
+            return Err(OutputError::Encode {
+                path: self.target.clone(),
+                message: CHANNELS_NEED_EXR.to_owned(),
+            });
+        }
+        let list: SmallVec<[AnyChannel<FlatSamples>; 4]> = image
+            .channels
+            .iter()
+            .map(|(name, values)| AnyChannel::new(name.as_str(), FlatSamples::F32(values.clone())))
+            .collect();
+        let encoding = Encoding {
+            compression: Compression::RLE,
+            blocks: Blocks::Tiles(exr::prelude::Vec2(64, 64)),
+            line_order: LineOrder::Increasing,
+        };
+        let layer = Layer::new(
+            (image.width as usize, image.height as usize),
+            LayerAttributes::default(),
+            encoding,
+            AnyChannels::sort(list),
+        );
+        ExrImage::from_layer(layer)
+            .write()
+            .non_parallel()
+            .to_file(&self.temp)
+            .map_err(|e| OutputError::Encode {
+                path: self.target.clone(),
+                message: e.to_string(),
+            })?;
+        std::fs::rename(&self.temp, &self.target).map_err(|source| OutputError::Io {
+            path: self.target.clone(),
+            source,
+        })?;
+        self.committed = true;
+        Ok(())
+    }
+}
+
+/// Why a multi-channel image cannot go to a PNG.
+pub const CHANNELS_NEED_EXR: &str =
+    "an aov render writes named channels, which only OpenEXR holds: use an .exr output (Mitsuba's hdrfilm writes no PNG either)";
+
 /// Writes `image` to `path` in the format its extension names, atomically.
 pub fn write_image(image: &Image, path: &Path) -> Result<(), OutputError> {
     OutputFile::create(path)?.commit(image)
@@ -266,6 +324,33 @@ mod tests {
             })
             .collect();
         assert!(files.iter().all(|f| f == &files[0]));
+    }
+
+    /// Named channels go to one EXR layer and come back by name (sorted, as OpenEXR keeps
+    /// them); a PNG target refuses them and leaves nothing.
+    #[test]
+    fn channels_round_trip_through_exr() {
+        let mut img = ChannelImage::new(3, 2);
+        img.push("R", vec![0.0, 1.0, 2.0, 3.0, 4.0, 5.0]);
+        img.push("dd.y.T", vec![4.5, 0.0, -1.0, 7.25, 1e-3, 2.0]);
+        img.push("my_image.A", vec![1.0, 0.0, 1.0, 1.0, 0.5, 0.0]);
+        let path = dir().join("channels.exr");
+        OutputFile::create(&path)
+            .unwrap()
+            .commit_channels(&img)
+            .unwrap();
+        let back = crate::film::read_exr_channels(&path).unwrap();
+        assert_eq!(back.names(), ["R", "dd.y.T", "my_image.A"]);
+        for (name, values) in &img.channels {
+            assert_eq!(back.channel(name).unwrap(), values.as_slice(), "{name}");
+        }
+        let png = dir().join("channels.png");
+        let e = OutputFile::create(&png)
+            .unwrap()
+            .commit_channels(&img)
+            .unwrap_err();
+        assert!(e.to_string().contains(CHANNELS_NEED_EXR));
+        assert!(!png.exists());
     }
 
     #[test]
