@@ -418,7 +418,7 @@ fn toml_aov_equals_the_older_first_hit_images() {
 /// BSDFs without a diffuse colour: Mitsuba's albedo is its default π f(wi, n) (the glossy
 /// peak of a rough gold conductor and of a rough dielectric, aov_albedo.xml), which Snell's
 /// equals at the pixel centres: to 1e-4 but for the pixels at the spheres' rims (measured:
-/// 10 of 128 a channel, up to 0.3%, where the value falls steeply with the normal); where the
+/// 18 of 384 values, up to 0.3%, where the value falls steeply with the normal); where the
 /// camera sees nothing it is 0.
 #[test]
 fn albedo_of_rough_bsdfs_is_mitsubas_default() {
