@@ -168,6 +168,13 @@ impl OutputFile {
                 .map_err(|e| encode_err(e.to_string()))?;
             }
         }
+        self.rename_to_target()
+    }
+}
+
+impl OutputFile {
+    /// The last step of a commit: the complete temporary file takes the target's name.
+    fn rename_to_target(&mut self) -> Result<(), OutputError> {
         std::fs::rename(&self.temp, &self.target).map_err(|source| OutputError::Io {
             path: self.target.clone(),
             source,
@@ -242,12 +249,7 @@ impl OutputFile {
                 path: self.target.clone(),
                 message: e.to_string(),
             })?;
-        std::fs::rename(&self.temp, &self.target).map_err(|source| OutputError::Io {
-            path: self.target.clone(),
-            source,
-        })?;
-        self.committed = true;
-        Ok(())
+        self.rename_to_target()
     }
 }
 

@@ -35,6 +35,19 @@ pub const MAX_THREADS: usize = 1024;
 /// it) and anything that is not a regular file (a device such as `/dev/zero` has no end).
 pub fn read_bounded(path: &Path, max_bytes: u64) -> std::io::Result<Vec<u8>> {
     let file = std::fs::File::open(path)?;
+    let len = regular_file_len(&file, max_bytes)?;
+    let mut bytes = Vec::with_capacity(len as usize);
+    // the file may grow while it is read: never read past the limit
+    file.take(max_bytes + 1).read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > max_bytes {
+        return Err(too_large(bytes.len() as u64, max_bytes));
+    }
+    Ok(bytes)
+}
+
+/// The length of `file`, which must be a regular file (a device such as `/dev/zero` has no
+/// end) of at most `max_bytes`.
+pub fn regular_file_len(file: &std::fs::File, max_bytes: u64) -> std::io::Result<u64> {
     let meta = file.metadata()?;
     if !meta.is_file() {
         return Err(std::io::Error::new(
@@ -45,13 +58,7 @@ pub fn read_bounded(path: &Path, max_bytes: u64) -> std::io::Result<Vec<u8>> {
     if meta.len() > max_bytes {
         return Err(too_large(meta.len(), max_bytes));
     }
-    let mut bytes = Vec::with_capacity(meta.len() as usize);
-    // the file may grow while it is read: never read past the limit
-    file.take(max_bytes + 1).read_to_end(&mut bytes)?;
-    if bytes.len() as u64 > max_bytes {
-        return Err(too_large(bytes.len() as u64, max_bytes));
-    }
-    Ok(bytes)
+    Ok(meta.len())
 }
 
 /// Why a text file could not be read.

@@ -67,27 +67,14 @@ pub enum MeshError {
     Located(Box<crate::params::Diagnostic>),
 }
 
-/// Checks that `file` is a regular file (a device such as `/dev/zero` never ends) of at most
-/// [`MAX_MESH_FILE_BYTES`](crate::params::limits::MAX_MESH_FILE_BYTES), and returns its length.
-pub(crate) fn check_mesh_file(file: &std::fs::File) -> std::io::Result<u64> {
-    use crate::params::limits::MAX_MESH_FILE_BYTES;
-    let meta = file.metadata()?;
-    if !meta.is_file() {
-        return Err(std::io::Error::new(
-            std::io::ErrorKind::InvalidInput,
-            "not a regular file",
-        ));
-    }
-    if meta.len() > MAX_MESH_FILE_BYTES {
-        return Err(std::io::Error::new(
-            std::io::ErrorKind::InvalidInput,
-            format!(
-                "{} bytes, more than the {MAX_MESH_FILE_BYTES} a mesh file may have",
-                meta.len()
-            ),
-        ));
-    }
-    Ok(meta.len())
+/// The whole mesh file at `path`, read within the limits of
+/// [`read_bounded`](crate::params::limits::read_bounded) for mesh files.
+pub(crate) fn read_mesh_file(path: &Path) -> Result<Vec<u8>, MeshError> {
+    use crate::params::limits::{read_bounded, MAX_MESH_FILE_BYTES};
+    read_bounded(path, MAX_MESH_FILE_BYTES).map_err(|source| MeshError::Io {
+        file: path.to_path_buf(),
+        source,
+    })
 }
 
 /// One mesh read from a file (with its texture coordinates where the file has them).

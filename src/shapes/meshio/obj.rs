@@ -136,12 +136,7 @@ fn scan(path: &Path, text: &str) -> Result<(), MeshError> {
 
 /// Reads the OBJ file at `path`: one mesh per object or group, all with `material`.
 pub fn load_obj(path: &Path, material: u32) -> Result<Loaded, MeshError> {
-    let bytes =
-        crate::params::limits::read_bounded(path, crate::params::limits::MAX_MESH_FILE_BYTES)
-            .map_err(|source| MeshError::Io {
-                file: path.to_path_buf(),
-                source,
-            })?;
+    let bytes = super::read_mesh_file(path)?;
     let text = String::from_utf8_lossy(&bytes);
     scan(path, &text)?;
     let options = tobj::LoadOptions {

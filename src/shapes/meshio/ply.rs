@@ -396,7 +396,9 @@ pub fn load_ply(path: &Path, material: u32) -> Result<Loaded, MeshError> {
         source,
     };
     let file = std::fs::File::open(path).map_err(io)?;
-    let file_len = super::check_mesh_file(&file).map_err(io)?;
+    let file_len =
+        crate::params::limits::regular_file_len(&file, crate::params::limits::MAX_MESH_FILE_BYTES)
+            .map_err(io)?;
     // the header is read through a window of MAX_HEADER_BYTES, so that a file without an
     // `end_header` (or `/dev/zero` through a link) cannot make a line without end
     let buffered = std::io::BufReader::with_capacity(1 << 20, file);

@@ -45,12 +45,7 @@ const MAX_EXPANSION: u64 = 1032;
 /// Reads mesh `shape_index` (0: the first) of the `.serialized` file at `path`, with
 /// `material`.
 pub fn load_serialized(path: &Path, shape_index: u32, material: u32) -> Result<Loaded, MeshError> {
-    let bytes =
-        crate::params::limits::read_bounded(path, crate::params::limits::MAX_MESH_FILE_BYTES)
-            .map_err(|source| MeshError::Io {
-                file: path.to_path_buf(),
-                source,
-            })?;
+    let bytes = super::read_mesh_file(path)?;
     parse(path, &bytes, shape_index, material)
 }
 
