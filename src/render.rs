@@ -6,13 +6,19 @@
 //! bit-identical whatever the number of threads or the order in which tiles finish. Splatted
 //! samples (a filter wider than a pixel) go into a block per tile, and the blocks are added in
 //! tile order ([`SplatBlock`]), which keeps that.
+//!
+//! The particle tracer ([`crate::integrators::ptracer`]) has no tiles: its particles are cut
+//! into chunks of [`PARTICLE_CHUNK`], each with its own random stream (from the seed and the
+//! chunk's index), whose splats are recorded and played back onto the film in chunk order,
+//! a group of chunks at a time: the image is the same whatever the threads.
 
 use crate::camera::Camera;
-use crate::film::{Image, SplatBlock};
+use crate::film::{Image, ParticleFilm, SplatBlock};
 use crate::geometry::Ray;
 use crate::integrators::path::{PathBatch, BATCH};
-use crate::integrators::{Integrator, PathIntegrator, PathSettings, RayCounts};
-use crate::sampling::{PixelSampler, Sampler, SamplerKind};
+use crate::integrators::ptracer::ParticleTracer;
+use crate::integrators::{Integrator, ParticleSettings, PathIntegrator, PathSettings, RayCounts};
+use crate::sampling::{PixelSampler, SampleRng, Sampler, SamplerKind};
 use crate::scene::Scene;
 use crate::settings::RenderSettings;
 use glam::Vec3;
@@ -30,10 +36,44 @@ pub struct RenderOutput {
     pub rays: RayCounts,
 }
 
-/// The number of tiles of a render, for progress bars.
+/// The number of tiles of a render (of chunks of particles, for the particle tracer), for
+/// progress bars.
 pub fn tile_count(settings: &RenderSettings) -> u64 {
+    if let Integrator::ParticleTracer(_) = settings.integrator {
+        return particle_count(settings).div_ceil(PARTICLE_CHUNK);
+    }
     let [_, _, w, h] = settings.image.window();
     (w.div_ceil(TILE_SIZE) * h.div_ceil(TILE_SIZE)) as u64
+}
+
+/// Particles per chunk of the particle tracer.
+pub const PARTICLE_CHUNK: u64 = 4096;
+
+/// Chunks traced in parallel before their splats go onto the film (in chunk order): bounds
+/// the memory of the recorded splats (about 20 bytes each, a few per particle).
+const PARTICLE_CHUNKS_AT_ONCE: usize = 32;
+
+/// The particle tracer's number of particles: width x height x spp of the whole image, as
+/// Mitsuba's `AdjointIntegrator` traces (a crop window receives its share).
+pub fn particle_count(settings: &RenderSettings) -> u64 {
+    let i = &settings.image;
+    i.width as u64 * i.height as u64 * i.spp as u64
+}
+
+/// Distinguishes the particle tracer's random streams from the pixels' (a chunk's stream is
+/// `SampleRng::new(seed ^ PARTICLE_STREAMS, chunk, chunk >> 32, 0)`).
+const PARTICLE_STREAMS: u64 = 0x7074_7261_6365_7221;
+
+/// Why `scene` cannot be rendered with `settings`, if it cannot: only the particle tracer
+/// refuses some scenes ([`ParticleSettings::check`]). The scene formats and the command line
+/// ask before rendering.
+pub fn check(scene: &Scene, settings: &RenderSettings) -> Result<(), String> {
+    match settings.integrator {
+        Integrator::ParticleTracer(pt) => {
+            pt.check(scene, &settings.camera(scene), settings.image.spp)
+        }
+        _ => Ok(()),
+    }
 }
 
 /// Renders `scene` with `settings` on the current rayon thread pool, calling `on_tile` after
@@ -69,6 +109,11 @@ pub fn render(
                 hide_emitters,
             },
         ),
+        Integrator::ParticleTracer(pt) => {
+            let (image, rays) = render_particles(scene, settings, &camera, on_tile, pt);
+            let [_, _, w, h] = settings.image.window();
+            ((image, Image::new(w, h)), rays)
+        }
     };
     let (image, variance) = pixels;
     RenderOutput {
@@ -77,6 +122,65 @@ pub fn render(
         rays,
     }
 }
+
+/// The particle tracer's image of the settings' window (its variance is not estimated: the
+/// render's variance image stays zero), with the rays it traced. The caller has checked the
+/// scene with [`ParticleSettings::check`]; emitters it does not support start no paths.
+fn render_particles(
+    scene: &Scene,
+    settings: &RenderSettings,
+    camera: &Camera,
+    on_tile: &(dyn Fn() + Sync),
+    pt: ParticleSettings,
+) -> (Image, RayCounts) {
+    let image = &settings.image;
+    let [wx, wy, w, h] = image.window();
+    let mut film = ParticleFilm::new(wx as i32, wy as i32, w, h, image.filter);
+    let mut rays = RayCounts::default();
+    let total = particle_count(settings);
+    if scene.emitters.is_empty() || total == 0 {
+        return (film.develop(), rays);
+    }
+    let tracer = ParticleTracer {
+        settings: pt,
+        scene,
+        camera,
+        scale: 1.0 / image.spp as f32,
+    };
+    let chunks = total.div_ceil(PARTICLE_CHUNK);
+    let seed = image.seed ^ PARTICLE_STREAMS;
+    let mut first = 0u64;
+    while first < chunks {
+        let last = (first + PARTICLE_CHUNKS_AT_ONCE as u64).min(chunks);
+        let recorded: Vec<(Vec<Splat>, RayCounts)> = (first..last)
+            .into_par_iter()
+            .map(|chunk| {
+                let mut rng = SampleRng::new(seed, chunk as u32, (chunk >> 32) as u32, 0);
+                let mut splats = Vec::new();
+                let mut counts = RayCounts::default();
+                let begin = chunk * PARTICLE_CHUNK;
+                for _ in begin..(begin + PARTICLE_CHUNK).min(total) {
+                    tracer.trace(&mut rng, &mut counts, &mut |pos, value| {
+                        splats.push((pos, value))
+                    });
+                }
+                on_tile();
+                (splats, counts)
+            })
+            .collect();
+        for (splats, counts) in &recorded {
+            for &(pos, value) in splats {
+                film.splat(pos, value);
+            }
+            rays.add(counts);
+        }
+        first = last;
+    }
+    (film.develop(), rays)
+}
+
+/// A connection of the particle tracer to the camera: where it lands and its value.
+type Splat = ((f32, f32), Vec3);
 
 /// Every pixel's mean and variance with the path tracer of `settings`, its samples traced
 /// together (`PathIntegrator::radiance_batch`).

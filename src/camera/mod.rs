@@ -14,6 +14,7 @@ pub mod pinhole;
 pub mod thinlens;
 
 use crate::geometry::Ray;
+use glam::Vec3;
 pub use orthographic::OrthographicCamera;
 pub use pinhole::{CameraFrame, FovAxis, PinholeCamera};
 pub use thinlens::ThinLensCamera;
@@ -42,6 +43,20 @@ pub enum Camera {
     Pinhole(PinholeCamera),
     Orthographic(OrthographicCamera),
     ThinLens(ThinLensCamera),
+}
+
+/// The camera seen from a point of the scene ([`Camera::sample_direction`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SensorSample {
+    /// Where the point lands on the film, in pixels from the top-left corner.
+    pub film: (f32, f32),
+    /// The point of the camera (the eye, or the sampled point of the lens) to trace the
+    /// shadow ray to.
+    pub point: Vec3,
+    /// The camera's importance over the squared distance, divided by the density of the
+    /// lens point: what the connection's light is multiplied by (the cosine at the scene
+    /// point aside).
+    pub weight: f32,
 }
 
 impl Camera {
@@ -80,6 +95,19 @@ impl Camera {
             Camera::Pinhole(c) => c.ray(x, y),
             Camera::Orthographic(c) => c.ray(x, y),
             Camera::ThinLens(c) => c.ray(x, y, lens),
+        }
+    }
+
+    /// The connection from the scene point `p` to the camera, through the point of the lens
+    /// that `lens` picks (a thin lens; the others ignore it), for the particle tracer. `None`
+    /// where the camera does not see `p`, and for the orthographic camera, which has no
+    /// such connection here (the particle tracer refuses it).
+    #[inline]
+    pub fn sample_direction(&self, p: Vec3, lens: (f32, f32)) -> Option<SensorSample> {
+        match self {
+            Camera::Pinhole(c) => c.sample_direction(p),
+            Camera::Orthographic(_) => None,
+            Camera::ThinLens(c) => c.sample_direction(p, lens),
         }
     }
 

@@ -1,6 +1,6 @@
 //! The pinhole perspective camera.
 
-use super::Projection;
+use super::{Projection, SensorSample};
 use crate::geometry::Ray;
 use glam::Vec3;
 
@@ -145,6 +145,60 @@ impl PinholeCamera {
         let u = 2.0 * x / self.width - 1.0 + self.shift_x;
         let v = 1.0 - 2.0 * y / self.height - self.shift_y;
         (self.forward + u * self.tan_x * self.right + v * self.tan_y * self.up).normalize()
+    }
+
+    /// The film position (pixels from the top-left corner) that the point at `local` from
+    /// the eye projects to, with its depth along the viewing direction; `None` outside the
+    /// film (its edges included, as Mitsuba's) or behind the eye. The inverse of
+    /// [`Self::direction`].
+    #[inline]
+    pub fn film_position(&self, local: Vec3) -> Option<(f32, f32)> {
+        let z = local.dot(self.forward);
+        if !(z > 0.0) {
+            return None;
+        }
+        let u = local.dot(self.right) / (z * self.tan_x);
+        let v = local.dot(self.up) / (z * self.tan_y);
+        let x = (u - self.shift_x + 1.0) * 0.5 * self.width;
+        let y = (1.0 - self.shift_y - v) * 0.5 * self.height;
+        ((0.0..=self.width).contains(&x) && (0.0..=self.height).contains(&y)).then_some((x, y))
+    }
+
+    /// Whether the point at depth `z` along the viewing direction lies between the clip
+    /// planes.
+    #[inline]
+    pub fn within_clip(&self, z: f32) -> bool {
+        z >= self.near && z <= self.far
+    }
+
+    /// The area of the film's rectangle on the plane at distance 1 from the eye,
+    /// 4 tan_x tan_y: the camera's importance is 1 / (this cos^3 θ) per unit solid angle
+    /// (Mitsuba 3.9.1 src/sensors/perspective.cpp, `importance`).
+    #[inline]
+    pub fn plane_area(&self) -> f32 {
+        4.0 * self.tan_x * self.tan_y
+    }
+
+    /// The camera seen from the scene point `p` (the particle tracer's connection to the
+    /// sensor): where `p` lands on the film and the weight W_e / distance^2 =
+    /// 1 / (A cos^3 θ distance^2), with A = [`Self::plane_area`] (Mitsuba 3.9.1
+    /// perspective.cpp `sample_direction`; the cosine at `p` is the caller's). `None` outside
+    /// the film or the clip planes.
+    #[inline]
+    pub fn sample_direction(&self, p: Vec3) -> Option<SensorSample> {
+        let local = p - self.eye;
+        let z = local.dot(self.forward);
+        if !self.within_clip(z) {
+            return None;
+        }
+        let film = self.film_position(local)?;
+        let dist2 = local.length_squared();
+        let cos = z / dist2.sqrt();
+        Some(SensorSample {
+            film,
+            point: self.eye,
+            weight: 1.0 / (self.plane_area() * cos * cos * cos * dist2),
+        })
     }
 
     /// The camera ray through film position (x, y), in pixels from the top-left corner.

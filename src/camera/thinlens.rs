@@ -8,7 +8,7 @@
 //! map) and goes through that focus point, so what lies on the focal plane is sharp. The clip
 //! planes bound the ray by distance along the viewing direction, as for the pinhole.
 
-use super::{CameraFrame, PinholeCamera};
+use super::{CameraFrame, PinholeCamera, SensorSample};
 use crate::geometry::Ray;
 use crate::sampling::warp::uniform_disk;
 use glam::Vec3;
@@ -70,6 +70,43 @@ impl ThinLensCamera {
         ray.t_min = self.near / cos;
         ray.t_max = self.far / cos;
         ray
+    }
+}
+
+impl ThinLensCamera {
+    /// The camera seen from the scene point `p` through the point of the aperture that
+    /// `lens` picks (uniformly by area): where `p` lands on the film (the focal plane point
+    /// the ray from the lens point through `p` reaches, projected through the lens centre)
+    /// and the weight 1 / (A cos^3 θ distance^2), θ and the distance those of the ray from
+    /// the lens point. That is W_e G / pdf_lens with W_e = 1 / (A π r^2 cos^4 θ) (pbrt-v4
+    /// section 5.4.1, `PerspectiveCamera::We`), as Mitsuba 3.9.1 src/sensors/thinlens.cpp
+    /// `sample_direction` weighs it. `None` outside the film or the clip planes.
+    #[inline]
+    pub fn sample_direction(&self, p: Vec3, lens: (f32, f32)) -> Option<SensorSample> {
+        let (a, b) = uniform_disk(lens);
+        let origin = self.pinhole.eye
+            + (self.aperture_radius * a) * self.right
+            + (self.aperture_radius * b) * self.up;
+        if !self
+            .pinhole
+            .within_clip((p - self.pinhole.eye).dot(self.forward))
+        {
+            return None;
+        }
+        let local = p - origin;
+        let dist2 = local.length_squared();
+        let dist = dist2.sqrt();
+        let cos = local.dot(self.forward) / dist;
+        if !(cos > 0.0) {
+            return None;
+        }
+        let focus = origin + local * (self.focus_distance / (cos * dist));
+        let film = self.pinhole.film_position(focus - self.pinhole.eye)?;
+        Some(SensorSample {
+            film,
+            point: origin,
+            weight: 1.0 / (self.pinhole.plane_area() * cos * cos * cos * dist2),
+        })
     }
 }
 

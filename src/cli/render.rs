@@ -125,6 +125,8 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
     } else if let Some(d) = args.max_depth {
         settings.integrator = settings.integrator.with_max_depth(d);
     }
+    snell::render::check(&scene, &settings)
+        .map_err(|why| format!("{}: {why}", args.scene.display()))?;
     // reserve the output before spending time on the render
     let output = OutputFile::create(&args.output).map_err(|e| e.to_string())?;
 

@@ -38,10 +38,51 @@ pub struct SplatBlock {
     y0: i32,
     width: u32,
     height: u32,
-    radius: f32,
+    filter: DiscretisedFilter,
+    sums: Vec<SplatSums>,
+}
+
+/// A filter discretised as Mitsuba's CPU `ImageBlock` discretises it.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct DiscretisedFilter {
+    pub radius: f32,
     /// The filter at FILTER_RESOLUTION points of [0, radius), and 0 (see [`Self::weight`]).
     table: [f32; FILTER_RESOLUTION + 1],
-    sums: Vec<SplatSums>,
+}
+
+impl DiscretisedFilter {
+    pub fn new(filter: PixelFilter) -> Self {
+        DiscretisedFilter {
+            radius: filter.radius(),
+            table: std::array::from_fn(|i| {
+                if i < FILTER_RESOLUTION {
+                    filter.eval(i as f32 * filter.radius() / FILTER_RESOLUTION as f32)
+                } else {
+                    0.0
+                }
+            }),
+        }
+    }
+
+    /// The filter's weight at offset `x`, discretised as Mitsuba's CPU `ImageBlock` does
+    /// (Mitsuba 3.9.1 include/mitsuba/core/rfilter.h `eval_discretized`: the value at the
+    /// start of the 1/31 of the radius that `x` falls in).
+    #[inline]
+    pub fn weight(&self, x: f32) -> f32 {
+        let i =
+            ((x.abs() * (FILTER_RESOLUTION as f32 / self.radius)) as usize).min(FILTER_RESOLUTION);
+        self.table[i]
+    }
+
+    /// The pixels whose centres lie within the radius of `p` along one axis: the first and
+    /// the last, relative to `origin`, clipped to [0, size).
+    #[inline]
+    pub fn range(&self, p: f32, origin: i32, size: u32) -> (i32, i32) {
+        let r = self.radius;
+        let lo = ((p - r - 0.5).ceil() as i32 - origin).max(0);
+        let hi = ((p + r - 0.5).floor() as i32 - origin).min(size as i32 - 1);
+        (lo, hi)
+    }
 }
 
 /// Points of the filter's discretisation, as Mitsuba 3.9.1's `MI_FILTER_RESOLUTION`.
@@ -55,14 +96,7 @@ impl SplatBlock {
             y0,
             width,
             height,
-            radius: filter.radius(),
-            table: std::array::from_fn(|i| {
-                if i < FILTER_RESOLUTION {
-                    filter.eval(i as f32 * filter.radius() / FILTER_RESOLUTION as f32)
-                } else {
-                    0.0
-                }
-            }),
+            filter: DiscretisedFilter::new(filter),
             sums: vec![SplatSums::default(); (width * height) as usize],
         }
     }
@@ -72,28 +106,17 @@ impl SplatBlock {
         (filter.radius() - 0.5).ceil().max(0.0) as u32
     }
 
-    /// The filter's weight at offset `x`, discretised as Mitsuba's CPU `ImageBlock` does
-    /// (Mitsuba 3.9.1 include/mitsuba/core/rfilter.h `eval_discretized`: the value at the
-    /// start of the 1/31 of the radius that `x` falls in).
     #[inline]
     fn weight(&self, x: f32) -> f32 {
-        let i =
-            ((x.abs() * (FILTER_RESOLUTION as f32 / self.radius)) as usize).min(FILTER_RESOLUTION);
-        self.table[i]
+        self.filter.weight(x)
     }
 
     /// Splats radiance `l` at film position `pos` (pixels from the image's top-left corner):
     /// into each pixel of the block whose centre is within the filter's radius.
     #[inline]
     pub fn put(&mut self, pos: (f32, f32), l: Vec3) {
-        let r = self.radius;
-        let range = |p: f32, origin: i32, size: u32| {
-            let lo = ((p - r - 0.5).ceil() as i32 - origin).max(0);
-            let hi = ((p + r - 0.5).floor() as i32 - origin).min(size as i32 - 1);
-            (lo, hi)
-        };
-        let (x_lo, x_hi) = range(pos.0, self.x0, self.width);
-        let (y_lo, y_hi) = range(pos.1, self.y0, self.height);
+        let (x_lo, x_hi) = self.filter.range(pos.0, self.x0, self.width);
+        let (y_lo, y_hi) = self.filter.range(pos.1, self.y0, self.height);
         let l2 = l * l;
         for y in y_lo..=y_hi {
             let wy = self.weight((self.y0 + y) as f32 + 0.5 - pos.1);

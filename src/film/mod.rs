@@ -1,14 +1,17 @@
 //! The film: the image being rendered (the splatting of samples through the reconstruction
-//! filter in [`block`]), and its output as PNG or EXR.
+//! filter in [`block`], the particle tracer's light splatted
+//! from the scene in [`particle`]), and its output as PNG or EXR.
 
 pub mod block;
 pub mod compare;
 pub mod image;
 pub mod input;
 pub mod output;
+pub mod particle;
 
 pub use block::SplatBlock;
 pub use compare::{compare, error_image, Comparison};
 pub use image::Image;
 pub use input::read_exr;
 pub use output::{write_image, ImageFormat, OutputError, OutputFile};
+pub use particle::ParticleFilm;

@@ -462,9 +462,15 @@ impl Checker<'_> {
         }
         self.warnings.extend(warnings);
         crate::textures::mesh_attribute::check_shapes(&materials, &shapes, &self.sources)?;
+        let scene = Scene::new(camera, materials, lights, shapes);
+        let settings = RenderSettings { image, integrator };
+        if let (Some(table), Err(why)) = (&file.integrator, crate::render::check(&scene, &settings))
+        {
+            return Err(self.error(table.span(), why));
+        }
         Ok(LoadedScene {
-            scene: Scene::new(camera, materials, lights, shapes),
-            settings: RenderSettings { image, integrator },
+            scene,
+            settings,
             warnings: self.warnings,
         })
     }

@@ -2,15 +2,18 @@
 //!
 //! [`Integrator`] is the render setting that names one and its parameters (built from either
 //! scene format by [`Integrator::from_params`]); [`whitted`] is the lecture's recursive ray
-//! tracer, [`path`] the path tracer (also the `direct` integrator, cut at two segments).
-//! Both read the scene through the same interfaces: `Scene::intersect` and `occluded`, the
+//! tracer, [`path`] the path tracer (also the `direct` integrator, cut at two segments),
+//! [`ptracer`] the particle tracer, which starts paths on the emitters and splats their light
+//! onto the film through the camera. They read the scene through the same interfaces: `Scene::intersect` and `occluded`, the
 //! `Bsdf`'s `eval`, `pdf` and `sample` in the shading frame, and the `Emitter`s' `sample`.
 
 pub(crate) mod mis;
 pub mod path;
+pub mod ptracer;
 pub mod whitted;
 
 pub use path::PathIntegrator;
+pub use ptracer::ParticleSettings;
 pub use whitted::WhittedIntegrator;
 
 use crate::params::{Params, SceneError};
@@ -71,10 +74,12 @@ pub enum Integrator {
     Path(PathSettings),
     /// Direct lighting only: the path tracer with two segments.
     Direct { hide_emitters: bool },
+    /// Particle tracing: paths from the emitters, connected to the camera at every vertex.
+    ParticleTracer(ParticleSettings),
 }
 
 /// A whole number of `p` in [min, max], `default` if not given.
-fn integer_in(
+pub(crate) fn integer_in(
     p: &mut Params,
     name: &str,
     default: i64,
@@ -94,13 +99,14 @@ fn integer_in(
 
 impl Integrator {
     /// The names of the kinds, as both scene formats write them.
-    pub const KINDS: &'static [&'static str] = &["whitted", "path", "direct"];
+    pub const KINDS: &'static [&'static str] = &["whitted", "path", "direct", "ptracer"];
 
     /// The integrator of the kind `p` names, built from its parameters: `whitted`
     /// (`max_depth` 8, `ambient` 0), `path` (Mitsuba's: `max_depth` -1 = unlimited,
     /// `rr_depth` 5, `hide_emitters`), `direct` (Mitsuba's, with one emitter and one BSDF
     /// sample: `emitter_samples`, `bsdf_samples`, `shading_samples` may only be 1;
-    /// `hide_emitters`).
+    /// `hide_emitters`), `ptracer` (Mitsuba's: `max_depth`, `rr_depth`, `hide_emitters`,
+    /// `samples_per_pass`: [`ParticleSettings::from_params`]).
     pub fn from_params(p: &mut Params) -> Result<Self, SceneError> {
         Ok(match p.kind.as_str() {
             "whitted" => Integrator::Whitted(WhittedIntegrator {
@@ -125,6 +131,7 @@ impl Integrator {
                     hide_emitters: p.boolean_or(&["hide_emitters"], false)?,
                 }
             }
+            "ptracer" => Integrator::ParticleTracer(ParticleSettings::from_params(p)?),
             _ => return Err(p.unknown_kind(Self::KINDS)),
         })
     }
@@ -147,12 +154,16 @@ impl Integrator {
             "direct" => Some(Integrator::Direct {
                 hide_emitters: false,
             }),
+            "ptracer" => Some(Integrator::ParticleTracer(ParticleSettings {
+                max_depth: max_depth.unwrap_or(-1),
+                ..ParticleSettings::default()
+            })),
             _ => None,
         }
     }
 
     /// The names `by_name` knows.
-    pub const NAMES: &'static str = "whitted, path, direct";
+    pub const NAMES: &'static str = "whitted, path, direct, ptracer";
 
     /// Replaces the maximum depth (`--max-depth`), keeping the other settings.
     pub fn with_max_depth(self, depth: i32) -> Self {
@@ -165,6 +176,10 @@ impl Integrator {
                 p.max_depth = depth;
                 Integrator::Path(p)
             }
+            Integrator::ParticleTracer(mut p) => {
+                p.max_depth = depth;
+                Integrator::ParticleTracer(p)
+            }
             direct => direct,
         }
     }
@@ -174,6 +189,7 @@ impl Integrator {
             Integrator::Whitted(_) => "whitted",
             Integrator::Path(_) => "path",
             Integrator::Direct { .. } => "direct",
+            Integrator::ParticleTracer(_) => "ptracer",
         }
     }
 }

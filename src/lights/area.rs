@@ -11,15 +11,19 @@
 //! ([`AreaSource::TexturedShape`], [`AreaSource::TexturedMesh`], sampled by area), so that
 //! the untextured ones sample as before.
 
-use super::EmitterSample;
-use crate::geometry::{offset_ray_origin, Ray};
+use super::{EmissionSample, EmitterPoint, EmitterSample};
+use crate::geometry::{offset_ray_origin, Frame, Ray};
 use crate::materials::Material;
 use crate::params::{Params, SceneError};
+use crate::sampling::warp::cosine_hemisphere;
 use crate::shapes::{
     MeshSampler, PrimitiveId, SampleDensity, Shape, ShapeSample, Shapes, SurfaceHit, TriangleMesh,
 };
 use crate::textures::Texture;
 use glam::{Vec2, Vec3};
+
+/// The largest f32 below 1.
+const ONE_MINUS_EPSILON: f32 = 1.0 - f32::EPSILON / 2.0;
 
 /// What emits.
 #[derive(Clone, Debug, PartialEq)]
@@ -128,6 +132,82 @@ impl AreaLight {
             .as_ref()
             .map_or(Vec3::ONE, super::texture_mean);
         m.emission * texture * (std::f32::consts::PI * area * sides)
+    }
+
+    /// A point uniform by area over the surface, with its radiance (the particle tracer's
+    /// `sample_position`, Mitsuba 3.9.1 src/emitters/area.cpp: weight 1 / pdf = the area);
+    /// `u_rest` picks a mesh's triangle, `u` the point. `None` for a textured analytic shape,
+    /// which the particle tracer does not support
+    /// ([`super::Emitter::particle_support`]).
+    pub fn sample_point(
+        &self,
+        shapes: &Shapes,
+        materials: &[Material],
+        u_rest: f32,
+        u: (f32, f32),
+    ) -> Option<EmitterPoint> {
+        let m = &materials[self.material as usize];
+        let (point, normal, pdf, radiance) = match &self.source {
+            AreaSource::Mesh { mesh, sampler } => {
+                let (t, b1, b2) = sampler.sample_triangle(u_rest, u);
+                let q = shapes.meshes[*mesh as usize].triangle(t).point_at(b1, b2);
+                (q, sampler.normal(t), 1.0 / sampler.area, m.emission)
+            }
+            AreaSource::TexturedMesh { mesh, sampler } => {
+                let (t, b1, b2) = sampler.sample_triangle(u_rest, u);
+                let s = shapes.meshes[*mesh as usize].surface(t, 0.0, b1, b2, *mesh, true);
+                (
+                    s.point,
+                    sampler.normal(t),
+                    1.0 / sampler.area,
+                    m.emission_at(s.uv),
+                )
+            }
+            AreaSource::Shape(i) => {
+                let (q, n, pdf) = shapes.analytic[*i as usize].shape.sample_area(u)?;
+                (q, n, pdf, m.emission)
+            }
+            AreaSource::TexturedShape(_) => return None,
+        };
+        if !(pdf > 0.0) {
+            return None;
+        }
+        Some(EmitterPoint {
+            point,
+            normal,
+            radiance,
+            inv_pdf: 1.0 / pdf,
+            two_sided: m.emission_two_sided,
+        })
+    }
+
+    /// A ray leaving the surface: a point uniform by area and a cosine-weighted direction on
+    /// its emitting side (either side, each with probability 1/2, if it emits from both), as
+    /// Mitsuba's `area` emitter's `sample_ray`; the weight L π A (twice that from both sides)
+    /// is L cos θ / (pdf_area pdf_direction).
+    pub fn sample_emission(
+        &self,
+        shapes: &Shapes,
+        materials: &[Material],
+        u_rest: f32,
+        u_pos: (f32, f32),
+        u_dir: (f32, f32),
+    ) -> Option<EmissionSample> {
+        let p = self.sample_point(shapes, materials, u_rest, u_pos)?;
+        let (u0, normal, sides) = if !p.two_sided {
+            (u_dir.0, p.normal, 1.0)
+        } else if u_dir.0 < 0.5 {
+            (2.0 * u_dir.0, p.normal, 2.0)
+        } else {
+            ((2.0 * u_dir.0 - 1.0).min(ONE_MINUS_EPSILON), -p.normal, 2.0)
+        };
+        let dir = Frame::new(normal).to_world(cosine_hemisphere((u0, u_dir.1)));
+        Some(EmissionSample {
+            point: p.point,
+            normal,
+            dir,
+            weight: p.radiance * (std::f32::consts::PI * sides * p.inv_pdf),
+        })
     }
 
     /// Light arriving at `p` from a point of the surface, which was chosen with probability

@@ -112,6 +112,34 @@ pub struct EmitterSample {
     pub choice: f32,
 }
 
+/// A ray leaving an emitter, where a particle tracer's path starts.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EmissionSample {
+    pub point: Vec3,
+    /// The surface's unit normal on the side the ray leaves from; zero for a point light.
+    pub normal: Vec3,
+    /// Unit direction of the ray.
+    pub dir: Vec3,
+    /// L cos θ / (pdf_position pdf_direction) (the power for a point light), the choice of
+    /// the emitter included when it comes from [`Emitters::sample_emission`].
+    pub weight: Vec3,
+}
+
+/// A point of an area emitter sampled by area, for the particle tracer's direct view of the
+/// emitters.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EmitterPoint {
+    pub point: Vec3,
+    /// The unit geometric normal, on the emitting side.
+    pub normal: Vec3,
+    /// The radiance it emits from its front (and, if `two_sided`, its back).
+    pub radiance: Vec3,
+    /// 1 / the density per unit area, the choice of the emitter included when it comes from
+    /// [`Emitters::sample_point`].
+    pub inv_pdf: f32,
+    pub two_sided: bool,
+}
+
 impl Emitter {
     /// Light arriving at `p` from this emitter, chosen with probability `choice`; `u_rest`
     /// picks a mesh's triangle, `u` the point. `shapes` and `materials` give area lights their
@@ -135,6 +163,46 @@ impl Emitter {
             Emitter::Spot(l) => Some(l.sample(p, choice)),
             Emitter::Projector(l) => Some(l.sample(p, choice)),
             Emitter::EnvironmentMap(l) => l.sample(choice, u),
+        }
+    }
+
+    /// Whether the particle tracer can start paths on this emitter, and if not, why: it
+    /// samples emission from area lights (untextured shapes, meshes textured or not), point
+    /// and spot lights.
+    pub fn particle_support(&self) -> Result<(), &'static str> {
+        match self {
+            Emitter::Point(_) | Emitter::Spot(_) => Ok(()),
+            Emitter::Area(AreaLight {
+                source: AreaSource::TexturedShape(_),
+                ..
+            }) => Err("an analytic shape with a textured area emitter"),
+            Emitter::Area(_) => Ok(()),
+            Emitter::Environment(_) => Err("a constant environment emitter"),
+            Emitter::Directional(_) => Err("a directional emitter"),
+            Emitter::Projector(_) => Err("a projector emitter"),
+            Emitter::EnvironmentMap(_) => Err("an envmap emitter"),
+        }
+    }
+
+    /// A ray leaving this emitter (`u_rest` picks a mesh's triangle, `u_pos` the point,
+    /// `u_dir` the direction), for the kinds [`Emitter::particle_support`] accepts; `None`
+    /// for the others.
+    pub fn sample_emission(
+        &self,
+        shapes: &Shapes,
+        materials: &[Material],
+        u_rest: f32,
+        u_pos: (f32, f32),
+        u_dir: (f32, f32),
+    ) -> Option<EmissionSample> {
+        match self {
+            Emitter::Point(l) => Some(l.sample_emission(u_dir)),
+            Emitter::Spot(l) => Some(l.sample_emission(u_dir)),
+            Emitter::Area(l) => l.sample_emission(shapes, materials, u_rest, u_pos, u_dir),
+            Emitter::Environment(_)
+            | Emitter::Directional(_)
+            | Emitter::Projector(_)
+            | Emitter::EnvironmentMap(_) => None,
         }
     }
 
@@ -319,6 +387,65 @@ impl Emitters {
             Some(d) => d.sample(u_choice),
         };
         self.list[index].sample(choice, shapes, materials, p, u_rest, u)
+    }
+
+    /// The emitter that `u_choice` picks, as [`Emitters::sample`] picks it: its index, the
+    /// probability of the choice, and the rest of the number, still uniform.
+    #[inline]
+    fn pick(&self, u_choice: f32) -> Option<(usize, f32, f32)> {
+        let n = self.list.len();
+        if n == 0 {
+            return None;
+        }
+        Some(match &self.by_power {
+            None => {
+                let scaled = u_choice * n as f32;
+                let index = (scaled as usize).min(n - 1);
+                (
+                    index,
+                    1.0 / n as f32,
+                    (scaled - index as f32).clamp(0.0, 1.0),
+                )
+            }
+            Some(d) => d.sample(u_choice),
+        })
+    }
+
+    /// A ray leaving one emitter chosen with `u_choice` (by power, as for next event
+    /// estimation), its weight divided by the probability of the choice: where a particle
+    /// tracer's path starts (Mitsuba's `Scene::sample_emitter_ray`, which picks uniformly).
+    pub fn sample_emission(
+        &self,
+        shapes: &Shapes,
+        materials: &[Material],
+        u_choice: f32,
+        u_pos: (f32, f32),
+        u_dir: (f32, f32),
+    ) -> Option<EmissionSample> {
+        let (index, choice, u_rest) = self.pick(u_choice)?;
+        let mut s = self.list[index].sample_emission(shapes, materials, u_rest, u_pos, u_dir)?;
+        s.weight /= choice;
+        Some(s)
+    }
+
+    /// A point of one emitter chosen with `u_choice`, by area, its weight divided by the
+    /// probability of the choice; `None` if the choice is a delta light (which no camera
+    /// sees) or not an area light. The particle tracer's direct view of the emitters
+    /// (Mitsuba 3.9.1 src/integrators/ptracer.cpp, `sample_visible_emitters`).
+    pub fn sample_point(
+        &self,
+        shapes: &Shapes,
+        materials: &[Material],
+        u_choice: f32,
+        u: (f32, f32),
+    ) -> Option<EmitterPoint> {
+        let (index, choice, u_rest) = self.pick(u_choice)?;
+        let Emitter::Area(l) = &self.list[index] else {
+            return None;
+        };
+        let mut p = l.sample_point(shapes, materials, u_rest, u)?;
+        p.inv_pdf /= choice;
+        Some(p)
     }
 
     /// The solid-angle density with which `sample` at `p` picks the point `hit` (found along

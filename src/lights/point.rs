@@ -1,8 +1,9 @@
 //! The point light (lecture 3 recalled in lecture 4: "the contribution of point light
 //! sources"; Mitsuba's `point`).
 
-use super::EmitterSample;
+use super::{EmissionSample, EmitterSample};
 use crate::params::{Params, SceneError};
+use crate::sampling::warp::uniform_sphere;
 use glam::Vec3;
 
 /// An isotropic point light of radiant intensity `intensity` (W/sr per RGB channel).
@@ -54,6 +55,17 @@ impl PointLight {
             wi: to_light / distance,
             distance,
             irradiance: self.intensity / r2,
+        }
+    }
+
+    /// A ray leaving the light in a uniform direction (Mitsuba's `point` `sample_ray`): the
+    /// weight I / (1 / 4π) is the power.
+    pub fn sample_emission(&self, u: (f32, f32)) -> EmissionSample {
+        EmissionSample {
+            point: self.position,
+            normal: Vec3::ZERO,
+            dir: uniform_sphere(u),
+            weight: self.power(),
         }
     }
 

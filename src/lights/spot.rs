@@ -10,8 +10,9 @@
 //!
 //! Delta in position: next event estimation and shadow rays reach it, nothing else.
 
-use super::EmitterSample;
+use super::{EmissionSample, EmitterSample};
 use crate::params::{Params, SceneError};
+use crate::sampling::warp::{uniform_cone, uniform_cone_pdf};
 use crate::textures::{Texture, TexturePoint};
 use glam::{Mat4, Vec2, Vec3};
 use std::f32::consts::TAU;
@@ -24,6 +25,8 @@ pub struct SpotLight {
     pub intensity: Vec3,
     /// World to the light's frame (directions only), where the axis is +z.
     world_to_local: Mat4,
+    /// Its inverse, for the directions of emitted rays.
+    local_to_world: Mat4,
     /// The cutoff and beam angles, in radians (beam <= cutoff).
     cutoff: f32,
     beam: f32,
@@ -82,6 +85,7 @@ impl SpotLight {
             position: to_world.w_axis.truncate(),
             intensity,
             world_to_local: to_world.inverse(),
+            local_to_world: to_world,
             cutoff,
             beam,
             cos_cutoff: cutoff.cos(),
@@ -133,6 +137,22 @@ impl SpotLight {
             radiance,
             pdf: 0.0,
             choice,
+        }
+    }
+
+    /// A ray leaving the light in a direction uniform in the cutoff cone (Mitsuba's `spot`
+    /// `sample_ray`), with the weight I falloff (times the texture) / pdf_cone.
+    pub fn sample_emission(&self, u: (f32, f32)) -> EmissionSample {
+        let local = uniform_cone(u, self.cos_cutoff);
+        let mut weight = self.intensity * (self.falloff(local) / uniform_cone_pdf(self.cos_cutoff));
+        if let Some(t) = &self.texture {
+            weight *= t.eval(&TexturePoint::uv(self.uv(local)));
+        }
+        EmissionSample {
+            point: self.position,
+            normal: Vec3::ZERO,
+            dir: self.local_to_world.transform_vector3(local).normalize(),
+            weight,
         }
     }
 

@@ -166,6 +166,22 @@ impl Shape {
         }
     }
 
+    /// A point uniform by area over the whole surface, with its normal and density per unit
+    /// area (what a particle tracer starts from; `None` for the infinite plane). A sphere's
+    /// `sample` from its centre is its area sampling.
+    pub fn sample_area(&self, u: (f32, f32)) -> Option<(Vec3, Vec3, f32)> {
+        let sample = match self {
+            Shape::Sphere(s) => s.sample(s.center, u),
+            Shape::Plane(_) => return None,
+            Shape::Disk(s) => s.sample(u),
+            Shape::Cylinder(s) => s.sample(u),
+        };
+        match sample {
+            ShapeSample::Area { point, normal, pdf } => Some((point, normal, pdf)),
+            ShapeSample::SolidAngle { .. } => None,
+        }
+    }
+
     /// How [`Shape::sample`] for a receiver at `p` measures its density.
     #[inline]
     pub fn sample_density(&self, p: Vec3) -> SampleDensity {

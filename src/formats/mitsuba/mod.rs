@@ -20,7 +20,7 @@
 //! | `<bsdf>` | `diffuse`, `twosided`, `conductor`, `dielectric`; Snell's `phong`, `mirror`, `glass` |
 //! | `<emitter>` | `point`, `area` (inside a shape), `constant`, `directional`, `spot`, `projector`, `envmap` |
 //! | `<sensor>` | `perspective`, `orthographic`, `thinlens`, with `<film type="hdrfilm">`, `<rfilter>` `box`/`tent`/`gaussian`/`mitchell`/`catmullrom`/`lanczos` (splatted as Mitsuba's), `<sampler>` `independent`/`stratified`/`ldsampler` (as `sobol`) |
-//! | `<integrator>` | `path`, `direct`, `moment` (its nested integrator's image); Snell's `whitted` |
+//! | `<integrator>` | `path`, `direct`, `ptracer`, `moment` (its nested integrator's image); Snell's `whitted` |
 
 mod document;
 mod properties;
@@ -80,9 +80,13 @@ pub fn load_mitsuba(path: &Path, options: &MitsubaOptions) -> Result<LoadedScene
         ..ImageSettings::default()
     };
     let mut integrator = Integrator::Path(PathSettings::default());
+    let mut integrator_loc = None;
     for e in &doc.root.children {
         match e.tag.as_str() {
-            "integrator" => integrator = b.integrator(e)?,
+            "integrator" => {
+                integrator = b.integrator(e)?;
+                integrator_loc = Some(&e.loc);
+            }
             "sensor" => {
                 if camera.is_some() {
                     return Err(doc.sources.error(&e.loc, "only one <sensor> is supported"));
@@ -113,9 +117,13 @@ pub fn load_mitsuba(path: &Path, options: &MitsubaOptions) -> Result<LoadedScene
     })?;
     crate::textures::mesh_attribute::check_shapes(&b.materials, &b.shapes, &doc.sources)?;
     let scene = Scene::new(camera, b.materials, b.lights, b.shapes);
+    let settings = RenderSettings { image, integrator };
+    if let (Some(loc), Err(why)) = (integrator_loc, crate::render::check(&scene, &settings)) {
+        return Err(doc.sources.error(loc, why));
+    }
     Ok(LoadedScene {
         scene,
-        settings: RenderSettings { image, integrator },
+        settings,
         warnings: b.warnings,
     })
 }
