@@ -36,6 +36,10 @@ fn render_with(
     settings.integrator = integrator;
     settings.image.spp = spp;
     settings.image.seed = seed;
+    // the path tracer's pixels stratified: at the light's edges, where it covers part of a
+    // pixel, independent samples made its image mean vary by 1.5% from seed to seed at 64
+    // spp (the light is most of the Cornell box's mean); the particle tracer draws its own
+    settings.image.sampler = snell::sampling::SamplerKind::Stratified;
     if let Some((w, h)) = size {
         (settings.image.width, settings.image.height) = (w, h);
         settings.image.crop = None;
@@ -45,10 +49,10 @@ fn render_with(
 }
 
 /// Two images, each the mean of two independent halves (`a`, `b` and `c`, `d`): the ratio of
-/// their channel means and the worst 16 x 16 tile's difference in standard errors, the
+/// their channel means and the worst `tile` x `tile` tile's difference in standard errors, the
 /// standard error estimated per pixel from the halves' differences ((A - B)^2 / 4 for the
 /// variance of their mean).
-fn halves_agree(a: &Image, b: &Image, c: &Image, d: &Image) -> (Vec3, f64) {
+fn halves_agree(a: &Image, b: &Image, c: &Image, d: &Image, tile: u32) -> (Vec3, f64) {
     let mean = |x: &Image, y: &Image| {
         let mut m = x.clone();
         for (o, (&p, &q)) in m.pixels.iter_mut().zip(x.pixels.iter().zip(&y.pixels)) {
@@ -59,7 +63,6 @@ fn halves_agree(a: &Image, b: &Image, c: &Image, d: &Image) -> (Vec3, f64) {
     let (ours, theirs) = (mean(a, b), mean(c, d));
     let cmp = compare(&ours, &theirs, 16);
     let ratio = (cmp.mean / cmp.reference_mean).as_vec3();
-    let tile = 16;
     let mut worst = 0.0f64;
     for ty in 0..ours.height.div_ceil(tile) {
         for tx in 0..ours.width.div_ceil(tile) {
@@ -91,7 +94,8 @@ fn ptracer(max_depth: i32) -> Integrator {
 }
 
 /// The Cornell box (diffuse, one area light) at 64 x 64: the particle tracer at 256 spp
-/// (64 x 64 x 256 particles, two halves) against the path tracer at 128 spp (two halves), at
+/// (64 x 64 x 256 particles, two halves) against the path tracer at 128 spp (two halves,
+/// stratified), at
 /// the scene's depth 8 and at depth 2 (direct light: the emitter's point connected through
 /// one diffuse bounce) and 1 (the emitter only, through `sample_point`): every channel mean
 /// within 1% and no tile beyond 5 standard errors.
@@ -108,7 +112,7 @@ fn agrees_with_the_path_tracer_on_the_cornell_box() {
         let b = render_with(&loaded, ptracer(depth), 128, 2, size);
         let c = render_with(&loaded, path, 64, 1, size);
         let d = render_with(&loaded, path, 64, 2, size);
-        let (ratio, worst) = halves_agree(&a, &b, &c, &d);
+        let (ratio, worst) = halves_agree(&a, &b, &c, &d, 16);
         eprintln!("cbox max_depth {depth}: ptracer/path means {ratio}, worst tile {worst:.2} SE");
         for k in 0..3 {
             assert!(
@@ -118,6 +122,32 @@ fn agrees_with_the_path_tracer_on_the_cornell_box() {
         }
         assert!(worst <= 5.0, "depth {depth}: a tile {worst:.2} SE off");
     }
+}
+
+/// Every light kind the particle tracer starts paths on, and light through a transmitting
+/// BSDF (tests/scenes/ptracer_lights.toml: a thin lens camera; a two-sided emissive quad, an
+/// emissive sphere, a point and a spot light; a rough glass and a rough gold sphere): at
+/// 48 x 36, the particle tracer at 512 spp against the path tracer at 256 spp (two halves
+/// each), every channel mean within 1% and no 8 x 8 tile beyond 5 standard errors. Had the
+/// glass's transmission been scaled as radiance is, its pixels would be off by η^2 = 2.25.
+#[test]
+fn light_kinds_and_transmission_agree_with_the_path_tracer() {
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes/ptracer_lights.toml");
+    let loaded = load_scene(&scene).unwrap();
+    let path = Integrator::Path(PathSettings {
+        max_depth: 6,
+        ..PathSettings::default()
+    });
+    let a = render_with(&loaded, ptracer(6), 256, 1, None);
+    let b = render_with(&loaded, ptracer(6), 256, 2, None);
+    let c = render_with(&loaded, path, 128, 1, None);
+    let d = render_with(&loaded, path, 128, 2, None);
+    let (ratio, worst) = halves_agree(&a, &b, &c, &d, 8);
+    eprintln!("ptracer_lights: ptracer/path means {ratio}, worst tile {worst:.2} SE");
+    for k in 0..3 {
+        assert!((ratio[k] - 1.0).abs() <= 0.01, "means {ratio}");
+    }
+    assert!(worst <= 5.0, "a tile {worst:.2} SE off");
 }
 
 /// `hide_emitters` removes exactly the direct view of the light: the light's pixels are
