@@ -154,7 +154,7 @@ impl PinholeCamera {
     #[inline]
     pub fn film_position(&self, local: Vec3) -> Option<(f32, f32)> {
         let z = local.dot(self.forward);
-        if !(z > 0.0) {
+        if z.is_nan() || z <= 0.0 {
             return None;
         }
         let u = local.dot(self.right) / (z * self.tan_x);

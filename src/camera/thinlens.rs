@@ -97,7 +97,7 @@ impl ThinLensCamera {
         let dist2 = local.length_squared();
         let dist = dist2.sqrt();
         let cos = local.dot(self.forward) / dist;
-        if !(cos > 0.0) {
+        if cos.is_nan() || cos <= 0.0 {
             return None;
         }
         let focus = origin + local * (self.focus_distance / (cos * dist));

@@ -7,9 +7,9 @@
 //! falls outside it). A pixel is the plain sum of what arrived: no division by weights,
 //! since the values are already estimates of the pixel's share.
 //!
-//! [`ParticleFilm::splat`] and [`ParticleFilm::add`] run in the caller's order; the particle
-//! tracer records each chunk's splats and plays them back in chunk order, so the sums do not
-//! depend on the threads.
+//! [`ParticleFilm::splat`] adds in the caller's order; the particle tracer records each
+//! chunk's splats and plays them back in chunk order, so the sums do not depend on the
+//! threads.
 
 use super::block::DiscretisedFilter;
 use super::Image;
@@ -56,7 +56,7 @@ impl ParticleFilm {
     /// spread over the filter's footprint with weights that sum to 1.
     pub fn splat(&mut self, pos: (f32, f32), value: Vec3) {
         let total = self.axis_sum(pos.0) * self.axis_sum(pos.1);
-        if !(total > 0.0) {
+        if total.is_nan() || total <= 0.0 {
             return;
         }
         let value = value / total;

@@ -102,7 +102,7 @@ impl ParticleSettings {
             }
         }
         if let Some(n) = self.samples_per_pass {
-            if spp % n != 0 {
+            if !spp.is_multiple_of(n) {
                 return Err(format!(
                     "the sample count ({spp}) must be a multiple of samples_per_pass ({n}), as Mitsuba requires"
                 ));

@@ -169,7 +169,7 @@ impl AreaLight {
             }
             AreaSource::TexturedShape(_) => return None,
         };
-        if !(pdf > 0.0) {
+        if pdf.is_nan() || pdf <= 0.0 {
             return None;
         }
         Some(EmitterPoint {
