@@ -150,6 +150,63 @@ fn light_kinds_and_transmission_agree_with_the_path_tracer() {
     assert!(worst <= 5.0, "a tile {worst:.2} SE off");
 }
 
+/// The lights at infinity, against Mitsuba 3.9.1's path tracer references of
+/// ../shared/scenes/mitsuba/features (the light there is all connectable: no delta BSDF):
+/// a constant environment through a thin lens (`cameras_thinlens`), a directional and a spot
+/// light (`spot_directional`): the particle tracer at the scene's depth, two halves of 256
+/// spp, against the reference and its halves, every channel mean within 1% and no tile
+/// beyond 5 standard errors.
+#[test]
+fn lights_at_infinity_agree_with_mitsuba_path_references() {
+    let dir = shared("features");
+    for name in ["cameras_thinlens", "spot_directional"] {
+        let loaded = load_scene(&dir.join(format!("{name}.xml"))).unwrap();
+        let Integrator::Path(path) = loaded.settings.integrator else {
+            panic!("{name}: not a path tracer scene")
+        };
+        let a = render_with(&loaded, ptracer(path.max_depth), 256, 1, None);
+        let b = render_with(&loaded, ptracer(path.max_depth), 256, 2, None);
+        let ref_a = read_exr(&dir.join(format!("refs/{name}_halfA.exr"))).unwrap();
+        let ref_b = read_exr(&dir.join(format!("refs/{name}_halfB.exr"))).unwrap();
+        let (ratio, worst) = halves_agree(&a, &b, &ref_a, &ref_b, 16);
+        eprintln!("{name}: ptracer/Mitsuba's path means {ratio}, worst tile {worst:.2} SE");
+        for k in 0..3 {
+            assert!((ratio[k] - 1.0).abs() <= 0.01, "{name}: means {ratio}");
+        }
+        assert!(worst <= 5.0, "{name}: a tile {worst:.2} SE off");
+    }
+}
+
+/// An environment map (`features/envmap.xml`, a small bright sun): where the camera sees
+/// diffuse surfaces (the floor at the bottom of the image, the diffuse sphere) the particle
+/// tracer's light (sun and sky, also by way of the mirror sphere: a caustic the particle
+/// tracer finds well) is the path tracer's: the region means within 1.5% of Mitsuba's path
+/// reference at 512 spp. Elsewhere the mirror sphere shows nothing (a delta BSDF seen
+/// directly) and the whole image's mean is 16% lower than the path tracer's.
+/// (Mitsuba 3.9.1's own ptracer comes out 7% above its path tracer on those regions at
+/// 1024 spp, which Snell does not follow.)
+#[test]
+fn envmap_light_on_diffuse_surfaces_agrees_with_mitsuba_path_reference() {
+    let dir = shared("features");
+    let loaded = load_scene(&dir.join("envmap.xml")).unwrap();
+    let ours = render_with(&loaded, ptracer(8), 512, 1, None);
+    let reference = read_exr(&dir.join("refs/envmap.exr")).unwrap();
+    for (what, x, y) in [
+        ("the floor", (0, 160), (100, 120)),
+        ("the diffuse sphere", (0, 40), (40, 100)),
+    ] {
+        let (o, r) = (
+            common::region_mean(&ours, x, y),
+            common::region_mean(&reference, x, y),
+        );
+        let ratio = o / r;
+        eprintln!("envmap, {what}: ptracer/Mitsuba's path means {ratio}");
+        for k in 0..3 {
+            assert!((ratio[k] - 1.0).abs() <= 0.015, "{what}: {ratio}");
+        }
+    }
+}
+
 /// `hide_emitters` removes exactly the direct view of the light: the light's pixels are
 /// black, and max_depth 0 renders nothing.
 #[test]
@@ -251,7 +308,8 @@ fn crop_window_is_a_window_of_the_image() {
 }
 
 /// Scene files the particle tracer refuses, each with an error naming the integrator's line,
-/// exit status 2 and no output: an orthographic camera, emitters it cannot start paths on,
+/// exit status 2 and no output: an orthographic camera, emitters it cannot start paths on (a
+/// projector, a textured emission on an analytic shape),
 /// a sample count that is not a multiple of `samples_per_pass`, a bad `rr_depth`; and
 /// `--integrator ptracer` on such a scene.
 #[test]
@@ -282,16 +340,20 @@ fn unsupported_combinations_are_errors() {
             "needs a perspective or thinlens sensor",
         ),
         (
-            scene(ptracer, "perspective", r#"<emitter type="constant"/>"#),
-            "a constant environment emitter",
+            scene(
+                ptracer,
+                "perspective",
+                r#"<emitter type="projector"><rgb name="irradiance" value="1, 1, 1"/></emitter>"#,
+            ),
+            "a projector emitter",
         ),
         (
             scene(
                 ptracer,
                 "perspective",
-                r#"<emitter type="directional"><vector name="direction" value="0, -1, 0"/></emitter>"#,
+                r#"<shape type="disk"><emitter type="area"><texture name="radiance" type="checkerboard"/></emitter></shape>"#,
             ),
-            "a directional emitter",
+            "an analytic shape with a textured area emitter",
         ),
         (
             scene(
@@ -331,14 +393,31 @@ fn unsupported_combinations_are_errors() {
         );
         assert!(!out_png.exists(), "case {i}: wrote an image");
     }
-    // the path tracer renders the environment scene; ptracer on the command line refuses it
-    let path = dir.join("env.xml");
+    // the path tracer renders the projector scene; ptracer on the command line refuses it
+    let path = dir.join("projector.xml");
     std::fs::write(
         &path,
-        scene("", "perspective", r#"<emitter type="constant"/>"#),
+        scene(
+            "",
+            "perspective",
+            r#"<emitter type="projector"><rgb name="irradiance" value="1, 1, 1"/></emitter>"#,
+        ),
     )
     .unwrap();
-    let out_png = dir.join("env.png");
+    let out_png = dir.join("projector.png");
+    let ok = Command::new(SNELL)
+        .args(["render", "-q"])
+        .arg(&path)
+        .arg("-o")
+        .arg(&out_png)
+        .output()
+        .unwrap();
+    assert!(
+        ok.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ok.stderr)
+    );
+    std::fs::remove_file(&out_png).unwrap();
     let out = Command::new(SNELL)
         .args(["render", "-q", "--integrator", "ptracer"])
         .arg(&path)
@@ -348,10 +427,7 @@ fn unsupported_combinations_are_errors() {
         .unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{stderr}");
-    assert!(
-        stderr.contains("a constant environment emitter"),
-        "{stderr}"
-    );
+    assert!(stderr.contains("a projector emitter"), "{stderr}");
     assert!(!out_png.exists());
     std::fs::remove_dir_all(&dir).ok();
 }

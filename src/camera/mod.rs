@@ -111,6 +111,19 @@ impl Camera {
         }
     }
 
+    /// The connection from infinitely far along the unit direction `dir` (a light at
+    /// infinity) to the camera, through the point of the lens that `lens` picks: its weight
+    /// is per unit solid angle of `dir`. `None` where the camera does not see that direction,
+    /// and for the orthographic camera.
+    #[inline]
+    pub fn sample_infinite(&self, dir: Vec3, lens: (f32, f32)) -> Option<SensorSample> {
+        match self {
+            Camera::Pinhole(c) => c.sample_infinite(dir),
+            Camera::Orthographic(_) => None,
+            Camera::ThinLens(c) => c.sample_infinite(dir, lens),
+        }
+    }
+
     /// The ray through film position (x, y) and the centre of the lens.
     #[inline]
     pub fn ray(&self, x: f32, y: f32) -> Ray {

@@ -201,6 +201,20 @@ impl PinholeCamera {
         })
     }
 
+    /// The camera seen from infinitely far along the unit direction `dir` from the eye (a
+    /// light at infinity seen directly): where it lands on the film and the weight
+    /// 1 / (A cos^3 θ), the importance per unit solid angle at the eye.
+    #[inline]
+    pub fn sample_infinite(&self, dir: Vec3) -> Option<SensorSample> {
+        let film = self.film_position(dir)?;
+        let cos = dir.dot(self.forward);
+        Some(SensorSample {
+            film,
+            point: self.eye,
+            weight: 1.0 / (self.plane_area() * cos * cos * cos),
+        })
+    }
+
     /// The camera ray through film position (x, y), in pixels from the top-left corner.
     #[inline]
     pub fn ray(&self, x: f32, y: f32) -> Ray {

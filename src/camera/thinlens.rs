@@ -108,6 +108,29 @@ impl ThinLensCamera {
             weight: 1.0 / (self.pinhole.plane_area() * cos * cos * cos * dist2),
         })
     }
+
+    /// The camera seen from infinitely far along the unit direction `dir`, through the point
+    /// of the aperture that `lens` picks: where the parallel rays along -`dir` focus on the
+    /// film, and the weight 1 / (A cos^3 θ) (the limit of [`Self::sample_direction`] times
+    /// distance^2).
+    #[inline]
+    pub fn sample_infinite(&self, dir: Vec3, lens: (f32, f32)) -> Option<SensorSample> {
+        let (a, b) = uniform_disk(lens);
+        let origin = self.pinhole.eye
+            + (self.aperture_radius * a) * self.right
+            + (self.aperture_radius * b) * self.up;
+        let cos = dir.dot(self.forward);
+        if cos.is_nan() || cos <= 0.0 {
+            return None;
+        }
+        let focus = origin + dir * (self.focus_distance / cos);
+        let film = self.pinhole.film_position(focus - self.pinhole.eye)?;
+        Some(SensorSample {
+            film,
+            point: origin,
+            weight: 1.0 / (self.pinhole.plane_area() * cos * cos * cos),
+        })
+    }
 }
 
 #[cfg(test)]

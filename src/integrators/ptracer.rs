@@ -4,8 +4,9 @@
 //!
 //! One particle, as Mitsuba traces it:
 //! 1. the direct view of the emitters (unless `hide_emitters` or `max_depth` 0): a point of
-//!    one emitter, sampled by area, is connected to the camera; delta lights (point, spot)
-//!    are never seen;
+//!    one area light, sampled by area, is connected to the camera, or a direction towards an
+//!    environment, drawn as next event estimation draws it from the camera; delta lights
+//!    (point, spot, directional) are never seen;
 //! 2. a ray leaves one emitter (chosen by power, as next event estimation chooses; Mitsuba
 //!    chooses uniformly: the same expectation), and at each surface it reaches (up to
 //!    `max_depth` - 1 of them: a vertex k segments from the light makes a path of k + 1
@@ -26,6 +27,11 @@
 //! correction |ω_o·n_s| |ω_i·n_g| / (|ω_i·n_s| |ω_o·n_g|) (thesis section 5.3, p. 155, as
 //! Mitsuba applies it), after rejecting directions on different sides of the two normals.
 //!
+//! The lights at infinity send their particles from a disk as large as the scene's bounding
+//! sphere, outside it (`Emitter::sample_emission`). On `features/envmap.xml` Mitsuba 3.9.1's
+//! own ptracer comes out 7% above its path tracer where the camera sees diffuse surfaces;
+//! Snell's agrees with the path tracer there (tests/ptracer.rs).
+//!
 //! The film ([`crate::film::ParticleFilm`]): Mitsuba traces width x height x spp particles
 //! for the whole image and scales each splat by 1/spp; the camera's weight is normalised
 //! over the whole film, so a crop window receives its share.
@@ -33,6 +39,7 @@
 use super::RayCounts;
 use crate::camera::Camera;
 use crate::geometry::{spawn_ray, spawn_ray_to, Ray};
+use crate::lights::VisibleEmitter;
 use crate::materials::composite::Terminator;
 use crate::params::{Params, SceneError};
 use crate::sampling::SampleRng;
@@ -89,8 +96,9 @@ impl ParticleSettings {
     }
 
     /// Why the particle tracer cannot render `scene` with this camera and `spp`, if it
-    /// cannot: an orthographic camera, an emitter it cannot start paths from
-    /// ([`crate::lights::Emitter::particle_support`]), or an spp that is not a multiple of
+    /// cannot: an orthographic camera, an emitter it cannot start paths from (a projector, a
+    /// textured emission on an analytic shape:
+    /// [`crate::lights::Emitter::particle_support`]), or an spp that is not a multiple of
     /// `samples_per_pass`.
     pub fn check(&self, scene: &Scene, camera: &Camera, spp: u32) -> Result<(), String> {
         if matches!(camera, Camera::Orthographic(_)) {
@@ -98,7 +106,7 @@ impl ParticleSettings {
         }
         for e in &scene.emitters.list {
             if let Err(what) = e.particle_support() {
-                return Err(format!("the particle tracer (ptracer) cannot start paths on {what} (it supports area, point and spot emitters)"));
+                return Err(format!("the particle tracer (ptracer) cannot start paths on {what} (it supports area, point, spot, directional, constant and envmap emitters)"));
             }
         }
         if let Some(n) = self.samples_per_pass {
@@ -272,9 +280,11 @@ impl ParticleTracer<'_> {
         }
     }
 
-    /// The direct view of the emitters: a point of one, by area, connected to the camera
-    /// (Mitsuba's `sample_visible_emitters`). Its light is L |cos θ| / pdf_area times the
-    /// camera's weight, from the emitting side only (both for a two-sided emission).
+    /// The direct view of the emitters (Mitsuba's `sample_visible_emitters`): a point of one
+    /// area light, by area, connected to the camera, its light L |cos θ| / pdf_area times the
+    /// camera's weight, from the emitting side only (either for a two-sided emission); or a
+    /// direction towards a light at infinity, L / pdf_direction times the camera's weight
+    /// per solid angle, if nothing lies that way.
     fn view_emitters(
         &self,
         rng: &mut SampleRng,
@@ -284,21 +294,37 @@ impl ParticleTracer<'_> {
         let scene = self.scene;
         let u_choice = rng.next_f32();
         let (u_pos, u_lens) = (next_2d(rng), next_2d(rng));
-        let Some(p) = scene
-            .emitters
-            .sample_point(&scene.shapes, &scene.materials, u_choice, u_pos)
+        let Some(visible) =
+            scene
+                .emitters
+                .sample_visible(&scene.shapes, &scene.materials, u_choice, u_pos)
         else {
             return;
         };
-        let Some(s) = self.camera.sample_direction(p.point, u_lens) else {
-            return;
+        let (film, value, shadow) = match visible {
+            VisibleEmitter::Point(p) => {
+                let Some(s) = self.camera.sample_direction(p.point, u_lens) else {
+                    return;
+                };
+                let to_camera = (s.point - p.point).normalize();
+                let cos = p.normal.dot(to_camera);
+                if !(cos > 0.0 || (p.two_sided && cos < 0.0)) {
+                    return;
+                }
+                let value = p.radiance * (cos.abs() * p.inv_pdf * s.weight * self.scale);
+                (s.film, value, spawn_ray_to(p.point, p.normal, s.point))
+            }
+            VisibleEmitter::Direction { dir, weight } => {
+                let Some(s) = self.camera.sample_infinite(dir, u_lens) else {
+                    return;
+                };
+                (
+                    s.film,
+                    weight * (s.weight * self.scale),
+                    Ray::new(s.point, dir),
+                )
+            }
         };
-        let to_camera = (s.point - p.point).normalize();
-        let cos = p.normal.dot(to_camera);
-        if !(cos > 0.0 || (p.two_sided && cos < 0.0)) {
-            return;
-        }
-        let value = p.radiance * (cos.abs() * p.inv_pdf * s.weight * self.scale);
         if value == Vec3::ZERO {
             return;
         }
@@ -307,8 +333,8 @@ impl ParticleTracer<'_> {
             return;
         }
         counts.shadow += 1;
-        if !scene.occluded(&spawn_ray_to(p.point, p.normal, s.point)) {
-            splat(s.film, value);
+        if !scene.occluded(&shadow) {
+            splat(film, value);
         }
     }
 }

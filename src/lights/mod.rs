@@ -125,6 +125,16 @@ pub struct EmissionSample {
     pub weight: Vec3,
 }
 
+/// What the particle tracer's direct view of the emitters connects to the camera.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum VisibleEmitter {
+    /// A point of an area light.
+    Point(EmitterPoint),
+    /// A direction towards a light at infinity, with its radiance over the density of the
+    /// direction (the choice of the emitter included).
+    Direction { dir: Vec3, weight: Vec3 },
+}
+
 /// A point of an area emitter sampled by area, for the particle tracer's direct view of the
 /// emitters.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -167,8 +177,8 @@ impl Emitter {
     }
 
     /// Whether the particle tracer can start paths on this emitter, and if not, why: it
-    /// samples emission from area lights (untextured shapes, meshes textured or not), point
-    /// and spot lights.
+    /// samples emission from area lights (untextured shapes, meshes textured or not), point,
+    /// spot and directional lights and the environments, not from projectors.
     pub fn particle_support(&self) -> Result<(), &'static str> {
         match self {
             Emitter::Point(_) | Emitter::Spot(_) => Ok(()),
@@ -177,20 +187,26 @@ impl Emitter {
                 ..
             }) => Err("an analytic shape with a textured area emitter"),
             Emitter::Area(_) => Ok(()),
-            Emitter::Environment(_) => Err("a constant environment emitter"),
-            Emitter::Directional(_) => Err("a directional emitter"),
+            Emitter::Environment(_) | Emitter::Directional(_) | Emitter::EnvironmentMap(_) => {
+                Ok(())
+            }
             Emitter::Projector(_) => Err("a projector emitter"),
-            Emitter::EnvironmentMap(_) => Err("an envmap emitter"),
         }
     }
 
     /// A ray leaving this emitter (`u_rest` picks a mesh's triangle, `u_pos` the point,
     /// `u_dir` the direction), for the kinds [`Emitter::particle_support`] accepts; `None`
-    /// for the others.
+    /// for the others. A light at infinity sends its ray from a disk of the radius of
+    /// `sphere` (centre, radius: around the scene) facing the ray's direction, outside the
+    /// sphere, the direction drawn as next event estimation draws it (the opposite of the
+    /// direction towards the light): weight L / pdf_direction times the disk's area π r^2
+    /// (E π r^2 for a directional light), as Mitsuba's `constant`, `envmap` and
+    /// `directional` `sample_ray`.
     pub fn sample_emission(
         &self,
         shapes: &Shapes,
         materials: &[Material],
+        sphere: (Vec3, f32),
         u_rest: f32,
         u_pos: (f32, f32),
         u_dir: (f32, f32),
@@ -199,10 +215,21 @@ impl Emitter {
             Emitter::Point(l) => Some(l.sample_emission(u_dir)),
             Emitter::Spot(l) => Some(l.sample_emission(u_dir)),
             Emitter::Area(l) => l.sample_emission(shapes, materials, u_rest, u_pos, u_dir),
-            Emitter::Environment(_)
-            | Emitter::Directional(_)
-            | Emitter::Projector(_)
-            | Emitter::EnvironmentMap(_) => None,
+            Emitter::Environment(_) | Emitter::Directional(_) | Emitter::EnvironmentMap(_) => {
+                let s = self.sample(1.0, shapes, materials, sphere.0, u_rest, u_dir)?;
+                let dir = -s.wi;
+                let (c, r) = sphere;
+                let (a, b) = crate::sampling::warp::uniform_disk(u_pos);
+                let disk = crate::geometry::Frame::new(dir).to_world(Vec3::new(a, b, 0.0));
+                let density = if s.pdf > 0.0 { s.pdf } else { 1.0 };
+                Some(EmissionSample {
+                    point: c + r * (disk - dir),
+                    normal: Vec3::ZERO,
+                    dir,
+                    weight: s.radiance * (std::f32::consts::PI * r * r / density),
+                })
+            }
+            Emitter::Projector(_) => None,
         }
     }
 
@@ -269,6 +296,9 @@ pub struct Emitters {
     /// The choice of an emitter in proportion to its power; `None`: uniform (one emitter, no
     /// power anywhere, or [`Emitters::pick_uniformly`]).
     by_power: Option<DiscreteDistribution>,
+    /// The centre and radius of a sphere around the shapes, where particles from the lights
+    /// at infinity start.
+    sphere: (Vec3, f32),
 }
 
 impl Emitters {
@@ -320,6 +350,7 @@ impl Emitters {
                 .push(Emitter::Environment(ConstantEnvironment::new(environment)));
         }
         e.by_power = power_choice(&e.list, shapes, materials);
+        e.sphere = scene_sphere(shapes);
         e
     }
 
@@ -423,29 +454,49 @@ impl Emitters {
         u_dir: (f32, f32),
     ) -> Option<EmissionSample> {
         let (index, choice, u_rest) = self.pick(u_choice)?;
-        let mut s = self.list[index].sample_emission(shapes, materials, u_rest, u_pos, u_dir)?;
+        let mut s = self.list[index].sample_emission(
+            shapes,
+            materials,
+            self.sphere,
+            u_rest,
+            u_pos,
+            u_dir,
+        )?;
         s.weight /= choice;
         Some(s)
     }
 
-    /// A point of one emitter chosen with `u_choice`, by area, its weight divided by the
-    /// probability of the choice; `None` if the choice is a delta light (which no camera
-    /// sees) or not an area light. The particle tracer's direct view of the emitters
-    /// (Mitsuba 3.9.1 src/integrators/ptracer.cpp, `sample_visible_emitters`).
-    pub fn sample_point(
+    /// What the camera may see of one emitter chosen with `u_choice`: a point of an area
+    /// light by area, or a direction towards a light at infinity drawn as next event
+    /// estimation draws it (`u_rest` and `u`); the weights divided by the probability of the
+    /// choice. `None` for a delta light, which no camera sees. The particle tracer's direct
+    /// view of the emitters (Mitsuba 3.9.1 src/integrators/ptracer.cpp,
+    /// `sample_visible_emitters`).
+    pub fn sample_visible(
         &self,
         shapes: &Shapes,
         materials: &[Material],
         u_choice: f32,
         u: (f32, f32),
-    ) -> Option<EmitterPoint> {
+    ) -> Option<VisibleEmitter> {
         let (index, choice, u_rest) = self.pick(u_choice)?;
-        let Emitter::Area(l) = &self.list[index] else {
-            return None;
-        };
-        let mut p = l.sample_point(shapes, materials, u_rest, u)?;
-        p.inv_pdf /= choice;
-        Some(p)
+        let e = &self.list[index];
+        match e {
+            Emitter::Area(l) => {
+                let mut p = l.sample_point(shapes, materials, u_rest, u)?;
+                p.inv_pdf /= choice;
+                Some(VisibleEmitter::Point(p))
+            }
+            Emitter::Environment(_) | Emitter::EnvironmentMap(_) => {
+                let s = e.sample(choice, shapes, materials, self.sphere.0, u_rest, u)?;
+                (s.pdf > 0.0).then(|| VisibleEmitter::Direction {
+                    dir: s.wi,
+                    weight: s.radiance / s.pdf,
+                })
+            }
+            Emitter::Point(_) | Emitter::Spot(_) | Emitter::Directional(_) => None,
+            Emitter::Projector(_) => None,
+        }
     }
 
     /// The solid-angle density with which `sample` at `p` picks the point `hit` (found along
@@ -540,6 +591,11 @@ fn power_choice(
 /// scene's box, for the power of distant lights): the meshes' boxes, the spheres' and the
 /// disks' (by the radius of a round disk of the same area: an estimate), 1 if empty.
 fn scene_radius(shapes: &Shapes) -> f32 {
+    scene_sphere(shapes).1
+}
+
+/// The centre and radius of the sphere of [`scene_radius`] (centred on the origin if empty).
+fn scene_sphere(shapes: &Shapes) -> (Vec3, f32) {
     use crate::geometry::Aabb;
     use crate::shapes::Shape;
     let mut b = Aabb::EMPTY;
@@ -564,13 +620,14 @@ fn scene_radius(shapes: &Shapes) -> f32 {
         b = b.union(i.world_bounds(&shapes.groups[i.group as usize].bounds));
     }
     if b.is_empty() {
-        return 1.0;
+        return (Vec3::ZERO, 1.0);
     }
     let r = 0.5 * (b.max - b.min).length();
+    let c = 0.5 * (b.max + b.min);
     if r > 0.0 && r.is_finite() {
-        r
+        (c, r)
     } else {
-        1.0
+        (if c.is_finite() { c } else { Vec3::ZERO }, 1.0)
     }
 }
 
