@@ -145,7 +145,7 @@ pub struct EmitterPoint {
     /// The radiance it emits from its front (and, if `two_sided`, its back).
     pub radiance: Vec3,
     /// 1 / the density per unit area, the choice of the emitter included when it comes from
-    /// [`Emitters::sample_point`].
+    /// [`Emitters::sample_visible`].
     pub inv_pdf: f32,
     pub two_sided: bool,
 }
