@@ -126,7 +126,7 @@ fn agrees_with_the_path_tracer_on_the_cornell_box() {
 
 /// Every light kind the particle tracer starts paths on, and light through a transmitting
 /// BSDF (tests/scenes/ptracer_lights.toml: a thin lens camera; a two-sided emissive quad, an
-/// emissive sphere, a point and a spot light; a rough glass and a rough gold sphere): at
+/// emissive sphere with a checkerboard emission, a point and a spot light; a rough glass and a rough gold sphere): at
 /// 48 x 36, the particle tracer at 512 spp against the path tracer at 256 spp (two halves
 /// each), every channel mean within 1% and no 8 x 8 tile beyond 5 standard errors. Had the
 /// glass's transmission been scaled as radiance is, its pixels would be off by η^2 = 2.25.
@@ -308,8 +308,8 @@ fn crop_window_is_a_window_of_the_image() {
 }
 
 /// Scene files the particle tracer refuses, each with an error naming the integrator's line,
-/// exit status 2 and no output: an orthographic camera, emitters it cannot start paths on (a
-/// projector, a textured emission on an analytic shape),
+/// exit status 2 and no output: an orthographic camera, an emitter it cannot start paths on (a
+/// projector),
 /// a sample count that is not a multiple of `samples_per_pass`, a bad `rr_depth`; and
 /// `--integrator ptracer` on such a scene.
 #[test]
@@ -346,14 +346,6 @@ fn unsupported_combinations_are_errors() {
                 r#"<emitter type="projector"><rgb name="irradiance" value="1, 1, 1"/></emitter>"#,
             ),
             "a projector emitter",
-        ),
-        (
-            scene(
-                ptracer,
-                "perspective",
-                r#"<shape type="disk"><emitter type="area"><texture name="radiance" type="checkerboard"/></emitter></shape>"#,
-            ),
-            "an analytic shape with a textured area emitter",
         ),
         (
             scene(

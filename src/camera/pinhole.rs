@@ -310,6 +310,41 @@ mod tests {
         assert_relative_eq!(d.x / -d.z, -1.0, max_relative = 1e-5);
     }
 
+    /// `sample_direction` inverts `ray`: a point along the ray through (x, y) lands at (x, y),
+    /// with a principal point offset too; and the importance integrates to 1 over the
+    /// directions (uniform directions, 4π weight distance^2 on average).
+    #[test]
+    fn sample_direction_inverts_the_ray_and_integrates_to_one() {
+        let mut f = CameraFrame::look_at(
+            Vec3::new(0.5, 1.0, 3.0),
+            Vec3::new(0.0, 0.5, 0.0),
+            Vec3::Y,
+            50.0,
+            FovAxis::X,
+        );
+        f.principal_point_offset = (0.05, -0.1);
+        let c = PinholeCamera::new(&f, 64, 48);
+        for (x, y) in [(0.5, 0.5), (32.0, 24.0), (63.2, 1.7), (10.0, 47.0)] {
+            let r = c.ray(x, y);
+            let s = c.sample_direction(r.at(2.5)).unwrap();
+            assert_relative_eq!(s.film.0, x, epsilon = 1e-3);
+            assert_relative_eq!(s.film.1, y, epsilon = 1e-3);
+            assert_eq!(s.point, f.eye);
+            let inf = c.sample_infinite(r.dir).unwrap();
+            assert_relative_eq!(inf.weight, s.weight * 2.5 * 2.5, max_relative = 1e-4);
+        }
+        let mut rng = crate::sampling::SampleRng::new(1, 2, 3, 4);
+        let n = 400_000;
+        let mut sum = 0.0f64;
+        for _ in 0..n {
+            let d = crate::sampling::warp::uniform_sphere((rng.next_f32(), rng.next_f32()));
+            if let Some(s) = c.sample_direction(f.eye + 3.0 * d) {
+                sum += (s.weight * 9.0) as f64 * 4.0 * std::f64::consts::PI;
+            }
+        }
+        assert_relative_eq!(sum / n as f64, 1.0, max_relative = 0.02);
+    }
+
     #[test]
     fn up_vector_need_not_be_orthogonal() {
         let frame = |up| CameraFrame::look_at(Vec3::ZERO, -Vec3::Z, up, 60.0, FovAxis::Y);

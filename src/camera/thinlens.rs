@@ -190,6 +190,28 @@ mod tests {
         }
     }
 
+    /// `sample_direction` inverts `ray` for every lens point: a point along the ray through
+    /// (x, y) from a lens point lands at (x, y) through that lens point, on the focal plane
+    /// and off it.
+    #[test]
+    fn sample_direction_inverts_the_ray() {
+        let f = frame();
+        let Camera::ThinLens(c) = Camera::new(&f, 160, 120) else {
+            panic!("not a thin lens")
+        };
+        let mut rng = SampleRng::new(5, 0, 0, 0);
+        for (x, y) in [(80.0, 60.0), (3.5, 110.25), (150.0, 7.0)] {
+            for t in [2.0, 4.3, 9.0] {
+                let lens = (rng.next_f32(), rng.next_f32());
+                let r = c.ray(x, y, lens);
+                let s = c.sample_direction(r.at(t), lens).unwrap();
+                assert_relative_eq!(s.film.0, x, epsilon = 2e-3);
+                assert_relative_eq!(s.film.1, y, epsilon = 2e-3);
+                assert!((s.point - r.origin).length() < 1e-5);
+            }
+        }
+    }
+
     /// The aperture is sampled uniformly: the mean squared distance from the lens centre is
     /// r^2 / 2.
     #[test]

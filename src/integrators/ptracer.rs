@@ -96,8 +96,7 @@ impl ParticleSettings {
     }
 
     /// Why the particle tracer cannot render `scene` with this camera and `spp`, if it
-    /// cannot: an orthographic camera, an emitter it cannot start paths from (a projector, a
-    /// textured emission on an analytic shape:
+    /// cannot: an orthographic camera, an emitter it cannot start paths from (a projector:
     /// [`crate::lights::Emitter::particle_support`]), or an spp that is not a multiple of
     /// `samples_per_pass`.
     pub fn check(&self, scene: &Scene, camera: &Camera, spp: u32) -> Result<(), String> {

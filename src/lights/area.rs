@@ -136,9 +136,8 @@ impl AreaLight {
 
     /// A point uniform by area over the surface, with its radiance (the particle tracer's
     /// `sample_position`, Mitsuba 3.9.1 src/emitters/area.cpp: weight 1 / pdf = the area);
-    /// `u_rest` picks a mesh's triangle, `u` the point. `None` for a textured analytic shape,
-    /// which the particle tracer does not support
-    /// ([`super::Emitter::particle_support`]).
+    /// `u_rest` picks a mesh's triangle, `u` the point; a textured emission is looked up at
+    /// the point's texture coordinates.
     pub fn sample_point(
         &self,
         shapes: &Shapes,
@@ -167,7 +166,14 @@ impl AreaLight {
                 let (q, n, pdf) = shapes.analytic[*i as usize].shape.sample_area(u)?;
                 (q, n, pdf, m.emission)
             }
-            AreaSource::TexturedShape(_) => return None,
+            AreaSource::TexturedShape(i) => {
+                let shape = &shapes.analytic[*i as usize].shape;
+                let (q, n, pdf) = shape.sample_area(u)?;
+                // the texture coordinates there, from the shape's own parametrisation, as a
+                // ray arriving along the normal finds them
+                let uv = shape.surface(&Ray::new(q + n, -n), 1.0, true).uv;
+                (q, n, pdf, m.emission_at(uv))
+            }
         };
         if pdf.is_nan() || pdf <= 0.0 {
             return None;

@@ -177,16 +177,11 @@ impl Emitter {
     }
 
     /// Whether the particle tracer can start paths on this emitter, and if not, why: it
-    /// samples emission from area lights (untextured shapes, meshes textured or not), point,
-    /// spot and directional lights and the environments, not from projectors.
+    /// samples emission from area lights (textured or not), point, spot and directional
+    /// lights and the environments, not from projectors.
     pub fn particle_support(&self) -> Result<(), &'static str> {
         match self {
-            Emitter::Point(_) | Emitter::Spot(_) => Ok(()),
-            Emitter::Area(AreaLight {
-                source: AreaSource::TexturedShape(_),
-                ..
-            }) => Err("an analytic shape with a textured area emitter"),
-            Emitter::Area(_) => Ok(()),
+            Emitter::Point(_) | Emitter::Spot(_) | Emitter::Area(_) => Ok(()),
             Emitter::Environment(_) | Emitter::Directional(_) | Emitter::EnvironmentMap(_) => {
                 Ok(())
             }

@@ -197,6 +197,32 @@ mod tests {
         assert_eq!(l.falloff(-Vec3::Z), 0.0);
     }
 
+    /// The particle tracer's emitted rays carry the power on average, and go where the
+    /// light is: within the cutoff cone around the axis.
+    #[test]
+    fn emission_carries_the_power() {
+        let to_world =
+            Mat4::from_rotation_x(0.7) * Mat4::from_translation(Vec3::new(1.0, 2.0, 3.0));
+        let l = SpotLight::new(
+            to_world,
+            Vec3::splat(2.0),
+            40f32.to_radians(),
+            15f32.to_radians(),
+            None,
+        );
+        let axis = to_world.transform_vector3(Vec3::Z).normalize();
+        let mut rng = crate::sampling::SampleRng::new(7, 0, 0, 0);
+        let n = 200_000;
+        let mut sum = 0.0f64;
+        for _ in 0..n {
+            let e = l.sample_emission((rng.next_f32(), rng.next_f32()));
+            assert!(e.dir.dot(axis) >= 40f32.to_radians().cos() - 1e-5);
+            assert_eq!(e.point, l.position);
+            sum += e.weight.x as f64;
+        }
+        assert!((sum / n as f64 / l.power().x as f64 - 1.0).abs() < 0.01);
+    }
+
     #[test]
     fn power_is_the_integral_over_the_cone() {
         let l = SpotLight::new(
