@@ -190,5 +190,5 @@ fn integrator_and_depth_overrides() {
     ]);
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr)
-        .contains("unknown integrator `bdpt` (expected one of: whitted, path, direct)"));
+        .contains("unknown integrator `bdpt` (expected one of: whitted, path, direct, ptracer)"));
 }

@@ -22,6 +22,7 @@ use glam::Vec3;
 /// How many rays of each kind a render traced.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct RayCounts {
+    /// Camera rays (for the particle tracer: the rays leaving the emitters).
     pub camera: u64,
     /// Reflected and refracted rays.
     pub secondary: u64,
