@@ -1,6 +1,6 @@
 //! The pinhole perspective camera.
 
-use super::Projection;
+use super::{Projection, SensorSample};
 use crate::geometry::Ray;
 use glam::Vec3;
 
@@ -147,6 +147,74 @@ impl PinholeCamera {
         (self.forward + u * self.tan_x * self.right + v * self.tan_y * self.up).normalize()
     }
 
+    /// The film position (pixels from the top-left corner) that the point at `local` from
+    /// the eye projects to, with its depth along the viewing direction; `None` outside the
+    /// film (its edges included, as Mitsuba's) or behind the eye. The inverse of
+    /// [`Self::direction`].
+    #[inline]
+    pub fn film_position(&self, local: Vec3) -> Option<(f32, f32)> {
+        let z = local.dot(self.forward);
+        if z.is_nan() || z <= 0.0 {
+            return None;
+        }
+        let u = local.dot(self.right) / (z * self.tan_x);
+        let v = local.dot(self.up) / (z * self.tan_y);
+        let x = (u - self.shift_x + 1.0) * 0.5 * self.width;
+        let y = (1.0 - self.shift_y - v) * 0.5 * self.height;
+        ((0.0..=self.width).contains(&x) && (0.0..=self.height).contains(&y)).then_some((x, y))
+    }
+
+    /// Whether the point at depth `z` along the viewing direction lies between the clip
+    /// planes.
+    #[inline]
+    pub fn within_clip(&self, z: f32) -> bool {
+        z >= self.near && z <= self.far
+    }
+
+    /// The area of the film's rectangle on the plane at distance 1 from the eye,
+    /// 4 tan_x tan_y: the camera's importance is 1 / (this cos^3 θ) per unit solid angle
+    /// (Mitsuba 3.9.1 src/sensors/perspective.cpp, `importance`).
+    #[inline]
+    pub fn plane_area(&self) -> f32 {
+        4.0 * self.tan_x * self.tan_y
+    }
+
+    /// The camera seen from the scene point `p` (the particle tracer's connection to the
+    /// sensor): where `p` lands on the film and the weight W_e / distance^2 =
+    /// 1 / (A cos^3 θ distance^2), with A = [`Self::plane_area`] (Mitsuba 3.9.1
+    /// perspective.cpp `sample_direction`; the cosine at `p` is the caller's). `None` outside
+    /// the film or the clip planes.
+    #[inline]
+    pub fn sample_direction(&self, p: Vec3) -> Option<SensorSample> {
+        let local = p - self.eye;
+        let z = local.dot(self.forward);
+        if !self.within_clip(z) {
+            return None;
+        }
+        let film = self.film_position(local)?;
+        let dist2 = local.length_squared();
+        let cos = z / dist2.sqrt();
+        Some(SensorSample {
+            film,
+            point: self.eye,
+            weight: 1.0 / (self.plane_area() * cos * cos * cos * dist2),
+        })
+    }
+
+    /// The camera seen from infinitely far along the unit direction `dir` from the eye (a
+    /// light at infinity seen directly): where it lands on the film and the weight
+    /// 1 / (A cos^3 θ), the importance per unit solid angle at the eye.
+    #[inline]
+    pub fn sample_infinite(&self, dir: Vec3) -> Option<SensorSample> {
+        let film = self.film_position(dir)?;
+        let cos = dir.dot(self.forward);
+        Some(SensorSample {
+            film,
+            point: self.eye,
+            weight: 1.0 / (self.plane_area() * cos * cos * cos),
+        })
+    }
+
     /// The camera ray through film position (x, y), in pixels from the top-left corner.
     #[inline]
     pub fn ray(&self, x: f32, y: f32) -> Ray {
@@ -240,6 +308,41 @@ mod tests {
         let d = PinholeCamera::new(&f, 200, 100).direction(0.0, 0.0);
         assert_relative_eq!(d.y / -d.z, 0.3, max_relative = 1e-5);
         assert_relative_eq!(d.x / -d.z, -1.0, max_relative = 1e-5);
+    }
+
+    /// `sample_direction` inverts `ray`: a point along the ray through (x, y) lands at (x, y),
+    /// with a principal point offset too; and the importance integrates to 1 over the
+    /// directions (uniform directions, 4π weight distance^2 on average).
+    #[test]
+    fn sample_direction_inverts_the_ray_and_integrates_to_one() {
+        let mut f = CameraFrame::look_at(
+            Vec3::new(0.5, 1.0, 3.0),
+            Vec3::new(0.0, 0.5, 0.0),
+            Vec3::Y,
+            50.0,
+            FovAxis::X,
+        );
+        f.principal_point_offset = (0.05, -0.1);
+        let c = PinholeCamera::new(&f, 64, 48);
+        for (x, y) in [(0.5, 0.5), (32.0, 24.0), (63.2, 1.7), (10.0, 47.0)] {
+            let r = c.ray(x, y);
+            let s = c.sample_direction(r.at(2.5)).unwrap();
+            assert_relative_eq!(s.film.0, x, epsilon = 1e-3);
+            assert_relative_eq!(s.film.1, y, epsilon = 1e-3);
+            assert_eq!(s.point, f.eye);
+            let inf = c.sample_infinite(r.dir).unwrap();
+            assert_relative_eq!(inf.weight, s.weight * 2.5 * 2.5, max_relative = 1e-4);
+        }
+        let mut rng = crate::sampling::SampleRng::new(1, 2, 3, 4);
+        let n = 400_000;
+        let mut sum = 0.0f64;
+        for _ in 0..n {
+            let d = crate::sampling::warp::uniform_sphere((rng.next_f32(), rng.next_f32()));
+            if let Some(s) = c.sample_direction(f.eye + 3.0 * d) {
+                sum += (s.weight * 9.0) as f64 * 4.0 * std::f64::consts::PI;
+            }
+        }
+        assert_relative_eq!(sum / n as f64, 1.0, max_relative = 0.02);
     }
 
     #[test]

@@ -8,7 +8,7 @@
 //! map) and goes through that focus point, so what lies on the focal plane is sharp. The clip
 //! planes bound the ray by distance along the viewing direction, as for the pinhole.
 
-use super::{CameraFrame, PinholeCamera};
+use super::{CameraFrame, PinholeCamera, SensorSample};
 use crate::geometry::Ray;
 use crate::sampling::warp::uniform_disk;
 use glam::Vec3;
@@ -73,6 +73,66 @@ impl ThinLensCamera {
     }
 }
 
+impl ThinLensCamera {
+    /// The camera seen from the scene point `p` through the point of the aperture that
+    /// `lens` picks (uniformly by area): where `p` lands on the film (the focal plane point
+    /// the ray from the lens point through `p` reaches, projected through the lens centre)
+    /// and the weight 1 / (A cos^3 θ distance^2), θ and the distance those of the ray from
+    /// the lens point. That is W_e G / pdf_lens with W_e = 1 / (A π r^2 cos^4 θ) (pbrt-v4
+    /// section 5.4.1, `PerspectiveCamera::We`), as Mitsuba 3.9.1 src/sensors/thinlens.cpp
+    /// `sample_direction` weighs it. `None` outside the film or the clip planes.
+    #[inline]
+    pub fn sample_direction(&self, p: Vec3, lens: (f32, f32)) -> Option<SensorSample> {
+        let (a, b) = uniform_disk(lens);
+        let origin = self.pinhole.eye
+            + (self.aperture_radius * a) * self.right
+            + (self.aperture_radius * b) * self.up;
+        if !self
+            .pinhole
+            .within_clip((p - self.pinhole.eye).dot(self.forward))
+        {
+            return None;
+        }
+        let local = p - origin;
+        let dist2 = local.length_squared();
+        let dist = dist2.sqrt();
+        let cos = local.dot(self.forward) / dist;
+        if cos.is_nan() || cos <= 0.0 {
+            return None;
+        }
+        let focus = origin + local * (self.focus_distance / (cos * dist));
+        let film = self.pinhole.film_position(focus - self.pinhole.eye)?;
+        Some(SensorSample {
+            film,
+            point: origin,
+            weight: 1.0 / (self.pinhole.plane_area() * cos * cos * cos * dist2),
+        })
+    }
+
+    /// The camera seen from infinitely far along the unit direction `dir`, through the point
+    /// of the aperture that `lens` picks: where the parallel rays along -`dir` focus on the
+    /// film, and the weight 1 / (A cos^3 θ) (the limit of [`Self::sample_direction`] times
+    /// distance^2).
+    #[inline]
+    pub fn sample_infinite(&self, dir: Vec3, lens: (f32, f32)) -> Option<SensorSample> {
+        let (a, b) = uniform_disk(lens);
+        let origin = self.pinhole.eye
+            + (self.aperture_radius * a) * self.right
+            + (self.aperture_radius * b) * self.up;
+        let cos = dir.dot(self.forward);
+        if cos.is_nan() || cos <= 0.0 {
+            return None;
+        }
+        let focus = origin + dir * (self.focus_distance / cos);
+        let film = self.pinhole.film_position(focus - self.pinhole.eye)?;
+        Some(SensorSample {
+            film,
+            point: origin,
+            weight: 1.0 / (self.pinhole.plane_area() * cos * cos * cos),
+        })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -126,6 +186,28 @@ mod tests {
                     f.far_clip,
                     max_relative = 1e-5
                 );
+            }
+        }
+    }
+
+    /// `sample_direction` inverts `ray` for every lens point: a point along the ray through
+    /// (x, y) from a lens point lands at (x, y) through that lens point, on the focal plane
+    /// and off it.
+    #[test]
+    fn sample_direction_inverts_the_ray() {
+        let f = frame();
+        let Camera::ThinLens(c) = Camera::new(&f, 160, 120) else {
+            panic!("not a thin lens")
+        };
+        let mut rng = SampleRng::new(5, 0, 0, 0);
+        for (x, y) in [(80.0, 60.0), (3.5, 110.25), (150.0, 7.0)] {
+            for t in [2.0, 4.3, 9.0] {
+                let lens = (rng.next_f32(), rng.next_f32());
+                let r = c.ray(x, y, lens);
+                let s = c.sample_direction(r.at(t), lens).unwrap();
+                assert_relative_eq!(s.film.0, x, epsilon = 2e-3);
+                assert_relative_eq!(s.film.1, y, epsilon = 2e-3);
+                assert!((s.point - r.origin).length() < 1e-5);
             }
         }
     }

@@ -130,6 +130,8 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
         return Err(format!("{}: {message}", args.scene.display()));
     }
     settings.integrator.check()?;
+    snell::render::check(&scene, &settings)
+        .map_err(|why| format!("{}: {why}", args.scene.display()))?;
     let channels = aov.is_none() && matches!(settings.integrator, Integrator::Aov(_));
     if channels && ImageFormat::from_path(&args.output) == Some(ImageFormat::Png) {
         return Err(format!("{}: {CHANNELS_NEED_EXR}", args.output.display()));

@@ -2,8 +2,9 @@
 //!
 //! [`Integrator`] is the render setting that names one and its parameters (built from either
 //! scene format by [`Integrator::from_params`]); [`whitted`] is the lecture's recursive ray
-//! tracer, [`path`] the path tracer (also the `direct` integrator, cut at two segments).
-//! Both read the scene through the same interfaces: `Scene::intersect` and `occluded`, the
+//! tracer, [`path`] the path tracer (also the `direct` integrator, cut at two segments),
+//! [`ptracer`] the particle tracer, which starts paths on the emitters and splats their light
+//! onto the film through the camera. They read the scene through the same interfaces: `Scene::intersect` and `occluded`, the
 //! `Bsdf`'s `eval`, `pdf` and `sample` in the shading frame, and the `Emitter`s' `sample`.
 //! [`aov`] is Mitsuba's `aov` integrator: first-hit quantities as named channels, beside the
 //! images of nested integrators.
@@ -11,10 +12,12 @@
 pub mod aov;
 pub(crate) mod mis;
 pub mod path;
+pub mod ptracer;
 pub mod whitted;
 
 pub use aov::AovIntegrator;
 pub use path::PathIntegrator;
+pub use ptracer::ParticleSettings;
 pub use whitted::WhittedIntegrator;
 
 use crate::params::{Params, SceneError};
@@ -23,6 +26,7 @@ use glam::Vec3;
 /// How many rays of each kind a render traced.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct RayCounts {
+    /// Camera rays (for the particle tracer: the rays leaving the emitters).
     pub camera: u64,
     /// Reflected and refracted rays.
     pub secondary: u64,
@@ -81,10 +85,12 @@ pub enum Integrator {
     Direct { hide_emitters: bool },
     /// First-hit AOVs as named channels, and nested integrators' images (Mitsuba's `aov`).
     Aov(Box<AovIntegrator>),
+    /// Particle tracing: paths from the emitters, connected to the camera at every vertex.
+    ParticleTracer(ParticleSettings),
 }
 
 /// A whole number of `p` in [min, max], `default` if not given.
-fn integer_in(
+pub(crate) fn integer_in(
     p: &mut Params,
     name: &str,
     default: i64,
@@ -104,14 +110,15 @@ fn integer_in(
 
 impl Integrator {
     /// The names of the kinds, as both scene formats write them.
-    pub const KINDS: &'static [&'static str] = &["whitted", "path", "direct", "aov"];
+    pub const KINDS: &'static [&'static str] = &["whitted", "path", "direct", "aov", "ptracer"];
 
     /// The integrator of the kind `p` names, built from its parameters: `whitted`
     /// (`max_depth` 8, `ambient` 0), `path` (Mitsuba's: `max_depth` -1 = unlimited,
     /// `rr_depth` 5, `hide_emitters`), `direct` (Mitsuba's, with one emitter and one BSDF
     /// sample: `emitter_samples`, `bsdf_samples`, `shading_samples` may only be 1;
     /// `hide_emitters`), `aov` (Mitsuba's `aovs` string; nested integrators come from the
-    /// Mitsuba reader, which builds them itself with [`AovIntegrator::from_params`]).
+    /// Mitsuba reader, which builds them itself with [`AovIntegrator::from_params`]), `ptracer` (Mitsuba's: `max_depth`, `rr_depth`,
+    /// `hide_emitters`, `samples_per_pass`: [`ParticleSettings::from_params`]).
     pub fn from_params(p: &mut Params) -> Result<Self, SceneError> {
         Ok(match p.kind.as_str() {
             "whitted" => Integrator::Whitted(WhittedIntegrator {
@@ -137,6 +144,7 @@ impl Integrator {
                 }
             }
             "aov" => Integrator::Aov(Box::new(AovIntegrator::from_params(p, Vec::new())?)),
+            "ptracer" => Integrator::ParticleTracer(ParticleSettings::from_params(p)?),
             _ => return Err(p.unknown_kind(Self::KINDS)),
         })
     }
@@ -159,12 +167,16 @@ impl Integrator {
             "direct" => Some(Integrator::Direct {
                 hide_emitters: false,
             }),
+            "ptracer" => Some(Integrator::ParticleTracer(ParticleSettings {
+                max_depth: max_depth.unwrap_or(-1),
+                ..ParticleSettings::default()
+            })),
             _ => None,
         }
     }
 
     /// The names `by_name` knows.
-    pub const NAMES: &'static str = "whitted, path, direct";
+    pub const NAMES: &'static str = "whitted, path, direct, ptracer";
 
     /// Replaces the maximum depth (`--max-depth`), keeping the other settings.
     pub fn with_max_depth(self, depth: i32) -> Self {
@@ -182,6 +194,10 @@ impl Integrator {
                     n.integrator = n.integrator.clone().with_max_depth(depth);
                 }
                 Integrator::Aov(a)
+            }
+            Integrator::ParticleTracer(mut p) => {
+                p.max_depth = depth;
+                Integrator::ParticleTracer(p)
             }
             direct => direct,
         }
@@ -205,6 +221,7 @@ impl Integrator {
         match self {
             Integrator::Path(p) => p.hide_emitters,
             Integrator::Direct { hide_emitters } => *hide_emitters,
+            Integrator::ParticleTracer(p) => p.hide_emitters,
             Integrator::Whitted(_) | Integrator::Aov(_) => false,
         }
     }
@@ -215,6 +232,7 @@ impl Integrator {
             Integrator::Path(_) => "path",
             Integrator::Direct { .. } => "direct",
             Integrator::Aov(_) => "aov",
+            Integrator::ParticleTracer(_) => "ptracer",
         }
     }
 }

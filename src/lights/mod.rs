@@ -112,6 +112,44 @@ pub struct EmitterSample {
     pub choice: f32,
 }
 
+/// A ray leaving an emitter, where a particle tracer's path starts.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EmissionSample {
+    pub point: Vec3,
+    /// The surface's unit normal on the side the ray leaves from; zero for a point light.
+    pub normal: Vec3,
+    /// Unit direction of the ray.
+    pub dir: Vec3,
+    /// L cos θ / (pdf_position pdf_direction) (the power for a point light), the choice of
+    /// the emitter included when it comes from [`Emitters::sample_emission`].
+    pub weight: Vec3,
+}
+
+/// What the particle tracer's direct view of the emitters connects to the camera.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum VisibleEmitter {
+    /// A point of an area light.
+    Point(EmitterPoint),
+    /// A direction towards a light at infinity, with its radiance over the density of the
+    /// direction (the choice of the emitter included).
+    Direction { dir: Vec3, weight: Vec3 },
+}
+
+/// A point of an area emitter sampled by area, for the particle tracer's direct view of the
+/// emitters.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EmitterPoint {
+    pub point: Vec3,
+    /// The unit geometric normal, on the emitting side.
+    pub normal: Vec3,
+    /// The radiance it emits from its front (and, if `two_sided`, its back).
+    pub radiance: Vec3,
+    /// 1 / the density per unit area, the choice of the emitter included when it comes from
+    /// [`Emitters::sample_visible`].
+    pub inv_pdf: f32,
+    pub two_sided: bool,
+}
+
 impl Emitter {
     /// Light arriving at `p` from this emitter, chosen with probability `choice`; `u_rest`
     /// picks a mesh's triangle, `u` the point. `shapes` and `materials` give area lights their
@@ -135,6 +173,58 @@ impl Emitter {
             Emitter::Spot(l) => Some(l.sample(p, choice)),
             Emitter::Projector(l) => Some(l.sample(p, choice)),
             Emitter::EnvironmentMap(l) => l.sample(choice, u),
+        }
+    }
+
+    /// Whether the particle tracer can start paths on this emitter, and if not, why: it
+    /// samples emission from area lights (textured or not), point, spot and directional
+    /// lights and the environments, not from projectors.
+    pub fn particle_support(&self) -> Result<(), &'static str> {
+        match self {
+            Emitter::Point(_) | Emitter::Spot(_) | Emitter::Area(_) => Ok(()),
+            Emitter::Environment(_) | Emitter::Directional(_) | Emitter::EnvironmentMap(_) => {
+                Ok(())
+            }
+            Emitter::Projector(_) => Err("a projector emitter"),
+        }
+    }
+
+    /// A ray leaving this emitter (`u_rest` picks a mesh's triangle, `u_pos` the point,
+    /// `u_dir` the direction), for the kinds [`Emitter::particle_support`] accepts; `None`
+    /// for the others. A light at infinity sends its ray from a disk of the radius of
+    /// `sphere` (centre, radius: around the scene) facing the ray's direction, outside the
+    /// sphere, the direction drawn as next event estimation draws it (the opposite of the
+    /// direction towards the light): weight L / pdf_direction times the disk's area π r^2
+    /// (E π r^2 for a directional light), as Mitsuba's `constant`, `envmap` and
+    /// `directional` `sample_ray`.
+    pub fn sample_emission(
+        &self,
+        shapes: &Shapes,
+        materials: &[Material],
+        sphere: (Vec3, f32),
+        u_rest: f32,
+        u_pos: (f32, f32),
+        u_dir: (f32, f32),
+    ) -> Option<EmissionSample> {
+        match self {
+            Emitter::Point(l) => Some(l.sample_emission(u_dir)),
+            Emitter::Spot(l) => Some(l.sample_emission(u_dir)),
+            Emitter::Area(l) => l.sample_emission(shapes, materials, u_rest, u_pos, u_dir),
+            Emitter::Environment(_) | Emitter::Directional(_) | Emitter::EnvironmentMap(_) => {
+                let s = self.sample(1.0, shapes, materials, sphere.0, u_rest, u_dir)?;
+                let dir = -s.wi;
+                let (c, r) = sphere;
+                let (a, b) = crate::sampling::warp::uniform_disk(u_pos);
+                let disk = crate::geometry::Frame::new(dir).to_world(Vec3::new(a, b, 0.0));
+                let density = if s.pdf > 0.0 { s.pdf } else { 1.0 };
+                Some(EmissionSample {
+                    point: c + r * (disk - dir),
+                    normal: Vec3::ZERO,
+                    dir,
+                    weight: s.radiance * (std::f32::consts::PI * r * r / density),
+                })
+            }
+            Emitter::Projector(_) => None,
         }
     }
 
@@ -201,6 +291,9 @@ pub struct Emitters {
     /// The choice of an emitter in proportion to its power; `None`: uniform (one emitter, no
     /// power anywhere, or [`Emitters::pick_uniformly`]).
     by_power: Option<DiscreteDistribution>,
+    /// The centre and radius of a sphere around the shapes, where particles from the lights
+    /// at infinity start.
+    sphere: (Vec3, f32),
 }
 
 impl Emitters {
@@ -252,6 +345,7 @@ impl Emitters {
                 .push(Emitter::Environment(ConstantEnvironment::new(environment)));
         }
         e.by_power = power_choice(&e.list, shapes, materials);
+        e.sphere = scene_sphere(shapes);
         e
     }
 
@@ -319,6 +413,85 @@ impl Emitters {
             Some(d) => d.sample(u_choice),
         };
         self.list[index].sample(choice, shapes, materials, p, u_rest, u)
+    }
+
+    /// The emitter that `u_choice` picks, as [`Emitters::sample`] picks it: its index, the
+    /// probability of the choice, and the rest of the number, still uniform.
+    #[inline]
+    fn pick(&self, u_choice: f32) -> Option<(usize, f32, f32)> {
+        let n = self.list.len();
+        if n == 0 {
+            return None;
+        }
+        Some(match &self.by_power {
+            None => {
+                let scaled = u_choice * n as f32;
+                let index = (scaled as usize).min(n - 1);
+                (
+                    index,
+                    1.0 / n as f32,
+                    (scaled - index as f32).clamp(0.0, 1.0),
+                )
+            }
+            Some(d) => d.sample(u_choice),
+        })
+    }
+
+    /// A ray leaving one emitter chosen with `u_choice` (by power, as for next event
+    /// estimation), its weight divided by the probability of the choice: where a particle
+    /// tracer's path starts (Mitsuba's `Scene::sample_emitter_ray`, which picks uniformly).
+    pub fn sample_emission(
+        &self,
+        shapes: &Shapes,
+        materials: &[Material],
+        u_choice: f32,
+        u_pos: (f32, f32),
+        u_dir: (f32, f32),
+    ) -> Option<EmissionSample> {
+        let (index, choice, u_rest) = self.pick(u_choice)?;
+        let mut s = self.list[index].sample_emission(
+            shapes,
+            materials,
+            self.sphere,
+            u_rest,
+            u_pos,
+            u_dir,
+        )?;
+        s.weight /= choice;
+        Some(s)
+    }
+
+    /// What the camera may see of one emitter chosen with `u_choice`: a point of an area
+    /// light by area, or a direction towards a light at infinity drawn as next event
+    /// estimation draws it (`u_rest` and `u`); the weights divided by the probability of the
+    /// choice. `None` for a delta light, which no camera sees. The particle tracer's direct
+    /// view of the emitters (Mitsuba 3.9.1 src/integrators/ptracer.cpp,
+    /// `sample_visible_emitters`).
+    pub fn sample_visible(
+        &self,
+        shapes: &Shapes,
+        materials: &[Material],
+        u_choice: f32,
+        u: (f32, f32),
+    ) -> Option<VisibleEmitter> {
+        let (index, choice, u_rest) = self.pick(u_choice)?;
+        let e = &self.list[index];
+        match e {
+            Emitter::Area(l) => {
+                let mut p = l.sample_point(shapes, materials, u_rest, u)?;
+                p.inv_pdf /= choice;
+                Some(VisibleEmitter::Point(p))
+            }
+            Emitter::Environment(_) | Emitter::EnvironmentMap(_) => {
+                let s = e.sample(choice, shapes, materials, self.sphere.0, u_rest, u)?;
+                (s.pdf > 0.0).then(|| VisibleEmitter::Direction {
+                    dir: s.wi,
+                    weight: s.radiance / s.pdf,
+                })
+            }
+            Emitter::Point(_) | Emitter::Spot(_) | Emitter::Directional(_) => None,
+            Emitter::Projector(_) => None,
+        }
     }
 
     /// The solid-angle density with which `sample` at `p` picks the point `hit` (found along
@@ -413,6 +586,11 @@ fn power_choice(
 /// scene's box, for the power of distant lights): the meshes' boxes, the spheres' and the
 /// disks' (by the radius of a round disk of the same area: an estimate), 1 if empty.
 fn scene_radius(shapes: &Shapes) -> f32 {
+    scene_sphere(shapes).1
+}
+
+/// The centre and radius of the sphere of [`scene_radius`] (centred on the origin if empty).
+fn scene_sphere(shapes: &Shapes) -> (Vec3, f32) {
     use crate::geometry::Aabb;
     use crate::shapes::Shape;
     let mut b = Aabb::EMPTY;
@@ -437,13 +615,14 @@ fn scene_radius(shapes: &Shapes) -> f32 {
         b = b.union(i.world_bounds(&shapes.groups[i.group as usize].bounds));
     }
     if b.is_empty() {
-        return 1.0;
+        return (Vec3::ZERO, 1.0);
     }
     let r = 0.5 * (b.max - b.min).length();
+    let c = 0.5 * (b.max + b.min);
     if r > 0.0 && r.is_finite() {
-        r
+        (c, r)
     } else {
-        1.0
+        (if c.is_finite() { c } else { Vec3::ZERO }, 1.0)
     }
 }
 

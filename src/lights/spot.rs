@@ -10,8 +10,9 @@
 //!
 //! Delta in position: next event estimation and shadow rays reach it, nothing else.
 
-use super::EmitterSample;
+use super::{EmissionSample, EmitterSample};
 use crate::params::{Params, SceneError};
+use crate::sampling::warp::{uniform_cone, uniform_cone_pdf};
 use crate::textures::{Texture, TexturePoint};
 use glam::{Mat4, Vec2, Vec3};
 use std::f32::consts::TAU;
@@ -24,6 +25,8 @@ pub struct SpotLight {
     pub intensity: Vec3,
     /// World to the light's frame (directions only), where the axis is +z.
     world_to_local: Mat4,
+    /// Its inverse, for the directions of emitted rays.
+    local_to_world: Mat4,
     /// The cutoff and beam angles, in radians (beam <= cutoff).
     cutoff: f32,
     beam: f32,
@@ -82,6 +85,7 @@ impl SpotLight {
             position: to_world.w_axis.truncate(),
             intensity,
             world_to_local: to_world.inverse(),
+            local_to_world: to_world,
             cutoff,
             beam,
             cos_cutoff: cutoff.cos(),
@@ -136,6 +140,22 @@ impl SpotLight {
         }
     }
 
+    /// A ray leaving the light in a direction uniform in the cutoff cone (Mitsuba's `spot`
+    /// `sample_ray`), with the weight I falloff (times the texture) / pdf_cone.
+    pub fn sample_emission(&self, u: (f32, f32)) -> EmissionSample {
+        let local = uniform_cone(u, self.cos_cutoff);
+        let mut weight = self.intensity * (self.falloff(local) / uniform_cone_pdf(self.cos_cutoff));
+        if let Some(t) = &self.texture {
+            weight *= t.eval(&TexturePoint::uv(self.uv(local)));
+        }
+        EmissionSample {
+            point: self.position,
+            normal: Vec3::ZERO,
+            dir: self.local_to_world.transform_vector3(local).normalize(),
+            weight,
+        }
+    }
+
     /// The emitted power: the intensity integrated over the cone,
     /// 2π I ∫ falloff(θ) sin θ dθ = 2π I (1 - (sin c - sin b) / (c - b)) for cutoff c and
     /// beam b (2π I (1 - cos c) when b = c), times the texture's mean over [0, 1]^2 (an
@@ -175,6 +195,32 @@ mod tests {
         assert!((at(25.0) - 0.25).abs() < 1e-4);
         assert_eq!(at(31.0), 0.0);
         assert_eq!(l.falloff(-Vec3::Z), 0.0);
+    }
+
+    /// The particle tracer's emitted rays carry the power on average, and go where the
+    /// light is: within the cutoff cone around the axis.
+    #[test]
+    fn emission_carries_the_power() {
+        let to_world =
+            Mat4::from_rotation_x(0.7) * Mat4::from_translation(Vec3::new(1.0, 2.0, 3.0));
+        let l = SpotLight::new(
+            to_world,
+            Vec3::splat(2.0),
+            40f32.to_radians(),
+            15f32.to_radians(),
+            None,
+        );
+        let axis = to_world.transform_vector3(Vec3::Z).normalize();
+        let mut rng = crate::sampling::SampleRng::new(7, 0, 0, 0);
+        let n = 200_000;
+        let mut sum = 0.0f64;
+        for _ in 0..n {
+            let e = l.sample_emission((rng.next_f32(), rng.next_f32()));
+            assert!(e.dir.dot(axis) >= 40f32.to_radians().cos() - 1e-5);
+            assert_eq!(e.point, l.position);
+            sum += e.weight.x as f64;
+        }
+        assert!((sum / n as f64 / l.power().x as f64 - 1.0).abs() < 0.01);
     }
 
     #[test]
