@@ -1,11 +1,14 @@
 //! Issue #18, area lights sampled by solid angle: a triangle of an emissive mesh is chosen by
-//! area and then sampled uniformly in the solid angle it subtends (Arvo 1995) where that is
-//! neither tiny nor nearly a hemisphere. Checked here on Mitsuba's Cornell box light and on a
-//! large light close to its receivers (`scenes/bench/near_light.xml`): every sample's density
+//! area and then sampled uniformly in the solid angle it subtends (Arvo 1995), and a mesh that
+//! is one rectangle is sampled uniformly in its solid angle as a whole (Ureña et al. 2013),
+//! where that is neither tiny nor nearly a hemisphere and the receiver is near. Checked here
+//! on Mitsuba's Cornell box light and on large lights close to their receivers
+//! (`scenes/bench/near_light.xml`, `wall_light.xml`), all rectangles: every sample's density
 //! is the one `Emitters::pdf` gives for the point a ray in its direction finds (what MIS
-//! needs), the directions have that density (a chi-square over sub-triangles whose exact
-//! solid angles give the expected counts), and, measured by the ignored test, what it saves
-//! against area sampling at equal samples per pixel.
+//! needs), that density integrates to 1 over the light, the directions have that density (a
+//! chi-square over sub-triangles whose exact solid angles give the expected counts), as
+//! rectangles and as two triangles; and, measured by the ignored test, what it saves against
+//! area sampling at equal samples per pixel.
 
 use snell::film::{compare, read_exr};
 use snell::formats::{load_scene, LoadedScene};
@@ -64,11 +67,24 @@ fn receivers(tris: &[[Vec3; 3]], at: &[(f32, f32)]) -> Vec<Vec3> {
 
 #[test]
 fn sampled_densities_are_those_mis_finds() {
-    for scene in [
-        root("../shared/scenes/mitsuba/cbox.xml"),
-        root("scenes/bench/near_light.xml"),
+    for (scene, as_triangles) in [
+        (root("../shared/scenes/mitsuba/cbox.xml"), false),
+        (root("scenes/bench/near_light.xml"), false),
+        (root("scenes/bench/wall_light.xml"), false),
+        (root("../shared/scenes/mitsuba/cbox.xml"), true),
+        (root("scenes/bench/near_light.xml"), true),
     ] {
-        let s = load_scene(&scene).unwrap();
+        let mut s = load_scene(&scene).unwrap();
+        for sampler in s.scene.emitters.mesh_samplers_mut() {
+            assert!(
+                sampler.rectangle.is_some(),
+                "{}: a rectangle",
+                scene.display()
+            );
+            if as_triangles {
+                sampler.rectangle = None;
+            }
+        }
         let (mesh, tris) = light_mesh(&s);
         let mut rng = SampleRng::new(0x11, 0, 0, 0);
         let (mut by_solid_angle, mut checked) = (0, 0);
@@ -151,12 +167,34 @@ fn inside(w: Vec3, [a, b, c]: [Vec3; 3]) -> bool {
 
 /// Chi-square of the light's sampled directions over 64 spherical sub-triangles of each of
 /// its triangles, expecting P(triangle) Ω_sub / Ω_triangle in each (exact: the triangle is
-/// chosen by area, the direction uniform in its solid angle), from receivers near the light.
+/// chosen by area, the direction uniform in its solid angle), from receivers near the light;
+/// sampled as a rectangle, Ω_sub / Ω_rectangle.
 #[test]
 fn directions_follow_the_solid_angle_density() {
-    let s = load_scene(&root("scenes/bench/near_light.xml")).unwrap();
+    for as_triangles in [true, false] {
+        directions_follow_the_solid_angle_density_of("scenes/bench/near_light.xml", as_triangles);
+    }
+    directions_follow_the_solid_angle_density_of("scenes/bench/wall_light.xml", false);
+}
+
+fn directions_follow_the_solid_angle_density_of(scene: &str, as_triangles: bool) {
+    let mut s = load_scene(&root(scene)).unwrap();
+    if as_triangles {
+        s.scene
+            .emitters
+            .mesh_samplers_mut()
+            .for_each(|m| m.rectangle = None);
+    }
     let (_, tris) = light_mesh(&s);
     let total = area(&tris);
+    let rectangle_omega = |p: Vec3| -> f64 {
+        tris.iter()
+            .map(|t| {
+                let sph = t.map(|v| (v - p).normalize());
+                solid_angle(sph[0], sph[1], sph[2]) as f64
+            })
+            .sum()
+    };
     let n = 400_000;
     // all near enough for both triangles to be sampled by solid angle
     let at = [(0.4, 0.0), (0.04, 0.0), (0.2, 0.3), (0.02, 0.45)];
@@ -164,8 +202,14 @@ fn directions_follow_the_solid_angle_density() {
         let mut bins: Vec<([Vec3; 3], f64)> = Vec::new();
         for t in &tris {
             let sph = t.map(|v| (v - p).normalize());
-            let omega = solid_angle(sph[0], sph[1], sph[2]) as f64;
-            let choice = (0.5 * (t[1] - t[0]).cross(t[2] - t[0]).length() / total) as f64;
+            let (omega, choice) = if as_triangles {
+                (
+                    solid_angle(sph[0], sph[1], sph[2]) as f64,
+                    (0.5 * (t[1] - t[0]).cross(t[2] - t[0]).length() / total) as f64,
+                )
+            } else {
+                (rectangle_omega(p), 1.0)
+            };
             let mut parts = vec![sph];
             for _ in 0..3 {
                 parts = parts.iter().flat_map(|t| split(*t)).collect();
@@ -202,28 +246,154 @@ fn directions_follow_the_solid_angle_density() {
             .map(|((_, e), &o)| (o as f64 - e).powi(2) / e)
             .sum();
         // 127 degrees of freedom: P(chi2 > 185.4) = 5e-4
-        assert!(chi2 < 185.4, "receiver {k} at {p}: chi2 {chi2}");
+        assert!(
+            chi2 < 185.4,
+            "{scene} (as triangles: {as_triangles}), receiver {k} at {p}: chi2 {chi2}"
+        );
+    }
+}
+
+/// The density MIS finds integrates to 1 over the light: Σ pdf(q) cos_q / |q - p|² dA over the
+/// midpoints of a 300 x 300 grid of each triangle's parallelogram (the half inside it, those
+/// on its diagonal counted half), from receivers far, near, grazing and beside, whether the
+/// light is sampled by area, by solid angle or, at the edge of `NEAR_RECTANGLE`, either way.
+#[test]
+fn the_density_integrates_to_one() {
+    let s = load_scene(&root("scenes/bench/near_light.xml")).unwrap();
+    let (mesh, tris) = light_mesh(&s);
+    let m = &s.scene.shapes.meshes[mesh as usize];
+    let at = [
+        (3.0, 0.0),
+        (0.4, 0.0),
+        (0.1, 0.2),
+        (0.3, 0.6),
+        (0.05, 1.0),
+        (0.02, 0.6),
+        (
+            snell::shapes::NEAR_RECTANGLE * 0.6,
+            snell::shapes::NEAR_RECTANGLE * 0.79,
+        ),
+    ];
+    const N: usize = 300;
+    for p in receivers(&tris, &at) {
+        let mut integral = 0.0f64;
+        for (t, tri) in tris.iter().enumerate() {
+            let cell = (tri[1] - tri[0]).cross(tri[2] - tri[0]).length() as f64 / (N * N) as f64;
+            for i in 0..N {
+                for j in 0..N - i {
+                    let (b1, b2) = ((i as f32 + 0.5) / N as f32, (j as f32 + 0.5) / N as f32);
+                    let weight = if i + j == N - 1 { 0.5 } else { 1.0 };
+                    let d = m.triangle(t).point_at(b1, b2) - p;
+                    let hit = m.surface(t, d.length(), b1, b2, mesh, false);
+                    let wi = (hit.point - p).normalize();
+                    let pdf = s.scene.emitters.pdf(&s.scene.shapes, p, wi, &hit) as f64;
+                    let cos = hit.geo_normal.dot(wi).abs() as f64;
+                    let d2 = (hit.point - p).length_squared() as f64;
+                    integral += weight * pdf * cos / d2 * cell;
+                }
+            }
+        }
+        assert!((integral - 1.0).abs() < 3e-3, "at {p}: {integral}");
+    }
+}
+
+/// Receivers in the light's plane (inside and outside it), on its edge and very far away get
+/// finite samples and densities from the rectangle's sampler.
+#[test]
+fn degenerate_receivers_give_no_nan() {
+    let s = load_scene(&root("scenes/bench/near_light.xml")).unwrap();
+    let (_, tris) = light_mesh(&s);
+    let [a, b, c] = tris[0];
+    let centre = tris.iter().flatten().fold(Vec3::ZERO, |s, &v| s + v) / 6.0;
+    let n = (b - a).cross(c - a).normalize();
+    let receivers = [
+        centre,
+        a,
+        0.5 * (a + b),
+        a + 1.5 * (b - a),
+        a + 1.0001 * (b - a) + 1e-6 * n,
+        centre + 1e-7 * n,
+        centre - 1e-7 * n,
+        centre + 1e7 * n,
+        centre + 1e6 * (b - a),
+    ];
+    let mut rng = SampleRng::new(0xdead, 0, 0, 0);
+    for p in receivers {
+        for _ in 0..2000 {
+            let u = (rng.next_f32(), rng.next_f32());
+            if let Some(ls) =
+                s.scene
+                    .emitters
+                    .sample(&s.scene.shapes, &s.scene.materials, p, rng.next_f32(), u)
+            {
+                assert!(
+                    ls.wi.is_finite() && ls.pdf.is_finite() && ls.radiance.is_finite(),
+                    "at {p}: {ls:?}"
+                );
+            }
+        }
     }
 }
 
 /// What sampling by solid angle saves: relative MSE at equal spp against area sampling (as
-/// Mitsuba samples triangles), on Mitsuba's Cornell box (against its reference) and on
-/// `near_light.xml` (against a 2048 spp render of Snell's own). Prints the figures:
+/// Mitsuba samples triangles and rectangles), on Mitsuba's Cornell box (against its
+/// reference), `wall_light.xml` (against Mitsuba's, tests/refs/wall_light.py) and
+/// `near_light.xml` (against a 2048 spp render of Snell's own), with the rectangles sampled as
+/// such from receivers within `near` diagonals of their centres (∞: always), or as two
+/// spherical triangles; and the render times, in rounds that alternate the ways (the machine's
+/// speed drifts). Prints the figures:
 /// `cargo test --release --test light_sampling -- --ignored --nocapture`.
 #[test]
 #[ignore]
 fn solid_angle_sampling_saves_noise() {
+    #[derive(Clone, Copy, Debug)]
+    enum Way {
+        Area,
+        Triangles,
+        Rectangle(f32),
+    }
+    let ways = [
+        Way::Area,
+        Way::Triangles,
+        Way::Rectangle(0.5),
+        Way::Rectangle(1.0),
+        Way::Rectangle(2.0),
+        Way::Rectangle(4.0),
+        Way::Rectangle(f32::INFINITY),
+    ];
     for (scene, reference, spp) in [
         (
             "../shared/scenes/mitsuba/cbox.xml",
             Some("../shared/scenes/mitsuba/refs/cbox.exr"),
             64,
         ),
+        (
+            "scenes/bench/wall_light.xml",
+            Some("tests/refs/wall_light.exr"),
+            64,
+        ),
         ("scenes/bench/near_light.xml", None, 64),
     ] {
-        let s = load_scene(&root(scene)).unwrap();
-        let mut by_area = load_scene(&root(scene)).unwrap();
-        by_area.scene.emitters.sample_triangles_by_area();
+        let scenes: Vec<LoadedScene> = ways
+            .iter()
+            .map(|way| {
+                let mut s = load_scene(&root(scene)).unwrap();
+                match *way {
+                    Way::Area => s.scene.emitters.sample_triangles_by_area(),
+                    Way::Triangles => s
+                        .scene
+                        .emitters
+                        .mesh_samplers_mut()
+                        .for_each(|m| m.rectangle = None),
+                    Way::Rectangle(near) => s
+                        .scene
+                        .emitters
+                        .mesh_samplers_mut()
+                        .for_each(|m| m.rectangle.as_mut().unwrap().set_near(near)),
+                }
+                s
+            })
+            .collect();
         let render = |l: &LoadedScene, spp: u32, seed: u64| {
             let mut settings = l.settings;
             settings.image.spp = spp;
@@ -232,25 +402,30 @@ fn solid_angle_sampling_saves_noise() {
         };
         let reference = match reference {
             Some(r) => read_exr(&root(r)).unwrap(),
-            None => render(&s, 2048, 99),
+            None => render(&scenes[3], 2048, 99),
         };
-        let (mut sa, mut ar) = (0.0, 0.0);
-        let seeds = [1, 2, 3, 4];
+        let mut mse = vec![0.0; ways.len()];
+        let mut time = vec![0.0; ways.len()];
+        let seeds = [1, 2, 3, 4, 5, 6];
         for seed in seeds {
-            let start = std::time::Instant::now();
-            sa += compare(&render(&s, spp, seed), &reference, 16).relative_mse;
-            let t_sa = start.elapsed().as_secs_f64();
-            let start = std::time::Instant::now();
-            ar += compare(&render(&by_area, spp, seed), &reference, 16).relative_mse;
-            let t_ar = start.elapsed().as_secs_f64();
-            eprintln!("{scene} seed {seed}: {t_sa:.2} s by solid angle, {t_ar:.2} s by area");
+            // alternate the order from round to round
+            for k in 0..ways.len() {
+                let w = if seed % 2 == 0 { k } else { ways.len() - 1 - k };
+                let start = std::time::Instant::now();
+                let image = render(&scenes[w], spp, seed);
+                time[w] += start.elapsed().as_secs_f64();
+                mse[w] += compare(&image, &reference, 16).relative_mse;
+            }
         }
-        let n = seeds.len() as f64;
-        eprintln!(
-            "{scene}, {spp} spp: relative MSE {:.5} by solid angle, {:.5} by area (ratio {:.3})",
-            sa / n,
-            ar / n,
-            sa / ar
-        );
+        eprintln!("{scene}, {spp} spp, {} seeds:", seeds.len());
+        for (w, way) in ways.iter().enumerate() {
+            let relative = mse[w] / mse[0];
+            let speed = time[w] / time[0];
+            eprintln!(
+                "  {way:<16?} relMSE {:.5}  vs area {relative:.3}  time {speed:.3}  relMSE x time {:.3}",
+                mse[w] / seeds.len() as f64,
+                relative * speed
+            );
+        }
     }
 }

@@ -45,7 +45,7 @@ pub use spot::SpotLight;
 use crate::materials::Material;
 use crate::params::{Params, SceneError};
 use crate::sampling::DiscreteDistribution;
-use crate::shapes::{PrimitiveId, Shapes, SurfaceHit};
+use crate::shapes::{MeshSampler, PrimitiveId, Shapes, SurfaceHit};
 use crate::textures::{Texture, TextureCache, TexturePoint};
 use glam::Vec3;
 
@@ -336,18 +336,24 @@ impl Emitters {
         }
     }
 
-    /// Makes every emissive mesh sample its triangles by area only, as Mitsuba does (for
-    /// measuring what sampling them by solid angle saves).
+    /// Makes every emissive mesh sample its triangles (and rectangles) by area only, as
+    /// Mitsuba does (for measuring what sampling them by solid angle saves).
     pub fn sample_triangles_by_area(&mut self) {
-        for e in &mut self.list {
-            if let Emitter::Area(AreaLight {
+        for sampler in self.mesh_samplers_mut() {
+            sampler.by_solid_angle = false;
+        }
+    }
+
+    /// The sampling tables of the untextured emissive meshes (textured ones are sampled by
+    /// area): for measuring how they sample (see `MeshSampler`'s fields).
+    pub fn mesh_samplers_mut(&mut self) -> impl Iterator<Item = &mut MeshSampler> {
+        self.list.iter_mut().filter_map(|e| match e {
+            Emitter::Area(AreaLight {
                 source: AreaSource::Mesh { sampler, .. },
                 ..
-            }) = e
-            {
-                sampler.by_solid_angle = false;
-            }
-        }
+            }) => Some(sampler),
+            _ => None,
+        })
     }
 
     /// The density of the environment's direction sampling, the choice included (0 without).

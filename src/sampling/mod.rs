@@ -13,6 +13,7 @@ pub(crate) mod rng;
 pub(crate) mod sampler;
 pub(crate) mod sincos;
 pub mod sobol;
+pub mod spherical_rectangle;
 pub mod spherical_triangle;
 pub mod warp;
 

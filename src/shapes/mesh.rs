@@ -6,6 +6,7 @@
 use super::{PrimitiveId, ShapeSample, SurfaceHit, Triangle};
 use crate::geometry::Aabb;
 use crate::params::{Loc, Params, SceneError};
+use crate::sampling::spherical_rectangle::{self, Rectangle, View};
 use crate::sampling::spherical_triangle;
 use crate::sampling::warp::uniform_triangle;
 use glam::{Mat3, Mat4, Vec2, Vec3};
@@ -555,11 +556,17 @@ fn unit_angle(a: Vec3, b: Vec3) -> f32 {
 /// area (by the cumulative areas `cdf`), then a point of it: by the solid angle it subtends
 /// from the receiver (J. Arvo 1995, [`spherical_triangle`]) where that is in
 /// [`spherical_triangle::MIN_SOLID_ANGLE`, `MAX_SOLID_ANGLE`], the receiver is near the
-/// triangle (nearer than its longest edge) and `by_solid_angle` is set, else uniformly by area. `normals` are the triangles' unit geometric normals (0 for a
-/// degenerate one), computed once rather than for every sample.
+/// triangle (nearer than its longest edge) and `by_solid_angle` is set, else uniformly by
+/// area. `normals` are the triangles' unit geometric normals (0 for a degenerate one),
+/// computed once rather than for every sample.
 ///
-/// Mitsuba samples triangles by area only; by solid angle the estimator loses the factor
-/// distance^2 / cos that makes receivers near a large light noisy.
+/// A mesh that is one rectangle (two triangles, as Mitsuba's `rectangle` and Snell's `quad`
+/// are, found by [`Rectangle::from_triangles`]) is sampled as a whole by the solid angle it
+/// subtends (Ureña et al. 2013, [`spherical_rectangle`]) under the same conditions
+/// (`NEAR_RECTANGLE` from its centre), and by area elsewhere.
+///
+/// Mitsuba samples triangles and rectangles by area only; by solid angle the estimator loses
+/// the factor distance^2 / cos that makes receivers near a large light noisy.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MeshSampler {
     cdf: Vec<f32>,
@@ -570,6 +577,55 @@ pub struct MeshSampler {
     extents: Vec<f32>,
     /// Whether triangles are sampled by solid angle where it fits (else always by area).
     pub by_solid_angle: bool,
+    /// The mesh as one rectangle, if it is one.
+    pub rectangle: Option<RectangleSampler>,
+}
+
+/// An emissive rectangle as [`MeshSampler`] samples it by solid angle.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RectangleSampler {
+    pub rectangle: Rectangle,
+    centre: Vec3,
+    /// The squared diagonal times `near`.
+    near_diagonal_squared: f32,
+    /// The front's unit normal.
+    normal: Vec3,
+}
+
+impl RectangleSampler {
+    /// The rectangle's view from `p` and its solid angle, if it is sampled that way from
+    /// `p`: nearer than `NEAR_RECTANGLE` diagonals to its centre, and a solid angle in
+    /// [`spherical_rectangle::MIN_SOLID_ANGLE`, `MAX_SOLID_ANGLE`].
+    #[inline]
+    fn solid_angle_at(&self, p: Vec3) -> Option<(View, f64)> {
+        if (self.centre - p).length_squared() > self.near_diagonal_squared {
+            return None;
+        }
+        let view = self.rectangle.view(p);
+        let omega = view.solid_angle();
+        let range = spherical_rectangle::MIN_SOLID_ANGLE as f64
+            ..=spherical_rectangle::MAX_SOLID_ANGLE as f64;
+        range.contains(&omega).then_some((view, omega))
+    }
+
+    /// The direction from `p` uniform in the rectangle's solid angle, if it is sampled that
+    /// way from `p`.
+    #[inline(never)]
+    fn sample(&self, p: Vec3, u: (f32, f32)) -> Option<ShapeSample> {
+        let (view, omega) = self.solid_angle_at(p)?;
+        let (wi, point) = self.rectangle.sample(p, &view, omega, u);
+        Some(ShapeSample::SolidAngle {
+            wi,
+            point,
+            normal: self.normal,
+            pdf: (1.0 / omega) as f32,
+        })
+    }
+
+    /// Samples by solid angle from receivers nearer to the centre than `near` diagonals.
+    pub fn set_near(&mut self, near: f32) {
+        self.near_diagonal_squared = near * near * self.rectangle.diagonal_squared();
+    }
 }
 
 /// A triangle is sampled by solid angle from receivers closer to its first vertex than its
@@ -580,6 +636,11 @@ pub struct MeshSampler {
 /// box, tests/light_sampling.rs: from twice the edge, `NEAR` 0.25, the Cornell box rendered
 /// 1.2 times slower for 2.5% less noise.)
 const NEAR: f32 = 1.0;
+
+/// A rectangle is sampled by solid angle from receivers nearer to its centre than this many
+/// diagonals. Unlike a triangle's, its spherical sample costs less than twice one by area
+/// (measured: see tests/light_sampling.rs), so that it pays further away.
+pub const NEAR_RECTANGLE: f32 = 1.0;
 
 impl MeshSampler {
     /// The table of `mesh`, which must not be empty.
@@ -601,12 +662,32 @@ impl MeshSampler {
                     .max((tri.a - tri.c).length_squared()),
             );
         }
+        let rectangle = match mesh.len() {
+            2 => {
+                let [a, b] = [0, 1].map(|t| {
+                    let tri = mesh.triangle(t);
+                    [tri.a, tri.b, tri.c]
+                });
+                Rectangle::from_triangles(a, b).map(|rectangle| {
+                    let mut r = RectangleSampler {
+                        rectangle,
+                        centre: rectangle.centre(),
+                        near_diagonal_squared: 0.0,
+                        normal: rectangle.z.as_vec3(),
+                    };
+                    r.set_near(NEAR_RECTANGLE);
+                    r
+                })
+            }
+            _ => None,
+        };
         MeshSampler {
             cdf,
             normals,
             extents,
             area: total,
             by_solid_angle: true,
+            rectangle,
         }
     }
 
@@ -654,8 +735,18 @@ impl MeshSampler {
             .partition_point(|&c| c < target)
             .min(self.cdf.len() - 1);
         if self.by_solid_angle {
-            if let Some(s) = self.sample_solid_angle(mesh, t, p, u) {
-                return s;
+            // a rectangle, by its solid angle or else by area (never as two triangles)
+            match &self.rectangle {
+                Some(r) => {
+                    if let Some(s) = r.sample(p, u) {
+                        return s;
+                    }
+                }
+                None => {
+                    if let Some(s) = self.sample_solid_angle(mesh, t, p, u) {
+                        return s;
+                    }
+                }
             }
         }
         let (b1, b2) = uniform_triangle(u);
@@ -703,8 +794,18 @@ impl MeshSampler {
     /// geometric normal `n`.
     #[inline]
     pub fn pdf(&self, mesh: &TriangleMesh, t: usize, p: Vec3, q: Vec3, wi: Vec3, n: Vec3) -> f32 {
-        if let Some((_, omega)) = self.solid_angle_at(mesh, t, p) {
-            return self.triangle_area(mesh, t) / self.area / omega;
+        match (&self.rectangle, self.by_solid_angle) {
+            (Some(r), true) => {
+                if let Some((_, omega)) = r.solid_angle_at(p) {
+                    return (1.0 / omega) as f32;
+                }
+            }
+            (None, true) => {
+                if let Some((_, omega)) = self.solid_angle_at(mesh, t, p) {
+                    return self.triangle_area(mesh, t) / self.area / omega;
+                }
+            }
+            (_, false) => {}
         }
         let cos = n.dot(wi).abs();
         if cos == 0.0 {

@@ -38,7 +38,7 @@ pub mod triangle;
 pub use cylinder::Cylinder;
 pub use disk::Disk;
 pub use instance::{Instance, ShapeGroup};
-pub use mesh::{ColorAttribute, MeshSampler, TriangleMesh};
+pub use mesh::{ColorAttribute, MeshSampler, RectangleSampler, TriangleMesh, NEAR_RECTANGLE};
 pub use plane::Plane;
 pub use sphere::Sphere;
 pub use triangle::Triangle;
