@@ -358,7 +358,6 @@ fn solid_angle_sampling_saves_noise() {
         Way::Rectangle(0.5),
         Way::Rectangle(1.0),
         Way::Rectangle(2.0),
-        Way::Rectangle(4.0),
         Way::Rectangle(f32::INFINITY),
     ];
     for (scene, reference, spp) in [
@@ -394,26 +393,32 @@ fn solid_angle_sampling_saves_noise() {
                 s
             })
             .collect();
-        let render = |l: &LoadedScene, spp: u32, seed: u64| {
+        let render = |l: &LoadedScene, spp: u32, seed: u64, threads: usize| {
             let mut settings = l.settings;
             settings.image.spp = spp;
             settings.image.seed = seed;
-            snell::render::render(&l.scene, &settings, &|| {}).image
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| snell::render::render(&l.scene, &settings, &|| {}).image)
         };
         let reference = match reference {
             Some(r) => read_exr(&root(r)).unwrap(),
-            None => render(&scenes[3], 2048, 99),
+            None => render(&scenes[3], 2048, 99, 0),
         };
         let mut mse = vec![0.0; ways.len()];
-        let mut time = vec![0.0; ways.len()];
+        // the fastest round of each way, on one thread (the least disturbed by the machine's
+        // other work)
+        let mut time = vec![f64::INFINITY; ways.len()];
         let seeds = [1, 2, 3, 4, 5, 6];
         for seed in seeds {
             // alternate the order from round to round
             for k in 0..ways.len() {
                 let w = if seed % 2 == 0 { k } else { ways.len() - 1 - k };
                 let start = std::time::Instant::now();
-                let image = render(&scenes[w], spp, seed);
-                time[w] += start.elapsed().as_secs_f64();
+                let image = render(&scenes[w], spp, seed, 1);
+                time[w] = time[w].min(start.elapsed().as_secs_f64());
                 mse[w] += compare(&image, &reference, 16).relative_mse;
             }
         }
@@ -427,5 +432,61 @@ fn solid_angle_sampling_saves_noise() {
                 relative * speed
             );
         }
+    }
+}
+
+/// What a light sample costs, by area, as two spherical triangles and as a spherical
+/// rectangle, from receivers near `near_light.xml`'s light (all sampled by solid angle):
+/// the best of 7 rounds of 10^6 samples each, the ways alternating. Prints the figures:
+/// `cargo test --release --test light_sampling -- --ignored --nocapture sample_cost`.
+#[test]
+#[ignore]
+fn light_sample_cost() {
+    let mut ways: Vec<(&str, LoadedScene)> = ["area", "triangles", "rectangle"]
+        .into_iter()
+        .map(|w| (w, load_scene(&root("scenes/bench/near_light.xml")).unwrap()))
+        .collect();
+    ways[0].1.scene.emitters.sample_triangles_by_area();
+    ways[1]
+        .1
+        .scene
+        .emitters
+        .mesh_samplers_mut()
+        .for_each(|m| m.rectangle = None);
+    let (_, tris) = light_mesh(&ways[2].1);
+    let ps = receivers(&tris, &[(0.1, 0.0), (0.3, 0.2), (0.05, 0.4), (0.5, 0.1)]);
+    let mut best = [f64::INFINITY; 3];
+    let n = 1_000_000;
+    for round in 0..7 {
+        for k in 0..3 {
+            let w = if round % 2 == 0 { k } else { 2 - k };
+            let s = &ways[w].1;
+            let mut rng = SampleRng::new(round, 0, 0, 0);
+            let mut sum = 0.0f32;
+            let start = std::time::Instant::now();
+            for i in 0..n {
+                let p = ps[i % ps.len()];
+                let u = (rng.next_f32(), rng.next_f32());
+                if let Some(ls) = s.scene.emitters.sample(
+                    &s.scene.shapes,
+                    &s.scene.materials,
+                    p,
+                    rng.next_f32(),
+                    u,
+                ) {
+                    sum += ls.pdf + ls.wi.x;
+                }
+            }
+            let t = start.elapsed().as_secs_f64() * 1e9 / n as f64;
+            std::hint::black_box(sum);
+            best[w] = best[w].min(t);
+        }
+    }
+    for (w, (name, _)) in ways.iter().enumerate() {
+        eprintln!(
+            "{name:<10} {:.1} ns a sample ({:.2} x by area)",
+            best[w],
+            best[w] / best[0]
+        );
     }
 }

@@ -199,37 +199,51 @@ impl View {
             x0, x1, y0, y1, z0, ..
         } = *self;
         let z0_squared = z0 * z0;
-        // the interior angles at the corners (x0, y1) and (x0, y0): γ = atan2(|z0| |v|, c),
-        // c the cosine's numerator, from the normals of the great circles through the edges
-        // (Ureña et al., section 3); k = 2π - γ2 - γ3 = (π - γ2) + (π - γ3)
-        let r01 = (x0 * x0 + y1 * y1 + z0_squared).sqrt();
-        let r00 = (x0 * x0 + y0 * y0 + z0_squared).sqrt();
-        let k = (-z0 * r01).atan2(-x0 * y1) + (-z0 * r00).atan2(x0 * y0);
-        // b0 and b1: the z components of the normals of the edges y = y0 and y = y1
-        let b0 = -y0 / (z0_squared + y0 * y0).sqrt();
-        let b1 = y1 / (z0_squared + y1 * y1).sqrt();
-        // the sub-rectangle's far angles sum to au; the cosine-like cu of the normal of its
-        // edge x = xu follows from cos(au - γ0') = -b1 cu with cos γ0' = -b0 cu
-        let au = u.0 as f64 * omega + k;
-        let (sin_au, cos_au) = au.sin_cos();
-        let numerator = cos_au * b0 - b1;
-        let xu = if sin_au == 0.0 || numerator == 0.0 {
-            // au = π, or the symmetric case's 0 / 0: the column through the receiver's foot
+        // b0 and b1: the z components of the unit normals of the great circles through the
+        // edges y = y0 and y = y1
+        let (r0, r1) = (
+            (z0_squared + y0 * y0).sqrt(),
+            (z0_squared + y1 * y1).sqrt(),
+        );
+        let (b0, b1) = (-y0 / r0, y1 / r1);
+        // k = 2π - γ2 - γ3 = (π - γ2) + (π - γ3), γ2 and γ3 the interior angles at the corners
+        // (x0, y1) and (x0, y0) (Ureña et al., section 3.2). From the edges' normals, π - γ2
+        // is the argument of -x0 y1 + i |z0| |v01| and π - γ3 that of x0 y0 + i |z0| |v00|,
+        // whose moduli are sqrt(x0² + z0²) r1 and sqrt(x0² + z0²) r0: k is the argument of
+        // their product, of modulus (x0² + z0²) r0 r1, and only its sine and cosine are needed
+        // (no arctangent).
+        let l01 = (x0 * x0 + y1 * y1 + z0_squared).sqrt();
+        let l00 = (x0 * x0 + y0 * y0 + z0_squared).sqrt();
+        let (c2, s2) = (-x0 * y1, -z0 * l01);
+        let (c3, s3) = (x0 * y0, -z0 * l00);
+        let modulus = (x0 * x0 + z0_squared) * r0 * r1;
+        let inverse = if modulus > 0.0 { 1.0 / modulus } else { 0.0 };
+        let (cos_k, sin_k) = (
+            (c2 * c3 - s2 * s3) * inverse,
+            (c2 * s3 + s2 * c3) * inverse,
+        );
+        // the sub-rectangle [x0, xu] of solid angle u Ω has the angles γ0' + γ1' = au at its
+        // far corners, au = u Ω + k; with cu the z component of the normal of its edge x = xu,
+        // cos γ0' = -b0 cu and cos γ1' = -b1 cu, whence cu = sign(fu) / sqrt(fu² + b0²), fu =
+        // (b0 cos au - b1) / sin au, and xu = |z0| cu / sqrt(1 - cu²) =
+        // |z0| sign(fu) / sqrt(fu² - (1 - b0²)), 1 - b0² = z0² / r0². The sine and cosine of
+        // u Ω in f32 (its error is that of u Ω's rounding to f32; f64's are twice as slow).
+        let (sin_uo, cos_uo) = (u.0 * omega as f32).sin_cos();
+        let (sin_uo, cos_uo) = (sin_uo as f64, cos_uo as f64);
+        let sin_au = sin_uo * cos_k + cos_uo * sin_k;
+        let cos_au = cos_uo * cos_k - sin_uo * sin_k;
+        let fu = (b0 * cos_au - b1) / sin_au;
+        let xu = if fu.is_nan() {
+            // the symmetric receiver's 0 / 0 at au = π: the column through its foot
             0.0
         } else {
-            let fu = numerator / sin_au;
-            let cu = (1.0 / (fu * fu + b0 * b0).sqrt())
-                .copysign(fu)
-                .clamp(-1.0, 1.0);
-            let sin_cu = (1.0 - cu * cu).max(0.0).sqrt();
-            if sin_cu == 0.0 {
-                if cu > 0.0 {
-                    x1
-                } else {
-                    x0
-                }
+            let square = fu * fu - z0_squared / (r0 * r0);
+            if square > 0.0 {
+                (-z0 / square.sqrt()).copysign(fu)
+            } else if fu > 0.0 {
+                x1
             } else {
-                -cu * z0 / sin_cu
+                x0
             }
         };
         let xu = xu.clamp(x0, x1);
