@@ -16,7 +16,10 @@
 //! Like spherical triangles ([`super::spherical_triangle`]), a rectangle of a tiny solid angle
 //! is better sampled by area and one of nearly a hemisphere is ill-conditioned: the caller
 //! keeps area sampling outside [`MIN_SOLID_ANGLE`, `MAX_SOLID_ANGLE`]. The construction is
-//! done in f64: the sub-rectangle's angle u Ω + k is a small difference of angles near π.
+//! done in f64 (Ω is a small difference of angles near 2π, and xu depends on u Ω + k near π
+//! through a quotient of small numbers), but for the sine and cosine of u Ω. A sample takes
+//! one arctangent (Ω's, which the density needs too) and one sine and cosine: no more than
+//! one of a spherical triangle (tests/light_sampling.rs, `light_sample_cost`).
 
 use glam::{DVec3, Vec3};
 
