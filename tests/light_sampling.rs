@@ -341,7 +341,9 @@ fn degenerate_receivers_give_no_nan() {
 /// `near_light.xml` (against a 2048 spp render of Snell's own), with the rectangles sampled as
 /// such from receivers within `near` diagonals of their centres (∞: always), or as two
 /// spherical triangles; and the render times, in rounds that alternate the ways (the machine's
-/// speed drifts). Prints the figures:
+/// speed drifts; the time is the process's CPU time, which other processes' load does not
+/// lengthen as it does the wall-clock time, though they still slow it some). Prints the
+/// figures:
 /// `cargo test --release --test light_sampling -- --ignored --nocapture`.
 #[test]
 #[ignore]
@@ -393,32 +395,26 @@ fn solid_angle_sampling_saves_noise() {
                 s
             })
             .collect();
-        let render = |l: &LoadedScene, spp: u32, seed: u64, threads: usize| {
+        let render = |l: &LoadedScene, spp: u32, seed: u64| {
             let mut settings = l.settings;
             settings.image.spp = spp;
             settings.image.seed = seed;
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .unwrap();
-            pool.install(|| snell::render::render(&l.scene, &settings, &|| {}).image)
+            snell::render::render(&l.scene, &settings, &|| {}).image
         };
         let reference = match reference {
             Some(r) => read_exr(&root(r)).unwrap(),
-            None => render(&scenes[3], 2048, 99, 0),
+            None => render(&scenes[3], 2048, 99),
         };
         let mut mse = vec![0.0; ways.len()];
-        // the fastest round of each way, on one thread (the least disturbed by the machine's
-        // other work)
-        let mut time = vec![f64::INFINITY; ways.len()];
+        let mut time = vec![0.0; ways.len()];
         let seeds = [1, 2, 3, 4, 5, 6];
         for seed in seeds {
             // alternate the order from round to round
             for k in 0..ways.len() {
                 let w = if seed % 2 == 0 { k } else { ways.len() - 1 - k };
-                let start = std::time::Instant::now();
-                let image = render(&scenes[w], spp, seed, 1);
-                time[w] = time[w].min(start.elapsed().as_secs_f64());
+                let start = cpu_seconds();
+                let image = render(&scenes[w], spp, seed);
+                time[w] += cpu_seconds() - start;
                 mse[w] += compare(&image, &reference, 16).relative_mse;
             }
         }
@@ -433,6 +429,17 @@ fn solid_angle_sampling_saves_noise() {
             );
         }
     }
+}
+
+/// The CPU time the process has used, all threads (utime + stime of /proc/self/stat, in
+/// clock ticks of 1/100 s).
+fn cpu_seconds() -> f64 {
+    let stat = std::fs::read_to_string("/proc/self/stat").unwrap();
+    // the fields after the command's closing parenthesis: state is field 3, utime 14
+    let rest = &stat[stat.rfind(')').unwrap() + 2..];
+    let fields: Vec<&str> = rest.split_whitespace().collect();
+    let ticks: f64 = fields[11].parse::<f64>().unwrap() + fields[12].parse::<f64>().unwrap();
+    ticks / 100.0
 }
 
 /// What a light sample costs, by area, as two spherical triangles and as a spherical

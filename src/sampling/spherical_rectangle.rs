@@ -204,10 +204,7 @@ impl View {
         let z0_squared = z0 * z0;
         // b0 and b1: the z components of the unit normals of the great circles through the
         // edges y = y0 and y = y1
-        let (r0, r1) = (
-            (z0_squared + y0 * y0).sqrt(),
-            (z0_squared + y1 * y1).sqrt(),
-        );
+        let (r0, r1) = ((z0_squared + y0 * y0).sqrt(), (z0_squared + y1 * y1).sqrt());
         let (b0, b1) = (-y0 / r0, y1 / r1);
         // k = 2π - γ2 - γ3 = (π - γ2) + (π - γ3), γ2 and γ3 the interior angles at the corners
         // (x0, y1) and (x0, y0) (Ureña et al., section 3.2). From the edges' normals, π - γ2
@@ -221,10 +218,7 @@ impl View {
         let (c3, s3) = (x0 * y0, -z0 * l00);
         let modulus = (x0 * x0 + z0_squared) * r0 * r1;
         let inverse = if modulus > 0.0 { 1.0 / modulus } else { 0.0 };
-        let (cos_k, sin_k) = (
-            (c2 * c3 - s2 * s3) * inverse,
-            (c2 * s3 + s2 * c3) * inverse,
-        );
+        let (cos_k, sin_k) = ((c2 * c3 - s2 * s3) * inverse, (c2 * s3 + s2 * c3) * inverse);
         // the sub-rectangle [x0, xu] of solid angle u Ω has the angles γ0' + γ1' = au at its
         // far corners, au = u Ω + k; with cu the z component of the normal of its edge x = xu,
         // cos γ0' = -b0 cu and cos γ1' = -b1 cu, whence cu = sign(fu) / sqrt(fu² + b0²), fu =

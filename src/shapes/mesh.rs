@@ -638,8 +638,12 @@ impl RectangleSampler {
 const NEAR: f32 = 1.0;
 
 /// A rectangle is sampled by solid angle from receivers nearer to its centre than this many
-/// diagonals. Unlike a triangle's, its spherical sample costs less than twice one by area
-/// (measured: see tests/light_sampling.rs), so that it pays further away.
+/// diagonals. Its spherical sample costs about 3.7 times one by area (a pair of spherical
+/// triangles 4.5), so that it pays only near. Measured (tests/light_sampling.rs, relative MSE
+/// at 64 spp against area sampling, and CPU time): within 1 diagonal, Mitsuba's Cornell box
+/// 1.00 (its light is far from nearly everything) for 1.04 times the time, `wall_light.xml`
+/// 0.875 for 1.18, `near_light.xml` 0.453 for 1.38; within 2, 0.971, 0.857 and 0.453 for
+/// 1.24, 1.35 and 1.45 times the time: worse at equal time.
 pub const NEAR_RECTANGLE: f32 = 1.0;
 
 impl MeshSampler {
