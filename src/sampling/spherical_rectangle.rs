@@ -58,7 +58,7 @@ pub struct View {
 
 impl Rectangle {
     /// The rectangle with corner `corner` and edges `e1`, `e2`, if they are orthogonal (within
-    /// [`TOLERANCE`]) and not degenerate.
+    /// `TOLERANCE` (1e-5)) and not degenerate.
     pub fn new(corner: Vec3, e1: Vec3, e2: Vec3) -> Option<Self> {
         let (e1, e2) = (e1.as_dvec3(), e2.as_dvec3());
         let (width, height) = (e1.length(), e2.length());
@@ -84,7 +84,7 @@ impl Rectangle {
     /// The rectangle that the two triangles `a` and `b` (vertices anticlockwise seen from the
     /// front) make, if they do: four distinct vertices, two of them shared (the diagonal); the
     /// diagonals bisect each other (a parallelogram, hence planar) and are equally long (a
-    /// rectangle), within [`TOLERANCE`] of its size; and the same front side. Its `z` is that
+    /// rectangle), within `TOLERANCE` (1e-5) of its size; and the same front side. Its `z` is that
     /// front.
     pub fn from_triangles(a: [Vec3; 3], b: [Vec3; 3]) -> Option<Self> {
         let shared_in_a: Vec<usize> = (0..3).filter(|&i| b.contains(&a[i])).collect();
