@@ -547,3 +547,37 @@ fn output_paths() {
     );
     assert!(dir.join(&long).is_file());
 }
+
+/// Ctrl-C (SIGINT) and SIGTERM during a render remove the temporary file and exit 130 and
+/// 143, leaving the file at the output path as it was.
+#[test]
+fn signals_leave_nothing_behind() {
+    let dir = temp_dir("signals");
+    let scene = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/lecture.toml");
+    for (signal, status) in [(libc::SIGINT, 130), (libc::SIGTERM, 143)] {
+        std::fs::write(dir.join("out.png"), b"old").unwrap();
+        let mut child = Command::new(SNELL)
+            .args(["render", "--quiet", "--spp", "4096"])
+            .arg(&scene)
+            .arg("-o")
+            .arg(dir.join("out.png"))
+            .spawn()
+            .unwrap();
+        // wait for the temporary file: the render has started
+        let temporary = || {
+            std::fs::read_dir(&dir)
+                .unwrap()
+                .any(|e| e.unwrap().file_name().to_string_lossy().ends_with(".tmp"))
+        };
+        let start = std::time::Instant::now();
+        while !temporary() && start.elapsed().as_secs() < 60 {
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        }
+        assert!(temporary(), "the render did not start");
+        // SAFETY: kill with a valid signal to the child this test spawned.
+        assert_eq!(unsafe { libc::kill(child.id() as libc::pid_t, signal) }, 0);
+        assert_eq!(child.wait().unwrap().code(), Some(status));
+        assert!(!temporary(), "a temporary file is left");
+        assert_eq!(std::fs::read(dir.join("out.png")).unwrap(), b"old");
+    }
+}

@@ -19,6 +19,7 @@ macro_rules! out {
 mod bench;
 mod bench_render;
 mod compare;
+mod interrupt;
 mod render;
 
 use clap::{Parser, Subcommand};

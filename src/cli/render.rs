@@ -141,6 +141,7 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
     output
         .check_space(settings.image.width, settings.image.height)
         .map_err(|e| e.to_string())?;
+    super::interrupt::remove_on_signal(output.temporary_path());
 
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(t) = args.threads {

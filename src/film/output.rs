@@ -88,6 +88,12 @@ impl OutputFile {
         &self.target
     }
 
+    /// The temporary file the image is written to before it takes the target's name (to
+    /// remove if the process is stopped).
+    pub fn temporary_path(&self) -> &Path {
+        &self.temp
+    }
+
     /// Checks, before rendering, that the target's file system has room for an image of
     /// `width` x `height` pixels as this format stores it at most (uncompressed), so that a
     /// full disk is not found only once the render is done.
