@@ -33,6 +33,22 @@ use toml::Spanned;
 
 type S<T> = Spanned<T>;
 
+/// Exactly `N` values: serde reads an array `[T; N]` from the first `N` elements of a longer
+/// TOML array and drops the rest silently (issue #19: an `eye` of 4 numbers, or of 10,000, was
+/// accepted), so the length is checked here.
+#[derive(Clone, Copy, Debug)]
+struct Exact<T, const N: usize>([T; N]);
+
+impl<'de, T: Deserialize<'de>, const N: usize> Deserialize<'de> for Exact<T, N> {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let items = Vec::<T>::deserialize(d)?;
+        let len = items.len();
+        <[T; N]>::try_from(items).map(Exact).map_err(|_| {
+            serde::de::Error::invalid_length(len, &format!("an array of length {N}").as_str())
+        })
+    }
+}
+
 /// A table of parameters, each key and value with its position.
 type Table = BTreeMap<S<String>, S<toml::Value>>;
 
@@ -42,7 +58,7 @@ struct SceneFile {
     camera: S<CameraFile>,
     image: Option<ImageFile>,
     integrator: Option<S<Table>>,
-    background: Option<S<[f32; 3]>>,
+    background: Option<S<Exact<f32, 3>>>,
     #[serde(default)]
     materials: BTreeMap<S<String>, S<Table>>,
     #[serde(default)]
@@ -66,9 +82,9 @@ struct GroupFile {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct CameraFile {
-    eye: S<[f32; 3]>,
-    look_at: S<[f32; 3]>,
-    up: Option<S<[f32; 3]>>,
+    eye: S<Exact<f32, 3>>,
+    look_at: S<Exact<f32, 3>>,
+    up: Option<S<Exact<f32, 3>>>,
     #[serde(rename = "type")]
     kind: Option<S<String>>,
     fov: Option<S<f32>>,
@@ -118,13 +134,13 @@ struct ShapeTransform {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct TransformOp {
-    scale: Option<[f32; 3]>,
+    scale: Option<Exact<f32, 3>>,
     /// Axis x, y, z and the angle in degrees (right-handed: anticlockwise looking down the
     /// axis towards the origin).
-    rotate: Option<[f32; 4]>,
-    translate: Option<[f32; 3]>,
+    rotate: Option<Exact<f32, 4>>,
+    translate: Option<Exact<f32, 3>>,
     /// Rows of a 4 x 4 affine matrix.
-    matrix: Option<[[f32; 4]; 4]>,
+    matrix: Option<Exact<Exact<f32, 4>, 4>>,
 }
 
 /// Reads and loads the TOML scene file at `path`, with the warnings to show (degenerate
@@ -187,8 +203,8 @@ impl Checker<'_> {
         Ok(x)
     }
 
-    fn vec3(&self, v: &S<[f32; 3]>, what: &str) -> Result2<Vec3> {
-        let a = *v.get_ref();
+    fn vec3(&self, v: &S<Exact<f32, 3>>, what: &str) -> Result2<Vec3> {
+        let a = v.get_ref().0;
         if a.iter().any(|x| !x.is_finite()) {
             return Err(self.error(
                 v.span(),
@@ -198,7 +214,7 @@ impl Checker<'_> {
         Ok(Vec3::from(a))
     }
 
-    fn direction(&self, v: &S<[f32; 3]>, what: &str) -> Result2<Vec3> {
+    fn direction(&self, v: &S<Exact<f32, 3>>, what: &str) -> Result2<Vec3> {
         let d = self.vec3(v, what)?;
         if d.length_squared() == 0.0 || !d.length_squared().is_finite() {
             return Err(self.error(v.span(), format!("{what} must not be the zero vector")));
@@ -656,9 +672,9 @@ impl Checker<'_> {
                     "each transform step names exactly one of scale, rotate, translate, matrix",
                 ));
             }
-            let step = if let Some(sc) = o.scale {
+            let step = if let Some(Exact(sc)) = o.scale {
                 Mat4::from_scale(Vec3::from(sc))
-            } else if let Some([x, y, z, deg]) = o.rotate {
+            } else if let Some(Exact([x, y, z, deg])) = o.rotate {
                 let axis = Vec3::new(x, y, z);
                 if axis.length_squared() == 0.0 || !axis.is_finite() || !deg.is_finite() {
                     return Err(self.error(
@@ -667,10 +683,11 @@ impl Checker<'_> {
                     ));
                 }
                 Mat4::from_axis_angle(axis.normalize(), deg.to_radians())
-            } else if let Some(t) = o.translate {
+            } else if let Some(Exact(t)) = o.translate {
                 Mat4::from_translation(Vec3::from(t))
             } else {
-                Mat4::from_cols_array_2d(&o.matrix.expect("counted")).transpose()
+                let Exact(rows) = o.matrix.expect("counted");
+                Mat4::from_cols_array_2d(&rows.map(|r| r.0)).transpose()
             };
             m = step * m;
         }

@@ -226,6 +226,17 @@ impl<'a> Params<'a> {
                 "the transform must be finite and invertible",
             ));
         }
+        // shapes, lights and cameras map points affinely (glam's `transform_point3` drops the
+        // last row): a projective matrix would be rendered as another transform (issue #19)
+        if m.row(3) != glam::Vec4::W {
+            return Err(self.error(
+                &loc.expect("given"),
+                format!(
+                    "the transform must be affine: its last row must be 0 0 0 1, not {}",
+                    m.row(3).to_array().map(|x| x.to_string()).join(" ")
+                ),
+            ));
+        }
         Ok(m)
     }
 

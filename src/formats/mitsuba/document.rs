@@ -56,10 +56,26 @@ pub fn read_document(path: &Path, defines: &[(String, String)]) -> Result<Docume
             format!("the root element must be <scene>, not <{}>", root.tag),
         ));
     }
-    if root.attr("version").is_none() {
+    let Some(version) = root.attr("version") else {
         return Err(reader.sources.error(
             &root.loc,
             "<scene> needs a version attribute, e.g. version=\"3.0.0\"",
+        ));
+    };
+    // Mitsuba 3.9.1 reads it as major.minor.patch and refuses anything else
+    // (src/core/parser.cpp, `util::Version`)
+    let numbers: Vec<&str> = version.value.split('.').collect();
+    if numbers.len() != 3
+        || numbers
+            .iter()
+            .any(|n| n.is_empty() || !n.bytes().all(|b| b.is_ascii_digit()))
+    {
+        return Err(reader.sources.error(
+            &version.loc,
+            format!(
+                "the scene's version must be major.minor.patch, e.g. \"3.0.0\", not `{}`",
+                version.value
+            ),
         ));
     }
     let mut ids = HashMap::new();
@@ -143,8 +159,17 @@ impl Reader {
         self.sources.files.push((path.to_path_buf(), text));
         let text = self.sources.files[file].1.clone();
         let doc = roxmltree::Document::parse(&text).map_err(|e| {
-            let pos = e.pos();
-            let offset = offset_of(&text, pos.row as usize, pos.col as usize);
+            let offset = match e {
+                // errors roxmltree places nowhere (at 1:1): at the DOCTYPE, at the end
+                roxmltree::Error::DtdDetected => text.find("<!DOCTYPE").unwrap_or(0),
+                roxmltree::Error::UnclosedRootNode | roxmltree::Error::NoRootNode => {
+                    text.trim_end().len()
+                }
+                _ => {
+                    let pos = e.pos();
+                    offset_of(&text, pos.row as usize, pos.col as usize)
+                }
+            };
             self.sources.error(
                 &Loc {
                     file,
@@ -209,6 +234,24 @@ impl Reader {
             children: Vec::new(),
             loc,
         };
+        // text between elements would be ignored: Mitsuba has none (issue #19)
+        if let Some(t) = node
+            .children()
+            .find(|c| c.is_text() && !c.text().unwrap_or("").trim().is_empty())
+        {
+            let text = t.text().unwrap_or("");
+            let start = t.range().start + (text.len() - text.trim_start().len());
+            return Err(self.sources.error(
+                &Loc {
+                    file,
+                    span: start..start + text.trim().len(),
+                },
+                format!(
+                    "text in <{}>: a scene holds elements, not text",
+                    node.tag_name().name()
+                ),
+            ));
+        }
         for child in node.children().filter(|c| c.is_element()) {
             match child.tag_name().name() {
                 "default" => {

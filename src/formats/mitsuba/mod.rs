@@ -413,9 +413,27 @@ impl<'a> Builder<'a> {
             return Err(p.error(&e.loc, message));
         }
         // The output format is chosen by the output file's extension; these describe Mitsuba's
-        // own file and change no pixel value.
-        for name in ["pixel_format", "component_format", "file_format"] {
-            p.string(&[name])?;
+        // own file and change no pixel value; a value Mitsuba 3.9.1's hdrfilm refuses is an
+        // error here too (src/films/hdrfilm.cpp, compared in lower case)
+        for (name, allowed) in [
+            (
+                "pixel_format",
+                &["luminance", "luminance_alpha", "rgb", "rgba", "xyz", "xyza"][..],
+            ),
+            ("component_format", &["float16", "float32", "uint32"][..]),
+            ("file_format", &["openexr", "exr", "rgbe", "pfm"][..]),
+        ] {
+            if let Some((value, loc)) = p.string(&[name])? {
+                if !allowed.contains(&value.to_ascii_lowercase().as_str()) {
+                    return Err(p.error(
+                        &loc,
+                        format!(
+                            "unknown {name} `{value}` (supported: {})",
+                            allowed.join(", ")
+                        ),
+                    ));
+                }
+            }
         }
         image.filter = match nested.get("rfilter") {
             Some(f) => self.rfilter(f)?,

@@ -5,7 +5,7 @@
 //! accept silently or misread is an error naming the line and column, with the line quoted:
 //! a face with fewer than three vertices, an index of a position, texture coordinate or
 //! normal that does not exist, a number that is not one (or is NaN or infinite), a vertex
-//! line with too few or too many numbers.
+//! line with too few or too many numbers, a zero normal, bytes that are not UTF-8.
 
 use super::{FaceSink, Loaded, LoadedMesh, MeshError};
 use crate::params::Diagnostic;
@@ -42,7 +42,8 @@ fn scan(path: &Path, text: &str) -> Result<(), MeshError> {
         };
         let (kind, counts): (usize, &[usize]) = match keyword {
             "v" => (0, &[3, 4, 6]),
-            "vt" => (1, &[1, 2, 3]),
+            // `tobj` reads two or three (`vt u` alone makes it fail without a line)
+            "vt" => (1, &[2, 3]),
             "vn" => (2, &[3]),
             "f" => {
                 let refs: Vec<_> = ws.collect();
@@ -100,9 +101,13 @@ fn scan(path: &Path, text: &str) -> Result<(), MeshError> {
             _ => continue,
         };
         let mut count = 0;
+        let mut nonzero = false;
         for (w, span) in ws {
             match w.parse::<f32>() {
-                Ok(x) if x.is_finite() => count += 1,
+                Ok(x) if x.is_finite() => {
+                    count += 1;
+                    nonzero |= x != 0.0;
+                }
                 Ok(_) => {
                     return Err(located(
                         path,
@@ -119,7 +124,7 @@ fn scan(path: &Path, text: &str) -> Result<(), MeshError> {
         if !counts.contains(&count) {
             let expected = match kind {
                 0 => "3 numbers (x y z), 4 (x y z w) or 6 (x y z r g b)",
-                1 => "1 to 3 numbers (u v w)",
+                1 => "2 or 3 numbers (u v, or u v w)",
                 _ => "3 numbers (x y z)",
             };
             return Err(located(
@@ -127,6 +132,15 @@ fn scan(path: &Path, text: &str) -> Result<(), MeshError> {
                 text,
                 kspan.start..line_start + line.trim_end().len(),
                 format!("`{keyword}` needs {expected}, not {count}"),
+            ));
+        }
+        // a zero normal has no direction: normalised it is NaN or zero, and shades nothing
+        if kind == 2 && !nonzero {
+            return Err(located(
+                path,
+                text,
+                kspan.start..line_start + line.trim_end().len(),
+                "a normal must not be the zero vector".to_owned(),
             ));
         }
         defined[kind] += 1;
@@ -143,6 +157,16 @@ pub fn load_obj(path: &Path, material: u32) -> Result<Loaded, MeshError> {
                 source,
             })?;
     let text = String::from_utf8_lossy(&bytes);
+    // `tobj` reads lines of UTF-8 and fails on others without saying where
+    if let Err(e) = std::str::from_utf8(&bytes) {
+        let at = e.valid_up_to();
+        return Err(located(
+            path,
+            &text,
+            at..at + 1,
+            "invalid UTF-8: an OBJ file is UTF-8 text".to_owned(),
+        ));
+    }
     scan(path, &text)?;
     let options = tobj::LoadOptions {
         single_index: true,

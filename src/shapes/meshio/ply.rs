@@ -249,6 +249,8 @@ fn check_ascii_payload(path: &Path, header: &Header, header_len: u64) -> Result<
         .take(header_len)
         .read_to_end(&mut head)
         .map_err(io)?;
+    check_header_lines(path, header, &String::from_utf8_lossy(&head))?;
+    let vertices = header.elements.get("vertex").map_or(0, |v| v.count);
     let mut line = String::new();
     let mut number = head.iter().filter(|&&b| b == b'\n').count();
     for (name, el) in &header.elements {
@@ -272,6 +274,7 @@ fn check_ascii_payload(path: &Path, header: &Header, header_len: u64) -> Result<
                     width,
                 }))
             };
+            let (mut normal_parts, mut normal_nonzero) = (0, false);
             let mut values = quoted.split_ascii_whitespace().map(|w| {
                 let column = quoted[..w.as_ptr() as usize - quoted.as_ptr() as usize]
                     .chars()
@@ -284,7 +287,8 @@ fn check_ascii_payload(path: &Path, header: &Header, header_len: u64) -> Result<
                     PropertyType::Scalar(t) => (None, t),
                     PropertyType::List(c, t) => (Some(c), t),
                 };
-                let mut read = |t: &ScalarType, what: &str| -> Result<f64, MeshError> {
+                // a value and its column
+                let mut read = |t: &ScalarType, what: &str| -> Result<(f64, usize), MeshError> {
                     let Some((w, column)) = values.next() else {
                         return Err(error(
                             quoted.chars().count() + 1,
@@ -293,15 +297,25 @@ fn check_ascii_payload(path: &Path, header: &Header, header_len: u64) -> Result<
                         ));
                     };
                     let ok = if is_int(t) {
-                        w.parse::<i64>().ok().map(|x| x as f64)
+                        // within the type's range: ply-rs-bw fails on `300` for a uchar
+                        // with "Couldn't read element line" and no column
+                        w.parse::<i64>()
+                            .ok()
+                            .filter(|x| int_range(t).contains(x))
+                            .map(|x| x as f64)
                     } else {
                         w.parse::<f64>().ok().filter(|x| x.is_finite())
                     };
-                    ok.ok_or_else(|| {
+                    ok.map(|x| (x, column)).ok_or_else(|| {
+                        let range = int_range(t);
                         let kind = if is_int(t) {
-                            "an integer"
+                            format!(
+                                "an integer of its type ({t:?}: {} to {})",
+                                range.start(),
+                                range.end()
+                            )
                         } else {
-                            "a finite number"
+                            "a finite number".to_owned()
                         };
                         error(
                             column,
@@ -312,15 +326,44 @@ fn check_ascii_payload(path: &Path, header: &Header, header_len: u64) -> Result<
                 };
                 match count_type {
                     None => {
-                        read(item_type, &format!("property `{prop}`"))?;
+                        let (x, _) = read(item_type, &format!("property `{prop}`"))?;
+                        if ["nx", "ny", "nz"].contains(&prop.as_str()) {
+                            normal_nonzero |= x != 0.0;
+                            normal_parts += 1;
+                        }
                     }
                     Some(c) => {
-                        let n = read(c, &format!("list `{prop}`'s length"))?;
+                        let (n, count_column) = read(c, &format!("list `{prop}`'s length"))?;
+                        let is_face =
+                            name == "face" && (prop == "vertex_indices" || prop == "vertex_index");
+                        if is_face && n < 3.0 {
+                            return Err(error(
+                                count_column,
+                                1,
+                                format!("face {item}: a face needs at least 3 vertices, not {n}"),
+                            ));
+                        }
                         for k in 0..n.max(0.0) as u64 {
-                            read(item_type, &format!("`{prop}` value {k}"))?;
+                            let (index, column) = read(item_type, &format!("`{prop}` value {k}"))?;
+                            if is_face && !(0.0..vertices as f64).contains(&index) {
+                                return Err(error(
+                                    column,
+                                    1,
+                                    format!(
+                                        "face {item}: vertex index {index} does not exist: the file has {vertices} vertices"
+                                    ),
+                                ));
+                            }
                         }
                     }
                 }
+            }
+            if normal_parts == 3 && !normal_nonzero {
+                return Err(error(
+                    1,
+                    quoted.chars().count().max(1),
+                    format!("{name} {item}: its normal (nx, ny, nz) is the zero vector"),
+                ));
             }
             if let Some((w, column)) = values.next() {
                 return Err(error(
@@ -331,6 +374,71 @@ fn check_ascii_payload(path: &Path, header: &Header, header_len: u64) -> Result<
                         el.properties.len()
                     ),
                 ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The values an integer property of type `t` may take.
+fn int_range(t: &ScalarType) -> std::ops::RangeInclusive<i64> {
+    match t {
+        ScalarType::Char => i8::MIN as i64..=i8::MAX as i64,
+        ScalarType::UChar => 0..=u8::MAX as i64,
+        ScalarType::Short => i16::MIN as i64..=i16::MAX as i64,
+        ScalarType::UShort => 0..=u16::MAX as i64,
+        ScalarType::Int => i32::MIN as i64..=i32::MAX as i64,
+        ScalarType::UInt => 0..=u32::MAX as i64,
+        ScalarType::Float | ScalarType::Double => i64::MIN..=i64::MAX,
+    }
+}
+
+/// What ply-rs-bw reads from a header but takes without complaint: a format version other
+/// than 1.0 (the only one there is), a list whose length is not an integer type. Each is an
+/// error at its line of `head`, the header's text.
+fn check_header_lines(path: &Path, header: &Header, head: &str) -> Result<(), MeshError> {
+    let at_line = |pred: &dyn Fn(&[&str]) -> bool, message: String| {
+        let found = head.lines().enumerate().find(|(_, l)| {
+            let words: Vec<&str> = l.split_ascii_whitespace().collect();
+            pred(&words)
+        });
+        match found {
+            Some((i, l)) => MeshError::Located(Box::new(Diagnostic {
+                file: path.to_path_buf(),
+                line: i + 1,
+                column: 1,
+                width: l.chars().count().max(1),
+                source_line: l.trim_end_matches('\r').to_owned(),
+                message,
+            })),
+            None => MeshError::Malformed {
+                file: path.to_path_buf(),
+                format: "PLY",
+                detail: message,
+            },
+        }
+    };
+    let v = &header.version;
+    if (v.major, v.minor) != (1, 0) {
+        return Err(at_line(
+            &|w| w.first() == Some(&"format"),
+            format!(
+                "PLY version {}.{}: the only version is 1.0",
+                v.major, v.minor
+            ),
+        ));
+    }
+    for el in header.elements.values() {
+        for (prop, def) in &el.properties {
+            if let PropertyType::List(count, _) = &def.data_type {
+                if !is_int(count) {
+                    return Err(at_line(
+                        &|w| w.len() == 5 && w[0] == "property" && w[1] == "list" && w[4] == prop,
+                        format!(
+                            "list `{prop}`: its length must be of an integer type, not {count:?}"
+                        ),
+                    ));
+                }
             }
         }
     }

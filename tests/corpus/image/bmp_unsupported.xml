@@ -1,0 +1,7 @@
+<!-- expect: bmp_unsupported.xml:6:120: cannot read the image: The image format Bmp is not supported -->
+<scene version="3.0.0">
+    <sensor type="perspective">
+        <film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="6"/></film>
+    </sensor>
+    <shape type="sphere"><bsdf type="diffuse"><texture type="bitmap" name="reflectance"><string name="filename" value="bmp_unsupported.bmp"/></texture></bsdf></shape>
+</scene>

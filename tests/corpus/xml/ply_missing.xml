@@ -1,0 +1,7 @@
+<!-- expect: ply_missing.xml:6:54: cannot find `nowhere.ply` -->
+<scene version="3.0.0">
+    <sensor type="perspective">
+        <film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="6"/></film>
+    </sensor>
+    <shape type="ply"><string name="filename" value="nowhere.ply"/></shape>
+</scene>

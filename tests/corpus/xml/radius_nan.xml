@@ -1,0 +1,7 @@
+<!-- expect: radius_nan.xml:6:54: radius must be a finite number, not NaN -->
+<scene version="3.0.0">
+    <sensor type="perspective">
+        <film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="6"/></film>
+    </sensor>
+    <shape type="sphere"><float name="radius" value="nan"/></shape>
+</scene>

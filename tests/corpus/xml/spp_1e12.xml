@@ -1,0 +1,5 @@
+<!-- expect: spp_1e12.xml:3:96: sample_count must lie between 1 and 4294967295, not -->
+<scene version="3.0.0">
+    <sensor type="perspective"><sampler type="independent"><integer name="sample_count" value="1000000000000"/></sampler></sensor>
+    <shape type="sphere"/>
+</scene>
