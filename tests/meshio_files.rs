@@ -170,18 +170,20 @@ fn ply_truncated() {
     assert!(matches!(e, MeshError::Truncated { .. }), "{e}");
 }
 
+/// An ASCII face's index that does not exist is an error at its line and column (issue #19).
 #[test]
 fn ply_index_out_of_range() {
     let text = ASCII_QUAD.replace("3 0 1 4\n", "3 0 1 5\n");
     let e = load_mesh(&write("range.ply", text.as_bytes()), 0).unwrap_err();
     match &e {
-        MeshError::IndexOutOfRange {
-            item, index, count, ..
-        } => assert_eq!((*item, *index, *count), (1, 5, 5)),
+        MeshError::Located(d) => {
+            assert_eq!((d.source_line.as_str(), d.column), ("3 0 1 5", 7), "{e}")
+        }
         other => panic!("{other}"),
     }
     assert!(
-        e.to_string().contains("range.ply") && e.to_string().contains("face 1"),
+        e.to_string().contains("range.ply")
+            && e.to_string().contains("face 1: vertex index 5 does not exist"),
         "{e}"
     );
 }
@@ -196,19 +198,18 @@ fn ply_nan_coordinate() {
     assert!(e.to_string().contains("vertex 2"), "{e}");
 }
 
+/// An ASCII face of two vertices is an error at its line (issue #19).
 #[test]
 fn ply_face_with_two_vertices() {
     let text = ASCII_QUAD.replace("3 0 1 4\n", "2 0 1\n");
     let e = load_mesh(&write("short.ply", text.as_bytes()), 0).unwrap_err();
+    match &e {
+        MeshError::Located(d) => assert_eq!((d.source_line.as_str(), d.column), ("2 0 1", 1)),
+        other => panic!("{other}"),
+    }
     assert!(
-        matches!(
-            e,
-            MeshError::ShortFace {
-                item: 1,
-                count: 2,
-                ..
-            }
-        ),
+        e.to_string()
+            .contains("face 1: a face needs at least 3 vertices, not 2"),
         "{e}"
     );
 }
