@@ -183,7 +183,8 @@ fn ply_index_out_of_range() {
     }
     assert!(
         e.to_string().contains("range.ply")
-            && e.to_string().contains("face 1: vertex index 5 does not exist"),
+            && e.to_string()
+                .contains("face 1: vertex index 5 does not exist"),
         "{e}"
     );
 }
