@@ -1,7 +1,7 @@
 //! Wavefront OBJ meshes, read with `tobj`: `v`, `vt`, `vn` and polygonal `f` lines (fan
 //! triangulated); every object and group becomes a mesh of its own.
 //!
-//! Before `tobj` parses the file we scan it ourselves ([`scan`]), so that what `tobj` would
+//! Before `tobj` parses the file we scan it ourselves (`scan`), so that what `tobj` would
 //! accept silently or misread is an error naming the line and column, with the line quoted:
 //! a face with fewer than three vertices, an index of a position, texture coordinate or
 //! normal that does not exist, a number that is not one (or is NaN or infinite), a vertex
