@@ -167,7 +167,10 @@ impl WhittedIntegrator {
     /// and, beyond the lecture, one sampled point of each area light, f L cos θ / pdf. (The
     /// environment, constant or a map, is not sampled: the Whitted integrator sees it only
     /// along its rays.)
+    // inlined into the recursion, as it was before the recursion took a budget: called, it
+    // cost lecture.toml 2.7% more instructions a sample (cachegrind)
     #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
     fn direct_light(
         &self,
         scene: &Scene,
