@@ -288,11 +288,10 @@ fn ply_headers_that_lie() {
     }
 }
 
-/// Two facing mirrors with `max_depth` 2000 overflowed the Whitted integrator's stack; the
-/// recursion now runs on stacks sized for it, up to 10,000, and beyond that is an error.
-#[test]
-fn deep_whitted_recursion() {
-    let scene = r#"[camera]
+/// Two facing mirrors, a Whitted scene of `max_depth`, and `more` of it.
+fn mirrors(max_depth: u32, more: &str) -> String {
+    format!(
+        r#"[camera]
 eye = [0.0, 0.0, 0.5]
 look_at = [0.0, 0.0, -1.0]
 fov = 30
@@ -301,7 +300,7 @@ width = 4
 height = 4
 [integrator]
 type = "whitted"
-max_depth = 5000
+max_depth = {max_depth}
 [materials.mirror]
 type = "mirror"
 reflectance = [0.99, 0.99, 0.99]
@@ -315,7 +314,15 @@ type = "plane"
 point = [0, 0, 1]
 normal = [0, 0, -1]
 material = "mirror"
-"#;
+{more}"#
+    )
+}
+
+/// Two facing mirrors with `max_depth` 2000 overflowed the Whitted integrator's stack; the
+/// recursion now runs on stacks sized for it, up to 10,000, and beyond that is an error.
+#[test]
+fn deep_whitted_recursion() {
+    let scene = mirrors(5000, "");
     let (run, dir) = render_bytes("mirrors", "s.toml", scene.as_bytes(), &["--threads", "2"]);
     assert_eq!(run.status, Some(0), "{}", run.stderr);
     assert_ne!(std::fs::read(dir.join("out.png")).unwrap(), b"old");
@@ -337,38 +344,8 @@ material = "mirror"
 /// the budget, and the render says so.
 #[test]
 fn branching_glass_is_cut_at_the_budget() {
-    let scene = r#"[camera]
-eye = [0.0, 0.0, 0.5]
-look_at = [0.0, 0.0, -1.0]
-fov = 30
-[image]
-width = 4
-height = 4
-[integrator]
-type = "whitted"
-max_depth = 60
-[materials.mirror]
-type = "mirror"
-reflectance = [0.99, 0.99, 0.99]
-[materials.glass]
-type = "dielectric"
-ior = 1.5
-[[shapes]]
-type = "plane"
-point = [0, 0, -1]
-normal = [0, 0, 1]
-material = "mirror"
-[[shapes]]
-type = "plane"
-point = [0, 0, 1]
-normal = [0, 0, -1]
-material = "mirror"
-[[shapes]]
-type = "sphere"
-center = [0, 0, 0]
-radius = 0.3
-material = "glass"
-"#;
+    let glass = "[materials.glass]\ntype = \"dielectric\"\nior = 1.5\n[[shapes]]\ntype = \"sphere\"\ncenter = [0, 0, 0]\nradius = 0.3\nmaterial = \"glass\"\n";
+    let scene = mirrors(60, glass);
     let (run, _) = render_bytes("glass", "s.toml", scene.as_bytes(), &[]);
     assert_eq!(run.status, Some(0), "{}", run.stderr);
     assert!(
