@@ -598,7 +598,7 @@ impl RectangleSampler {
     /// [`spherical_rectangle::MIN_SOLID_ANGLE`, `MAX_SOLID_ANGLE`].
     #[inline]
     fn solid_angle_at(&self, p: Vec3) -> Option<(View, f64)> {
-        if (self.centre - p).length_squared() > self.near_diagonal_squared {
+        if !self.is_near(p) {
             return None;
         }
         let view = self.rectangle.view(p);
@@ -606,6 +606,14 @@ impl RectangleSampler {
         let range = spherical_rectangle::MIN_SOLID_ANGLE as f64
             ..=spherical_rectangle::MAX_SOLID_ANGLE as f64;
         range.contains(&omega).then_some((view, omega))
+    }
+
+    /// Whether `p` is near enough to the rectangle to sample it by solid angle: tested at
+    /// the caller, before the call to [`RectangleSampler::sample`] (the call from every
+    /// receiver of the Cornell box, which is far from its light, cost 1% of its render).
+    #[inline(always)]
+    fn is_near(&self, p: Vec3) -> bool {
+        (self.centre - p).length_squared() <= self.near_diagonal_squared
     }
 
     /// The direction from `p` uniform in the rectangle's solid angle, if it is sampled that
@@ -742,8 +750,10 @@ impl MeshSampler {
             // a rectangle, by its solid angle or else by area (never as two triangles)
             match &self.rectangle {
                 Some(r) => {
-                    if let Some(s) = r.sample(p, u) {
-                        return s;
+                    if r.is_near(p) {
+                        if let Some(s) = r.sample(p, u) {
+                            return s;
+                        }
                     }
                 }
                 None => {
