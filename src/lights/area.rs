@@ -58,6 +58,27 @@ fn emitted(m: &Material, n_light: Vec3, wi: Vec3) -> Vec3 {
     }
 }
 
+/// From a receiver at `p` to the point `q` of a light with normal `n_light`: the unit
+/// direction, the shadow ray's target (offset off the light) and the factor distance^2 /
+/// |cos| (as the two, so the callers' products round as they did) that turns a density per
+/// unit area into one per unit solid angle; none where the
+/// two points coincide or the direction grazes the light.
+#[inline(always)]
+fn toward(p: Vec3, q: Vec3, n_light: Vec3) -> Option<(Vec3, Vec3, f32, f32)> {
+    let d = q - p;
+    let dist2 = d.length_squared();
+    if dist2 == 0.0 {
+        return None;
+    }
+    // one division, not one per component (glam divides each)
+    let wi = d * (1.0 / dist2.sqrt());
+    let cos = n_light.dot(wi).abs();
+    if cos == 0.0 {
+        return None;
+    }
+    Some((wi, offset_ray_origin(q, n_light, -d), dist2, cos))
+}
+
 /// As [`emitted`], for a textured emission at texture coordinates `uv`.
 #[inline]
 fn emitted_at(m: &Material, n_light: Vec3, wi: Vec3, uv: Vec2) -> Vec3 {
@@ -259,21 +280,10 @@ impl AreaLight {
                 })
             }
         };
-        // from area to solid angle density: distance^2 / |cos|
-        let d = q - p;
-        let dist2 = d.length_squared();
-        if dist2 == 0.0 {
-            return None;
-        }
-        // one division, not one per component (glam divides each)
-        let wi = d * (1.0 / dist2.sqrt());
-        let cos = n_light.dot(wi).abs();
-        if cos == 0.0 {
-            return None;
-        }
+        let (wi, target, dist2, cos) = toward(p, q, n_light)?;
         Some(EmitterSample {
             wi,
-            target: Some(offset_ray_origin(q, n_light, -d)),
+            target: Some(target),
             radiance: emitted(material, n_light, wi),
             pdf: choice * pdf_area * dist2 / cos,
             choice,
@@ -333,19 +343,10 @@ impl AreaLight {
             }
             AreaSource::Shape(_) | AreaSource::Mesh { .. } => unreachable!("not textured"),
         };
-        let d = q - p;
-        let dist2 = d.length_squared();
-        if dist2 == 0.0 {
-            return None;
-        }
-        let wi = d * (1.0 / dist2.sqrt());
-        let cos = n_light.dot(wi).abs();
-        if cos == 0.0 {
-            return None;
-        }
+        let (wi, target, dist2, cos) = toward(p, q, n_light)?;
         Some(EmitterSample {
             wi,
-            target: Some(offset_ray_origin(q, n_light, -d)),
+            target: Some(target),
             radiance: emitted_at(material, n_light, wi, uv),
             pdf: choice * pdf * dist2 / cos,
             choice,
