@@ -1,36 +1,44 @@
 //! Rendering: every pixel's samples, traced in parallel over tiles, for a scene and its
-//! render settings.
+//! render settings, into exact sums ([`crate::film::FilmSums`]).
 //!
-//! Determinism: a pixel's value depends only on the scene and on (seed, pixel, sample index)
-//! through [`crate::sampling::SampleRng`]; its samples are summed in index order by one thread. So the image is
-//! bit-identical whatever the number of threads or the order in which tiles finish. Splatted
-//! samples (a filter wider than a pixel) go into a block per tile, and the blocks are added in
-//! tile order ([`SplatBlock`]), which keeps that.
+//! A render is a range of sample indices of every pixel: [`render_range`] traces the samples
+//! `a..b` and returns their sums, one layer for each image the integrator makes (one, or an
+//! `aov` integrator's passes). A sample's value depends only on the scene and on (seed, pixel,
+//! sample index, spp) through [`crate::sampling::SampleRng`], and the sums are fixed-point
+//! integers whose addition is exact. So the sums of any ranges that cover `0..spp` once add
+//! up to the same bits, whatever the ranges, the tiles, the passes or the threads: the image
+//! of one uninterrupted render equals the one rendered in passes, resumed, or split into the
+//! shards of a render farm and merged ([`crate::film::part`]). The rule, in the docs
+//! (docs/render-farm.md): *a pixel's sums are the exact integer sums of its samples'
+//! fixed-point contributions; the image is developed from them once, at the end.*
 //!
-//! An `aov` integrator's channels ([`render_channels`]) are its nested integrators' renders
-//! and first-hit passes through the same sample loop, three channels a pass, so they share
-//! its sample positions, filter and determinism.
+//! [`render_passes`] renders a range in passes, between which it can stop (Ctrl-C, a time
+//! limit) with every finished pass kept, and save a checkpoint.
 //!
-//! The particle tracer ([`crate::integrators::ptracer`]) has no tiles: its particles are cut
-//! into chunks of [`PARTICLE_CHUNK`], each with its own random stream (from the seed and the
-//! chunk's index), whose splats are recorded and played back onto the film in chunk order,
-//! a group of chunks at a time: the image is the same whatever the threads.
+//! An `aov` integrator's channels are its nested integrators' renders and first-hit passes
+//! through the same sample loop, three channels a layer, so they share its sample positions,
+//! filter and determinism ([`output_channels`] says which layer each output channel comes from).
+//!
+//! The particle tracer ([`crate::integrators::ptracer`]) has no tiles: each sample index
+//! traces width x height particles of the whole image, cut into chunks of [`PARTICLE_CHUNK`],
+//! each with its own random stream (from the seed, the sample index and the chunk's index).
 
 use crate::camera::Camera;
-use crate::film::{ChannelImage, Image, ParticleFilm, SplatBlock};
+use crate::film::{ChannelImage, FilmSums, Image, OutputChannels, SumKind};
 use crate::geometry::Ray;
 use crate::integrators::aov::first_hit_values;
 use crate::integrators::path::{PathBatch, BATCH};
 use crate::integrators::ptracer::ParticleTracer;
 use crate::integrators::{
-    AovIntegrator, Integrator, ParticleSettings, PathIntegrator, PathSettings, RayCounts,
-    WhittedIntegrator,
+    Integrator, ParticleSettings, PathIntegrator, PathSettings, RayCounts, WhittedIntegrator,
 };
 use crate::sampling::{PixelSampler, SampleRng, Sampler, SamplerKind};
 use crate::scene::Scene;
 use crate::settings::RenderSettings;
 use glam::Vec3;
 use rayon::prelude::*;
+use std::ops::Range;
+use std::time::Instant;
 
 /// Edge length of a square tile in pixels.
 pub const TILE_SIZE: u32 = 16;
@@ -39,41 +47,43 @@ pub const TILE_SIZE: u32 = 16;
 #[derive(Clone, Debug)]
 pub struct RenderOutput {
     pub image: Image,
-    /// The variance of each pixel's mean (the sample variance / spp), for statistical tests.
+    /// The variance of each pixel's estimate (for the mean: the sample variance / spp), for
+    /// statistical tests.
     pub variance: Image,
     pub rays: RayCounts,
 }
 
-/// The number of tiles of a render (of chunks of particles, for the particle tracer), for
-/// progress bars (an `aov` render's passes each count theirs).
+/// The number of tiles of one pass over every layer of a render (of chunks of particles of
+/// one sample index, for the particle tracer), for progress bars.
 pub fn tile_count(settings: &RenderSettings) -> u64 {
     if let Integrator::ParticleTracer(_) = settings.integrator {
-        return particle_count(settings).div_ceil(PARTICLE_CHUNK);
+        return particles_per_sample(settings).div_ceil(PARTICLE_CHUNK);
     }
     let [_, _, w, h] = settings.image.window();
-    let passes = match &settings.integrator {
+    let layers = match &settings.integrator {
         Integrator::Aov(aov) => aov.nested.len() + aov.first_hit_channel_count().div_ceil(3),
         _ => 1,
     };
-    (w.div_ceil(TILE_SIZE) * h.div_ceil(TILE_SIZE)) as u64 * passes as u64
+    (w.div_ceil(TILE_SIZE) * h.div_ceil(TILE_SIZE)) as u64 * layers as u64
 }
 
 /// Particles per chunk of the particle tracer.
 pub const PARTICLE_CHUNK: u64 = 4096;
 
-/// Chunks traced in parallel before their splats go onto the film (in chunk order): bounds
-/// the memory of the recorded splats (about 20 bytes each, a few per particle).
+/// Chunks traced in parallel before their splats go onto the film: bounds the memory of the
+/// recorded splats (about 20 bytes each, a few per particle).
 const PARTICLE_CHUNKS_AT_ONCE: usize = 32;
 
-/// The particle tracer's number of particles: width x height x spp of the whole image, as
-/// Mitsuba's `AdjointIntegrator` traces (a crop window receives its share).
-pub fn particle_count(settings: &RenderSettings) -> u64 {
+/// The particle tracer's particles for one sample index: width x height of the whole image,
+/// as Mitsuba's `AdjointIntegrator` traces width x height x spp in all (a crop window
+/// receives its share).
+pub fn particles_per_sample(settings: &RenderSettings) -> u64 {
     let i = &settings.image;
-    i.width as u64 * i.height as u64 * i.spp as u64
+    i.width as u64 * i.height as u64
 }
 
-/// Distinguishes the particle tracer's random streams from the pixels' (a chunk's stream is
-/// `SampleRng::new(seed ^ PARTICLE_STREAMS, chunk, chunk >> 32, 0)`).
+/// Distinguishes the particle tracer's random streams from the pixels' (chunk j of sample
+/// index s draws from `SampleRng::new(seed ^ PARTICLE_STREAMS, j, s, 0)`).
 const PARTICLE_STREAMS: u64 = 0x7074_7261_6365_7221;
 
 /// Why `scene` cannot be rendered with `settings`, if it cannot: only the particle tracer
@@ -88,76 +98,217 @@ pub fn check(scene: &Scene, settings: &RenderSettings) -> Result<(), String> {
     }
 }
 
-/// Renders `scene` with `settings` on the current rayon thread pool, calling `on_tile` after
-/// each finished tile (from any thread). The image of an `aov` integrator is its first nested
-/// integrator's (black without one: its `R G B` channels); [`render_channels`] renders all of
-/// its channels.
+/// The sums of a range of sample indices of every pixel, one layer for each image of the
+/// integrator, and the rays they took.
+#[derive(Clone, Debug)]
+pub struct Accumulation {
+    pub layers: Vec<FilmSums>,
+    /// The sample indices summed: `start..end` of every pixel.
+    pub samples: Range<u32>,
+    pub rays: RayCounts,
+}
+
+impl Accumulation {
+    /// No samples yet, starting at sample index `start`, with the layers `settings` makes.
+    pub fn empty(settings: &RenderSettings, start: u32) -> Self {
+        let layers = layer_kinds(settings)
+            .into_iter()
+            .map(|(kind, region)| {
+                let [x, y, w, h] = region;
+                FilmSums::new(kind, x as i32, y as i32, w, h, settings.image.filter)
+            })
+            .collect();
+        Accumulation {
+            layers,
+            samples: start..start,
+            rays: RayCounts::default(),
+        }
+    }
+
+    /// Adds the sums of the samples that follow this accumulation's (`next.samples.start`
+    /// must be `self.samples.end`).
+    pub fn append(&mut self, next: &Accumulation) {
+        assert_eq!(next.samples.start, self.samples.end, "consecutive ranges");
+        assert_eq!(next.layers.len(), self.layers.len());
+        for (a, b) in self.layers.iter_mut().zip(&next.layers) {
+            a.add(b);
+        }
+        self.samples.end = next.samples.end;
+        self.rays.add(&next.rays);
+    }
+
+    /// Every layer's image and variance over the settings' window.
+    pub fn develop(&self, settings: &RenderSettings) -> Vec<(Image, Image)> {
+        let n = self.samples.len() as u32;
+        let window = settings.image.window();
+        self.layers
+            .iter()
+            .map(|l| l.develop(window, n, settings.image.spp))
+            .collect()
+    }
+
+    /// The render's image (an `aov` integrator's: its first nested integrator's, black
+    /// without one).
+    pub fn output(&self, settings: &RenderSettings) -> RenderOutput {
+        let developed = self.develop(settings);
+        let [_, _, w, h] = settings.image.window();
+        let (image, variance) = match (&settings.integrator, developed.into_iter().next()) {
+            (Integrator::Aov(aov), _) if aov.nested.is_empty() => {
+                (Image::new(w, h), Image::new(w, h))
+            }
+            (_, Some(first)) => first,
+            (_, None) => (Image::new(w, h), Image::new(w, h)),
+        };
+        RenderOutput {
+            image,
+            variance,
+            rays: self.rays,
+        }
+    }
+}
+
+/// The kind and the region (image pixels: x, y, width, height) of each layer's sums: the
+/// window, and for splatted samples a border as wide as the filter reaches beyond it (inside
+/// the image), so that the sums of abutting crop windows add up to the whole image's.
+pub fn layer_kinds(settings: &RenderSettings) -> Vec<(SumKind, [u32; 4])> {
+    let image = &settings.image;
+    let samples = SumKind::of_samples(image.filter, image.filter_mode);
+    let [wx, wy, w, h] = image.window();
+    let region = |kind: SumKind| {
+        if kind != SumKind::Weighted {
+            return [wx, wy, w, h];
+        }
+        let b = FilmSums::border(image.filter);
+        let (x0, y0) = (wx.saturating_sub(b), wy.saturating_sub(b));
+        let x1 = (wx + w + b).min(image.width);
+        let y1 = (wy + h + b).min(image.height);
+        [x0, y0, x1 - x0, y1 - y0]
+    };
+    let count = match &settings.integrator {
+        Integrator::ParticleTracer(_) => return vec![(SumKind::Total, region(SumKind::Total))],
+        Integrator::Aov(aov) => aov.nested.len() + aov.first_hit_channel_count().div_ceil(3),
+        _ => 1,
+    };
+    vec![(samples, region(samples)); count]
+}
+
+/// Renders `scene` with `settings` on the current rayon thread pool, all its samples at once,
+/// calling `on_tile` after each finished tile (from any thread). The image of an `aov`
+/// integrator is its first nested integrator's (black without one: its `R G B` channels);
+/// [`render_channels`] renders all of its channels.
 pub fn render(
     scene: &Scene,
     settings: &RenderSettings,
     on_tile: &(dyn Fn() + Sync),
 ) -> RenderOutput {
+    render_range(scene, settings, 0..settings.image.spp, on_tile).output(settings)
+}
+
+/// The sums of the samples `samples` of every pixel (`0..spp` is the whole render), on the
+/// current rayon thread pool, calling `on_tile` after each finished tile.
+pub fn render_range(
+    scene: &Scene,
+    settings: &RenderSettings,
+    samples: Range<u32>,
+    on_tile: &(dyn Fn() + Sync),
+) -> Accumulation {
     let camera = settings.camera(scene);
-    let (pixels, rays) = match &settings.integrator {
-        &Integrator::Whitted(w) => match w.stack_bytes() {
-            None => render_whitted(scene, settings, &camera, on_tile, w),
+    let mut rays = RayCounts::default();
+    let mut layers = Vec::new();
+    let mut push = |(sums, counts): (FilmSums, RayCounts)| {
+        layers.push(sums);
+        rays.add(&counts);
+    };
+    let range = samples.clone();
+    match &settings.integrator {
+        &Integrator::Whitted(w) => push(match w.stack_bytes() {
+            None => render_whitted(scene, settings, &camera, range, on_tile, w),
             Some(bytes) => on_deep_stacks(bytes, || {
-                render_whitted(scene, settings, &camera, on_tile, w)
+                render_whitted(scene, settings, &camera, range, on_tile, w)
             }),
-        },
-        &Integrator::Path(path) => render_paths(scene, settings, &camera, on_tile, path),
+        }),
+        &Integrator::Path(path) => {
+            push(render_paths(scene, settings, &camera, range, on_tile, path))
+        }
         // direct light = two path segments, no Russian roulette
-        &Integrator::Direct { hide_emitters } => render_paths(
+        &Integrator::Direct { hide_emitters } => push(render_paths(
             scene,
             settings,
             &camera,
+            range,
             on_tile,
             PathSettings {
                 max_depth: 2,
                 rr_depth: u32::MAX,
                 hide_emitters,
             },
-        ),
-        Integrator::Aov(aov) => match aov.nested.first() {
-            Some(n) => return render(scene, &settings.with_integrator(&n.integrator), on_tile),
-            None => {
-                let [_, _, w, h] = settings.image.window();
-                ((Image::new(w, h), Image::new(w, h)), RayCounts::default())
+        )),
+        Integrator::Aov(aov) => {
+            for n in &aov.nested {
+                let nested = settings.with_integrator(&n.integrator);
+                let mut a = render_range(scene, &nested, range.clone(), on_tile);
+                push((a.layers.swap_remove(0), a.rays));
             }
-        },
-        &Integrator::ParticleTracer(pt) => {
-            let (image, rays) = render_particles(scene, settings, &camera, on_tile, pt);
-            let [_, _, w, h] = settings.image.window();
-            ((image, Image::new(w, h)), rays)
+            let channels = aov.first_hit_channels(scene);
+            for three in channels.chunks(3) {
+                push(render_samples(
+                    settings,
+                    &camera,
+                    range.clone(),
+                    on_tile,
+                    || (),
+                    |_, rays, _, out, _| {
+                        for (ray, o) in rays.iter().zip(out) {
+                            let mut v = [0.0; 3];
+                            first_hit_values(scene, ray, three, &mut v);
+                            *o = Vec3::from(v);
+                        }
+                    },
+                ));
+            }
         }
-    };
-    let (image, variance) = pixels;
-    RenderOutput {
-        image,
-        variance,
+        &Integrator::ParticleTracer(pt) => push(render_particles(
+            scene, settings, &camera, range, on_tile, pt,
+        )),
+    }
+    Accumulation {
+        layers,
+        samples,
         rays,
     }
 }
 
-/// Every pixel's mean and variance with the Whitted integrator `w`.
-fn render_whitted(
+/// How long a pass of [`render_passes`] should take: long enough that the passes cost
+/// nothing (a pass waits for its slowest tile), short enough that a stop waits little.
+const PASS_SECONDS: f64 = 2.0;
+
+/// Renders the samples `acc.samples.end..end` of every pixel into `acc`, in passes of whole
+/// sample indices (the first of one sample, the next sized to take about [`PASS_SECONDS`]).
+/// Before each pass it asks `stop`; after each, it calls `after_pass` with the accumulation so
+/// far. `on_tile(n)` is called after each tile of a pass of `n` samples. The result is the
+/// same bits as one [`render_range`] of the whole range.
+pub fn render_passes(
     scene: &Scene,
     settings: &RenderSettings,
-    camera: &Camera,
-    on_tile: &(dyn Fn() + Sync),
-    w: WhittedIntegrator,
-) -> ((Image, Image), RayCounts) {
-    render_samples(
-        settings,
-        camera,
-        on_tile,
-        || (),
-        |_, rays, rngs, out, counts| {
-            for ((ray, rng), out) in rays.iter().zip(rngs).zip(out) {
-                *out = w.compute_color(scene, ray, rng, counts);
-            }
-        },
-    )
+    acc: &mut Accumulation,
+    end: u32,
+    stop: &dyn Fn() -> bool,
+    on_tile: &(dyn Fn(u32) + Sync),
+    after_pass: &mut dyn FnMut(&Accumulation),
+) {
+    let mut length = 1u32;
+    while acc.samples.end < end && !stop() {
+        let start = acc.samples.end;
+        let pass = start..start.saturating_add(length).min(end);
+        let n = pass.len() as u32;
+        let began = Instant::now();
+        let next = render_range(scene, settings, pass, &|| on_tile(n));
+        acc.append(&next);
+        after_pass(acc);
+        let per_sample = began.elapsed().as_secs_f64() / n as f64;
+        let wanted = (PASS_SECONDS / per_sample.max(1e-9)).clamp(1.0, 4.0 * n as f64);
+        length = wanted as u32;
+    }
 }
 
 /// Runs `work` on as many threads as the current pool has, each with a stack of `bytes`
@@ -173,105 +324,113 @@ fn on_deep_stacks<T: Send>(bytes: usize, work: impl FnOnce() -> T + Send) -> T {
     }
 }
 
-/// The channels of an `aov` render, in Mitsuba's order ([`AovIntegrator::channel_names`]),
-/// and the rays it traced: each nested integrator rendered as it is alone (the same image bit
-/// for bit), then the first-hit channels ([`first_hit_values`]) three at a time through the
-/// sample loop of `render_samples` (the same sample positions, spp and filter as a render;
-/// one camera ray per sample and pass). A settings' integrator that is not `aov` gives its
-/// image as `R G B`.
+/// The channels of `settings`' render of `scene`, in Mitsuba's order
+/// ([`crate::integrators::AovIntegrator::channel_names`]): `R G B` (the first nested
+/// image, or black), each nested integrator's colour and alpha, then the AOVs. The
+/// first-hit layers (after the nested ones) hold the alphas, then the AOVs' components,
+/// as [`crate::integrators::AovIntegrator::first_hit_channels`] lists them.
+pub fn output_channels(scene: &Scene, settings: &RenderSettings) -> OutputChannels {
+    let rgb = |prefix: &str, layer: Option<usize>| {
+        ["R", "G", "B"]
+            .into_iter()
+            .enumerate()
+            .map(|(c, s)| (format!("{prefix}{s}"), layer.map(|l| (l, c))))
+            .collect::<Vec<_>>()
+    };
+    let Integrator::Aov(aov) = &settings.integrator else {
+        return OutputChannels::rgb();
+    };
+    let nested = aov.nested.len();
+    let mut channels = rgb("", (nested > 0).then_some(0));
+    let names = aov.channel_names();
+    let mut names = names.into_iter().skip(3);
+    // the first-hit planes, in order: plane k is component k % 3 of layer nested + k / 3
+    let plane = |k: usize| Some((nested + k / 3, k % 3));
+    let mut k = 0;
+    for (i, n) in aov.nested.iter().enumerate() {
+        channels.extend(rgb(&format!("{}.", n.name), Some(i)));
+        names.nth(2);
+        channels.push((names.next().expect("a name per channel"), plane(k)));
+        k += 1;
+    }
+    let planes = aov.first_hit_channels(scene).len();
+    for name in names {
+        if k >= planes {
+            break;
+        }
+        channels.push((name, plane(k)));
+        k += 1;
+    }
+    OutputChannels {
+        named: true,
+        channels,
+    }
+}
+
+/// The channels of an `aov` render, in Mitsuba's order ([`output_channels`]), and the
+/// rays it traced: each nested integrator rendered as it is alone (the same image bit for
+/// bit), then the first-hit channels ([`first_hit_values`]) three at a time through the sample
+/// loop (the same sample positions, spp and filter as a render; one camera ray per sample and
+/// pass). A settings' integrator that is not `aov` gives its image as `R G B`.
 pub fn render_channels(
     scene: &Scene,
     settings: &RenderSettings,
     on_tile: &(dyn Fn() + Sync),
 ) -> (ChannelImage, RayCounts) {
+    let acc = render_range(scene, settings, 0..settings.image.spp, on_tile);
     let [_, _, w, h] = settings.image.window();
-    let mut out = ChannelImage::new(w, h);
-    let Integrator::Aov(aov) = &settings.integrator else {
-        let r = render(scene, settings, on_tile);
-        out.push_rgb("", &r.image);
-        return (out, r.rays);
-    };
-    let mut rays = RayCounts::default();
-    let nested: Vec<Image> = aov
-        .nested
-        .iter()
-        .map(|n| {
-            let r = render(scene, &settings.with_integrator(&n.integrator), on_tile);
-            rays.add(&r.rays);
-            r.image
-        })
-        .collect();
-    let camera = settings.camera(scene);
-    let channels = aov.first_hit_channels(scene);
-    let mut planes: Vec<Vec<f32>> = Vec::with_capacity(channels.len());
-    for three in channels.chunks(3) {
-        let ((image, _), counts) = render_samples(
-            settings,
-            &camera,
-            on_tile,
-            || (),
-            |_, rays, _, out, _| {
-                for (ray, o) in rays.iter().zip(out) {
-                    let mut v = [0.0; 3];
-                    first_hit_values(scene, ray, three, &mut v);
-                    *o = Vec3::from(v);
-                }
-            },
-        );
-        rays.add(&counts);
-        for c in 0..three.len() {
-            planes.push(image.pixels.iter().map(|p| p[c]).collect());
-        }
-    }
-    assemble_channels(aov, &nested, planes, &mut out);
-    (out, rays)
+    let layers = acc.develop(settings);
+    let images: Vec<Image> = layers.into_iter().map(|(image, _)| image).collect();
+    (
+        output_channels(scene, settings).assemble(&images, w, h),
+        acc.rays,
+    )
 }
 
-/// Puts the channels in Mitsuba's order: `R G B` (the first nested image, or black), each
-/// nested integrator's colour and alpha, then the AOVs (`planes` holds the alphas, then the
-/// AOVs' components, as [`AovIntegrator::first_hit_channels`] lists them).
-fn assemble_channels(
-    aov: &AovIntegrator,
-    nested: &[Image],
-    planes: Vec<Vec<f32>>,
-    out: &mut ChannelImage,
-) {
-    let names = aov.channel_names();
-    let mut names = names.into_iter();
-    let mut planes = planes.into_iter();
-    let black = Image::new(out.width, out.height);
-    out.push_rgb("", nested.first().unwrap_or(&black));
-    names.nth(2);
-    for (n, image) in aov.nested.iter().zip(nested) {
-        out.push_rgb(&format!("{}.", n.name), image);
-        names.nth(2);
-        out.push(
-            names.next().expect("a name per channel"),
-            planes.next().expect("an alpha"),
-        );
-    }
-    for (name, plane) in names.zip(planes) {
-        out.push(name, plane);
-    }
+/// Every pixel's sums with the Whitted integrator `w`.
+fn render_whitted(
+    scene: &Scene,
+    settings: &RenderSettings,
+    camera: &Camera,
+    samples: Range<u32>,
+    on_tile: &(dyn Fn() + Sync),
+    w: WhittedIntegrator,
+) -> (FilmSums, RayCounts) {
+    render_samples(
+        settings,
+        camera,
+        samples,
+        on_tile,
+        || (),
+        |_, rays, rngs, out, counts| {
+            for ((ray, rng), out) in rays.iter().zip(rngs).zip(out) {
+                *out = w.compute_color(scene, ray, rng, counts);
+            }
+        },
+    )
 }
 
-/// The particle tracer's image of the settings' window (its variance is not estimated: the
-/// render's variance image stays zero), with the rays it traced. The caller has checked the
-/// scene with [`ParticleSettings::check`]; emitters it does not support start no paths.
+/// The particle tracer's sums of the settings' window for the sample indices `samples`
+/// (each splat carries 1/spp: [`FilmSums::develop`] scales a part of the samples up), with the
+/// rays it traced. The caller has checked the scene with [`ParticleSettings::check`];
+/// emitters it does not support start no paths.
 fn render_particles(
     scene: &Scene,
     settings: &RenderSettings,
     camera: &Camera,
+    samples: Range<u32>,
     on_tile: &(dyn Fn() + Sync),
     pt: ParticleSettings,
-) -> (Image, RayCounts) {
+) -> (FilmSums, RayCounts) {
     let image = &settings.image;
-    let [wx, wy, w, h] = image.window();
-    let mut film = ParticleFilm::new(wx as i32, wy as i32, w, h, image.filter);
+    let [(kind, [x, y, w, h])] = layer_kinds(settings)[..] else {
+        unreachable!("one layer")
+    };
+    let mut film = FilmSums::new(kind, x as i32, y as i32, w, h, image.filter);
     let mut rays = RayCounts::default();
-    let total = particle_count(settings);
-    if scene.emitters.is_empty() || total == 0 {
-        return (film.develop(), rays);
+    let per_sample = particles_per_sample(settings);
+    if scene.emitters.is_empty() || per_sample == 0 || samples.is_empty() {
+        return (film, rays);
     }
     let tracer = ParticleTracer {
         settings: pt,
@@ -279,19 +438,20 @@ fn render_particles(
         camera,
         scale: 1.0 / image.spp as f32,
     };
-    let chunks = total.div_ceil(PARTICLE_CHUNK);
+    let chunks_per_sample = per_sample.div_ceil(PARTICLE_CHUNK);
+    let chunks: Vec<(u32, u64)> = samples
+        .flat_map(|s| (0..chunks_per_sample).map(move |j| (s, j)))
+        .collect();
     let seed = image.seed ^ PARTICLE_STREAMS;
-    let mut first = 0u64;
-    while first < chunks {
-        let last = (first + PARTICLE_CHUNKS_AT_ONCE as u64).min(chunks);
-        let recorded: Vec<(Vec<Splat>, RayCounts)> = (first..last)
-            .into_par_iter()
-            .map(|chunk| {
-                let mut rng = SampleRng::new(seed, chunk as u32, (chunk >> 32) as u32, 0);
+    for group in chunks.chunks(PARTICLE_CHUNKS_AT_ONCE) {
+        let recorded: Vec<(Vec<Splat>, RayCounts)> = group
+            .par_iter()
+            .map(|&(s, chunk)| {
+                let mut rng = SampleRng::new(seed, chunk as u32, s, (chunk >> 32) as u32);
                 let mut splats = Vec::new();
                 let mut counts = RayCounts::default();
                 let begin = chunk * PARTICLE_CHUNK;
-                for _ in begin..(begin + PARTICLE_CHUNK).min(total) {
+                for _ in begin..(begin + PARTICLE_CHUNK).min(per_sample) {
                     tracer.trace(&mut rng, &mut counts, &mut |pos, value| {
                         splats.push((pos, value))
                     });
@@ -302,75 +462,43 @@ fn render_particles(
             .collect();
         for (splats, counts) in &recorded {
             for &(pos, value) in splats {
-                film.splat(pos, value);
+                if value.is_finite() {
+                    film.splat_total(pos, value);
+                } else {
+                    rays.dropped += 1;
+                }
             }
             rays.add(counts);
         }
-        first = last;
     }
-    (film.develop(), rays)
+    (film, rays)
 }
 
 /// A connection of the particle tracer to the camera: where it lands and its value.
 type Splat = ((f32, f32), Vec3);
 
-/// Every pixel's mean and variance with the path tracer of `settings`, its samples traced
-/// together (`PathIntegrator::radiance_batch`).
+/// Every pixel's sums with the path tracer of `settings`, its samples traced together
+/// (`PathIntegrator::radiance_batch`).
 fn render_paths(
     scene: &Scene,
     settings: &RenderSettings,
     camera: &Camera,
+    samples: Range<u32>,
     on_tile: &(dyn Fn() + Sync),
     path: PathSettings,
-) -> ((Image, Image), RayCounts) {
+) -> (FilmSums, RayCounts) {
     let p = PathIntegrator::new(path);
     render_samples(
         settings,
         camera,
+        samples,
         on_tile,
         PathBatch::new,
         |paths, rays, rngs, out, counts| p.radiance_batch(scene, paths, rays, rngs, out, counts),
     )
 }
 
-/// Every pixel's filtered mean and its variance, the radiance of up to [`BATCH`] samples at
-/// once from `radiance` (with integrator working memory made by `scratch`, one per tile):
-/// splatted through the filter ([`render_splatted`]) when the settings splat it, or each
-/// sample in its own pixel ([`pixel_mean`]: the box filter, or filter importance sampling).
-fn render_samples<S, R>(
-    settings: &RenderSettings,
-    camera: &Camera,
-    on_tile: &(dyn Fn() + Sync),
-    scratch: impl Fn() -> S + Sync,
-    radiance: R,
-) -> ((Image, Image), RayCounts)
-where
-    R: Fn(&mut S, &[Ray], &mut [Sampler], &mut [Vec3], &mut RayCounts) + Sync,
-{
-    let image = &settings.image;
-    if image.filter.splats(image.filter_mode) {
-        return render_splatted(settings, camera, on_tile, scratch, radiance);
-    }
-    render_tiles(
-        settings,
-        on_tile,
-        || (SampleBatch::new(), scratch()),
-        |(samples, memory), x, y, counts| {
-            pixel_mean(
-                settings,
-                camera,
-                samples,
-                x,
-                y,
-                counts,
-                |rays, rngs, out, counts| radiance(memory, rays, rngs, out, counts),
-            )
-        },
-    )
-}
-
-/// The tiles of the settings' window: the top-left pixel of each, relative to the window, in
-/// the fixed order in which their results are assembled.
+/// The tiles of the settings' window: the top-left pixel of each, relative to the window.
 fn tiles(settings: &RenderSettings) -> Vec<(u32, u32)> {
     let [_, _, w, h] = settings.image.window();
     let tiles_x = w.div_ceil(TILE_SIZE);
@@ -379,36 +507,46 @@ fn tiles(settings: &RenderSettings) -> Vec<(u32, u32)> {
         .collect()
 }
 
-/// How many tiles are rendered in parallel before their blocks are added into the image (in
-/// tile order): bounds the memory the blocks take.
-const SPLAT_TILES_AT_ONCE: usize = 256;
+/// How many tiles are rendered in parallel before their sums are added into the film:
+/// bounds the memory the tiles' sums take.
+const TILES_AT_ONCE: usize = 256;
 
-/// The image splatted through the filter, as Mitsuba renders it: every sample of a pixel is
-/// uniform over the pixel and adds its radiance, weighted by the filter, to every pixel the
-/// filter reaches ([`SplatBlock`]). Each tile splats into its own block (the tile and a
-/// border); the blocks are added in tile order, so the result does not depend on the thread
-/// schedule.
-fn render_splatted<S, R>(
+/// Every pixel's sums for the sample indices `samples`, the radiance of up to [`BATCH`]
+/// samples at once from `radiance` (with integrator working memory made by `scratch`, one per
+/// tile): splatted through the filter when the settings splat it (as Mitsuba renders: every
+/// sample uniform over its pixel, weighted into every pixel the filter reaches), or each sample
+/// in its own pixel (the box filter, or filter importance sampling). Each tile sums into its
+/// own [`FilmSums`] (the tile and, splatting, a border of the filter's reach), added into the
+/// layer's afterwards.
+fn render_samples<S, R>(
     settings: &RenderSettings,
     camera: &Camera,
+    samples: Range<u32>,
     on_tile: &(dyn Fn() + Sync),
     scratch: impl Fn() -> S + Sync,
     radiance: R,
-) -> ((Image, Image), RayCounts)
+) -> (FilmSums, RayCounts)
 where
     R: Fn(&mut S, &[Ray], &mut [Sampler], &mut [Vec3], &mut RayCounts) + Sync,
 {
-    let [wx, wy, w, h] = settings.image.window();
-    let filter = settings.image.filter;
-    let border = SplatBlock::border(filter);
-    let mut film = SplatBlock::new(wx as i32, wy as i32, w, h, filter);
+    let image = &settings.image;
+    let [wx, wy, w, h] = image.window();
+    let (kind, [lx, ly, lw, lh]) = layer_kinds(settings)[0];
+    let filter = image.filter;
+    let border = if kind == SumKind::Weighted {
+        FilmSums::border(filter)
+    } else {
+        0
+    };
+    let mut film = FilmSums::new(kind, lx as i32, ly as i32, lw, lh, filter);
     let mut rays = RayCounts::default();
-    for chunk in tiles(settings).chunks(SPLAT_TILES_AT_ONCE) {
-        let blocks: Vec<(SplatBlock, RayCounts)> = chunk
+    for chunk in tiles(settings).chunks(TILES_AT_ONCE) {
+        let tiles: Vec<(FilmSums, RayCounts)> = chunk
             .par_iter()
             .map(|&(x0, y0)| {
                 let (tw, th) = ((x0 + TILE_SIZE).min(w) - x0, (y0 + TILE_SIZE).min(h) - y0);
-                let mut block = SplatBlock::new(
+                let mut sums = FilmSums::new(
+                    kind,
                     (wx + x0) as i32 - border as i32,
                     (wy + y0) as i32 - border as i32,
                     tw + 2 * border,
@@ -416,16 +554,17 @@ where
                     filter,
                 );
                 let mut counts = RayCounts::default();
-                let mut samples = SampleBatch::new();
+                let mut batch = SampleBatch::new();
                 let mut memory = scratch();
                 for y in y0..y0 + th {
                     for x in x0..x0 + tw {
-                        pixel_splat(
+                        sample_pixel(
                             settings,
                             camera,
-                            &mut samples,
+                            &mut batch,
                             (wx + x, wy + y),
-                            &mut block,
+                            samples.clone(),
+                            &mut sums,
                             &mut counts,
                             |rays, rngs, out, counts| {
                                 radiance(&mut memory, rays, rngs, out, counts)
@@ -434,26 +573,32 @@ where
                     }
                 }
                 on_tile();
-                (block, counts)
+                (sums, counts)
             })
             .collect();
-        for (block, counts) in &blocks {
-            film.add(block);
+        for (sums, counts) in &tiles {
+            film.add(sums);
             rays.add(counts);
         }
     }
-    (film.develop(), rays)
+    (film, rays)
 }
 
-/// Traces the samples of pixel (x, y), each uniform over the pixel (the pixel centre for one
-/// stratified sample) as Mitsuba places them, and splats their radiance into `block`. A sample
-/// that is NaN or infinite is dropped and counted in `counts.dropped`.
-fn pixel_splat(
+/// Traces the samples `samples` of pixel (x, y) and adds them to `sums`. Each sample's
+/// position comes from the sampler: uniform over the pixel when it is splatted (as Mitsuba
+/// places them), placed by the pixel filter when it stays in its pixel, and the pixel centre
+/// for one stratified sample; its radiance from `radiance`, which takes up to [`BATCH`]
+/// samples at once (their camera rays and random numbers, and where to write their radiance),
+/// with `batch` to keep them in. A sample that is NaN or infinite is dropped (in its own
+/// pixel it counts as zero) and counted in `counts.dropped`.
+#[allow(clippy::too_many_arguments)]
+fn sample_pixel(
     settings: &RenderSettings,
     camera: &Camera,
-    samples: &mut SampleBatch,
+    batch: &mut SampleBatch,
     (x, y): (u32, u32),
-    block: &mut SplatBlock,
+    samples: Range<u32>,
+    sums: &mut FilmSums,
     counts: &mut RayCounts,
     mut radiance: impl FnMut(&[Ray], &mut [Sampler], &mut [Vec3], &mut RayCounts),
 ) {
@@ -461,20 +606,30 @@ fn pixel_splat(
     let spp = image.spp;
     let pixel = PixelSampler::new(image.sampler, image.seed, x, y, spp);
     let centre_only = spp == 1 && image.sampler == SamplerKind::Stratified;
+    let splat = sums.kind == SumKind::Weighted;
     let SampleBatch {
         rays,
         rngs,
         radiance: l,
         positions,
-    } = samples;
-    for first in (0..spp).step_by(BATCH) {
-        let n = (spp - first).min(BATCH as u32) as usize;
+    } = batch;
+    let mut first = samples.start;
+    while first < samples.end {
+        let n = (samples.end - first).min(BATCH as u32) as usize;
         for i in 0..n {
             let rng = &mut rngs[i];
             *rng = pixel.sample(first + i as u32);
             let u = rng.next_2d();
-            let (dx, dy) = if centre_only { (0.5, 0.5) } else { u };
+            // one stratified sample goes through the pixel centre, whatever the filter
+            let (dx, dy) = if centre_only {
+                (0.5, 0.5)
+            } else if splat {
+                u
+            } else {
+                image.filter.place(u)
+            };
             positions[i] = (x as f32 + dx, y as f32 + dy);
+            // a lens draws its numbers after the film position's; the others draw none
             let lens = if camera.needs_lens_sample() {
                 rng.next_2d()
             } else {
@@ -485,82 +640,18 @@ fn pixel_splat(
         counts.camera += n as u64;
         radiance(&rays[..n], &mut rngs[..n], &mut l[..n], counts);
         for (l, &pos) in l[..n].iter().zip(&positions[..n]) {
-            if l.is_finite() {
-                block.put(pos, *l);
-            } else {
+            if !l.is_finite() {
                 counts.dropped += 1;
-            }
-        }
-    }
-}
-
-/// Runs `pixel` for every pixel of the settings' window, tile by tile in parallel, and
-/// assembles the image in a fixed order. Each tile's pixels share working memory made by
-/// `scratch` (whatever a pixel leaves in it must not change the next pixel's value).
-fn render_tiles<S, F, P>(
-    settings: &RenderSettings,
-    on_tile: &(dyn Fn() + Sync),
-    scratch: impl Fn() -> S + Sync,
-    pixel: F,
-) -> (P::Images, RayCounts)
-where
-    F: Fn(&mut S, u32, u32, &mut RayCounts) -> P + Sync,
-    P: PixelValue,
-{
-    let [wx, wy, w, h] = settings.image.window();
-    let tiles = tiles(settings);
-    let rendered: Vec<(Vec<P>, RayCounts)> = tiles
-        .par_iter()
-        .map(|&(x0, y0)| {
-            let mut counts = RayCounts::default();
-            let mut memory = scratch();
-            let mut pixels = Vec::with_capacity((TILE_SIZE * TILE_SIZE) as usize);
-            for y in y0..(y0 + TILE_SIZE).min(h) {
-                for x in x0..(x0 + TILE_SIZE).min(w) {
-                    pixels.push(pixel(&mut memory, wx + x, wy + y, &mut counts));
+                if !splat {
+                    sums.put_dropped(x, y);
                 }
+            } else if splat {
+                sums.splat(pos, *l);
+            } else {
+                sums.put_mean(x, y, *l);
             }
-            on_tile();
-            (pixels, counts)
-        })
-        .collect();
-    let mut images = P::images(w, h);
-    let mut rays = RayCounts::default();
-    for (&(x0, y0), (pixels, counts)) in tiles.iter().zip(&rendered) {
-        rays.add(counts);
-        let tw = (x0 + TILE_SIZE).min(w) - x0;
-        for (i, p) in pixels.iter().enumerate() {
-            p.store(&mut images, x0 + i as u32 % tw, y0 + i as u32 / tw);
         }
-    }
-    (images, rays)
-}
-
-/// What a pixel computes: a colour (AOVs), or a mean with its variance (renders).
-trait PixelValue: Send + Sync {
-    type Images;
-    fn images(w: u32, h: u32) -> Self::Images;
-    fn store(&self, images: &mut Self::Images, x: u32, y: u32);
-}
-
-impl PixelValue for Vec3 {
-    type Images = Image;
-    fn images(w: u32, h: u32) -> Image {
-        Image::new(w, h)
-    }
-    fn store(&self, image: &mut Image, x: u32, y: u32) {
-        image.set(x, y, *self);
-    }
-}
-
-impl PixelValue for (Vec3, Vec3) {
-    type Images = (Image, Image);
-    fn images(w: u32, h: u32) -> (Image, Image) {
-        (Image::new(w, h), Image::new(w, h))
-    }
-    fn store(&self, images: &mut (Image, Image), x: u32, y: u32) {
-        images.0.set(x, y, self.0);
-        images.1.set(x, y, self.1);
+        first += n as u32;
     }
 }
 
@@ -571,7 +662,7 @@ struct SampleBatch {
     rays: [Ray; BATCH],
     rngs: [Sampler; BATCH],
     radiance: [Vec3; BATCH],
-    /// The film positions of the samples, when they are splatted.
+    /// The film positions of the samples.
     positions: [(f32, f32); BATCH],
 }
 
@@ -584,73 +675,6 @@ impl SampleBatch {
             positions: [(0.0, 0.0); BATCH],
         })
     }
-}
-
-/// The filtered mean of the pixel's samples and the variance of that mean: each sample's
-/// position comes from the sampler and the pixel filter, its radiance from `radiance`, which
-/// takes up to [`BATCH`] samples at once (their camera rays and random numbers, and where to
-/// write their radiance), with `samples` to keep them in. A sample that is NaN or infinite
-/// is dropped (it counts as zero) and counted in `counts.dropped`. The sums run in sample
-/// order, so the result does not depend on how the samples are grouped.
-fn pixel_mean(
-    settings: &RenderSettings,
-    camera: &Camera,
-    samples: &mut SampleBatch,
-    x: u32,
-    y: u32,
-    counts: &mut RayCounts,
-    mut radiance: impl FnMut(&[Ray], &mut [Sampler], &mut [Vec3], &mut RayCounts),
-) -> (Vec3, Vec3) {
-    let image = &settings.image;
-    let spp = image.spp;
-    let pixel = PixelSampler::new(image.sampler, image.seed, x, y, spp);
-    let centre_only = spp == 1 && image.sampler == SamplerKind::Stratified;
-    let mut sum = Vec3::ZERO;
-    let mut sum_sq = Vec3::ZERO;
-    let SampleBatch {
-        rays,
-        rngs,
-        radiance: l,
-        ..
-    } = samples;
-    for first in (0..spp).step_by(BATCH) {
-        let n = (spp - first).min(BATCH as u32) as usize;
-        for (i, (ray, rng)) in rays.iter_mut().zip(rngs.iter_mut()).take(n).enumerate() {
-            *rng = pixel.sample(first + i as u32);
-            let u = rng.next_2d();
-            // one stratified sample goes through the pixel centre, whatever the filter
-            let (dx, dy) = if centre_only {
-                (0.5, 0.5)
-            } else {
-                image.filter.place(u)
-            };
-            // a lens draws its numbers after the film position's; the others draw none
-            let lens = if camera.needs_lens_sample() {
-                rng.next_2d()
-            } else {
-                (0.5, 0.5)
-            };
-            *ray = camera.sample_ray(x as f32 + dx, y as f32 + dy, lens);
-        }
-        counts.camera += n as u64;
-        radiance(&rays[..n], &mut rngs[..n], &mut l[..n], counts);
-        for l in &l[..n] {
-            if l.is_finite() {
-                sum += *l;
-                sum_sq += *l * *l;
-            } else {
-                counts.dropped += 1;
-            }
-        }
-    }
-    let n = spp as f32;
-    let mean = sum / n;
-    let variance = if spp > 1 {
-        ((sum_sq - sum * mean) / (n - 1.0)).max(Vec3::ZERO) / n
-    } else {
-        Vec3::ZERO
-    };
-    (mean, variance)
 }
 
 /// The first-hit quantities `snell render --aov` writes.
@@ -687,30 +711,41 @@ impl Aov {
 pub fn render_aov(scene: &Scene, settings: &RenderSettings, aov: Aov) -> Image {
     let camera = settings.camera(scene);
     let forward = scene.camera.forward;
-    render_tiles(
-        settings,
-        &|| {},
-        || (),
-        |_, x, y, counts| {
-            let ray = camera.ray(x as f32 + 0.5, y as f32 + 0.5);
-            counts.camera += 1;
-            let Some(hit) = scene.intersect(&ray) else {
-                return Vec3::ZERO;
-            };
-            match aov {
-                Aov::Position => hit.point,
-                Aov::Normal => hit.geo_normal,
-                Aov::Distance => Vec3::splat((hit.point - ray.origin).length()),
-                Aov::Depth => Vec3::splat((hit.point - ray.origin).dot(forward)),
-                Aov::Albedo => {
-                    let front = hit.front_facing(ray.dir);
-                    let wo = -ray.dir.normalize();
-                    let (bsdf, _, _) =
-                        scene.materials[hit.material as usize].at(&hit, &scene.shapes, front, wo);
-                    bsdf.diffuse_reflectance()
-                }
-            }
-        },
-    )
-    .0
+    let [wx, wy, w, h] = settings.image.window();
+    let rows: Vec<Vec<Vec3>> = (0..h)
+        .into_par_iter()
+        .map(|y| {
+            (0..w)
+                .map(|x| {
+                    let (x, y) = (wx + x, wy + y);
+                    let ray = camera.ray(x as f32 + 0.5, y as f32 + 0.5);
+                    let Some(hit) = scene.intersect(&ray) else {
+                        return Vec3::ZERO;
+                    };
+                    match aov {
+                        Aov::Position => hit.point,
+                        Aov::Normal => hit.geo_normal,
+                        Aov::Distance => Vec3::splat((hit.point - ray.origin).length()),
+                        Aov::Depth => Vec3::splat((hit.point - ray.origin).dot(forward)),
+                        Aov::Albedo => {
+                            let front = hit.front_facing(ray.dir);
+                            let wo = -ray.dir.normalize();
+                            let (bsdf, _, _) = scene.materials[hit.material as usize].at(
+                                &hit,
+                                &scene.shapes,
+                                front,
+                                wo,
+                            );
+                            bsdf.diffuse_reflectance()
+                        }
+                    }
+                })
+                .collect()
+        })
+        .collect();
+    Image {
+        width: w,
+        height: h,
+        pixels: rows.into_iter().flatten().collect(),
+    }
 }

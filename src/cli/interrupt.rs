@@ -1,37 +1,53 @@
-//! Ctrl-C (SIGINT) and SIGTERM during a render (issue #19): the temporary output file is
-//! removed and the process exits with the shell's status for the signal, 128 + its number
-//! (130, 143), so an interrupted render leaves neither a half-written image nor a temporary
-//! file, and a file already at the output path is untouched.
+//! Ctrl-C (SIGINT) and SIGTERM during a render (issue #19).
 //!
-//! Not yet: writing the passes completed so far (the render has no passes to stop between).
+//! The first signal asks the render to stop: the pass in flight finishes, the image of the
+//! passes done so far is written (an unbiased image at fewer samples per pixel), and the
+//! process exits with the shell's status for the signal, 128 + its number (130, 143). A
+//! second signal stops at once: the temporary files are removed and the process exits with
+//! that status, leaving neither a half-written image nor a temporary file, and a file already
+//! at the output path untouched.
 //!
-//! The handler calls only `unlink` and `_exit`, which POSIX lists as async-signal-safe, on a
-//! path stored before the handler is installed.
+//! The handler only stores into an atomic, or calls `unlink` and `_exit`, which POSIX lists as
+//! async-signal-safe, on paths stored before the handler is installed.
 
 use std::ffi::CString;
 use std::path::Path;
+use std::sync::atomic::{AtomicI32, Ordering};
 use std::sync::OnceLock;
 
-/// The temporary file to remove on a signal.
-static TEMPORARY: OnceLock<CString> = OnceLock::new();
+/// The temporary files to remove on a second signal.
+static TEMPORARY: OnceLock<Vec<CString>> = OnceLock::new();
+
+/// The first signal received, 0 before any.
+static STOP: AtomicI32 = AtomicI32::new(0);
 
 extern "C" fn on_signal(signal: libc::c_int) {
-    if let Some(path) = TEMPORARY.get() {
-        // SAFETY: `path` is a NUL-terminated string that lives as long as the program;
-        // unlink is async-signal-safe and its failure (no file yet) is harmless.
-        unsafe { libc::unlink(path.as_ptr()) };
+    if STOP
+        .compare_exchange(0, signal, Ordering::SeqCst, Ordering::SeqCst)
+        .is_ok()
+    {
+        return;
+    }
+    if let Some(paths) = TEMPORARY.get() {
+        for path in paths {
+            // SAFETY: `path` is a NUL-terminated string that lives as long as the program;
+            // unlink is async-signal-safe and its failure (no file yet) is harmless.
+            unsafe { libc::unlink(path.as_ptr()) };
+        }
     }
     // SAFETY: _exit is async-signal-safe, takes no pointers and does not return.
     unsafe { libc::_exit(128 + signal) };
 }
 
-/// From now on, SIGINT and SIGTERM remove `temporary` and end the process.
-pub fn remove_on_signal(temporary: &Path) {
+/// From now on, a first SIGINT or SIGTERM asks to stop ([`requested`]), and a second removes
+/// `temporaries` and ends the process.
+pub fn install(temporaries: &[&Path]) {
     use std::os::unix::ffi::OsStrExt;
-    let Ok(path) = CString::new(temporary.as_os_str().as_bytes()) else {
-        return;
-    };
-    if TEMPORARY.set(path).is_err() {
+    let paths = temporaries
+        .iter()
+        .filter_map(|p| CString::new(p.as_os_str().as_bytes()).ok())
+        .collect();
+    if TEMPORARY.set(paths).is_err() {
         return;
     }
     for signal in [libc::SIGINT, libc::SIGTERM] {
@@ -40,5 +56,13 @@ pub fn remove_on_signal(temporary: &Path) {
         unsafe {
             libc::signal(signal, on_signal as *const () as libc::sighandler_t);
         }
+    }
+}
+
+/// The signal that asked the render to stop, if one did.
+pub fn requested() -> Option<i32> {
+    match STOP.load(Ordering::SeqCst) {
+        0 => None,
+        s => Some(s),
     }
 }

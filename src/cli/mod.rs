@@ -1,4 +1,4 @@
-//! The command line: `snell render`, `snell compare`, `snell bench`.
+//! The command line: `snell render`, `snell merge`, `snell compare`, `snell bench`.
 
 /// `println!` for the commands' results, which stops quietly where standard output has been
 /// closed (`snell bench rays ... | head -1`) instead of panicking as `println!` does, and
@@ -20,6 +20,7 @@ mod bench;
 mod bench_render;
 mod compare;
 mod interrupt;
+mod merge;
 mod render;
 
 use clap::{Parser, Subcommand};
@@ -37,6 +38,9 @@ struct Cli {
 enum Command {
     /// Render a scene to a PNG (8-bit sRGB) or EXR (linear float) image.
     Render(render::RenderArgs),
+    /// Merge the parts of a render (its shards and crops) into its image, bit-identical to
+    /// rendering it on one machine.
+    Merge(merge::MergeArgs),
     /// Compare an EXR image with a reference EXR: relative MSE, channel means, worst tile.
     Compare(compare::CompareArgs),
     /// Benchmarks (`snell bench rays`: the acceleration structure on ray files).
@@ -49,7 +53,13 @@ pub const EXIT_BAD_INPUT: u8 = 2;
 pub fn run() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Render(args) => render::run(args),
+        Command::Render(args) => match render::run(args) {
+            Ok(0) => Ok(()),
+            // stopped by a signal: its image was written; the shell's status for the signal
+            Ok(status) => return ExitCode::from(status),
+            Err(e) => Err(e),
+        },
+        Command::Merge(args) => merge::run(args),
         Command::Bench(args) => bench::run(args),
         Command::Compare(args) => match compare::run(args) {
             // the images differ by more than the thresholds given

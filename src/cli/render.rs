@@ -2,10 +2,11 @@
 
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use snell::film::part::{Job, Part};
 use snell::film::{ImageFormat, OutputFile, CHANNELS_NEED_EXR};
 use snell::formats::{load_scene_with, LoadedScene, MitsubaOptions};
 use snell::integrators::Integrator;
-use snell::render::{render, render_aov, render_channels, tile_count, Aov};
+use snell::render::{output_channels, render_aov, render_passes, tile_count, Accumulation, Aov};
 use snell::sampling::{FilterMode, SamplerKind};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -65,9 +66,84 @@ pub struct RenderArgs {
     /// No progress bar and no summary.
     #[arg(short, long)]
     quiet: bool,
+    /// Render the K-th (0 <= K < N) of N disjoint ranges of every pixel's samples, to a part
+    /// file (`-o part_K.exr`) that `snell merge` adds up with the others, bit-exactly
+    /// (docs/render-farm.md).
+    #[arg(long, value_name = "K/N", value_parser = parse_shard)]
+    shard: Option<(u32, u32)>,
+    /// Render only the pixels x0 <= x < x1, y0 <= y < y1 of the image (a tile of a render
+    /// farm: the parts of crops that tile the image merge into the whole image).
+    #[arg(long, value_name = "x0,y0,x1,y1", value_parser = parse_crop)]
+    crop: Option<[u32; 4]>,
+    /// Stop after this many seconds, as Ctrl-C does: the pass in flight finishes and the
+    /// image of the passes done is written (fewer samples per pixel, said in the summary and
+    /// the EXR header).
+    #[arg(long, value_name = "SECONDS", value_parser = parse_seconds)]
+    time_limit: Option<f64>,
+    /// Save the render's sums to this part file every --checkpoint-every seconds (and when
+    /// it stops), atomically, so that --resume can continue it.
+    #[arg(long, value_name = "FILE.exr")]
+    checkpoint: Option<PathBuf>,
+    /// Seconds between checkpoints.
+    #[arg(long, value_name = "SECONDS", default_value_t = 60.0, value_parser = parse_seconds)]
+    checkpoint_every: f64,
+    /// Continue the render saved in this part file (a checkpoint, or a shard's part): its
+    /// samples are kept and only the rest are rendered; the image is the same bits as a render
+    /// of all of them at once. With the independent or sobol sampler, --spp may be raised.
+    #[arg(long, value_name = "PART.exr")]
+    resume: Option<PathBuf>,
 }
 
-pub fn run(args: RenderArgs) -> Result<(), String> {
+/// `K/N` with 0 <= K < N.
+fn parse_shard(s: &str) -> Result<(u32, u32), String> {
+    let (k, n) = s
+        .split_once('/')
+        .ok_or_else(|| format!("`{s}`: expected K/N, as 0/4 (the first of four)"))?;
+    let k: u32 = k
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{s}`: K is not a whole number"))?;
+    let n: u32 = n
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{s}`: N is not a whole number"))?;
+    if n == 0 || k >= n {
+        return Err(format!(
+            "`{s}`: expected 0 <= K < N (shards are numbered from 0)"
+        ));
+    }
+    Ok((k, n))
+}
+
+/// `x0,y0,x1,y1` with x0 < x1 and y0 < y1.
+fn parse_crop(s: &str) -> Result<[u32; 4], String> {
+    let v: Vec<u32> = s
+        .split(',')
+        .map(|t| t.trim().parse())
+        .collect::<Result<_, _>>()
+        .map_err(|_| format!("`{s}`: expected four whole numbers x0,y0,x1,y1"))?;
+    match v[..] {
+        [x0, y0, x1, y1] if x0 < x1 && y0 < y1 => Ok([x0, y0, x1 - x0, y1 - y0]),
+        [_, _, _, _] => Err(format!("`{s}`: expected x0 < x1 and y0 < y1")),
+        _ => Err(format!("`{s}`: expected four whole numbers x0,y0,x1,y1")),
+    }
+}
+
+/// A positive, finite number of seconds.
+fn parse_seconds(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 && v < 1e9 => Ok(v),
+        _ => Err(format!("`{s}`: expected a positive number of seconds")),
+    }
+}
+
+/// The samples `floor(K spp / N)..floor((K + 1) spp / N)` of shard K of N.
+pub fn shard_range(spp: u32, (k, n): (u32, u32)) -> std::ops::Range<u32> {
+    let at = |k: u32| (k as u64 * spp as u64 / n as u64) as u32;
+    at(k)..at(k + 1)
+}
+
+pub fn run(args: RenderArgs) -> Result<u8, String> {
     let mut defines = Vec::new();
     for d in &args.define {
         let (name, value) = d
@@ -82,10 +158,21 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
                 .ok_or_else(|| format!("unknown AOV `{name}` (expected one of: {})", Aov::NAMES))?,
         ),
     };
+    let farm = args.shard.is_some() || args.checkpoint.is_some() || args.resume.is_some();
+    if aov.is_some() && (farm || args.crop.is_some()) {
+        return Err("--aov writes one ray per pixel centre: it has no samples to shard, crop, checkpoint or resume".to_owned());
+    }
+    if args.shard.is_some() && ImageFormat::from_path(&args.output) != Some(ImageFormat::Exr) {
+        return Err(format!(
+            "{}: a shard writes a part file, an OpenEXR file: use an .exr name (then `snell merge` the parts)",
+            args.output.display()
+        ));
+    }
     let options = MitsubaOptions {
         defines,
         lenient: args.lenient,
     };
+    snell::params::inputs::take();
     let load_start = Instant::now();
     let LoadedScene {
         scene,
@@ -93,6 +180,7 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
         warnings,
     } = load_scene_with(&args.scene, &options).map_err(|e| e.to_string())?;
     let load_seconds = load_start.elapsed().as_secs_f64();
+    let inputs = snell::params::inputs::take();
     for w in &warnings {
         eprintln!("{w}");
     }
@@ -129,19 +217,80 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
     if let Some(message) = settings.image.size_error() {
         return Err(format!("{}: {message}", args.scene.display()));
     }
+    // the job: what every shard, crop and resumed render of this render shares
+    let job_window = settings.image.window();
+    if let Some(crop) = args.crop {
+        let [jx, jy, jw, jh] = job_window;
+        let [x, y, w, h] = crop;
+        if x < jx
+            || y < jy
+            || x as u64 + w as u64 > (jx + jw) as u64
+            || y as u64 + h as u64 > (jy + jh) as u64
+        {
+            return Err(format!(
+                "--crop {},{},{},{}: outside the rendered window x {}..{}, y {}..{}",
+                x,
+                y,
+                x + w,
+                y + h,
+                jx,
+                jx + jw,
+                jy,
+                jy + jh
+            ));
+        }
+        settings.image.crop = Some(crop);
+    }
     settings.integrator.check()?;
     snell::render::check(&scene, &settings)
         .map_err(|why| format!("{}: {why}", args.scene.display()))?;
     let channels = aov.is_none() && matches!(settings.integrator, Integrator::Aov(_));
-    if channels && ImageFormat::from_path(&args.output) == Some(ImageFormat::Png) {
+    if channels
+        && args.shard.is_none()
+        && ImageFormat::from_path(&args.output) == Some(ImageFormat::Png)
+    {
         return Err(format!("{}: {CHANNELS_NEED_EXR}", args.output.display()));
     }
-    // reserve the output before spending time on the render
-    let output = OutputFile::create(&args.output).map_err(|e| e.to_string())?;
+    let spp = settings.image.spp;
+    let range = match args.shard {
+        Some(shard) => shard_range(spp, shard),
+        None => 0..spp,
+    };
+    let job = farm
+        .then(|| -> Result<Job, String> {
+            let mut files = vec![args.scene.clone()];
+            files.extend(inputs.iter().cloned());
+            Ok(Job {
+                version: env!("CARGO_PKG_VERSION").to_owned(),
+                scene: snell::params::inputs::hash_files(&files)?,
+                settings: job_settings(&settings),
+                seed: settings.image.seed,
+                spp,
+                width: settings.image.width,
+                height: settings.image.height,
+                window: job_window,
+            })
+        })
+        .transpose()?;
+    let mut acc = Accumulation::empty(&settings, range.start);
+    if let (Some(path), Some(job)) = (&args.resume, &job) {
+        let part = Part::read(path)?;
+        check_resume(path, &part, job, &settings, &range)?;
+        acc.layers = part.layers;
+        acc.samples = part.samples;
+    }
+    // reserve the outputs before spending time on the render
+    let mut output = OutputFile::create(&args.output).map_err(|e| e.to_string())?;
     output
         .check_space(settings.image.width, settings.image.height)
         .map_err(|e| e.to_string())?;
-    super::interrupt::remove_on_signal(output.temporary_path());
+    let checkpoint_temp = args
+        .checkpoint
+        .as_ref()
+        .map(|c| c.with_file_name(format!(".snell-{}-checkpoint.tmp", std::process::id())));
+    let mut temporaries = vec![output.temporary_path()];
+    temporaries.extend(checkpoint_temp.as_deref());
+    super::interrupt::install(&temporaries);
 
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(t) = args.threads {
@@ -151,37 +300,120 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
 
     if let Some(aov) = aov {
         let image = pool.install(|| render_aov(&scene, &settings, aov));
-        return output.commit(&image).map_err(|e| e.to_string());
+        return output.commit(&image).map(|()| 0).map_err(|e| e.to_string());
     }
 
     let bar = if args.quiet {
         ProgressBar::hidden()
     } else {
+        let todo = range.end - acc.samples.end;
         let bar = ProgressBar::with_draw_target(
-            Some(tile_count(&settings)),
+            Some(tile_count(&settings) * todo as u64),
             ProgressDrawTarget::stderr(),
         );
         bar.set_style(
             ProgressStyle::with_template(
-                "{spinner} [{elapsed_precise}] {wide_bar} {percent:>3}% tiles, ETA {eta}",
+                "{spinner} [{elapsed_precise}] {wide_bar} {percent:>3}% samples, ETA {eta}",
             )
             .expect("a valid template"),
         );
         bar
     };
     let start = Instant::now();
-    let rays = if channels {
-        let (image, rays) = pool.install(|| render_channels(&scene, &settings, &|| bar.inc(1)));
-        bar.finish_and_clear();
-        output.commit_channels(&image).map_err(|e| e.to_string())?;
-        rays
-    } else {
-        let out = pool.install(|| render(&scene, &settings, &|| bar.inc(1)));
-        bar.finish_and_clear();
-        output.commit(&out.image).map_err(|e| e.to_string())?;
-        out.rays
+    let already = acc.samples.clone();
+    let write_part = |acc: &Accumulation, target: &std::path::Path| -> Result<(), String> {
+        let part = Part {
+            job: job.clone().expect("a job for a part"),
+            samples: acc.samples.clone(),
+            window: settings.image.window(),
+            channels: output_channels(&scene, &settings),
+            layers: acc.layers.clone(),
+        };
+        OutputFile::create(target)
+            .and_then(|f| f.commit_part(&part))
+            .map_err(|e| e.to_string())
     };
+    let mut last_checkpoint = Instant::now();
+    let mut checkpoint_error = None;
+    let time_limit = args.time_limit;
+    pool.install(|| {
+        render_passes(
+            &scene,
+            &settings,
+            &mut acc,
+            range.end,
+            &|| {
+                super::interrupt::requested().is_some()
+                    || time_limit.is_some_and(|t| start.elapsed().as_secs_f64() >= t)
+            },
+            &|n| bar.inc(n as u64),
+            &mut |acc| {
+                if let Some(c) = &args.checkpoint {
+                    if last_checkpoint.elapsed().as_secs_f64() >= args.checkpoint_every {
+                        if let Err(e) = write_part(acc, c) {
+                            checkpoint_error.get_or_insert(e);
+                        }
+                        last_checkpoint = Instant::now();
+                    }
+                }
+            },
+        )
+    });
+    bar.finish_and_clear();
+    if let Some(e) = checkpoint_error {
+        return Err(e);
+    }
     let seconds = start.elapsed().as_secs_f64();
+    let signal = super::interrupt::requested();
+    let stopped = acc.samples.end < range.end;
+    let status = signal.map_or(0, |s| (128 + s) as u8);
+    if acc.samples.is_empty() && !range.is_empty() {
+        // not one pass finished: there is no image to write
+        drop(output);
+        return match signal {
+            Some(_) => {
+                eprintln!("stopped before the first pass finished: nothing was written");
+                Ok(status)
+            }
+            None => Err(
+                "the time limit came before the first pass finished: nothing was written"
+                    .to_owned(),
+            ),
+        };
+    }
+    if let Some(c) = &args.checkpoint {
+        write_part(&acc, c)?;
+    }
+    let done = acc.samples.len() as u32;
+    if args.shard.is_some() {
+        let part = Part {
+            job: job.clone().expect("a job for a shard"),
+            samples: acc.samples.clone(),
+            window: settings.image.window(),
+            channels: output_channels(&scene, &settings),
+            layers: acc.layers.clone(),
+        };
+        output.commit_part(&part).map_err(|e| e.to_string())?;
+    } else {
+        // one attribute: the crate writes them in a hash map's order, which varies
+        output.set_attribute(
+            "snell.render",
+            &format!(
+                "spp={done} samples={}..{}",
+                acc.samples.start, acc.samples.end
+            ),
+        );
+        if channels {
+            let [_, _, w, h] = settings.image.window();
+            let images: Vec<_> = acc.develop(&settings).into_iter().map(|(i, _)| i).collect();
+            let image = output_channels(&scene, &settings).assemble(&images, w, h);
+            output.commit_channels(&image).map_err(|e| e.to_string())?;
+        } else {
+            let out = acc.output(&settings);
+            output.commit(&out.image).map_err(|e| e.to_string())?;
+        }
+    }
+    let rays = acc.rays;
     if rays.budget_cut > 0 {
         eprintln!(
             "warning: {} camera rays reached the Whitted integrator's budget of {} rays each (glass splits every ray in two: 2^max_depth rays) and were cut; a lower max_depth avoids it",
@@ -195,9 +427,29 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
             rays.dropped
         );
     }
+    if stopped {
+        let why = match signal {
+            Some(s) if s == libc::SIGTERM => "SIGTERM",
+            Some(_) => "Ctrl-C",
+            None => "the time limit",
+        };
+        eprintln!(
+            "{}: stopped by {why} after samples {}..{} of {}..{}: the image has {done} samples per pixel{}",
+            args.output.display(),
+            acc.samples.start,
+            acc.samples.end,
+            range.start,
+            range.end,
+            match &args.checkpoint {
+                Some(c) => format!("; continue with --resume {}", c.display()),
+                None => String::new(),
+            }
+        );
+    }
+    let rendered = (acc.samples.end - already.end) as f64;
     if args.stats {
         let [_, _, w, h] = settings.image.window();
-        let samples = w as f64 * h as f64 * settings.image.spp as f64;
+        let samples = w as f64 * h as f64 * rendered;
         let r = &rays;
         eprintln!(
             "loading     {:>10.3} s (of which building the BVH {:.3} s)",
@@ -240,12 +492,16 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
     if !args.quiet {
         let total = rays.total() as f64;
         let [_, _, w, h] = settings.image.window();
+        let of = if done != spp {
+            format!("{done} of {spp} spp")
+        } else {
+            format!("{spp} spp")
+        };
         eprintln!(
-            "{}: {}x{} at {} spp ({}) in {:.2} s (+{:.2} s loading), {:.2} M rays ({:.2} M camera, {:.2} M reflected/refracted, {:.2} M shadow), {:.2} M rays/s on {} threads, {} samples dropped (NaN or infinite)",
+            "{}: {}x{} at {of} ({}) in {:.2} s (+{:.2} s loading), {:.2} M rays ({:.2} M camera, {:.2} M reflected/refracted, {:.2} M shadow), {:.2} M rays/s on {} threads, {} samples dropped (NaN or infinite)",
             args.output.display(),
             w,
             h,
-            settings.image.spp,
             settings.integrator.name(),
             seconds,
             load_seconds,
@@ -257,6 +513,71 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
             pool.current_num_threads(),
             rays.dropped,
         );
+    }
+    Ok(status)
+}
+
+/// The render settings as a job names them: all of them but the samples per pixel, the seed
+/// and the window (the job's own fields), and the crop of a shard.
+fn job_settings(settings: &snell::settings::RenderSettings) -> String {
+    let mut s = settings.clone();
+    s.image.spp = 0;
+    s.image.seed = 0;
+    s.image.crop = None;
+    format!("{s:?}")
+}
+
+/// Whether the sample values of a render do not depend on its samples per pixel, so that a
+/// render can grow to more: not with the stratified sampler (its strata are 1/spp of the
+/// pixel) nor the particle tracer (each splat carries 1/spp).
+fn can_grow(settings: &snell::settings::RenderSettings) -> bool {
+    settings.image.sampler != SamplerKind::Stratified
+        && !matches!(settings.integrator, Integrator::ParticleTracer(_))
+}
+
+/// Why the part at `path` cannot be continued as the render of `job` over `range`.
+fn check_resume(
+    path: &std::path::Path,
+    part: &Part,
+    job: &Job,
+    settings: &snell::settings::RenderSettings,
+    range: &std::ops::Range<u32>,
+) -> Result<(), String> {
+    let refuse = |why: String| Err(format!("--resume {}: {why}", path.display()));
+    let mut same = part.job.clone();
+    if part.job.spp != job.spp {
+        if !can_grow(settings) {
+            return refuse(format!(
+                "it was rendered at {} spp, not {}: the stratified sampler and the particle tracer place or weight their samples by the total count, so only the independent and sobol samplers can grow a render",
+                part.job.spp, job.spp
+            ));
+        }
+        same.spp = job.spp;
+    }
+    if let Some(d) = same.difference(job) {
+        return refuse(format!("it is a part of another render ({d})"));
+    }
+    if part.window != settings.image.window() {
+        return refuse(format!(
+            "it holds the window {:?}, this render {:?}",
+            part.window,
+            settings.image.window()
+        ));
+    }
+    let expected = Accumulation::empty(settings, 0);
+    let kinds = |l: &[snell::film::FilmSums]| {
+        l.iter()
+            .map(|s| (s.kind, s.x0, s.y0, s.width, s.height))
+            .collect::<Vec<_>>()
+    };
+    if kinds(&part.layers) != kinds(&expected.layers) {
+        return refuse("its layers are not this render's".to_owned());
+    }
+    if part.samples.start != range.start || part.samples.end > range.end {
+        return refuse(format!(
+            "it holds samples {}..{}, which do not start this render's {}..{}",
+            part.samples.start, part.samples.end, range.start, range.end
+        ));
     }
     Ok(())
 }

@@ -50,6 +50,8 @@ pub struct OutputFile {
     temp: PathBuf,
     format: ImageFormat,
     committed: bool,
+    /// Text attributes an EXR's header gets (`snell.spp`, ...).
+    attributes: Vec<(String, String)>,
 }
 
 impl OutputFile {
@@ -81,6 +83,7 @@ impl OutputFile {
             temp,
             format,
             committed: false,
+            attributes: Vec::new(),
         })
     }
 
@@ -120,6 +123,48 @@ impl OutputFile {
     /// The format the extension names.
     pub fn format(&self) -> ImageFormat {
         self.format
+    }
+
+    /// Gives an EXR output the text attribute `name` = `value` in its header (a PNG gets
+    /// none). Latin-1 text only; other characters are replaced by `?`.
+    pub fn set_attribute(&mut self, name: &str, value: &str) {
+        self.attributes.push((name.to_owned(), value.to_owned()));
+    }
+
+    /// The attributes as the EXR header holds them.
+    fn exr_attributes(
+        &self,
+    ) -> impl Iterator<Item = (exr::prelude::Text, exr::meta::attribute::AttributeValue)> + '_ {
+        let latin1 = |s: &str| {
+            let clean: String = s
+                .chars()
+                .map(|c| if (c as u32) < 256 { c } else { '?' })
+                .collect();
+            exr::prelude::Text::new_or_panic(clean)
+        };
+        self.attributes.iter().map(move |(n, v)| {
+            (
+                latin1(n),
+                exr::meta::attribute::AttributeValue::Text(latin1(v)),
+            )
+        })
+    }
+
+    /// Writes `part` (a render farm part, or a checkpoint) into the temporary file and renames
+    /// it to the target, which must be an `.exr`.
+    pub fn commit_part(mut self, part: &super::part::Part) -> Result<(), OutputError> {
+        if self.format != ImageFormat::Exr {
+            return Err(OutputError::Encode {
+                path: self.target.clone(),
+                message: "a part file is an OpenEXR file: use an .exr name".to_owned(),
+            });
+        }
+        part.write(&self.temp)
+            .map_err(|message| OutputError::Encode {
+                path: self.target.clone(),
+                message,
+            })?;
+        self.rename_to_target()
     }
 
     /// Encodes `image` into the temporary file and renames it to the target.
@@ -163,15 +208,17 @@ impl OutputFile {
                     blocks: Blocks::Tiles(Vec2(64, 64)),
                     line_order: LineOrder::Increasing,
                 };
-                ExrImage::from_encoded_channels(
+                let mut exr_image = ExrImage::from_encoded_channels(
                     (image.width as usize, image.height as usize),
                     encoding,
                     channels,
-                )
-                .write()
-                .non_parallel()
-                .to_file(&self.temp)
-                .map_err(|e| encode_err(e.to_string()))?;
+                );
+                exr_image.attributes.other.extend(self.exr_attributes());
+                exr_image
+                    .write()
+                    .non_parallel()
+                    .to_file(&self.temp)
+                    .map_err(|e| encode_err(e.to_string()))?;
             }
         }
         self.rename_to_target()
@@ -247,7 +294,9 @@ impl OutputFile {
             encoding,
             AnyChannels::sort(list),
         );
-        ExrImage::from_layer(layer)
+        let mut exr_image = ExrImage::from_layer(layer);
+        exr_image.attributes.other.extend(self.exr_attributes());
+        exr_image
             .write()
             .non_parallel()
             .to_file(&self.temp)

@@ -32,7 +32,7 @@
 //! own ptracer comes out 7% above its path tracer where the camera sees diffuse surfaces;
 //! Snell's agrees with the path tracer there (tests/ptracer.rs).
 //!
-//! The film ([`crate::film::ParticleFilm`]): Mitsuba traces width x height x spp particles
+//! The film ([`crate::film::FilmSums`], its `Total` sums): Mitsuba traces width x height x spp particles
 //! for the whole image and scales each splat by 1/spp; the camera's weight is normalised
 //! over the whole film, so a crop window receives its share.
 

@@ -34,6 +34,7 @@ pub const MAX_THREADS: usize = 1024;
 /// Reads the regular file `path` whole, refusing one larger than `max_bytes` (before reading
 /// it) and anything that is not a regular file (a device such as `/dev/zero` has no end).
 pub fn read_bounded(path: &Path, max_bytes: u64) -> std::io::Result<Vec<u8>> {
+    super::inputs::record(path);
     let file = std::fs::File::open(path)?;
     let len = regular_file_len(&file, max_bytes)?;
     let mut bytes = Vec::with_capacity(len as usize);

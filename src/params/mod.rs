@@ -15,6 +15,7 @@
 //! the TOML format's short one (giving both is an error).
 
 pub(crate) mod error;
+pub mod inputs;
 pub mod limits;
 
 pub use error::{read_scene_text, Diagnostic, Loc, SceneError, Sources};

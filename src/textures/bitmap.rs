@@ -120,6 +120,7 @@ pub fn srgb_to_linear(c: f32) -> f32 {
 
 /// Reads an image file into linear texels.
 pub fn read_image(path: &Path, raw: bool) -> Result<Texels, String> {
+    crate::params::inputs::record(path);
     let is_exr = path
         .extension()
         .and_then(|e| e.to_str())

@@ -499,6 +499,7 @@ fn read_error(file: &Path, e: std::io::Error) -> MeshError {
 
 /// Reads the PLY file at `path` as one mesh with `material`.
 pub fn load_ply(path: &Path, material: u32) -> Result<Loaded, MeshError> {
+    crate::params::inputs::record(path);
     let io = |source| MeshError::Io {
         file: path.to_path_buf(),
         source,
