@@ -37,7 +37,7 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Render a scene to a PNG (8-bit sRGB) or EXR (linear float) image.
-    Render(render::RenderArgs),
+    Render(Box<render::RenderArgs>),
     /// Merge the parts of a render (its shards and crops) into its image, bit-identical to
     /// rendering it on one machine.
     Merge(merge::MergeArgs),
@@ -53,7 +53,7 @@ pub const EXIT_BAD_INPUT: u8 = 2;
 pub fn run() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Render(args) => match render::run(args) {
+        Command::Render(args) => match render::run(*args) {
             Ok(0) => Ok(()),
             // stopped by a signal: its image was written; the shell's status for the signal
             Ok(status) => return ExitCode::from(status),

@@ -321,7 +321,12 @@ pub fn run(args: RenderArgs) -> Result<u8, String> {
     };
     let start = Instant::now();
     let already = acc.samples.clone();
-    let write_part = |acc: &Accumulation, target: &std::path::Path| -> Result<(), String> {
+    // a checkpoint goes to its own temporary file, which a second Ctrl-C removes, then takes
+    // the checkpoint's name
+    let write_checkpoint = |acc: &Accumulation, target: &std::path::Path| -> Result<(), String> {
+        let temp = checkpoint_temp
+            .as_deref()
+            .expect("a checkpoint's temporary file");
         let part = Part {
             job: job.clone().expect("a job for a part"),
             samples: acc.samples.clone(),
@@ -329,9 +334,14 @@ pub fn run(args: RenderArgs) -> Result<u8, String> {
             channels: output_channels(&scene, &settings),
             layers: acc.layers.clone(),
         };
-        OutputFile::create(target)
-            .and_then(|f| f.commit_part(&part))
-            .map_err(|e| e.to_string())
+        let written = part.write(temp).and_then(|()| {
+            std::fs::rename(temp, target)
+                .map_err(|e| format!("{}: cannot write the checkpoint: {e}", target.display()))
+        });
+        if written.is_err() {
+            let _ = std::fs::remove_file(temp);
+        }
+        written
     };
     let mut last_checkpoint = Instant::now();
     let mut checkpoint_error = None;
@@ -350,7 +360,7 @@ pub fn run(args: RenderArgs) -> Result<u8, String> {
             &mut |acc| {
                 if let Some(c) = &args.checkpoint {
                     if last_checkpoint.elapsed().as_secs_f64() >= args.checkpoint_every {
-                        if let Err(e) = write_part(acc, c) {
+                        if let Err(e) = write_checkpoint(acc, c) {
                             checkpoint_error.get_or_insert(e);
                         }
                         last_checkpoint = Instant::now();
@@ -382,7 +392,7 @@ pub fn run(args: RenderArgs) -> Result<u8, String> {
         };
     }
     if let Some(c) = &args.checkpoint {
-        write_part(&acc, c)?;
+        write_checkpoint(&acc, c)?;
     }
     let done = acc.samples.len() as u32;
     if args.shard.is_some() {
