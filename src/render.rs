@@ -302,7 +302,13 @@ pub fn render_passes(
         let pass = start..start.saturating_add(length).min(end);
         let n = pass.len() as u32;
         let began = Instant::now();
-        let next = render_range(scene, settings, pass, &|| on_tile(n));
+        // a tile of a pass of n samples is n samples of its pixels; a chunk of the particle
+        // tracer is one sample's particles
+        let per_unit = match settings.integrator {
+            Integrator::ParticleTracer(_) => 1,
+            _ => n,
+        };
+        let next = render_range(scene, settings, pass, &|| on_tile(per_unit));
         acc.append(&next);
         after_pass(acc);
         let per_sample = began.elapsed().as_secs_f64() / n as f64;

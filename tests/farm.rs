@@ -167,6 +167,44 @@ fn merged_shards_equal_the_one_machine_render() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// The particle tracer and the `aov` integrator's channels merge exactly too.
+#[test]
+fn particle_tracer_and_aov_shards_merge_exactly() {
+    let dir = temp_dir("integrators");
+    let refs = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/refs");
+    for (name, extra) in [
+        ("ptracer.xml", vec!["--spp", "16"]),
+        ("aov.xml", vec!["--spp", "5"]),
+    ] {
+        let scene = refs.join(name);
+        let size = ["--width", "24", "--height", "18", "-q"];
+        let full = dir.join(format!("full_{name}.exr"));
+        let mut args = vec!["render", s(&scene), "-o", s(&full)];
+        args.extend(size);
+        args.extend(&extra);
+        ok(&args);
+        let mut parts = Vec::new();
+        for k in 0..3 {
+            let part = dir.join(format!("part_{name}_{k}.exr"));
+            let shard = format!("{k}/3");
+            let mut args = vec!["render", s(&scene), "--shard", &shard, "-o", s(&part)];
+            args.extend(size);
+            args.extend(&extra);
+            ok(&args);
+            parts.push(part);
+        }
+        let merged = dir.join(format!("merged_{name}.exr"));
+        let mut args = vec!["merge", "-q", "-o", s(&merged)];
+        args.extend(parts.iter().map(|p| s(p)));
+        ok(&args);
+        assert!(
+            bytes(&merged) == bytes(&full),
+            "{name}: the merged image differs"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// A render resumed from a part (a checkpoint of fewer samples, or a shard's part continued
 /// to the whole range) is the same bytes as the render at once.
 #[test]
