@@ -549,38 +549,35 @@ where
     for chunk in tiles(settings).chunks(TILES_AT_ONCE) {
         let tiles: Vec<(FilmSums, RayCounts)> = chunk
             .par_iter()
-            .map(|&(x0, y0)| {
-                let (tw, th) = ((x0 + TILE_SIZE).min(w) - x0, (y0 + TILE_SIZE).min(h) - y0);
-                let mut sums = FilmSums::new(
-                    kind,
-                    (wx + x0) as i32 - border as i32,
-                    (wy + y0) as i32 - border as i32,
-                    tw + 2 * border,
-                    th + 2 * border,
-                    filter,
-                );
-                let mut counts = RayCounts::default();
-                let mut batch = SampleBatch::new();
-                let mut memory = scratch();
-                for y in y0..y0 + th {
-                    for x in x0..x0 + tw {
-                        sample_pixel(
-                            settings,
-                            camera,
-                            &mut batch,
-                            (wx + x, wy + y),
-                            samples.clone(),
-                            &mut sums,
-                            &mut counts,
-                            |rays, rngs, out, counts| {
-                                radiance(&mut memory, rays, rngs, out, counts)
-                            },
-                        );
-                    }
-                }
-                on_tile();
-                (sums, counts)
-            })
+            // the working memory is made once per worker, not per tile: made afresh for each
+            // tile of each pass, zeroing it took 1.3% of a Cornell box render (cachegrind)
+            .map_init(
+                || (SampleBatch::new(), scratch()),
+                |(batch, memory), &(x0, y0)| {
+                    let (tw, th) = ((x0 + TILE_SIZE).min(w) - x0, (y0 + TILE_SIZE).min(h) - y0);
+                    let mut sums = FilmSums::new(
+                        kind,
+                        (wx + x0) as i32 - border as i32,
+                        (wy + y0) as i32 - border as i32,
+                        tw + 2 * border,
+                        th + 2 * border,
+                        filter,
+                    );
+                    let mut counts = RayCounts::default();
+                    sample_tile(
+                        settings,
+                        camera,
+                        batch,
+                        [wx + x0, wy + y0, tw, th],
+                        samples.clone(),
+                        &mut sums,
+                        &mut counts,
+                        |rays, rngs, out, counts| radiance(memory, rays, rngs, out, counts),
+                    );
+                    on_tile();
+                    (sums, counts)
+                },
+            )
             .collect();
         for (sums, counts) in &tiles {
             film.add(sums);
@@ -590,19 +587,22 @@ where
     (film, rays)
 }
 
-/// Traces the samples `samples` of pixel (x, y) and adds them to `sums`. Each sample's
-/// position comes from the sampler: uniform over the pixel when it is splatted (as Mitsuba
-/// places them), placed by the pixel filter when it stays in its pixel, and the pixel centre
-/// for one stratified sample; its radiance from `radiance`, which takes up to [`BATCH`]
-/// samples at once (their camera rays and random numbers, and where to write their radiance),
-/// with `batch` to keep them in. A sample that is NaN or infinite is dropped (in its own
+/// Traces the samples `samples` of every pixel of the tile `[x0, y0, width, height]` and
+/// adds them to `sums`. Each sample's position comes from the sampler: uniform over the pixel
+/// when it is splatted (as Mitsuba places them), placed by the pixel filter when it stays in
+/// its pixel, and the pixel centre for one stratified sample; its radiance from `radiance`,
+/// which takes up to [`BATCH`] samples at once (their camera rays and random numbers, and
+/// where to write their radiance), with `batch` to keep them in. The batches are the samples
+/// in pixel order, each pixel's in sample order, cut every [`BATCH`]: a pixel's samples
+/// together, and the pixels that follow when a pass has fewer samples than a batch (so the
+/// path tracer's packets stay full). A sample that is NaN or infinite is dropped (in its own
 /// pixel it counts as zero) and counted in `counts.dropped`.
 #[allow(clippy::too_many_arguments)]
-fn sample_pixel(
+fn sample_tile(
     settings: &RenderSettings,
     camera: &Camera,
     batch: &mut SampleBatch,
-    (x, y): (u32, u32),
+    [x0, y0, tw, th]: [u32; 4],
     samples: Range<u32>,
     sums: &mut FilmSums,
     counts: &mut RayCounts,
@@ -610,42 +610,20 @@ fn sample_pixel(
 ) {
     let image = &settings.image;
     let spp = image.spp;
-    let pixel = PixelSampler::new(image.sampler, image.seed, x, y, spp);
     let centre_only = spp == 1 && image.sampler == SamplerKind::Stratified;
     let splat = sums.kind == SumKind::Weighted;
-    let SampleBatch {
-        rays,
-        rngs,
-        radiance: l,
-        positions,
-    } = batch;
-    let mut first = samples.start;
-    while first < samples.end {
-        let n = (samples.end - first).min(BATCH as u32) as usize;
-        for i in 0..n {
-            let rng = &mut rngs[i];
-            *rng = pixel.sample(first + i as u32);
-            let u = rng.next_2d();
-            // one stratified sample goes through the pixel centre, whatever the filter
-            let (dx, dy) = if centre_only {
-                (0.5, 0.5)
-            } else if splat {
-                u
-            } else {
-                image.filter.place(u)
-            };
-            positions[i] = (x as f32 + dx, y as f32 + dy);
-            // a lens draws its numbers after the film position's; the others draw none
-            let lens = if camera.needs_lens_sample() {
-                rng.next_2d()
-            } else {
-                (0.5, 0.5)
-            };
-            rays[i] = camera.sample_ray(positions[i].0, positions[i].1, lens);
-        }
+    let lens_sample = camera.needs_lens_sample();
+    let mut flush = |batch: &mut SampleBatch, n: usize, counts: &mut RayCounts| {
+        let SampleBatch {
+            rays,
+            rngs,
+            radiance: l,
+            positions,
+            pixels,
+        } = batch;
         counts.camera += n as u64;
         radiance(&rays[..n], &mut rngs[..n], &mut l[..n], counts);
-        for (l, &pos) in l[..n].iter().zip(&positions[..n]) {
+        for ((l, &pos), &(x, y)) in l[..n].iter().zip(&positions[..n]).zip(&pixels[..n]) {
             if !l.is_finite() {
                 counts.dropped += 1;
                 if !splat {
@@ -657,19 +635,57 @@ fn sample_pixel(
                 sums.put_mean(x, y, *l);
             }
         }
-        first += n as u32;
+    };
+    let mut n = 0;
+    for y in y0..y0 + th {
+        for x in x0..x0 + tw {
+            let pixel = PixelSampler::new(image.sampler, image.seed, x, y, spp);
+            for index in samples.clone() {
+                let rng = &mut batch.rngs[n];
+                *rng = pixel.sample(index);
+                let u = rng.next_2d();
+                // one stratified sample goes through the pixel centre, whatever the filter
+                let (dx, dy) = if centre_only {
+                    (0.5, 0.5)
+                } else if splat {
+                    u
+                } else {
+                    image.filter.place(u)
+                };
+                let position = (x as f32 + dx, y as f32 + dy);
+                // a lens draws its numbers after the film position's; the others draw none
+                let lens = if lens_sample {
+                    rng.next_2d()
+                } else {
+                    (0.5, 0.5)
+                };
+                batch.rays[n] = camera.sample_ray(position.0, position.1, lens);
+                batch.positions[n] = position;
+                batch.pixels[n] = (x, y);
+                n += 1;
+                if n == BATCH {
+                    flush(batch, n, counts);
+                    n = 0;
+                }
+            }
+        }
+    }
+    if n > 0 {
+        flush(batch, n, counts);
     }
 }
 
-/// The samples of a pixel traced together: their camera rays, random numbers and radiance.
-/// Working memory that a tile's pixels share, as `PathBatch` is: made afresh for each pixel,
-/// the two took 5% of the dragon's render at 16 samples a pixel (`bench/ab.py render 4`).
+/// The samples traced together: their camera rays, random numbers and radiance. Working
+/// memory that a worker's tiles share, as `PathBatch` is: made afresh for each pixel, the two
+/// took 5% of the dragon's render at 16 samples a pixel (`bench/ab.py render 4`).
 struct SampleBatch {
     rays: [Ray; BATCH],
     rngs: [Sampler; BATCH],
     radiance: [Vec3; BATCH],
     /// The film positions of the samples.
     positions: [(f32, f32); BATCH],
+    /// The pixel of each sample.
+    pixels: [(u32, u32); BATCH],
 }
 
 impl SampleBatch {
@@ -679,6 +695,7 @@ impl SampleBatch {
             rngs: [Sampler::new(SamplerKind::Independent, 0, 0, 0, 0, 1); BATCH],
             radiance: [Vec3::ZERO; BATCH],
             positions: [(0.0, 0.0); BATCH],
+            pixels: [(0, 0); BATCH],
         })
     }
 }

@@ -284,6 +284,17 @@ pub fn run(args: RenderArgs) -> Result<u8, String> {
     output
         .check_space(settings.image.width, settings.image.height)
         .map_err(|e| e.to_string())?;
+    if args.shard.is_some() {
+        // a part holds 128-bit sums, uncompressed at most
+        let bytes: u64 = acc
+            .layers
+            .iter()
+            .map(|l| l.values().len() as u64 * 16)
+            .sum();
+        output
+            .check_bytes(bytes + (64 << 10))
+            .map_err(|e| e.to_string())?;
+    }
     let checkpoint_temp = args
         .checkpoint
         .as_ref()

@@ -105,7 +105,12 @@ impl OutputFile {
             ImageFormat::Png => 3,
             ImageFormat::Exr => 12,
         };
-        let needed = width as u64 * height as u64 * per_pixel + (64 << 10);
+        self.check_bytes(width as u64 * height as u64 * per_pixel + (64 << 10))
+    }
+
+    /// Checks, before rendering, that the target's file system has `needed` bytes free (a
+    /// part file's size is known only from its sums: see `snell render --shard`).
+    pub fn check_bytes(&self, needed: u64) -> Result<(), OutputError> {
         match free_bytes(&self.temp) {
             Some(free) if free < needed => Err(OutputError::Io {
                 path: self.target.clone(),
