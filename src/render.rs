@@ -287,16 +287,21 @@ const PASS_SECONDS: f64 = 2.0;
 /// Before each pass it asks `stop`; after each, it calls `after_pass` with the accumulation so
 /// far. `on_tile(n)` is called after each tile of a pass of `n` samples. The result is the
 /// same bits as one [`render_range`] of the whole range.
+///
+/// `pass_samples` fixes the passes' length instead (benchmarks under an instruction counter,
+/// which runs far slower than the machine, and tests).
+#[allow(clippy::too_many_arguments)]
 pub fn render_passes(
     scene: &Scene,
     settings: &RenderSettings,
     acc: &mut Accumulation,
     end: u32,
+    pass_samples: Option<u32>,
     stop: &dyn Fn() -> bool,
     on_tile: &(dyn Fn(u32) + Sync),
     after_pass: &mut dyn FnMut(&Accumulation),
 ) {
-    let mut length = 1u32;
+    let mut length = pass_samples.unwrap_or(1).max(1);
     while acc.samples.end < end && !stop() {
         let start = acc.samples.end;
         let pass = start..start.saturating_add(length).min(end);
@@ -311,6 +316,9 @@ pub fn render_passes(
         let next = render_range(scene, settings, pass, &|| on_tile(per_unit));
         acc.append(&next);
         after_pass(acc);
+        if pass_samples.is_some() {
+            continue;
+        }
         let per_sample = began.elapsed().as_secs_f64() / n as f64;
         let wanted = (PASS_SECONDS / per_sample.max(1e-9)).clamp(1.0, 4.0 * n as f64);
         length = wanted as u32;

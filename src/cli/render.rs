@@ -87,6 +87,10 @@ pub struct RenderArgs {
     /// Seconds between checkpoints.
     #[arg(long, value_name = "SECONDS", default_value_t = 60.0, value_parser = parse_seconds)]
     checkpoint_every: f64,
+    /// Samples per pixel of each pass (default: the first pass one, the next sized to take
+    /// about two seconds each). The image does not depend on it.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+    pass_samples: Option<u32>,
     /// Continue the render saved in this part file (a checkpoint, or a shard's part): its
     /// samples are kept and only the rest are rendered; the image is the same bits as a render
     /// of all of them at once. With the independent or sobol sampler, --spp may be raised.
@@ -363,6 +367,7 @@ pub fn run(args: RenderArgs) -> Result<u8, String> {
             &settings,
             &mut acc,
             range.end,
+            args.pass_samples,
             &|| {
                 super::interrupt::requested().is_some()
                     || time_limit.is_some_and(|t| start.elapsed().as_secs_f64() >= t)

@@ -57,8 +57,11 @@ pub fn to_fixed(x: f32) -> i128 {
     // exact: an f32 times a power of two is an f64 (no rounding below 2^1023)
     let scaled = x as f64 * ONE;
     if scaled.abs() < 9.2e18 {
-        // the common case, one instruction: below 2^63 the i64 conversion is exact
-        scaled as i64 as i128
+        // the common case: `as i64` would check the range again (8 instructions where this
+        // is one; put_mean took 200 instructions a sample with it)
+        // SAFETY: |scaled| < 9.2e18 < 2^63, and it is not NaN (NaN fails the comparison), so
+        // its truncation is a value of i64.
+        unsafe { scaled.to_int_unchecked::<i64>() as i128 }
     } else {
         scaled.clamp(-CLAMP, CLAMP) as i128
     }
@@ -256,13 +259,23 @@ impl FilmSums {
     /// Adds sample radiance `l` (finite) to pixel (x, y) of a [`SumKind::Mean`] film.
     #[inline]
     pub fn put_mean(&mut self, x: u32, y: u32, l: Vec3) {
-        let s = self.pixel_mut(x as i32, y as i32);
         let l2 = l * l;
-        for c in 0..3 {
-            s[c] = s[c].wrapping_add(to_fixed(l[c]));
-            s[4 + c] = s[4 + c].wrapping_add(to_fixed(l2[c]));
+        let add = [
+            to_fixed(l.x),
+            to_fixed(l.y),
+            to_fixed(l.z),
+            1 << FRACTION_BITS,
+            to_fixed(l2.x),
+            to_fixed(l2.y),
+            to_fixed(l2.z),
+        ];
+        let s: &mut [i128; 7] = self
+            .pixel_mut(x as i32, y as i32)
+            .try_into()
+            .expect("seven sums a pixel");
+        for (s, a) in s.iter_mut().zip(add) {
+            *s = s.wrapping_add(a);
         }
-        s[3] = s[3].wrapping_add(1 << FRACTION_BITS);
     }
 
     /// Counts a dropped sample (NaN or infinite: it counts as zero) in pixel (x, y) of a
