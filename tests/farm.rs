@@ -213,6 +213,22 @@ fn resumed_renders_equal_the_render_at_once() {
     let scene = scene(&dir, "gaussian");
     let full = dir.join("full.exr");
     ok(&["render", s(&scene), "-q", "--spp", "12", "-o", s(&full)]);
+    // in passes of 1, 5 and 12 samples: the same bytes
+    for pass in ["1", "5", "12"] {
+        let passes = dir.join(format!("passes_{pass}.exr"));
+        ok(&[
+            "render",
+            s(&scene),
+            "-q",
+            "--spp",
+            "12",
+            "--pass-samples",
+            pass,
+            "-o",
+            s(&passes),
+        ]);
+        assert!(bytes(&passes) == bytes(&full), "passes of {pass}: differs");
+    }
     // grow 4 -> 12 samples per pixel (the scene's sampler is independent)
     let checkpoint = dir.join("checkpoint.exr");
     let small = dir.join("small.png");

@@ -526,7 +526,8 @@ fn output_paths() {
 }
 
 /// Ctrl-C (SIGINT) and SIGTERM during a render remove the temporary file and exit 130 and
-/// 143, leaving the file at the output path as it was.
+/// 143, leaving the file at the output path as it was or replaced by the complete image of the
+/// finished passes (tests/farm.rs checks that image).
 #[test]
 fn signals_leave_nothing_behind() {
     let dir = temp_dir("signals");
@@ -555,6 +556,14 @@ fn signals_leave_nothing_behind() {
         assert_eq!(unsafe { libc::kill(child.id() as libc::pid_t, signal) }, 0);
         assert_eq!(child.wait().unwrap().code(), Some(status));
         assert!(!temporary(), "a temporary file is left");
-        assert_eq!(std::fs::read(dir.join("out.png")).unwrap(), b"old");
+        // the passes finished before the signal are written as a whole image (issue #19);
+        // before the first one, the old file stays
+        let now = std::fs::read(dir.join("out.png")).unwrap();
+        if now != b"old" {
+            assert!(
+                image::load_from_memory(&now).is_ok(),
+                "the output is neither the old file nor a complete image"
+            );
+        }
     }
 }
