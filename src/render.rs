@@ -280,7 +280,7 @@ pub fn render_range(
 
 /// How long a pass of [`render_passes`] should take: long enough that the passes cost
 /// nothing (a pass waits for its slowest tile), short enough that a stop waits little.
-const PASS_SECONDS: f64 = 2.0;
+pub const PASS_SECONDS: f64 = 2.0;
 
 /// Renders the samples `acc.samples.end..end` of every pixel into `acc`, in passes of whole
 /// sample indices (the first of one sample, the next sized to take about [`PASS_SECONDS`]).
