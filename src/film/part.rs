@@ -261,8 +261,12 @@ impl Part {
                 && w[0] as u64 + w[2] as u64 <= outer[0] as u64 + outer[2] as u64
                 && w[1] as u64 + w[3] as u64 <= outer[1] as u64 + outer[3] as u64
         };
+        use crate::params::limits::{MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE};
         if job.width == 0
             || job.height == 0
+            || job.width > MAX_IMAGE_SIDE
+            || job.height > MAX_IMAGE_SIDE
+            || job.width as u64 * job.height as u64 > MAX_IMAGE_PIXELS
             || !inside(&job_window, [0, 0, job.width, job.height])
             || !inside(&window, job.window)
             || samples[0] > samples[1]
