@@ -24,7 +24,7 @@
 //! each with its own random stream (from the seed, the sample index and the chunk's index).
 
 use crate::camera::Camera;
-use crate::film::{ChannelImage, FilmSums, Image, OutputChannels, SumKind};
+use crate::film::{ChannelImage, FilmSums, Image, OutputChannels, SplatScratch, SumKind};
 use crate::geometry::Ray;
 use crate::integrators::aov::first_hit_values;
 use crate::integrators::path::{PathBatch, BATCH};
@@ -512,13 +512,37 @@ fn render_paths(
     )
 }
 
-/// The tiles of the settings' window: the top-left pixel of each, relative to the window.
-fn tiles(settings: &RenderSettings) -> Vec<(u32, u32)> {
-    let [_, _, w, h] = settings.image.window();
-    let tiles_x = w.div_ceil(TILE_SIZE);
-    (0..h.div_ceil(TILE_SIZE))
-        .flat_map(|ty| (0..tiles_x).map(move |tx| (tx * TILE_SIZE, ty * TILE_SIZE)))
+/// The tiles of the settings' window, each `[x0, y0, width, height]` in image pixels: the
+/// image's grid of [`TILE_SIZE`] squares, cut to the window. On the image's grid, not the
+/// window's, so that a crop on that grid has the same tiles as the whole image (the unit of
+/// a splatted render's `f32` sums: [`crate::film::SplatScratch`]).
+fn tiles(settings: &RenderSettings) -> Vec<[u32; 4]> {
+    let [wx, wy, w, h] = settings.image.window();
+    let cuts = |start: u32, len: u32| {
+        let mut v = Vec::new();
+        let mut a = start;
+        while a < start + len {
+            let b = ((a / TILE_SIZE + 1) * TILE_SIZE).min(start + len);
+            v.push((a, b - a));
+            a = b;
+        }
+        v
+    };
+    let columns = cuts(wx, w);
+    cuts(wy, h)
+        .into_iter()
+        .flat_map(|(y, th)| columns.iter().map(move |&(x, tw)| [x, y, tw, th]))
         .collect()
+}
+
+/// Whether the crop `[x, y, w, h]` of the window `window` lies on the image's grid of tiles
+/// (each edge a multiple of [`TILE_SIZE`], or the window's edge, or the image's): the crops
+/// whose parts merge exactly into the whole image when the samples are splatted.
+pub fn crop_on_tile_grid(crop: [u32; 4], window: [u32; 4]) -> bool {
+    let [x, y, w, h] = crop;
+    let [wx, wy, ww, wh] = window;
+    let ok = |edge: u32, lo: u32, hi: u32| edge % TILE_SIZE == 0 || edge == lo || edge == hi;
+    ok(x, wx, wx + ww) && ok(x + w, wx, wx + ww) && ok(y, wy, wy + wh) && ok(y + h, wy, wy + wh)
 }
 
 /// How many tiles are rendered in parallel before their sums are added into the film:
@@ -544,7 +568,6 @@ where
     R: Fn(&mut S, &[Ray], &mut [Sampler], &mut [Vec3], &mut RayCounts) + Sync,
 {
     let image = &settings.image;
-    let [wx, wy, w, h] = image.window();
     let (kind, [lx, ly, lw, lh]) = layer_kinds(settings)[0];
     let filter = image.filter;
     let border = if kind == SumKind::Weighted {
@@ -561,22 +584,16 @@ where
             // tile of each pass, zeroing it took 1.3% of a Cornell box render (cachegrind)
             .map_init(
                 || (SampleBatch::new(), scratch()),
-                |(batch, memory), &(x0, y0)| {
-                    let (tw, th) = ((x0 + TILE_SIZE).min(w) - x0, (y0 + TILE_SIZE).min(h) - y0);
-                    let mut sums = FilmSums::new(
-                        kind,
-                        (wx + x0) as i32 - border as i32,
-                        (wy + y0) as i32 - border as i32,
-                        tw + 2 * border,
-                        th + 2 * border,
-                        filter,
-                    );
+                |(batch, memory), &[x0, y0, tw, th]| {
+                    let (sx, sy) = (x0 as i32 - border as i32, y0 as i32 - border as i32);
+                    let (sw, sh) = (tw + 2 * border, th + 2 * border);
+                    let mut sums = FilmSums::new(kind, sx, sy, sw, sh, filter);
                     let mut counts = RayCounts::default();
                     sample_tile(
                         settings,
                         camera,
                         batch,
-                        [wx + x0, wy + y0, tw, th],
+                        [x0, y0, tw, th],
                         samples.clone(),
                         &mut sums,
                         &mut counts,
@@ -645,6 +662,48 @@ fn sample_tile(
         }
     };
     let mut n = 0;
+    if splat {
+        // sample-major: a sample index of every pixel of the tile splats into `scratch` in
+        // f32, which goes into the sums once per pixel (see `SplatScratch`)
+        let mut scratch =
+            SplatScratch::new(sums.x0, sums.y0, sums.width, sums.height, image.filter);
+        let pixel_samplers: Vec<PixelSampler> = (y0..y0 + th)
+            .flat_map(|y| (x0..x0 + tw).map(move |x| (x, y)))
+            .map(|(x, y)| PixelSampler::new(image.sampler, image.seed, x, y, spp))
+            .collect();
+        for index in samples {
+            let mut p = 0;
+            for y in y0..y0 + th {
+                for x in x0..x0 + tw {
+                    let rng = &mut batch.rngs[n];
+                    *rng = pixel_samplers[p].sample(index);
+                    p += 1;
+                    let u = rng.next_2d();
+                    let (dx, dy) = if centre_only { (0.5, 0.5) } else { u };
+                    let position = (x as f32 + dx, y as f32 + dy);
+                    let lens = if lens_sample {
+                        rng.next_2d()
+                    } else {
+                        (0.5, 0.5)
+                    };
+                    batch.rays[n] = camera.sample_ray(position.0, position.1, lens);
+                    batch.positions[n] = position;
+                    batch.pixels[n] = (x, y);
+                    n += 1;
+                    if n == BATCH {
+                        trace_splats(batch, n, counts, &mut scratch, &mut radiance);
+                        n = 0;
+                    }
+                }
+            }
+            if n > 0 {
+                trace_splats(batch, n, counts, &mut scratch, &mut radiance);
+                n = 0;
+            }
+            sums.add_scratch(&mut scratch);
+        }
+        return;
+    }
     for y in y0..y0 + th {
         for x in x0..x0 + tw {
             let pixel = PixelSampler::new(image.sampler, image.seed, x, y, spp);
@@ -680,6 +739,31 @@ fn sample_tile(
     }
     if n > 0 {
         flush(batch, n, counts);
+    }
+}
+
+/// Traces the `n` samples of `batch` and splats their radiance into `scratch` in their
+/// order; a sample that is NaN or infinite is dropped and counted in `counts.dropped`.
+fn trace_splats(
+    batch: &mut SampleBatch,
+    n: usize,
+    counts: &mut RayCounts,
+    scratch: &mut SplatScratch,
+    radiance: &mut impl FnMut(&[Ray], &mut [Sampler], &mut [Vec3], &mut RayCounts),
+) {
+    counts.camera += n as u64;
+    radiance(
+        &batch.rays[..n],
+        &mut batch.rngs[..n],
+        &mut batch.radiance[..n],
+        counts,
+    );
+    for (l, &pos) in batch.radiance[..n].iter().zip(&batch.positions[..n]) {
+        if l.is_finite() {
+            scratch.splat(pos, *l);
+        } else {
+            counts.dropped += 1;
+        }
     }
 }
 

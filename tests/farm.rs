@@ -134,11 +134,12 @@ fn merged_shards_equal_the_one_machine_render() {
     let scene = scene(&dir, "gaussian");
     let full = dir.join("full.png");
     ok(&["render", s(&scene), "-q", "-o", s(&full)]);
+    // (a splatted filter's crops lie on the image's grid of 16-pixel tiles)
     let crops = [
-        ("0,0,17,30", "0/1"),
-        ("17,0,40,11", "0/2"),
-        ("17,0,40,11", "1/2"),
-        ("17,11,40,30", "0/1"),
+        ("0,0,16,30", "0/1"),
+        ("16,0,40,16", "0/2"),
+        ("16,0,40,16", "1/2"),
+        ("16,16,40,30", "0/1"),
     ];
     let mut parts = Vec::new();
     for (i, (crop, shard)) in crops.iter().enumerate() {
@@ -346,7 +347,7 @@ fn merges_that_do_not_add_up_are_refused() {
     let b3 = part("b3.exr", &["--shard", "1/3"]);
     let other_seed = part("seed.exr", &["--shard", "1/2", "--seed", "9"]);
     let other_spp = part("spp.exr", &["--shard", "1/2", "--spp", "16"]);
-    let crop = part("crop.exr", &["--crop", "0,0,20,30", "--shard", "0/1"]);
+    let crop = part("crop.exr", &["--crop", "0,0,16,30", "--shard", "0/1"]);
     // the same scene with another reflectance: another job
     let changed = dir.join("changed.xml");
     std::fs::write(
@@ -444,6 +445,16 @@ fn merges_that_do_not_add_up_are_refused() {
     ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("outside the rendered window"));
+    let o = snell(&[
+        "render",
+        s(&scene),
+        "--crop",
+        "0,0,17,30",
+        "-o",
+        s(&dir.join("x.exr")),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("grid of 16-pixel tiles"));
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -243,6 +243,18 @@ pub fn run(args: RenderArgs) -> Result<u8, String> {
                 jy + jh
             ));
         }
+        let splats = settings.image.filter.splats(settings.image.filter_mode);
+        if splats && !snell::render::crop_on_tile_grid(crop, job_window) {
+            return Err(format!(
+                "--crop {},{},{},{}: with a splatted filter ({:?}) a crop's edges must lie on the image's grid of {t}-pixel tiles (multiples of {t}) or on the image's edges, for its part to merge exactly (docs/render-farm.md)",
+                x,
+                y,
+                x + w,
+                y + h,
+                settings.image.filter,
+                t = snell::render::TILE_SIZE
+            ));
+        }
         settings.image.crop = Some(crop);
     }
     settings.integrator.check()?;

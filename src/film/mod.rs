@@ -17,4 +17,4 @@ pub use compare::{compare, error_image, Comparison};
 pub use image::Image;
 pub use input::{read_exr, read_exr_channels};
 pub use output::{write_image, ImageFormat, OutputError, OutputFile, CHANNELS_NEED_EXR};
-pub use sums::{FilmSums, SumKind};
+pub use sums::{FilmSums, SplatScratch, SumKind};

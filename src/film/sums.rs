@@ -427,6 +427,104 @@ impl FilmSums {
     }
 }
 
+/// A tile's splats of one sample index, summed in `f32` as Mitsuba's `ImageBlock` sums them,
+/// then converted to fixed point once per pixel ([`FilmSums::add_scratch`]): the conversion
+/// per pixel of the footprint of every sample (25 pixels of 11 sums for Mitsuba's Gaussian)
+/// took 3,000 instructions a sample; once per pixel of the tile and its border and sample
+/// index, 190.
+///
+/// The `f32` sums of a (tile, sample index) depend on that tile's pixels and that index only,
+/// both the same in every pass, shard and crop of a render when the tiles lie on the image's
+/// grid of 16-pixel tiles and the crops on that grid too (`snell render --crop` checks it
+/// for splatted filters): so the converted sums are the same integers, and add up exactly.
+#[derive(Clone, Debug)]
+pub struct SplatScratch {
+    x0: i32,
+    y0: i32,
+    width: u32,
+    height: u32,
+    filter: DiscretisedFilter,
+    /// 11 sums a pixel, as [`SumKind::Weighted`]'s.
+    values: Vec<f32>,
+}
+
+impl SplatScratch {
+    /// A zeroed block of `width` x `height` pixels whose top-left pixel is (x0, y0).
+    pub fn new(x0: i32, y0: i32, width: u32, height: u32, filter: PixelFilter) -> Self {
+        SplatScratch {
+            x0,
+            y0,
+            width,
+            height,
+            filter: DiscretisedFilter::new(filter),
+            values: vec![0.0; width as usize * height as usize * 11],
+        }
+    }
+
+    /// Splats radiance `l` (finite) at film position `pos` into each pixel of the block whose
+    /// centre is within the filter's radius (Mitsuba 3.9.1 src/render/imageblock.cpp, `put`).
+    #[inline]
+    pub fn splat(&mut self, pos: (f32, f32), l: Vec3) {
+        let (x_lo, x_hi) = self.filter.range(pos.0, self.x0, self.width);
+        let (y_lo, y_hi) = self.filter.range(pos.1, self.y0, self.height);
+        let l2 = l * l;
+        for y in y_lo..=y_hi {
+            let wy = self.filter.weight((self.y0 + y) as f32 + 0.5 - pos.1);
+            if wy == 0.0 {
+                continue;
+            }
+            let row = y as usize * self.width as usize;
+            for x in x_lo..=x_hi {
+                let w = wy * self.filter.weight((self.x0 + x) as f32 + 0.5 - pos.0);
+                let i = (row + x as usize) * 11;
+                let s: &mut [f32; 11] = (&mut self.values[i..i + 11])
+                    .try_into()
+                    .expect("eleven sums a pixel");
+                let (wl, w2) = (w * l, w * w);
+                let (w2l, w2l2) = (w2 * l, w2 * l2);
+                for c in 0..3 {
+                    s[c] += wl[c];
+                    s[5 + c] += w2l[c];
+                    s[8 + c] += w2l2[c];
+                }
+                s[3] += w;
+                s[4] += w2;
+            }
+        }
+    }
+}
+
+impl FilmSums {
+    /// Adds the scratch block's sums (converted to fixed point, each on its own) into the
+    /// pixels the two share, and zeroes the block. A pixel no sample reached (all its sums 0)
+    /// is skipped.
+    pub fn add_scratch(&mut self, scratch: &mut SplatScratch) {
+        assert_eq!(self.kind, SumKind::Weighted, "splatted sums");
+        let x_lo = self.x0.max(scratch.x0);
+        let y_lo = self.y0.max(scratch.y0);
+        let x_hi = (self.x0 + self.width as i32).min(scratch.x0 + scratch.width as i32);
+        let y_hi = (self.y0 + self.height as i32).min(scratch.y0 + scratch.height as i32);
+        for y in y_lo..y_hi {
+            for x in x_lo..x_hi {
+                let o = ((y - scratch.y0) as usize * scratch.width as usize
+                    + (x - scratch.x0) as usize)
+                    * 11;
+                let from: &[f32; 11] = (&scratch.values[o..o + 11])
+                    .try_into()
+                    .expect("eleven sums a pixel");
+                if from.iter().all(|v| *v == 0.0) {
+                    continue;
+                }
+                let to = self.pixel_mut(x, y);
+                for (t, f) in to.iter_mut().zip(from.iter()) {
+                    *t = t.wrapping_add(to_fixed(*f));
+                }
+            }
+        }
+        scratch.values.fill(0.0);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
