@@ -206,14 +206,34 @@ impl Outside {
                 });
             }
         }
-        shapes.intersect_listed(&self.others, ray).or(best)
+        if self.others.is_empty() {
+            return best;
+        }
+        self.intersect_others(shapes, ray).or(best)
     }
 
     /// Whether any of these shapes lies in the ray's interval.
     #[inline]
     pub fn occluded(&self, shapes: &Shapes, ray: &Ray) -> bool {
         self.planes.iter().any(|(p, _)| p.intersect(ray).is_some())
-            || shapes.occluded_listed(&self.others, ray)
+            || (!self.others.is_empty() && self.occluded_others(shapes, ray))
+    }
+
+    /// [`Outside::intersect`] of the shapes other than planes: out of line, and called only
+    /// where there are some, so that the loop over the planes stays a leaf (when the
+    /// cylinder's test, which is not inlined, was called from it, the lecture's floors paid
+    /// for saving and restoring registers on every shadow ray: 0.7% of a Whitted render of
+    /// `scenes/lecture.toml`; cachegrind).
+    #[inline(never)]
+    fn intersect_others(&self, shapes: &Shapes, ray: &mut Ray) -> Option<PrimitiveHit> {
+        shapes.intersect_listed(&self.others, ray)
+    }
+
+    /// [`Outside::occluded`] of the shapes other than planes, out of line as
+    /// [`Outside::intersect_others`].
+    #[inline(never)]
+    fn occluded_others(&self, shapes: &Shapes, ray: &Ray) -> bool {
+        shapes.occluded_listed(&self.others, ray)
     }
 }
 

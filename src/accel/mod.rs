@@ -147,7 +147,9 @@ impl Accel {
 
     /// [`Accel::occluded`] for the rays of `rays` whose bit is set in `active`: the mask of
     /// those blocked.
-    #[inline]
+    // always: once `Outside::occluded` called its others out of line, LLVM stopped
+    // inlining this into the path tracer
+    #[inline(always)]
     pub fn occluded8(&self, shapes: &Shapes, rays: &[Ray; PACKET], active: u32) -> u32 {
         let active = active & 0xff;
         let bvh = match self {

@@ -89,8 +89,22 @@ impl Camera {
 
     /// The ray through film position (x, y), in pixels from the top-left corner, and through
     /// the point of the lens that `lens` in [0, 1)^2 picks (where there is a lens).
-    #[inline]
+    ///
+    /// The pinhole's ray is computed in the caller's loop, the other kinds' out of line: with
+    /// every kind inlined (or none), the call to this function stayed, and the Cornell box
+    /// and `lecture.toml` spent 0.6% and 2% more instructions a sample than with the pinhole
+    /// camera alone (cachegrind).
+    #[inline(always)]
     pub fn sample_ray(&self, x: f32, y: f32, lens: (f32, f32)) -> Ray {
+        match self {
+            Camera::Pinhole(c) => c.ray(x, y),
+            other => other.sample_ray_out_of_line(x, y, lens),
+        }
+    }
+
+    /// [`Camera::sample_ray`] of the kinds other than the pinhole.
+    #[inline(never)]
+    fn sample_ray_out_of_line(&self, x: f32, y: f32, lens: (f32, f32)) -> Ray {
         match self {
             Camera::Pinhole(c) => c.ray(x, y),
             Camera::Orthographic(c) => c.ray(x, y),

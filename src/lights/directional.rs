@@ -46,7 +46,7 @@ impl DirectionalLight {
 
     /// The light arriving anywhere, the light chosen with probability `choice`: the
     /// irradiance from its direction; delta, density 0; an unbounded shadow ray.
-    #[inline]
+    #[inline(always)]
     pub fn sample(&self, choice: f32) -> EmitterSample {
         EmitterSample {
             wi: self.to_light,

@@ -207,7 +207,11 @@ impl EnvironmentMap {
 
     /// A direction drawn in proportion to luminance times sin θ, with `u`; the shadow ray
     /// towards it is unbounded. `None` where the map is black.
-    #[inline]
+    ///
+    /// Always inlined into `Emitter::sample`: called there, it returned its sample through
+    /// memory, where LLVM then put the results of all kinds of emitters, which the path
+    /// tracer read back (see `Emitter::sample`).
+    #[inline(always)]
     pub fn sample(&self, choice: f32, u: (f32, f32)) -> Option<EmitterSample> {
         let (p, (column, row), cell_pdf) = self.map.distribution.sample(u)?;
         let t = &*self.map.texels;

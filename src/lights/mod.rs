@@ -154,6 +154,12 @@ impl Emitter {
     /// Light arriving at `p` from this emitter, chosen with probability `choice`; `u_rest`
     /// picks a mesh's triangle, `u` the point. `shapes` and `materials` give area lights their
     /// geometry, radiance and sidedness.
+    ///
+    /// Every kind's sampler is inlined here: where one kind's was a call, it returned its
+    /// sample through memory, LLVM gave every kind's result that place (the call's
+    /// destination is the match's), and the path tracer copied each sample through the stack
+    /// (with the spot light's and the environment map's called, 0.8% of the Cornell box's
+    /// instructions; cachegrind).
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     pub fn sample(

@@ -133,7 +133,7 @@ impl Projector {
 
     /// The light arriving at `p`, the projector chosen with probability `choice`; delta,
     /// density 0; zero outside the image's frustum.
-    #[inline]
+    #[inline(always)]
     pub fn sample(&self, p: Vec3, choice: f32) -> EmitterSample {
         let to_light = self.position - p;
         let r = to_light.length();

@@ -117,7 +117,11 @@ impl SpotLight {
 
     /// The light arriving at `p`, the spot chosen with probability `choice`: I falloff / r^2
     /// (times the texture) from the light's position; delta, density 0.
-    #[inline]
+    ///
+    /// Always inlined into `Emitter::sample`: called there, it returned its sample through
+    /// memory, where LLVM then put the results of all kinds of emitters, which the path
+    /// tracer read back (see `Emitter::sample`).
+    #[inline(always)]
     pub fn sample(&self, p: Vec3, choice: f32) -> EmitterSample {
         let to_light = self.position - p;
         let r2 = to_light.length_squared();

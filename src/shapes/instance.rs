@@ -169,7 +169,10 @@ impl Instance {
 
     /// The world-space surface at the hit `hit` of `ray` on this instance's `group`, whose
     /// `prim` is `PrimitiveId::Instanced { instance, .. }`.
-    #[inline]
+    ///
+    /// Inlined into [`Shapes::surface`] (see `Shapes::instance_surface`); the group's surface
+    /// is a call.
+    #[inline(always)]
     pub fn surface(
         &self,
         group: &ShapeGroup,
@@ -184,7 +187,7 @@ impl Instance {
             prim: group.decode(prim),
             ..*hit
         };
-        let s = group.shapes.surface(&local_ray, &local_hit, uv);
+        let s = group.shapes.surface_out_of_line(&local_ray, &local_hit, uv);
         SurfaceHit {
             t: hit.t,
             point: self.to_world.transform_point3(s.point),

@@ -630,6 +630,14 @@ impl RectangleSampler {
         })
     }
 
+    /// The solid-angle density 1 / Ω with which [`RectangleSampler::sample`] picks its
+    /// directions from `p`, if it samples that way from `p`.
+    #[inline(never)]
+    fn solid_angle_pdf(&self, p: Vec3) -> Option<f32> {
+        let (_, omega) = self.solid_angle_at(p)?;
+        Some((1.0 / omega) as f32)
+    }
+
     /// Samples by solid angle from receivers nearer to the centre than `near` diagonals.
     pub fn set_near(&mut self, near: f32) {
         self.near_diagonal_squared = near * near * self.rectangle.diagonal_squared();
@@ -703,6 +711,17 @@ impl MeshSampler {
         }
     }
 
+    /// Whether triangle `t` may be sampled by solid angle from `p` (`by_solid_angle` set and
+    /// `p` near it, `NEAR`): tested at the callers, before the call to the solid-angle code,
+    /// as [`RectangleSampler::is_near`].
+    // negated, so that a NaN distance goes on to the solid angle's own tests as before
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
+    #[inline(always)]
+    fn is_near_triangle(&self, mesh: &TriangleMesh, t: usize, p: Vec3) -> bool {
+        let a = mesh.positions[mesh.indices[t][0] as usize];
+        self.by_solid_angle && !((a - p).length_squared() * NEAR > self.extents[t])
+    }
+
     /// The area of triangle `t`.
     #[inline]
     fn triangle_area(&self, mesh: &TriangleMesh, t: usize) -> f32 {
@@ -717,13 +736,10 @@ impl MeshSampler {
     /// [`spherical_triangle::MIN_SOLID_ANGLE`, `MAX_SOLID_ANGLE`].
     #[inline]
     fn solid_angle_at(&self, mesh: &TriangleMesh, t: usize, p: Vec3) -> Option<([Vec3; 3], f32)> {
-        if !self.by_solid_angle {
+        if !self.is_near_triangle(mesh, t, p) {
             return None;
         }
         let tri = mesh.triangle(t);
-        if (tri.a - p).length_squared() * NEAR > self.extents[t] {
-            return None;
-        }
         let dirs = spherical_triangle::directions_from(p, [tri.a, tri.b, tri.c])?;
         let omega = spherical_triangle::solid_angle(dirs[0], dirs[1], dirs[2]);
         (spherical_triangle::MIN_SOLID_ANGLE..=spherical_triangle::MAX_SOLID_ANGLE)
@@ -757,8 +773,10 @@ impl MeshSampler {
                     }
                 }
                 None => {
-                    if let Some(s) = self.sample_solid_angle(mesh, t, p, u) {
-                        return s;
+                    if self.is_near_triangle(mesh, t, p) {
+                        if let Some(s) = self.sample_solid_angle(mesh, t, p, u) {
+                            return s;
+                        }
                     }
                 }
             }
@@ -806,26 +824,37 @@ impl MeshSampler {
     /// The solid-angle density with which [`MeshSampler::sample`] for a receiver at `p`
     /// reaches the point `q` of triangle `t` in the unit direction `wi` with the unit
     /// geometric normal `n`.
+    ///
+    /// The near tests come first, inline; the solid angle's density is computed out of line
+    /// (the Cornell box's receivers are nearly all far from its light).
     #[inline]
     pub fn pdf(&self, mesh: &TriangleMesh, t: usize, p: Vec3, q: Vec3, wi: Vec3, n: Vec3) -> f32 {
-        match (&self.rectangle, self.by_solid_angle) {
-            (Some(r), true) => {
-                if let Some((_, omega)) = r.solid_angle_at(p) {
-                    return (1.0 / omega) as f32;
+        if self.by_solid_angle {
+            let by_solid_angle = match &self.rectangle {
+                Some(r) if r.is_near(p) => r.solid_angle_pdf(p),
+                Some(_) => None,
+                None if self.is_near_triangle(mesh, t, p) => {
+                    self.triangle_solid_angle_pdf(mesh, t, p)
                 }
+                None => None,
+            };
+            if let Some(pdf) = by_solid_angle {
+                return pdf;
             }
-            (None, true) => {
-                if let Some((_, omega)) = self.solid_angle_at(mesh, t, p) {
-                    return self.triangle_area(mesh, t) / self.area / omega;
-                }
-            }
-            (_, false) => {}
         }
         let cos = n.dot(wi).abs();
         if cos == 0.0 {
             return 0.0;
         }
         (q - p).length_squared() / (cos * self.area)
+    }
+
+    /// The solid-angle density of triangle `t` seen from `p` (chosen with probability
+    /// area_t / area), if it is sampled that way from `p`.
+    #[inline(never)]
+    fn triangle_solid_angle_pdf(&self, mesh: &TriangleMesh, t: usize, p: Vec3) -> Option<f32> {
+        let (_, omega) = self.solid_angle_at(mesh, t, p)?;
+        Some(self.triangle_area(mesh, t) / self.area / omega)
     }
 
     /// The triangle and barycentrics of the point `sample` picks with the same numbers (for
@@ -915,6 +944,122 @@ mod tests {
             "{}",
             m.normals[0]
         );
+    }
+
+    /// [`MeshSampler::pdf`] as it reads most plainly: the solid angle's density where
+    /// [`MeshSampler::sample`] samples by solid angle (each `solid_angle_at` makes its own
+    /// near test), else the area's. The fast one tests nearness first, inline.
+    fn pdf_readable(
+        s: &MeshSampler,
+        mesh: &TriangleMesh,
+        t: usize,
+        p: Vec3,
+        q: Vec3,
+        wi: Vec3,
+        n: Vec3,
+    ) -> f32 {
+        match (&s.rectangle, s.by_solid_angle) {
+            (Some(r), true) => {
+                if let Some((_, omega)) = r.solid_angle_at(p) {
+                    return (1.0 / omega) as f32;
+                }
+            }
+            (None, true) => {
+                if let Some((_, omega)) = s.solid_angle_at(mesh, t, p) {
+                    return s.triangle_area(mesh, t) / s.area / omega;
+                }
+            }
+            (_, false) => {}
+        }
+        let cos = n.dot(wi).abs();
+        if cos == 0.0 {
+            return 0.0;
+        }
+        (q - p).length_squared() / (cos * s.area)
+    }
+
+    /// [`MeshSampler::sample`] as it reads most plainly: the near tests left to the
+    /// solid-angle samplers.
+    fn sample_readable(
+        s: &MeshSampler,
+        mesh: &TriangleMesh,
+        p: Vec3,
+        u_choice: f32,
+        u: (f32, f32),
+    ) -> ShapeSample {
+        let t = s.sample_triangle(u_choice, u).0;
+        let by_solid_angle = match (&s.rectangle, s.by_solid_angle) {
+            (Some(r), true) => r.sample(p, u),
+            (None, true) => s.sample_solid_angle(mesh, t, p, u),
+            (_, false) => None,
+        };
+        by_solid_angle.unwrap_or_else(|| {
+            let (b1, b2) = uniform_triangle(u);
+            ShapeSample::Area {
+                point: mesh.triangle(t).point_at(b1, b2),
+                normal: s.normals[t],
+                pdf: 1.0 / s.area,
+            }
+        })
+    }
+
+    /// The fast `pdf` and `sample` give what the readable ones give, bit for bit, for a
+    /// rectangle, a box and a triangle, sampled by solid angle or not, from receivers near
+    /// and far (the near tests moved, the arithmetic did not).
+    #[test]
+    fn near_tests_first_change_no_value() {
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 40) as f32 / (1u64 << 24) as f32
+        };
+        let triangle = TriangleMesh::soup(
+            vec![
+                Vec3::ZERO,
+                Vec3::new(1.0, 0.0, 0.2),
+                Vec3::new(0.3, 0.9, 0.0),
+            ],
+            0,
+        );
+        let meshes = [
+            TriangleMesh::quad(Vec3::new(-0.5, 1.0, -0.5), Vec3::X, Vec3::Z, 0),
+            TriangleMesh::aabox(Vec3::splat(-0.3), Vec3::new(0.4, 0.2, 0.6), 0),
+            triangle,
+        ];
+        let (mut near, mut far) = (0, 0);
+        for mesh in &meshes {
+            for by_solid_angle in [true, false] {
+                let mut s = MeshSampler::new(mesh);
+                s.by_solid_angle = by_solid_angle;
+                for _ in 0..4000 {
+                    // receivers from on the light to six times its size away
+                    let scale = 6.0 * next() * next();
+                    let p = (Vec3::new(next(), next(), next()) * 2.0 - 1.0) * scale;
+                    let (u_choice, u) = (next(), (next(), next()));
+                    let fast = format!("{:?}", s.sample(mesh, p, u_choice, u));
+                    let readable = format!("{:?}", sample_readable(&s, mesh, p, u_choice, u));
+                    assert_eq!(fast, readable, "sample from {p}");
+                    let (t, b1, b2) = s.sample_triangle(next(), (next(), next()));
+                    let q = mesh.triangle(t).point_at(b1, b2);
+                    let wi = (q - p).normalize_or_zero();
+                    let n = s.normals[t];
+                    let (a, b) = (
+                        s.pdf(mesh, t, p, q, wi, n),
+                        pdf_readable(&s, mesh, t, p, q, wi, n),
+                    );
+                    assert_eq!(a.to_bits(), b.to_bits(), "pdf from {p}: {a} vs {b}");
+                    let by_area = (q - p).length_squared() / (n.dot(wi).abs() * s.area);
+                    if a.to_bits() == by_area.to_bits() {
+                        far += 1;
+                    } else {
+                        near += 1;
+                    }
+                }
+            }
+        }
+        assert!(near > 1000 && far > 10_000, "{near} near, {far} far");
     }
 
     #[test]

@@ -391,10 +391,14 @@ impl Shapes {
         }
     }
 
-    /// [`Shapes::surface`] of a hit on an instance: out of line, so that scenes without
-    /// instances keep only a call in their inlined `surface`.
-    #[cold]
-    #[inline(never)]
+    /// [`Shapes::surface`] of a hit on an instance: the group's surface out of line
+    /// ([`Shapes::surface_out_of_line`]), carried to world space here. Had the whole of it
+    /// been a call, its result would have come back through memory, and LLVM would have
+    /// written every arm's result there (the call's destination is the match's), so that
+    /// scenes without instances copied each hit through the stack twice: 1.2% of the Cornell
+    /// box's instructions and 1.7% of `lecture.toml`'s (cachegrind). Carried here, the
+    /// transformed fields are values in registers, as the other arms'.
+    #[inline(always)]
     fn instance_surface(
         &self,
         ray: &Ray,
@@ -412,6 +416,19 @@ impl Shapes {
             prim,
             uv,
         )
+    }
+}
+
+impl Shapes {
+    /// [`Shapes::surface`], out of line: an instance's group's surface.
+    #[inline(never)]
+    pub(crate) fn surface_out_of_line(
+        &self,
+        ray: &Ray,
+        hit: &PrimitiveHit,
+        uv: bool,
+    ) -> SurfaceHit {
+        self.surface(ray, hit, uv)
     }
 }
 
