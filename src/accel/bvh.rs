@@ -222,8 +222,8 @@ impl Outside {
     /// [`Outside::intersect`] of the shapes other than planes: out of line, and called only
     /// where there are some, so that the loop over the planes stays a leaf (when the
     /// cylinder's test, which is not inlined, was called from it, the lecture's floors paid
-    /// for saving and restoring registers on every shadow ray: 0.7% of a Whitted render of
-    /// `scenes/lecture.toml`; cachegrind).
+    /// for saving and restoring registers on every shadow ray: 1.5% of the instructions of a
+    /// Whitted render of `scenes/lecture.toml`; cachegrind).
     #[inline(never)]
     fn intersect_others(&self, shapes: &Shapes, ray: &mut Ray) -> Option<PrimitiveHit> {
         shapes.intersect_listed(&self.others, ray)

@@ -91,9 +91,8 @@ impl Camera {
     /// the point of the lens that `lens` in [0, 1)^2 picks (where there is a lens).
     ///
     /// The pinhole's ray is computed in the caller's loop, the other kinds' out of line: with
-    /// every kind inlined (or none), the call to this function stayed, and the Cornell box
-    /// and `lecture.toml` spent 0.6% and 2% more instructions a sample than with the pinhole
-    /// camera alone (cachegrind).
+    /// every kind in one match this stayed a call (`#[inline]` or not), which cost the
+    /// Cornell box and `lecture.toml` 0.25% of their instructions (cachegrind).
     #[inline(always)]
     pub fn sample_ray(&self, x: f32, y: f32, lens: (f32, f32)) -> Ray {
         match self {

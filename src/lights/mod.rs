@@ -158,8 +158,9 @@ impl Emitter {
     /// Every kind's sampler is inlined here: where one kind's was a call, it returned its
     /// sample through memory, LLVM gave every kind's result that place (the call's
     /// destination is the match's), and the path tracer copied each sample through the stack
-    /// (with the spot light's and the environment map's called, 0.8% of the Cornell box's
-    /// instructions; cachegrind).
+    /// (with the spot light's and the environment map's called; inlining them, with
+    /// `Accel::occluded8` inlined again, saved 2.3% of the Cornell box's instructions;
+    /// cachegrind).
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     pub fn sample(

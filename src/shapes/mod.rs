@@ -391,13 +391,24 @@ impl Shapes {
         }
     }
 
+    /// [`Shapes::surface`], out of line: an instance's group's surface.
+    #[inline(never)]
+    pub(crate) fn surface_out_of_line(
+        &self,
+        ray: &Ray,
+        hit: &PrimitiveHit,
+        uv: bool,
+    ) -> SurfaceHit {
+        self.surface(ray, hit, uv)
+    }
+
     /// [`Shapes::surface`] of a hit on an instance: the group's surface out of line
     /// ([`Shapes::surface_out_of_line`]), carried to world space here. Had the whole of it
     /// been a call, its result would have come back through memory, and LLVM would have
     /// written every arm's result there (the call's destination is the match's), so that
-    /// scenes without instances copied each hit through the stack twice: 1.2% of the Cornell
-    /// box's instructions and 1.7% of `lecture.toml`'s (cachegrind). Carried here, the
-    /// transformed fields are values in registers, as the other arms'.
+    /// scenes without instances copied each hit through the stack twice (1.3% of the
+    /// instructions of a Whitted render of `lecture.toml`; cachegrind). Carried here, the
+    /// transformed fields are values in registers, as the other arms' are.
     #[inline(always)]
     fn instance_surface(
         &self,
@@ -416,19 +427,6 @@ impl Shapes {
             prim,
             uv,
         )
-    }
-}
-
-impl Shapes {
-    /// [`Shapes::surface`], out of line: an instance's group's surface.
-    #[inline(never)]
-    pub(crate) fn surface_out_of_line(
-        &self,
-        ray: &Ray,
-        hit: &PrimitiveHit,
-        uv: bool,
-    ) -> SurfaceHit {
-        self.surface(ray, hit, uv)
     }
 }
 
