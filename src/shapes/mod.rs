@@ -386,6 +386,8 @@ impl Shapes {
                 m.surface(index as usize, hit.t, hit.u, hit.v, mesh, uv)
             }
             PrimitiveId::Instanced { instance, prim } => {
+                // scenes without instances are the common ones: their arms get the registers
+                std::hint::cold_path();
                 self.instance_surface(ray, hit, instance, prim, uv)
             }
         }
