@@ -89,8 +89,21 @@ impl Camera {
 
     /// The ray through film position (x, y), in pixels from the top-left corner, and through
     /// the point of the lens that `lens` in [0, 1)^2 picks (where there is a lens).
-    #[inline]
+    ///
+    /// The pinhole's ray is computed in the caller's loop, the other kinds' out of line: with
+    /// every kind in one match this stayed a call (`#[inline]` or not), which cost the
+    /// Cornell box and `lecture.toml` 0.25% of their instructions (cachegrind).
+    #[inline(always)]
     pub fn sample_ray(&self, x: f32, y: f32, lens: (f32, f32)) -> Ray {
+        match self {
+            Camera::Pinhole(c) => c.ray(x, y),
+            other => other.sample_ray_out_of_line(x, y, lens),
+        }
+    }
+
+    /// [`Camera::sample_ray`] of the kinds other than the pinhole.
+    #[inline(never)]
+    fn sample_ray_out_of_line(&self, x: f32, y: f32, lens: (f32, f32)) -> Ray {
         match self {
             Camera::Pinhole(c) => c.ray(x, y),
             Camera::Orthographic(c) => c.ray(x, y),
