@@ -5,12 +5,20 @@
 //! and #20).
 //!
 //! **The rule.** A sample's contributions (its radiance, or its filter-weighted radiance and
-//! the weight, and the squares a variance needs) are computed in `f32` as before, then each
-//! is converted on its own to an integer number of 2^-48 ([`to_fixed`]: exact scaling by a
-//! power of two, then truncation) and added with wrapping integer addition. The conversion
-//! depends on the sample alone, and integer addition does not depend on order, so a pixel's
-//! sums are a function of the set of samples it received and of nothing else. The image is
-//! developed from the sums in `f64` ([`FilmSums::develop`]).
+//! the weight, and the squares a variance needs) are computed in `f32` as before, then
+//! converted to an integer number of 2^-48 ([`to_fixed`]: exact scaling by a power of two,
+//! then truncation) and added with wrapping integer addition:
+//! - a sample that stays in its pixel ([`SumKind::Mean`]) and a particle tracer's splat are
+//!   converted on their own;
+//! - splatted samples are first summed in `f32` for one tile of the image's 16-pixel grid and
+//!   one sample index ([`SplatScratch`], in the tile's pixel order), and each pixel's sums of
+//!   that block converted once.
+//!
+//! What is converted depends on the samples of that unit alone (a sample; a tile and a sample
+//! index), never on how the render was cut into passes, shards or grid-aligned crops, and
+//! integer addition does not depend on order: so a pixel's sums are a function of the set of
+//! samples it received and of nothing else. The image is developed from the sums in `f64`
+//! ([`FilmSums::develop`]).
 //!
 //! Precision and range: 2^-48 is 3.6e-15 (a radiance of 1e-8 keeps 7 significant digits); a
 //! contribution is clamped to ±2^100 / 2^48 = ±4.5e15 (a square: a radiance of 6.7e7), so a
