@@ -645,6 +645,7 @@ fn sample_tile(
             radiance: l,
             positions,
             pixels,
+            ..
         } = batch;
         counts.camera += n as u64;
         radiance(&rays[..n], &mut rngs[..n], &mut l[..n], counts);
@@ -665,8 +666,10 @@ fn sample_tile(
     if splat {
         // sample-major: a sample index of every pixel of the tile splats into `scratch` in
         // f32, which goes into the sums once per pixel (see `SplatScratch`)
-        let mut scratch =
-            SplatScratch::new(sums.x0, sums.y0, sums.width, sums.height, image.filter);
+        batch
+            .scratch
+            .get_or_insert_with(|| SplatScratch::new(0, 0, 0, 0, image.filter))
+            .reset(sums.x0, sums.y0, sums.width, sums.height);
         let pixel_samplers: Vec<PixelSampler> = (y0..y0 + th)
             .flat_map(|y| (x0..x0 + tw).map(move |x| (x, y)))
             .map(|(x, y)| PixelSampler::new(image.sampler, image.seed, x, y, spp))
@@ -691,16 +694,16 @@ fn sample_tile(
                     batch.pixels[n] = (x, y);
                     n += 1;
                     if n == BATCH {
-                        trace_splats(batch, n, counts, &mut scratch, &mut radiance);
+                        trace_splats(batch, n, counts, &mut radiance);
                         n = 0;
                     }
                 }
             }
             if n > 0 {
-                trace_splats(batch, n, counts, &mut scratch, &mut radiance);
+                trace_splats(batch, n, counts, &mut radiance);
                 n = 0;
             }
-            sums.add_scratch(&mut scratch);
+            sums.add_scratch(batch.scratch.as_mut().expect("the scratch block"));
         }
         return;
     }
@@ -748,7 +751,6 @@ fn trace_splats(
     batch: &mut SampleBatch,
     n: usize,
     counts: &mut RayCounts,
-    scratch: &mut SplatScratch,
     radiance: &mut impl FnMut(&[Ray], &mut [Sampler], &mut [Vec3], &mut RayCounts),
 ) {
     counts.camera += n as u64;
@@ -758,6 +760,7 @@ fn trace_splats(
         &mut batch.radiance[..n],
         counts,
     );
+    let scratch = batch.scratch.as_mut().expect("the scratch block");
     for (l, &pos) in batch.radiance[..n].iter().zip(&batch.positions[..n]) {
         if l.is_finite() {
             scratch.splat(pos, *l);
@@ -778,6 +781,8 @@ struct SampleBatch {
     positions: [(f32, f32); BATCH],
     /// The pixel of each sample.
     pixels: [(u32, u32); BATCH],
+    /// The splats of a tile's sample index, when they are splatted.
+    scratch: Option<SplatScratch>,
 }
 
 impl SampleBatch {
@@ -788,6 +793,7 @@ impl SampleBatch {
             radiance: [Vec3::ZERO; BATCH],
             positions: [(0.0, 0.0); BATCH],
             pixels: [(0, 0); BATCH],
+            scratch: None,
         })
     }
 }

@@ -469,6 +469,15 @@ impl SplatScratch {
         }
     }
 
+    /// The block moved to `width` x `height` pixels from (x0, y0), zeroed (it is zero after
+    /// [`FilmSums::add_scratch`]; only new room is written), keeping its filter: a worker
+    /// reuses one block for all its tiles.
+    pub fn reset(&mut self, x0: i32, y0: i32, width: u32, height: u32) {
+        (self.x0, self.y0, self.width, self.height) = (x0, y0, width, height);
+        self.values
+            .resize(width as usize * height as usize * 11, 0.0);
+    }
+
     /// Splats radiance `l` (finite) at film position `pos` into each pixel of the block whose
     /// centre is within the filter's radius (Mitsuba 3.9.1 src/render/imageblock.cpp, `put`).
     #[inline]
@@ -517,19 +526,32 @@ impl FilmSums {
                 let o = ((y - scratch.y0) as usize * scratch.width as usize
                     + (x - scratch.x0) as usize)
                     * 11;
-                let from: &[f32; 11] = (&scratch.values[o..o + 11])
+                let from: &mut [f32; 11] = (&mut scratch.values[o..o + 11])
                     .try_into()
                     .expect("eleven sums a pixel");
-                if from.iter().all(|v| *v == 0.0) {
-                    continue;
+                let to: &mut [i128; 11] = self
+                    .pixel_mut(x, y)
+                    .try_into()
+                    .expect("eleven sums a pixel");
+                // not short-circuiting, so that it vectorises; NaN fails it
+                let small = from.iter().fold(true, |ok, v| ok & (v.abs() < 32768.0));
+                if small {
+                    // the common case, without a range check per sum (with one, this took
+                    // 400 instructions a sample): below 2^15, x 2^48 is below 2^63
+                    for (t, f) in to.iter_mut().zip(from.iter()) {
+                        // SAFETY: |f| < 2^15 and f is not NaN (`small`), so f 2^48 is a
+                        // finite value of magnitude below 2^63, whose truncation is an i64.
+                        let fixed = unsafe { (*f as f64 * ONE).to_int_unchecked::<i64>() };
+                        *t = t.wrapping_add(fixed as i128);
+                    }
+                } else {
+                    for (t, f) in to.iter_mut().zip(from.iter()) {
+                        *t = t.wrapping_add(to_fixed(*f));
+                    }
                 }
-                let to = self.pixel_mut(x, y);
-                for (t, f) in to.iter_mut().zip(from.iter()) {
-                    *t = t.wrapping_add(to_fixed(*f));
-                }
+                *from = [0.0; 11];
             }
         }
-        scratch.values.fill(0.0);
     }
 }
 
@@ -650,6 +672,50 @@ mod tests {
             "{}",
             variance.get(0, 0)
         );
+    }
+
+    /// The f32 block of one sample converts to exactly what the sample's own conversion gives
+    /// (the reference, [`FilmSums::splat`]), and a block of many to the same image within f32
+    /// rounding.
+    #[test]
+    fn scratch_blocks_match_the_per_sample_reference() {
+        let gauss = PixelFilter::Gaussian { stddev: 0.5 };
+        let samples: Vec<((f32, f32), Vec3)> = (0..300)
+            .map(|i| {
+                let f = i as f32;
+                let p = (
+                    2.0 + 12.0 * (f * 0.618).fract(),
+                    2.0 + 12.0 * (f * 0.754).fract(),
+                );
+                (
+                    p,
+                    Vec3::new(0.3 * f, (f * 1.3).sin().abs() * 10.0, 1.0 / (1.0 + f)),
+                )
+            })
+            .collect();
+        let mut reference = FilmSums::new(SumKind::Weighted, 0, 0, 16, 16, gauss);
+        let mut one_by_one = reference.clone();
+        let mut blocked = reference.clone();
+        let mut scratch = SplatScratch::new(0, 0, 16, 16, gauss);
+        for &(p, l) in &samples {
+            reference.splat(p, l);
+            scratch.splat(p, l);
+            one_by_one.add_scratch(&mut scratch);
+        }
+        assert_eq!(one_by_one, reference);
+        for &(p, l) in &samples {
+            scratch.splat(p, l);
+        }
+        blocked.add_scratch(&mut scratch);
+        let (a, _) = reference.develop([0, 0, 16, 16], 1, 1);
+        let (b, _) = blocked.develop([0, 0, 16, 16], 1, 1);
+        for (a, b) in a.pixels.iter().zip(&b.pixels) {
+            assert!((*a - *b).abs().max_element() <= 1e-5 * a.abs().max_element().max(1.0));
+        }
+        // the block was zeroed
+        let mut empty = FilmSums::new(SumKind::Weighted, 0, 0, 16, 16, gauss);
+        empty.add_scratch(&mut scratch);
+        assert!(empty.values().iter().all(|v| *v == 0));
     }
 
     /// A particle splat's shares sum to its value where the whole footprint is inside the
