@@ -15,7 +15,7 @@ the manifests' shell and the paths the pods agree on; the scheduling itself is K
 --shards overrides both `completions` and SHARDS (they must agree in the manifests too);
 --scene is copied to where the manifests' SCENE points, under the frame folder (a Mitsuba
 scene's meshes must then sit beside it: copy its folder with --scene-dir instead). The final
-image is the merge pod's OUTPUT, under the frame folder.
+image is the merge pod's OUTPUT, under the frame folder, or --output.
 """
 
 import argparse
@@ -83,6 +83,7 @@ def main():
     parser.add_argument("--shards", type=int, help="N: overrides completions and SHARDS")
     parser.add_argument("--render-args", help="overrides RENDER_ARGS of the shard pods")
     parser.add_argument("--parallelism", type=int, default=2, help="pods at once (default 2)")
+    parser.add_argument("--output", help="overrides the merge pod's OUTPUT (a local path)")
     parser.add_argument("--frame", help="the local folder for the volume (default: a temporary one)")
     parser.add_argument("--shards-job", default=str(HERE / "shards-job.yaml"))
     parser.add_argument("--merge-job", default=str(HERE / "merge-job.yaml"))
@@ -130,7 +131,10 @@ def main():
     print(f"job {name}: Complete")
 
     merge_name = merge_job["metadata"]["name"]
-    argv, env = pod_command(merge_container, merge_mount, frame, {"SHARDS": str(shards)})
+    merge_overrides = {"SHARDS": str(shards)}
+    if args.output:
+        merge_overrides["OUTPUT"] = str(Path(args.output).resolve())
+    argv, env = pod_command(merge_container, merge_mount, frame, merge_overrides)
     code = run_pod(merge_name, argv, env, bin_dir)
     print(f"job {merge_name}: {'Complete' if code == 0 else 'Failed'}")
     if code == 0:
