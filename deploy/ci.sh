@@ -70,12 +70,14 @@ check "GNU parallel, $shards shards, PNG" "$work/parallel.png" "$work/one.png"
 # A farm that lost a part must get an error, not an image: merge all parts but the last.
 SNELL=$snell deploy/parallel/render.sh -j 2 --keep-parts --parts "$work/kept" "$scene" "$shards" \
     "$work/kept.exr" "${opts[@]}" >/dev/null
-if "$snell" merge "$work"/kept/part_{0..2}.exr -o "$work/incomplete.exr" 2>"$work/incomplete.log"; then
-    fail "snell merge of 3 of 4 parts succeeded"
+all_but_last=()
+for ((k = 0; k < shards - 1; k++)); do all_but_last+=("$work/kept/part_$k.exr"); done
+if "$snell" merge "${all_but_last[@]}" -o "$work/incomplete.exr" 2>"$work/incomplete.log"; then
+    fail "snell merge of $((shards - 1)) of $shards parts succeeded"
 elif [[ -e $work/incomplete.exr ]]; then
-    fail "snell merge of 3 of 4 parts failed but wrote $work/incomplete.exr"
+    fail "snell merge of $((shards - 1)) of $shards parts failed but wrote $work/incomplete.exr"
 else
-    echo "deploy: ok: a merge of 3 of 4 parts is refused: $(head -n 1 "$work/incomplete.log")"
+    echo "deploy: ok: a merge of $((shards - 1)) of $shards parts is refused: $(head -n 1 "$work/incomplete.log")"
     passed=$((passed + 1))
 fi
 
