@@ -9,21 +9,24 @@ SCENES (default the Cornell box of ../shared and scenes/bench/dragon_area.xml), 
 to write the medians as JSON too.
 
 For each scene, at its own resolution:
-1. The fixed cost of one process: `snell render --spp 1 --threads 1 --stats`, its wall time
-   split into loading (of which the BVH build, as --stats prints them), the 1-spp render, and
-   the rest (process start, parsing the command line, writing the image, exit).
-2. The cost of a sample: `snell render --spp SPP --threads 1 --stats`, rendering time / SPP
-   (one sample of every pixel on one core), and the one-machine render on all cores (the
-   baseline, `--threads` default).
+1. The fixed cost of a process: `snell render --spp 1 --width 1 --height 1 --threads 1
+   --stats`, its wall and CPU time, the wall time split into loading (of which the BVH build,
+   as --stats prints them) and the rest (process start, hashing the scene's files, writing
+   the image, exit).
+2. The cost of a sample of every pixel: `snell render --spp SPP --threads 1`, (CPU time -
+   fixed CPU time) / SPP, and the one-machine render on all cores (the baseline).
 3. For N in SHARDS: the frame as N shards run by GNU parallel (deploy/parallel/render.sh) on
    this machine's cores, min(N, cores) shards at a time with cores / min(N, cores) threads
    each, then `snell merge`: the wall time of it all, the merge alone (timed again on the kept
-   parts), and the efficiency E(N) = one-machine time / sharded time (1 = no cost at all).
+   parts), and the efficiency E(N) = one-machine time / sharded time (1 = no cost at all),
+   in wall time and in CPU time (user + system of every process, which other processes on a
+   shared machine change much less).
 Rounds alternate the measurements, so a drift of the machine's speed hits all of them.
 """
 import json
 import os
 import re
+import resource
 import statistics
 import subprocess
 import sys
@@ -35,14 +38,22 @@ repo = os.path.dirname(here)
 cores = os.cpu_count() or 1
 
 
+def children_cpu():
+    """CPU seconds (user + system) of all the waited-for descendants so far."""
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
 def timed(cmd, **kw):
-    """Wall seconds and standard error of a command that must succeed."""
+    """Wall seconds, CPU seconds (the command and every process it waited for) and standard
+    error of a command that must succeed."""
+    cpu0 = children_cpu()
     start = time.perf_counter()
     result = subprocess.run(cmd, capture_output=True, text=True, **kw)
     wall = time.perf_counter() - start
     if result.returncode != 0:
         sys.exit(f"failed ({result.returncode}): {' '.join(cmd)}\n{result.stderr}")
-    return wall, result.stderr
+    return wall, children_cpu() - cpu0, result.stderr
 
 
 def stats(stderr):
@@ -54,37 +65,52 @@ def stats(stderr):
     return float(load.group(1)), float(load.group(2)), float(rend.group(1))
 
 
+def fit(xs, ys):
+    """a, b of the least-squares line y = a + b x."""
+    mx, my = statistics.fmean(xs), statistics.fmean(ys)
+    b = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
+    return my - b * mx, b
+
+
 def measure_round(snell, scene, spp, shard_counts, work, out):
     exr = os.path.join(work, "frame.exr")
     base = [snell, "render", scene, "--quiet", "-o", exr]
 
-    # 1. One process at 1 spp on one thread: the fixed cost.
-    wall, err = timed([snell, "render", scene, "--spp", "1", "--threads", "1", "--stats", "-o", exr])
+    # 1. The fixed cost of a process: one sample of a 1x1 image on one thread, so that all
+    # but nothing of it is starting, reading the scene, building the BVH and exiting.
+    wall, cpu1, err = timed([snell, "render", scene, "--spp", "1", "--width", "1", "--height", "1",
+                             "--threads", "1", "--stats", "-o", exr])
     load, bvh, render1 = stats(err)
     out["fixed_wall"].append(wall)
+    out["fixed_cpu"].append(cpu1)
     out["load"].append(load)
     out["bvh"].append(bvh)
     out["process"].append(wall - load - render1)
 
-    # 2. The per-sample cost on one core, and the one-machine render on all cores.
-    _, err = timed([snell, "render", scene, "--spp", str(spp), "--threads", "1", "--stats", "-o", exr])
-    out["sample_1core"].append(stats(err)[2] / spp)
-    wall, _ = timed(base + ["--spp", str(spp)])
+    # 2. The cost of a sample of every pixel on one core, in CPU seconds (which other
+    # processes on the machine change much less than they change wall times), and the
+    # one-machine render on all cores.
+    _, cpu_s, _ = timed([snell, "render", scene, "--spp", str(spp), "--threads", "1", "-o", exr])
+    out["cpu_sample"].append((cpu_s - cpu1) / spp)
+    wall, cpu, _ = timed(base + ["--spp", str(spp)])
     out["one_machine"].append(wall)
+    out["one_machine_cpu"].append(cpu)
 
     # 3. N shards by GNU parallel on this machine, then the merge.
     for n in shard_counts:
         jobs = min(n, cores)
         threads = max(1, cores // jobs)
         parts = os.path.join(work, f"parts{n}")
-        wall, _ = timed([os.path.join(repo, "deploy/parallel/render.sh"), "-j", str(jobs),
+        wall, cpu, _ = timed([os.path.join(repo, "deploy/parallel/render.sh"), "-j", str(jobs),
                          "-t", str(threads), "--keep-parts", "--parts", parts, scene, str(n),
                          os.path.join(work, f"sharded{n}.exr"), "--spp", str(spp)],
                         env=dict(os.environ, SNELL=snell))
         out[f"sharded_{n}"].append(wall)
+        out[f"sharded_cpu_{n}"].append(cpu)
         files = [os.path.join(parts, f"part_{k}.exr") for k in range(n)]
-        merge_wall, _ = timed([snell, "merge", *files, "-o", os.path.join(work, "merged.exr")])
+        merge_wall, merge_cpu, _ = timed([snell, "merge", *files, "-o", os.path.join(work, "merged.exr")])
         out[f"merge_{n}"].append(merge_wall)
+        out[f"merge_cpu_{n}"].append(merge_cpu)
         out[f"part_bytes_{n}"].append(os.path.getsize(files[0]))
         for f in files:
             os.remove(f)
@@ -100,44 +126,63 @@ def main():
     scenes = os.environ.get("SCENES", " ".join(default)).split()
 
     results = {}
+    loads = []
     with tempfile.TemporaryDirectory(prefix="snell-shards-") as work:
         samples = {s: {} for s in scenes}
         for r in range(rounds):
             for scene in scenes:
                 out = samples[scene]
-                keys = ["fixed_wall", "load", "bvh", "process", "sample_1core", "one_machine"]
-                keys += [f"{k}_{n}" for n in shard_counts for k in ("sharded", "merge", "part_bytes")]
+                keys = ["fixed_wall", "fixed_cpu", "load", "bvh", "process", "cpu_sample",
+                        "one_machine", "one_machine_cpu"]
+                keys += [f"{k}_{n}" for n in shard_counts
+                         for k in ("sharded", "sharded_cpu", "merge", "merge_cpu", "part_bytes")]
                 for k in keys:
                     out.setdefault(k, [])
                 measure_round(snell, scene, spp, shard_counts, work, out)
-            print(f"round {r + 1}/{rounds} done", file=sys.stderr)
+            loads.append(os.getloadavg()[0])
+            print(f"round {r + 1}/{rounds} done, load average {loads[-1]:.1f}", file=sys.stderr)
         for scene in scenes:
             results[scene] = {k: statistics.median(v) for k, v in samples[scene].items()}
 
-    print(f"{cores} cores, {spp} spp, medians of {rounds} rounds, {snell}")
+    print(f"{cores} cores, {spp} spp, medians of {rounds} rounds, {snell}; load average "
+          f"after each round: {', '.join(f'{x:.1f}' for x in loads)}")
     print()
-    print("| scene | process start+exit | loading | of which BVH | fixed cost t0 | "
-          "one sample of every pixel, 1 core | one-machine render |")
-    print("| --- | ---: | ---: | ---: | ---: | ---: | ---: |")
+    print("| scene | process, wall | of which loading | of which BVH | of which the rest | "
+          "process, CPU | one sample of every pixel, CPU | one-machine render, wall (CPU) |")
+    print("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
     for scene, m in results.items():
         name = os.path.relpath(scene, repo)
-        print(f"| `{name}` | {m['process']:.3f} s | {m['load']:.3f} s | {m['bvh']:.3f} s | "
-              f"{m['process'] + m['load']:.3f} s | {m['sample_1core']:.4f} s | {m['one_machine']:.2f} s |")
+        print(f"| `{name}` | {m['fixed_wall']:.3f} s | {m['load']:.3f} s | {m['bvh']:.3f} s | "
+              f"{m['process']:.3f} s | {m['fixed_cpu']:.3f} s | {m['cpu_sample']:.4f} s | "
+              f"{m['one_machine']:.2f} s ({m['one_machine_cpu']:.2f} s) |")
     print()
-    print("| scene | N | shards at once x threads | wall, shards + merge | merge alone | "
-          "part size | efficiency E(N) |")
-    print("| --- | ---: | ---: | ---: | ---: | ---: | ---: |")
+    print("| scene | N | shards at once x threads | wall, shards + merge | CPU, shards + merge | "
+          "merge alone, wall (CPU) | part size | E(N), wall | E(N), CPU |")
+    print("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
     for scene, m in results.items():
         name = os.path.relpath(scene, repo)
         for n in shard_counts:
             jobs = min(n, cores)
             wall = m[f"sharded_{n}"]
-            print(f"| `{name}` | {n} | {jobs} x {max(1, cores // jobs)} | {wall:.2f} s | "
-                  f"{m[f'merge_{n}']:.3f} s | {m[f'part_bytes_{n}'] / 1024:.0f} KiB | "
-                  f"{m['one_machine'] / wall:.3f} |")
+            cpu = m[f"sharded_cpu_{n}"]
+            print(f"| `{name}` | {n} | {jobs} x {max(1, cores // jobs)} | {wall:.2f} s | {cpu:.2f} s | "
+                  f"{m[f'merge_{n}']:.3f} s ({m[f'merge_cpu_{n}']:.3f} s) | "
+                  f"{m[f'part_bytes_{n}'] / 1024:.0f} KiB | {m['one_machine'] / wall:.3f} | "
+                  f"{m['one_machine_cpu'] / cpu:.3f} |")
+    print()
+    print("Least-squares lines through the N = " + ", ".join(map(str, shard_counts)) + " runs:")
+    for scene, m in results.items():
+        name = os.path.relpath(scene, repo)
+        a, b = fit(shard_counts, [m[f"sharded_cpu_{n}"] for n in shard_counts])
+        ma, mb = fit(shard_counts, [m[f"merge_cpu_{n}"] for n in shard_counts])
+        m["fit_cpu"] = [a, b]
+        m["fit_merge_cpu"] = [ma, mb]
+        print(f"- `{name}`: CPU of shards + merge = {a:.2f} s + N x {b:.3f} s; "
+              f"CPU of the merge = {ma:.3f} s + N x {mb:.4f} s")
     if os.environ.get("JSON"):
         with open(os.environ["JSON"], "w") as f:
-            json.dump({"cores": cores, "spp": spp, "rounds": rounds, "results": results}, f, indent=1)
+            json.dump({"cores": cores, "spp": spp, "rounds": rounds, "load_averages": loads,
+                       "results": results}, f, indent=1)
 
 
 if __name__ == "__main__":
