@@ -69,7 +69,7 @@ if ! command -v slurmctld >/dev/null || ! command -v munged >/dev/null; then
     apt-get update -qq
     apt-get install -y -qq slurm-wlm munge >/dev/null
 fi
-echo "installed: $(slurmctld -V), munge $(munged --version | awk '{print $2}')"
+echo "installed: $(slurmctld -V), $(munged --version | awk '{print $1}')"
 
 # 2. munge: a key (the package may have made one), then the daemon as the munge user.
 if [[ ! -s /etc/munge/munge.key ]]; then
