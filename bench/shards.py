@@ -13,8 +13,11 @@ For each scene, at its own resolution:
    --stats`, its wall and CPU time, the wall time split into loading (of which the BVH build,
    as --stats prints them) and the rest (process start, hashing the scene's files, writing
    the image, exit).
-2. The cost of a sample of every pixel: `snell render --spp SPP --threads 1`, (CPU time -
-   fixed CPU time) / SPP, and the one-machine render on all cores (the baseline).
+2. A shard's fixed cost and the cost of a sample of every pixel: the line through the CPU
+   times of `snell render --shard 0/1 --threads 1` at 1 and SPP spp (the fixed cost is all
+   that a shard costs whatever its samples: the process, loading, the BVH, and what goes with
+   the image's pixels, such as the part file); and the one-machine render on all cores (the
+   baseline).
 3. For N in SHARDS: the frame as N shards run by GNU parallel (deploy/parallel/render.sh) on
    this machine's cores, min(N, cores) shards at a time with cores / min(N, cores) threads
    each, then `snell merge`: the wall time of it all, the merge alone (timed again on the kept
@@ -65,6 +68,13 @@ def stats(stderr):
     return float(load.group(1)), float(load.group(2)), float(rend.group(1))
 
 
+def pixels(snell, scene, work):
+    """The scene's image size in pixels, from the summary line of a 1-spp render."""
+    _, _, err = timed([snell, "render", scene, "--spp", "1", "-o", os.path.join(work, "size.exr")])
+    w, h = re.search(r": (\d+)x(\d+) at", err).groups()
+    return int(w) * int(h)
+
+
 def fit(xs, ys):
     """a, b of the least-squares line y = a + b x."""
     mx, my = statistics.fmean(xs), statistics.fmean(ys)
@@ -87,11 +97,19 @@ def measure_round(snell, scene, spp, shard_counts, work, out):
     out["bvh"].append(bvh)
     out["process"].append(wall - load - render1)
 
-    # 2. The cost of a sample of every pixel on one core, in CPU seconds (which other
-    # processes on the machine change much less than they change wall times), and the
-    # one-machine render on all cores.
-    _, cpu_s, _ = timed([snell, "render", scene, "--spp", str(spp), "--threads", "1", "-o", exr])
-    out["cpu_sample"].append((cpu_s - cpu1) / spp)
+    # 2. A shard's cost against its samples, in CPU seconds (which other processes on the
+    # machine change much less than they change wall times): the whole frame as one part
+    # (--shard 0/1) on one core at 1 and at SPP samples per pixel. The line through them:
+    # CPU = fixed + spp x sample, where `fixed` is all that a shard costs whatever its samples
+    # (the process, loading, the BVH, and what goes with the image's pixels: the film, the
+    # part's file), and `sample` the cost of one sample of every pixel.
+    part = os.path.join(work, "part.exr")
+    one_part = [snell, "render", scene, "--shard", "0/1", "--threads", "1", "--quiet", "-o", part]
+    _, cpu_p1, _ = timed(one_part + ["--spp", "1"])
+    _, cpu_ps, _ = timed(one_part + ["--spp", str(spp)])
+    sample = (cpu_ps - cpu_p1) / (spp - 1)
+    out["cpu_sample"].append(sample)
+    out["cpu_shard_fixed"].append(cpu_p1 - sample)
     wall, cpu, _ = timed(base + ["--spp", str(spp)])
     out["one_machine"].append(wall)
     out["one_machine_cpu"].append(cpu)
@@ -133,7 +151,7 @@ def main():
             for scene in scenes:
                 out = samples[scene]
                 keys = ["fixed_wall", "fixed_cpu", "load", "bvh", "process", "cpu_sample",
-                        "one_machine", "one_machine_cpu"]
+                        "cpu_shard_fixed", "one_machine", "one_machine_cpu"]
                 keys += [f"{k}_{n}" for n in shard_counts
                          for k in ("sharded", "sharded_cpu", "merge", "merge_cpu", "part_bytes")]
                 for k in keys:
@@ -143,18 +161,29 @@ def main():
             print(f"round {r + 1}/{rounds} done, load average {loads[-1]:.1f}", file=sys.stderr)
         for scene in scenes:
             results[scene] = {k: statistics.median(v) for k, v in samples[scene].items()}
+            results[scene]["pixels"] = pixels(snell, scene, work)
 
     print(f"{cores} cores, {spp} spp, medians of {rounds} rounds, {snell}; load average "
           f"after each round: {', '.join(f'{x:.1f}' for x in loads)}")
     print()
-    print("| scene | process, wall | of which loading | of which BVH | of which the rest | "
-          "process, CPU | one sample of every pixel, CPU | one-machine render, wall (CPU) |")
-    print("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
+    print("A process that renders a 1x1 image (start, load, BVH, exit):")
+    print()
+    print("| scene | wall | of which loading | of which BVH | of which the rest | CPU |")
+    print("| --- | ---: | ---: | ---: | ---: | ---: |")
     for scene, m in results.items():
         name = os.path.relpath(scene, repo)
         print(f"| `{name}` | {m['fixed_wall']:.3f} s | {m['load']:.3f} s | {m['bvh']:.3f} s | "
-              f"{m['process']:.3f} s | {m['fixed_cpu']:.3f} s | {m['cpu_sample']:.4f} s | "
-              f"{m['one_machine']:.2f} s ({m['one_machine_cpu']:.2f} s) |")
+              f"{m['process']:.3f} s | {m['fixed_cpu']:.3f} s |")
+    print()
+    print(f"A shard of the whole image (--shard 0/1, one thread) at 1 and {spp} spp, CPU:")
+    print()
+    print("| scene | pixels | fixed cost of a shard | of which the 1x1 process | "
+          "one sample of every pixel | one-machine render, wall (CPU) |")
+    print("| --- | ---: | ---: | ---: | ---: | ---: |")
+    for scene, m in results.items():
+        name = os.path.relpath(scene, repo)
+        print(f"| `{name}` | {m['pixels']} | {m['cpu_shard_fixed']:.3f} s | {m['fixed_cpu']:.3f} s | "
+              f"{m['cpu_sample']:.4f} s | {m['one_machine']:.2f} s ({m['one_machine_cpu']:.2f} s) |")
     print()
     print("| scene | N | shards at once x threads | wall, shards + merge | CPU, shards + merge | "
           "merge alone, wall (CPU) | part size | E(N), wall | E(N), CPU |")

@@ -46,6 +46,8 @@ if ! command -v parallel >/dev/null; then
 fi
 # GNU parallel asks once that its citation notice be acknowledged; --will-cite does that here.
 mkdir -p "$HOME/.parallel" && touch "$HOME/.parallel/will-cite"
+# Where pip puts the commands of the packages it installs (pyenv's shims may lag behind).
+PATH=$PATH:$(python3 -c 'import sysconfig; print(sysconfig.get_path("scripts"))')
 pip_install() { # PACKAGE COMMAND: is COMMAND there, after a pip install if need be?
     command -v "$2" >/dev/null && return 0
     echo "deploy: installing $1 (pip)"
