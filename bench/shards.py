@@ -3,10 +3,14 @@
 
 Usage (after cargo build --release; needs GNU parallel):
   python3 bench/shards.py [ROUNDS]            # default 3 rounds; medians are reported
+  python3 bench/shards.py --report FILE.json  # the tables again from a JSON= run's file
+  python3 bench/shards.py --instructions      # the work of sharding in instructions (valgrind)
 
 Env: SNELL (default target/release/snell), SPP (default 64), SHARDS (default 1,2,4,8),
 SCENES (default the Cornell box of ../shared and scenes/bench/dragon_area.xml), JSON=FILE
-to write the medians as JSON too.
+to write the medians as JSON too; for the prediction (4. below): PREDICT_SPP (default
+1024,16384), MACHINES (default 1,10,100), BANDWIDTH_MBPS (default 125, i.e. 1 Gbit/s: an
+assumption, not measured here).
 
 For each scene, at its own resolution:
 1. The fixed cost of a process: `snell render --spp 1 --width 1 --height 1 --threads 1
@@ -24,6 +28,8 @@ For each scene, at its own resolution:
    parts), and the efficiency E(N) = one-machine time / sharded time (1 = no cost at all),
    in wall time and in CPU time (user + system of every process, which other processes on a
    shared machine change much less).
+4. The model of docs/render-farm.md with these figures: the wall time of one frame on P
+   machines like this one, one shard each, and its efficiency.
 Rounds alternate the measurements, so a drift of the machine's speed hits all of them.
 """
 import json
@@ -35,6 +41,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from concurrent.futures import ThreadPoolExecutor
 
 here = os.path.dirname(os.path.abspath(__file__))
 repo = os.path.dirname(here)
@@ -134,8 +141,7 @@ def measure_round(snell, scene, spp, shard_counts, work, out):
             os.remove(f)
 
 
-def main():
-    rounds = int(sys.argv[1]) if len(sys.argv) > 1 else 3
+def measure(rounds):
     snell = os.path.abspath(os.environ.get("SNELL", os.path.join(repo, "target/release/snell")))
     spp = int(os.environ.get("SPP", "64"))
     shard_counts = [int(n) for n in os.environ.get("SHARDS", "1,2,4,8").split(",")]
@@ -162,16 +168,38 @@ def main():
         for scene in scenes:
             results[scene] = {k: statistics.median(v) for k, v in samples[scene].items()}
             results[scene]["pixels"] = pixels(snell, scene, work)
+    return {"cores": cores, "spp": spp, "rounds": rounds, "snell": snell, "shards": shard_counts,
+            "load_averages": loads, "results": {os.path.relpath(k, repo): v for k, v in results.items()}}
 
-    print(f"{cores} cores, {spp} spp, medians of {rounds} rounds, {snell}; load average "
-          f"after each round: {', '.join(f'{x:.1f}' for x in loads)}")
+
+def predict(m, cores_per_machine, spp, machines, bandwidth):
+    """Wall seconds of a frame of `spp` samples on `machines` machines of `cores_per_machine`
+    cores, one shard each, by the model of docs/render-farm.md, and the parts of that time."""
+    fixed = m["cpu_shard_fixed"]
+    render = spp * m["cpu_sample"] / (machines * cores_per_machine)
+    merge_a, merge_b = m["fit_merge_cpu"]
+    merge = merge_a + machines * merge_b if machines > 1 else 0.0
+    part_bytes = m[f"part_bytes_{max(data_shards(m))}"]
+    transfer = machines * part_bytes / (bandwidth * 1e6) if machines > 1 else 0.0
+    return fixed + render + merge + transfer, fixed, render, merge, transfer
+
+
+def data_shards(m):
+    return sorted(int(k.split("_")[1]) for k in m if k.startswith("sharded_") and "cpu" not in k)
+
+
+def report(data):
+    spp = data["spp"]
+    shard_counts = data["shards"]
+    results = data["results"]
+    print(f"{data['cores']} cores, {spp} spp, medians of {data['rounds']} rounds, {data['snell']}; "
+          f"load average after each round: {', '.join(f'{x:.1f}' for x in data['load_averages'])}")
     print()
     print("A process that renders a 1x1 image (start, load, BVH, exit):")
     print()
     print("| scene | wall | of which loading | of which BVH | of which the rest | CPU |")
     print("| --- | ---: | ---: | ---: | ---: | ---: |")
-    for scene, m in results.items():
-        name = os.path.relpath(scene, repo)
+    for name, m in results.items():
         print(f"| `{name}` | {m['fixed_wall']:.3f} s | {m['load']:.3f} s | {m['bvh']:.3f} s | "
               f"{m['process']:.3f} s | {m['fixed_cpu']:.3f} s |")
     print()
@@ -180,38 +208,117 @@ def main():
     print("| scene | pixels | fixed cost of a shard | of which the 1x1 process | "
           "one sample of every pixel | one-machine render, wall (CPU) |")
     print("| --- | ---: | ---: | ---: | ---: | ---: |")
-    for scene, m in results.items():
-        name = os.path.relpath(scene, repo)
+    for name, m in results.items():
         print(f"| `{name}` | {m['pixels']} | {m['cpu_shard_fixed']:.3f} s | {m['fixed_cpu']:.3f} s | "
               f"{m['cpu_sample']:.4f} s | {m['one_machine']:.2f} s ({m['one_machine_cpu']:.2f} s) |")
     print()
     print("| scene | N | shards at once x threads | wall, shards + merge | CPU, shards + merge | "
           "merge alone, wall (CPU) | part size | E(N), wall | E(N), CPU |")
     print("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
-    for scene, m in results.items():
-        name = os.path.relpath(scene, repo)
+    for name, m in results.items():
         for n in shard_counts:
-            jobs = min(n, cores)
+            jobs = min(n, data["cores"])
             wall = m[f"sharded_{n}"]
             cpu = m[f"sharded_cpu_{n}"]
-            print(f"| `{name}` | {n} | {jobs} x {max(1, cores // jobs)} | {wall:.2f} s | {cpu:.2f} s | "
-                  f"{m[f'merge_{n}']:.3f} s ({m[f'merge_cpu_{n}']:.3f} s) | "
+            print(f"| `{name}` | {n} | {jobs} x {max(1, data['cores'] // jobs)} | {wall:.2f} s | "
+                  f"{cpu:.2f} s | {m[f'merge_{n}']:.3f} s ({m[f'merge_cpu_{n}']:.3f} s) | "
                   f"{m[f'part_bytes_{n}'] / 1024:.0f} KiB | {m['one_machine'] / wall:.3f} | "
                   f"{m['one_machine_cpu'] / cpu:.3f} |")
     print()
     print("Least-squares lines through the N = " + ", ".join(map(str, shard_counts)) + " runs:")
-    for scene, m in results.items():
-        name = os.path.relpath(scene, repo)
+    for name, m in results.items():
         a, b = fit(shard_counts, [m[f"sharded_cpu_{n}"] for n in shard_counts])
         ma, mb = fit(shard_counts, [m[f"merge_cpu_{n}"] for n in shard_counts])
         m["fit_cpu"] = [a, b]
         m["fit_merge_cpu"] = [ma, mb]
         print(f"- `{name}`: CPU of shards + merge = {a:.2f} s + N x {b:.3f} s; "
               f"CPU of the merge = {ma:.3f} s + N x {mb:.4f} s")
+
+    # The model's prediction for farms of machines like this one.
+    bandwidth = float(os.environ.get("BANDWIDTH_MBPS", "125"))
+    predict_spp = [int(x) for x in os.environ.get("PREDICT_SPP", "1024,16384").split(",")]
+    machines = [int(x) for x in os.environ.get("MACHINES", "1,10,100").split(",")]
+    print()
+    print(f"Predicted wall time of one frame on P machines of {data['cores']} cores, one shard "
+          f"each, parts sent to the merging machine at {bandwidth:g} MB/s:")
+    print()
+    print("| scene | spp | P | shard's fixed cost | its samples | merge | parts' transfer | "
+          "frame | speed-up | efficiency |")
+    print("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
+    for name, m in results.items():
+        for s in predict_spp:
+            one = predict(m, data["cores"], s, 1, bandwidth)[0]
+            for p in machines:
+                t, fixed, render, merge, transfer = predict(m, data["cores"], s, p, bandwidth)
+                print(f"| `{name}` | {s} | {p} | {fixed:.2f} s | {render:.2f} s | {merge:.2f} s | "
+                      f"{transfer:.2f} s | {t:.2f} s | {one / t:.1f} | {one / t / p:.2f} |")
+
+
+def instructions(cmd):
+    """Instructions the command executes (valgrind's cachegrind, no cache simulation): the
+    same count on every run, whatever else the machine is doing."""
+    result = subprocess.run(["valgrind", "--tool=cachegrind", "--cache-sim=no", "--branch-sim=no",
+                             "--cachegrind-out-file=/dev/null", *cmd], capture_output=True, text=True)
+    if result.returncode != 0:
+        sys.exit(f"failed ({result.returncode}): {' '.join(cmd)}\n{result.stderr}")
+    return int(re.search(r"I\s+refs:\s+([\d,]+)", result.stderr).group(1).replace(",", ""))
+
+
+def count_instructions():
+    """The work of sharding, in instructions: a 1x1 process, whole-image shards at 1 and 4
+    spp, and every shard of a frame of SPP_INSTR (default 8) spp in N = SHARDS shards, each on
+    one thread, with the merge of its parts."""
+    snell = os.path.abspath(os.environ.get("SNELL", os.path.join(repo, "target/release/snell")))
+    spp = int(os.environ.get("SPP_INSTR", "8"))
+    shard_counts = [int(n) for n in os.environ.get("SHARDS", "1,2,4,8").split(",")]
+    default = [os.path.join(repo, "../shared/scenes/mitsuba/cbox.xml"),
+               os.path.join(repo, "scenes/bench/dragon_area.xml")]
+    scenes = os.environ.get("SCENES", " ".join(default)).split()
+    with tempfile.TemporaryDirectory(prefix="snell-shards-instr-") as work, \
+            ThreadPoolExecutor(max_workers=cores) as pool:
+        print(f"Instructions (valgrind --tool=cachegrind), one thread a process; the frame at {spp} spp:")
+        print()
+        print("| scene | 1x1 process | whole-image shard, fixed | a sample of every pixel | N | "
+              "shards | merge | all | work against N = 1 |")
+        print("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
+        for scene in scenes:
+            name = os.path.relpath(scene, repo)
+            render = [snell, "render", scene, "--threads", "1", "--quiet"]
+            proc, i1, i4 = pool.map(instructions, [
+                render + ["--spp", "1", "--width", "1", "--height", "1", "-o", f"{work}/a.exr"],
+                render + ["--spp", "1", "--shard", "0/1", "-o", f"{work}/b.exr"],
+                render + ["--spp", "4", "--shard", "0/1", "-o", f"{work}/c.exr"]])
+            sample = (i4 - i1) / 3
+            fixed = i1 - sample
+            base = None
+            for n in shard_counts:
+                parts = [f"{work}/{n}_{k}.exr" for k in range(n)]
+                shards = sum(pool.map(instructions, [
+                    render + ["--spp", str(spp), "--shard", f"{k}/{n}", "-o", parts[k]]
+                    for k in range(n)]))
+                merge = instructions([snell, "merge", *parts, "-o", f"{work}/m.exr", "--quiet"])
+                total = shards + merge
+                base = base or total
+                print(f"| `{name}` | {proc / 1e9:.3f} G | {fixed / 1e9:.3f} G | {sample / 1e9:.3f} G | "
+                      f"{n} | {shards / 1e9:.2f} G | {merge / 1e9:.3f} G | {total / 1e9:.2f} G | "
+                      f"{total / base:.3f} |")
+                for f in parts:
+                    os.remove(f)
+
+
+def main():
+    if len(sys.argv) > 1 and sys.argv[1] == "--instructions":
+        count_instructions()
+        return
+    if len(sys.argv) > 2 and sys.argv[1] == "--report":
+        with open(sys.argv[2]) as f:
+            report(json.load(f))
+        return
+    data = measure(int(sys.argv[1]) if len(sys.argv) > 1 else 3)
     if os.environ.get("JSON"):
         with open(os.environ["JSON"], "w") as f:
-            json.dump({"cores": cores, "spp": spp, "rounds": rounds, "load_averages": loads,
-                       "results": results}, f, indent=1)
+            json.dump(data, f, indent=1)
+    report(data)
 
 
 if __name__ == "__main__":
