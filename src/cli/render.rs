@@ -87,6 +87,10 @@ pub struct RenderArgs {
     /// Seconds between checkpoints.
     #[arg(long, value_name = "SECONDS", default_value_t = 60.0, value_parser = parse_seconds)]
     checkpoint_every: f64,
+    /// Samples per pixel of each pass (default: the first pass one, the next sized to take
+    /// about two seconds each). The image does not depend on it.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+    pass_samples: Option<u32>,
     /// Continue the render saved in this part file (a checkpoint, or a shard's part): its
     /// samples are kept and only the rest are rendered; the image is the same bits as a render
     /// of all of them at once. With the independent or sobol sampler, --spp may be raised.
@@ -284,6 +288,17 @@ pub fn run(args: RenderArgs) -> Result<u8, String> {
     output
         .check_space(settings.image.width, settings.image.height)
         .map_err(|e| e.to_string())?;
+    if args.shard.is_some() {
+        // a part holds 128-bit sums, uncompressed at most
+        let bytes: u64 = acc
+            .layers
+            .iter()
+            .map(|l| l.values().len() as u64 * 16)
+            .sum();
+        output
+            .check_bytes(bytes + (64 << 10))
+            .map_err(|e| e.to_string())?;
+    }
     let checkpoint_temp = args
         .checkpoint
         .as_ref()
@@ -321,7 +336,12 @@ pub fn run(args: RenderArgs) -> Result<u8, String> {
     };
     let start = Instant::now();
     let already = acc.samples.clone();
-    let write_part = |acc: &Accumulation, target: &std::path::Path| -> Result<(), String> {
+    // a checkpoint goes to its own temporary file, which a second Ctrl-C removes, then takes
+    // the checkpoint's name
+    let write_checkpoint = |acc: &Accumulation, target: &std::path::Path| -> Result<(), String> {
+        let temp = checkpoint_temp
+            .as_deref()
+            .expect("a checkpoint's temporary file");
         let part = Part {
             job: job.clone().expect("a job for a part"),
             samples: acc.samples.clone(),
@@ -329,9 +349,14 @@ pub fn run(args: RenderArgs) -> Result<u8, String> {
             channels: output_channels(&scene, &settings),
             layers: acc.layers.clone(),
         };
-        OutputFile::create(target)
-            .and_then(|f| f.commit_part(&part))
-            .map_err(|e| e.to_string())
+        let written = part.write(temp).and_then(|()| {
+            std::fs::rename(temp, target)
+                .map_err(|e| format!("{}: cannot write the checkpoint: {e}", target.display()))
+        });
+        if written.is_err() {
+            let _ = std::fs::remove_file(temp);
+        }
+        written
     };
     let mut last_checkpoint = Instant::now();
     let mut checkpoint_error = None;
@@ -342,6 +367,7 @@ pub fn run(args: RenderArgs) -> Result<u8, String> {
             &settings,
             &mut acc,
             range.end,
+            args.pass_samples,
             &|| {
                 super::interrupt::requested().is_some()
                     || time_limit.is_some_and(|t| start.elapsed().as_secs_f64() >= t)
@@ -350,7 +376,7 @@ pub fn run(args: RenderArgs) -> Result<u8, String> {
             &mut |acc| {
                 if let Some(c) = &args.checkpoint {
                     if last_checkpoint.elapsed().as_secs_f64() >= args.checkpoint_every {
-                        if let Err(e) = write_part(acc, c) {
+                        if let Err(e) = write_checkpoint(acc, c) {
                             checkpoint_error.get_or_insert(e);
                         }
                         last_checkpoint = Instant::now();
@@ -382,7 +408,7 @@ pub fn run(args: RenderArgs) -> Result<u8, String> {
         };
     }
     if let Some(c) = &args.checkpoint {
-        write_part(&acc, c)?;
+        write_checkpoint(&acc, c)?;
     }
     let done = acc.samples.len() as u32;
     if args.shard.is_some() {
