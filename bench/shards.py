@@ -267,7 +267,7 @@ def instructions(cmd):
 def count_instructions():
     """The work of sharding, in instructions: a 1x1 process, whole-image shards at 1 and 4
     spp, and every shard of a frame of SPP_INSTR (default 8) spp in N = SHARDS shards, each on
-    one thread, with the merge of its parts."""
+    one thread in one pass (--pass-samples), with the merge of its parts."""
     snell = os.path.abspath(os.environ.get("SNELL", os.path.join(repo, "target/release/snell")))
     spp = int(os.environ.get("SPP_INSTR", "8"))
     shard_counts = [int(n) for n in os.environ.get("SHARDS", "1,2,4,8").split(",")]
@@ -283,7 +283,9 @@ def count_instructions():
         print("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
         for scene in scenes:
             name = os.path.relpath(scene, repo)
-            render = [snell, "render", scene, "--threads", "1", "--quiet"]
+            # One pass of all the samples: under valgrind, which runs far slower than the
+            # machine, passes sized by the clock would be one sample each.
+            render = [snell, "render", scene, "--threads", "1", "--quiet", "--pass-samples", "1024"]
             proc, i1, i4 = pool.map(instructions, [
                 render + ["--spp", "1", "--width", "1", "--height", "1", "-o", f"{work}/a.exr"],
                 render + ["--spp", "1", "--shard", "0/1", "-o", f"{work}/b.exr"],

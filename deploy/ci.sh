@@ -3,10 +3,11 @@
 # frame (the Cornell box of ../shared at 64x64, 10 spp) rendered as shards by GNU parallel, by
 # an Open Job Description job run with `openjd run`, and by the Kubernetes manifests' pod
 # commands (deploy/kubernetes/run_locally.py), each merged and compared byte for byte (cmp)
-# with the one-machine render of the same scene, seed and spp. The manifests are checked
-# against Kubernetes' schema when kubernetes-validate installs. GNU parallel is installed with
-# apt-get if missing (required); openjd-cli and kubernetes-validate with pip (each skipped with
-# a message if pip cannot install it). Slurm is not run here: deploy/RUN-LOG.md has its run.
+# with the one-machine render of the same scene, seed and spp; and a merge with a part missing,
+# which must fail. The manifests are checked against Kubernetes' schema where
+# kubernetes-validate is installed. GNU parallel is installed with apt-get if missing
+# (required); openjd-cli and PyYAML with pip (a step that needs one is skipped with a message
+# if pip cannot install it). Slurm is not run here: deploy/RUN-LOG.md has its run.
 #
 #   bash deploy/ci.sh            # SNELL=path/to/snell to use another binary
 set -euo pipefail
@@ -48,17 +49,20 @@ fi
 mkdir -p "$HOME/.parallel" && touch "$HOME/.parallel/will-cite"
 # Where pip puts the commands of the packages it installs (pyenv's shims may lag behind).
 PATH=$PATH:$(python3 -c 'import sysconfig; print(sysconfig.get_path("scripts"))')
-pip_install() { # PACKAGE COMMAND: is COMMAND there, after a pip install if need be?
-    command -v "$2" >/dev/null && return 0
-    echo "deploy: installing $1 (pip)"
-    python3 -m pip install -q --disable-pip-version-check "$1" >"$work/pip-$1.log" 2>&1 || {
-        echo "deploy: pip could not install $1:"
-        tail -n 3 "$work/pip-$1.log"
-        return 1
+# The Python tools, all missing ones in one pip run; each step below checks for its own.
+# kubernetes-validate is used where it is installed but not installed here: its 17,000 schema
+# files take two minutes to install (deploy/README.md says how to run it).
+missing=()
+command -v openjd >/dev/null || missing+=(openjd-cli)
+python3 -c "import yaml" 2>/dev/null || missing+=(pyyaml)
+if [[ ${#missing[@]} -gt 0 ]]; then
+    echo "deploy: installing ${missing[*]} (pip)"
+    python3 -m pip install -q --disable-pip-version-check "${missing[@]}" >"$work/pip.log" 2>&1 || {
+        echo "deploy: pip could not install ${missing[*]}:"
+        tail -n 3 "$work/pip.log"
     }
     hash -r
-    command -v "$2" >/dev/null
-}
+fi
 
 # The one-machine render, on all cores: the reference every merge must equal.
 "$snell" render "$scene" "${opts[@]}" -o "$work/one.exr" --quiet
@@ -84,7 +88,7 @@ else
 fi
 
 # 2. Open Job Description, all steps in one local session.
-if pip_install openjd-cli openjd; then
+if command -v openjd >/dev/null; then
     openjd check deploy/openjd/snell-frame.yaml
     if openjd run deploy/openjd/snell-frame.yaml --run-dependencies --step Merge \
         -p Scene="$scene" -p Shards="$shards" -p OutDir="$work/openjd-parts" \
@@ -101,7 +105,7 @@ else
 fi
 
 # 3. Kubernetes: the schema, then the pods' own commands run here.
-if pip_install kubernetes-validate kubernetes-validate; then
+if command -v kubernetes-validate >/dev/null; then
     if kubernetes-validate --strict deploy/kubernetes/*.yaml; then
         echo "deploy: ok: Kubernetes manifests valid (kubernetes-validate --strict)"
         passed=$((passed + 1))
@@ -109,7 +113,7 @@ if pip_install kubernetes-validate kubernetes-validate; then
         fail "kubernetes-validate"
     fi
 else
-    echo "deploy: skipped: the Kubernetes schema check (no kubernetes-validate)"
+    echo "deploy: skipped: the Kubernetes schema check (pip install kubernetes-validate to run it)"
 fi
 if python3 -c "import yaml" 2>/dev/null; then
     if python3 deploy/kubernetes/run_locally.py --snell "$snell" --scene "$scene" \
