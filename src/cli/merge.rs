@@ -2,7 +2,7 @@
 //! of a render farm), bit-identical to the render on one machine (docs/render-farm.md).
 
 use clap::Args;
-use snell::film::part::{merge, Part};
+use snell::film::part::merge_files;
 use snell::film::{ImageFormat, OutputFile, CHANNELS_NEED_EXR};
 use std::path::PathBuf;
 
@@ -35,11 +35,8 @@ pub fn run(args: MergeArgs) -> Result<(), String> {
         Some(v) => Some(OutputFile::create(v).map_err(|e| e.to_string())?),
         None => None,
     };
-    let mut parts = Vec::with_capacity(args.parts.len());
-    for path in &args.parts {
-        parts.push((path.clone(), Part::read(path)?));
-    }
-    let merged = merge(&parts)?;
+    // one part in memory at a time, beside the running sums
+    let merged = merge_files(&args.parts)?;
     let job = &merged.job;
     if merged.channels.named && output.format() == ImageFormat::Png {
         return Err(format!("{}: {CHANNELS_NEED_EXR}", args.output.display()));
@@ -73,7 +70,7 @@ pub fn run(args: MergeArgs) -> Result<(), String> {
             w,
             h,
             job.spp,
-            parts.len()
+            args.parts.len()
         );
     }
     Ok(())

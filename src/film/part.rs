@@ -378,7 +378,7 @@ impl Part {
 pub struct Merged {
     pub job: Job,
     pub channels: OutputChannels,
-    /// One per layer, over the job's window (and the border the parts' sums reach).
+    /// One per layer, over the whole image.
     pub layers: Vec<FilmSums>,
 }
 
@@ -386,119 +386,167 @@ pub struct Merged {
 /// different jobs or layouts, a window whose samples are missing or held twice, and windows
 /// that overlap or leave part of the job's window out.
 pub fn merge(parts: &[(PathBuf, Part)]) -> Result<Merged, String> {
-    let Some((first_path, first)) = parts.first() else {
-        return Err("no parts to merge".to_owned());
-    };
-    for (path, p) in &parts[1..] {
-        if let Some(d) = first.job.difference(&p.job) {
-            return Err(format!(
-                "{} and {} are parts of different jobs ({d})",
-                first_path.display(),
-                path.display()
-            ));
-        }
+    let mut merger = Merger::default();
+    for (path, part) in parts {
+        merger.add(path, part)?;
+    }
+    merger.finish()
+}
+
+/// Reads and merges the part files at `paths` one at a time, so that memory holds the running
+/// sums and one part, whatever their number (as [`merge`]).
+pub fn merge_files(paths: &[PathBuf]) -> Result<Merged, String> {
+    let mut merger = Merger::default();
+    for path in paths {
+        let part = Part::read(path)?;
+        merger.add(path, &part)?;
+    }
+    merger.finish()
+}
+
+/// The running sums of a merge, and what each part held (for the checks at the end).
+#[derive(Default)]
+struct Merger {
+    /// The first part, without its sums.
+    first: Option<(PathBuf, Part)>,
+    /// Each part's path, window and samples.
+    seen: Vec<(PathBuf, [u32; 4], Range<u32>)>,
+    /// One per layer, over the whole image (every part's sums lie in it).
+    layers: Vec<FilmSums>,
+}
+
+impl Merger {
+    fn add(&mut self, path: &Path, part: &Part) -> Result<(), String> {
         let layout = |p: &Part| p.layers.iter().map(|l| l.kind).collect::<Vec<_>>();
-        if p.channels != first.channels || layout(p) != layout(first) {
-            return Err(format!(
-                "{} and {} have different layers",
-                first_path.display(),
-                path.display()
-            ));
+        match &self.first {
+            Some((first_path, first)) => {
+                if let Some(d) = first.job.difference(&part.job) {
+                    return Err(format!(
+                        "{} and {} are parts of different jobs ({d})",
+                        first_path.display(),
+                        path.display()
+                    ));
+                }
+                if part.channels != first.channels || layout(part) != layout(first) {
+                    return Err(format!(
+                        "{} and {} have different layers",
+                        first_path.display(),
+                        path.display()
+                    ));
+                }
+            }
+            None => {
+                let (w, h) = (part.job.width, part.job.height);
+                self.layers = part
+                    .layers
+                    .iter()
+                    .map(|l| FilmSums::new(l.kind, 0, 0, w, h, PixelFilter::Box))
+                    .collect();
+                // the first part's description, with its sums' kinds but none of its sums
+                let mut first = part.clone_without_sums();
+                first.layers = part
+                    .layers
+                    .iter()
+                    .map(|l| FilmSums::new(l.kind, 0, 0, 0, 0, PixelFilter::Box))
+                    .collect();
+                self.first = Some((path.to_owned(), first));
+            }
         }
+        for (sums, layer) in self.layers.iter_mut().zip(&part.layers) {
+            sums.add(layer);
+        }
+        self.seen
+            .push((path.to_owned(), part.window, part.samples.clone()));
+        Ok(())
     }
-    // each window's ranges, in order, must be 0..spp exactly
-    let mut windows: Vec<[u32; 4]> = parts.iter().map(|(_, p)| p.window).collect();
-    windows.sort_unstable();
-    windows.dedup();
-    let spp = first.job.spp;
-    for w in &windows {
-        let mut ranges: Vec<(&Path, &Range<u32>)> = parts
-            .iter()
-            .filter(|(_, p)| p.window == *w)
-            .map(|(path, p)| (path.as_path(), &p.samples))
-            .filter(|(_, r)| !r.is_empty())
-            .collect();
-        ranges.sort_by_key(|(_, r)| (r.start, r.end));
-        let mut next = 0u32;
-        let mut previous: Option<&Path> = None;
-        for (path, r) in ranges {
-            if r.start < next {
+
+    fn finish(self) -> Result<Merged, String> {
+        let Some((_, first)) = self.first else {
+            return Err("no parts to merge".to_owned());
+        };
+        // each window's ranges, in order, must be 0..spp exactly
+        let mut windows: Vec<[u32; 4]> = self.seen.iter().map(|(_, w, _)| *w).collect();
+        windows.sort_unstable();
+        windows.dedup();
+        let spp = first.job.spp;
+        for w in &windows {
+            let mut ranges: Vec<(&Path, &Range<u32>)> = self
+                .seen
+                .iter()
+                .filter(|(_, pw, _)| pw == w)
+                .map(|(path, _, r)| (path.as_path(), r))
+                .filter(|(_, r)| !r.is_empty())
+                .collect();
+            ranges.sort_by_key(|(_, r)| (r.start, r.end));
+            let mut next = 0u32;
+            let mut previous: Option<&Path> = None;
+            for (path, r) in ranges {
+                if r.start < next {
+                    return Err(format!(
+                        "{} and {} both hold samples {}..{} of window {w:?}",
+                        previous
+                            .map(|p| p.display().to_string())
+                            .unwrap_or_default(),
+                        path.display(),
+                        r.start,
+                        next.min(r.end)
+                    ));
+                }
+                if r.start > next {
+                    return Err(format!(
+                        "samples {next}..{} of window {w:?} are in no part (a shard is missing)",
+                        r.start
+                    ));
+                }
+                next = r.end;
+                previous = Some(path);
+            }
+            if next < spp {
                 return Err(format!(
-                    "{} and {} both hold samples {}..{} of window {w:?}",
-                    previous
-                        .map(|p| p.display().to_string())
-                        .unwrap_or_default(),
-                    path.display(),
-                    r.start,
-                    next.min(r.end)
+                    "samples {next}..{spp} of window {w:?} are in no part (a shard is missing, or a render was interrupted: resume it)"
                 ));
             }
-            if r.start > next {
-                return Err(format!(
-                    "samples {next}..{} of window {w:?} are in no part (a shard is missing)",
-                    r.start
-                ));
-            }
-            next = r.end;
-            previous = Some(path);
         }
-        if next < spp {
+        // the windows tile the job's window: disjoint, and as many pixels
+        let area = |w: &[u32; 4]| w[2] as u64 * w[3] as u64;
+        for (i, a) in windows.iter().enumerate() {
+            for b in &windows[i + 1..] {
+                let apart = a[0] + a[2] <= b[0]
+                    || b[0] + b[2] <= a[0]
+                    || a[1] + a[3] <= b[1]
+                    || b[1] + b[3] <= a[1];
+                if !apart {
+                    return Err(format!("the crop windows {a:?} and {b:?} overlap"));
+                }
+            }
+        }
+        let covered: u64 = windows.iter().map(area).sum();
+        if covered != area(&first.job.window) {
             return Err(format!(
-                "samples {next}..{spp} of window {w:?} are in no part (a shard is missing, or a render was interrupted: resume it)"
+                "the parts' windows cover {covered} of the {} pixels of the window {:?}: a crop is missing",
+                area(&first.job.window),
+                first.job.window
             ));
         }
+        Ok(Merged {
+            job: first.job.clone(),
+            channels: first.channels.clone(),
+            layers: self.layers,
+        })
     }
-    // the windows tile the job's window: disjoint, and as many pixels
-    let area = |w: &[u32; 4]| w[2] as u64 * w[3] as u64;
-    for (i, a) in windows.iter().enumerate() {
-        for b in &windows[i + 1..] {
-            let apart = a[0] + a[2] <= b[0]
-                || b[0] + b[2] <= a[0]
-                || a[1] + a[3] <= b[1]
-                || b[1] + b[3] <= a[1];
-            if !apart {
-                return Err(format!("the crop windows {a:?} and {b:?} overlap"));
-            }
+}
+
+impl Part {
+    /// The part's description, without its layers.
+    fn clone_without_sums(&self) -> Part {
+        Part {
+            job: self.job.clone(),
+            samples: self.samples.clone(),
+            window: self.window,
+            channels: self.channels.clone(),
+            layers: Vec::new(),
         }
     }
-    let covered: u64 = windows.iter().map(area).sum();
-    if covered != area(&first.job.window) {
-        return Err(format!(
-            "the parts' windows cover {covered} of the {} pixels of the window {:?}: a crop is missing",
-            area(&first.job.window),
-            first.job.window
-        ));
-    }
-    // the merged layers span every part's sums
-    let mut layers = Vec::with_capacity(first.layers.len());
-    for i in 0..first.layers.len() {
-        let (mut x0, mut y0, mut x1, mut y1) = (i32::MAX, i32::MAX, i32::MIN, i32::MIN);
-        for (_, p) in parts {
-            let l = &p.layers[i];
-            x0 = x0.min(l.x0);
-            y0 = y0.min(l.y0);
-            x1 = x1.max(l.x0 + l.width as i32);
-            y1 = y1.max(l.y0 + l.height as i32);
-        }
-        let kind = first.layers[i].kind;
-        let mut sums = FilmSums::new(
-            kind,
-            x0,
-            y0,
-            (x1 - x0) as u32,
-            (y1 - y0) as u32,
-            PixelFilter::Box,
-        );
-        for (_, p) in parts {
-            sums.add(&p.layers[i]);
-        }
-        layers.push(sums);
-    }
-    Ok(Merged {
-        job: first.job.clone(),
-        channels: first.channels.clone(),
-        layers,
-    })
 }
 
 #[cfg(test)]
