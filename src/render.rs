@@ -637,29 +637,34 @@ fn sample_tile(
     let spp = image.spp;
     let centre_only = spp == 1 && image.sampler == SamplerKind::Stratified;
     let splat = sums.kind == SumKind::Weighted;
-    let lens_sample = camera.needs_lens_sample();
     let mut flush = |batch: &mut SampleBatch, n: usize, counts: &mut RayCounts| {
         let SampleBatch {
             rays,
             rngs,
             radiance: l,
-            positions,
             pixels,
             ..
         } = batch;
         counts.camera += n as u64;
         radiance(&rays[..n], &mut rngs[..n], &mut l[..n], counts);
-        for ((l, &pos), &(x, y)) in l[..n].iter().zip(&positions[..n]).zip(&pixels[..n]) {
-            if !l.is_finite() {
-                counts.dropped += 1;
-                if !splat {
-                    sums.put_dropped(x, y);
-                }
-            } else if splat {
-                sums.splat(pos, *l);
-            } else {
+        for (l, &(x, y)) in l[..n].iter().zip(&pixels[..n]) {
+            if l.is_finite() {
                 sums.put_mean(x, y, *l);
+            } else {
+                counts.dropped += 1;
+                sums.put_dropped(x, y);
             }
+        }
+    };
+    // where in its pixel a sample goes: one stratified sample through the pixel centre,
+    // whatever the filter; uniform when splatted; by the filter when it stays in its pixel
+    let place = |u: (f32, f32)| {
+        if centre_only {
+            (0.5, 0.5)
+        } else if splat {
+            u
+        } else {
+            image.filter.place(u)
         }
     };
     let mut n = 0;
@@ -678,20 +683,8 @@ fn sample_tile(
             let mut p = 0;
             for y in y0..y0 + th {
                 for x in x0..x0 + tw {
-                    let rng = &mut batch.rngs[n];
-                    *rng = pixel_samplers[p].sample(index);
+                    batch.queue(n, &pixel_samplers[p], index, (x, y), &place, camera);
                     p += 1;
-                    let u = rng.next_2d();
-                    let (dx, dy) = if centre_only { (0.5, 0.5) } else { u };
-                    let position = (x as f32 + dx, y as f32 + dy);
-                    let lens = if lens_sample {
-                        rng.next_2d()
-                    } else {
-                        (0.5, 0.5)
-                    };
-                    batch.rays[n] = camera.sample_ray(position.0, position.1, lens);
-                    batch.positions[n] = position;
-                    batch.pixels[n] = (x, y);
                     n += 1;
                     if n == BATCH {
                         trace_splats(batch, n, counts, &mut radiance);
@@ -711,27 +704,7 @@ fn sample_tile(
         for x in x0..x0 + tw {
             let pixel = PixelSampler::new(image.sampler, image.seed, x, y, spp);
             for index in samples.clone() {
-                let rng = &mut batch.rngs[n];
-                *rng = pixel.sample(index);
-                let u = rng.next_2d();
-                // one stratified sample goes through the pixel centre, whatever the filter
-                let (dx, dy) = if centre_only {
-                    (0.5, 0.5)
-                } else if splat {
-                    u
-                } else {
-                    image.filter.place(u)
-                };
-                let position = (x as f32 + dx, y as f32 + dy);
-                // a lens draws its numbers after the film position's; the others draw none
-                let lens = if lens_sample {
-                    rng.next_2d()
-                } else {
-                    (0.5, 0.5)
-                };
-                batch.rays[n] = camera.sample_ray(position.0, position.1, lens);
-                batch.positions[n] = position;
-                batch.pixels[n] = (x, y);
+                batch.queue(n, &pixel, index, (x, y), &place, camera);
                 n += 1;
                 if n == BATCH {
                     flush(batch, n, counts);
@@ -786,6 +759,33 @@ struct SampleBatch {
 }
 
 impl SampleBatch {
+    /// Makes entry `n` sample `index` of the pixel (x, y): its random numbers, its film
+    /// position (`place` of the first two numbers) and its camera ray (a lens draws its
+    /// numbers after the film position's; the other cameras draw none).
+    #[inline]
+    fn queue(
+        &mut self,
+        n: usize,
+        pixel: &PixelSampler,
+        index: u32,
+        (x, y): (u32, u32),
+        place: &impl Fn((f32, f32)) -> (f32, f32),
+        camera: &Camera,
+    ) {
+        let rng = &mut self.rngs[n];
+        *rng = pixel.sample(index);
+        let (dx, dy) = place(rng.next_2d());
+        let position = (x as f32 + dx, y as f32 + dy);
+        let lens = if camera.needs_lens_sample() {
+            rng.next_2d()
+        } else {
+            (0.5, 0.5)
+        };
+        self.rays[n] = camera.sample_ray(position.0, position.1, lens);
+        self.positions[n] = position;
+        self.pixels[n] = (x, y);
+    }
+
     fn new() -> Box<Self> {
         Box::new(SampleBatch {
             rays: [Ray::new(Vec3::ZERO, Vec3::Z); BATCH],
