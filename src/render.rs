@@ -541,7 +541,8 @@ fn tiles(settings: &RenderSettings) -> Vec<[u32; 4]> {
 pub fn crop_on_tile_grid(crop: [u32; 4], window: [u32; 4]) -> bool {
     let [x, y, w, h] = crop;
     let [wx, wy, ww, wh] = window;
-    let ok = |edge: u32, lo: u32, hi: u32| edge % TILE_SIZE == 0 || edge == lo || edge == hi;
+    let ok =
+        |edge: u32, lo: u32, hi: u32| edge.is_multiple_of(TILE_SIZE) || edge == lo || edge == hi;
     ok(x, wx, wx + ww) && ok(x + w, wx, wx + ww) && ok(y, wy, wy + wh) && ok(y + h, wy, wy + wh)
 }
 
