@@ -1,8 +1,12 @@
 #!/usr/bin/env bash
-# Runs the fuzz target TARGET for SECONDS seconds with libFuzzer, one process:
+# Runs the fuzz target TARGET for SECONDS seconds (0: no limit) with libFuzzer, one process:
 #
 #   fuzz/run.sh TARGET SECONDS [more libFuzzer options]
+#   fuzz/run.sh ply_mesh 0 -runs=10000000     # ten million inputs, as README.md's table counts
 #
+# Built without a sanitizer (`-s none`: Rust is memory-safe, so what is looked for is a panic,
+# an abort, a hang or unbounded memory, which need none) and with debug assertions and
+# overflow checks (`-a`), optimised.
 # TARGET is one of toml_scene, mitsuba_xml, obj_mesh, ply_mesh, image_texture. The inputs
 # libFuzzer finds go to fuzz/corpus/TARGET (not committed), starting from the seeds in
 # fuzz/seeds/TARGET; a crash is written to fuzz/artifacts/TARGET/. Needs cargo-fuzz
@@ -26,5 +30,5 @@ else
 fi
 # -timeout: an input that takes longer than 10 s is a hang; -rss_limit_mb: one that takes
 # more than 4 GiB is a failure to bound memory
-exec cargo "${toolchain[@]}" fuzz run "$target" "corpus/$target" "seeds/$target" -- \
+exec cargo "${toolchain[@]}" fuzz run -s none -a "$target" "corpus/$target" "seeds/$target" -- \
     -max_total_time="$seconds" -timeout=10 -rss_limit_mb=4096 -max_len=16384 -print_final_stats=1 "$@"
