@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# What CI runs of the fuzz targets (issue #19): each target for a short time from its seeds,
+# failing on any crash, panic, hang (-timeout) or runaway memory (-rss_limit_mb):
+#
+#   fuzz/ci.sh [SECONDS per target, default 20]
+#
+# Installs cargo-fuzz when it is missing, and builds with the default (stable) compiler and
+# RUSTC_BOOTSTRAP=1, since cargo-fuzz passes unstable flags. The build is the one of
+# run.sh (no sanitizer, debug assertions and overflow checks, optimised) but with 16 codegen
+# units instead of 1, which builds faster: a short run gains more from that than it loses in
+# speed. The inputs found go to a scratch corpus that is thrown away; the seeds are not
+# touched. A failing input is printed in base64, so that a CI log is enough to reproduce it
+# (`base64 -d > crash && cargo fuzz run -s none -a TARGET crash`, in fuzz/, runs it again).
+set -euo pipefail
+cd "$(dirname "$0")"
+seconds=${1:-20}
+
+if ! cargo fuzz --version >/dev/null 2>&1; then
+    cargo install cargo-fuzz --locked
+fi
+# the compiler the rest of CI uses, allowed cargo-fuzz's unstable flags
+export RUSTC_BOOTSTRAP=1
+# no debug information (a panic names its file and line without it): a faster build
+export CARGO_PROFILE_RELEASE_DEBUG=0
+build=(-s none -a --codegen-units 16)
+
+cargo fuzz build "${build[@]}"
+scratch=$(mktemp -d)
+trap 'rm -rf "$scratch"' EXIT
+failed=()
+for target in $(cargo fuzz list); do
+    mkdir -p "$scratch/corpus/$target" "$scratch/artifacts/$target"
+    echo "fuzz/ci.sh: $target for $seconds s"
+    # the options of run.sh; -artifact_prefix keeps a failing input out of the tree
+    status=0
+    cargo fuzz run "${build[@]}" "$target" \
+        "$scratch/corpus/$target" "seeds/$target" -- \
+        -max_total_time="$seconds" -timeout=10 -rss_limit_mb=4096 -max_len=16384 \
+        -artifact_prefix="$scratch/artifacts/$target/" -print_final_stats=1 \
+        >"$scratch/$target.log" 2>&1 || status=$?
+    grep -e '^stat::number_of_executed_units' -e '^stat::average_exec_per_sec' \
+        "$scratch/$target.log" || true
+    if [ "$status" -ne 0 ]; then
+        failed+=("$target")
+        tail -n 60 "$scratch/$target.log"
+        for input in "$scratch/artifacts/$target"/*; do
+            [ -f "$input" ] || continue
+            echo "fuzz/ci.sh: $target failed on $(basename "$input"), base64:"
+            base64 "$input"
+        done
+    fi
+done
+if [ ${#failed[@]} -gt 0 ]; then
+    echo "fuzz/ci.sh: failing targets: ${failed[*]}" >&2
+    exit 1
+fi
+echo "fuzz/ci.sh: every target ran $seconds s without a failure"
