@@ -7,10 +7,11 @@
 # Installs cargo-fuzz when it is missing, and builds with the default (stable) compiler and
 # RUSTC_BOOTSTRAP=1, since cargo-fuzz passes unstable flags. The build is the one of
 # run.sh (no sanitizer, debug assertions and overflow checks, optimised) but with 16 codegen
-# units instead of 1, which builds faster: a short run gains more from that than it loses in
-# speed. The inputs found go to a scratch corpus that is thrown away; the seeds are not
-# touched. A failing input is printed in base64, so that a CI log is enough to reproduce it
-# (`base64 -d > crash && cargo fuzz run -s none -a TARGET crash`, in fuzz/, runs it again).
+# units instead of 1 and no debug information, which builds faster: a short run gains more
+# from that than it loses in speed. The inputs found go to a scratch corpus that is thrown
+# away; the seeds are not touched. A failing input is printed in base64, so that the CI log
+# is enough to reproduce it (in fuzz/: `base64 -d > crash`, then
+# `cargo fuzz run -s none -a TARGET crash`).
 set -euo pipefail
 cd "$(dirname "$0")"
 seconds=${1:-20}
@@ -20,9 +21,11 @@ if ! cargo fuzz --version >/dev/null 2>&1; then
 fi
 # the compiler the rest of CI uses, allowed cargo-fuzz's unstable flags
 export RUSTC_BOOTSTRAP=1
-# no debug information (a panic names its file and line without it): a faster build
+source ./common.sh
+# no debug information (a panic names its file and line without it) and 16 codegen units:
+# a faster build
 export CARGO_PROFILE_RELEASE_DEBUG=0
-build=(-s none -a --codegen-units 16)
+build+=(--codegen-units 16)
 
 cargo fuzz build "${build[@]}"
 scratch=$(mktemp -d)
@@ -33,10 +36,11 @@ for target in $(cargo fuzz list); do
     echo "fuzz/ci.sh: $target for $seconds s"
     # the options of run.sh; -artifact_prefix keeps a failing input out of the tree
     status=0
+    # shellcheck disable=SC2046 # seed_dirs gives several folders
     cargo fuzz run "${build[@]}" "$target" \
-        "$scratch/corpus/$target" "seeds/$target" -- \
-        -max_total_time="$seconds" -timeout=10 -rss_limit_mb=4096 -max_len=16384 \
-        -artifact_prefix="$scratch/artifacts/$target/" -print_final_stats=1 \
+        "$scratch/corpus/$target" $(seed_dirs "$target") -- \
+        -max_total_time="$seconds" "${libfuzzer_options[@]}" \
+        -artifact_prefix="$scratch/artifacts/$target/" \
         >"$scratch/$target.log" 2>&1 || status=$?
     grep -e '^stat::number_of_executed_units' -e '^stat::average_exec_per_sec' \
         "$scratch/$target.log" || true
