@@ -17,8 +17,9 @@ build=(-s none -a)
 
 # -timeout: an input that takes longer than 10 s is a hang; -rss_limit_mb: one that takes
 # more than 4 GiB is a failure to bound memory; -max_len: inputs of at most 16 KiB (enough
-# for every seed; a larger input makes each execution slower)
-libfuzzer_options=(-timeout=10 -rss_limit_mb=4096 -max_len=16384 -print_final_stats=1)
+# for every seed; a larger input makes each execution slower); -reload=0: one process, so
+# no other writes to the corpus folder, which libFuzzer would otherwise list every second
+libfuzzer_options=(-timeout=10 -rss_limit_mb=4096 -max_len=16384 -reload=0 -print_final_stats=1)
 
 # The folders TARGET starts from (relative to fuzz/): its seeds, and the malformed files of
 # tests/corpus/ that it reads (an image there has no first byte to pick its format, so the
