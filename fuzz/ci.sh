@@ -5,12 +5,10 @@
 #   fuzz/ci.sh [SECONDS per target, default 20]
 #
 # Installs cargo-fuzz when it is missing, and builds with the default (stable) compiler and
-# RUSTC_BOOTSTRAP=1, since cargo-fuzz passes unstable flags. The build is the one of
-# run.sh (no sanitizer, debug assertions and overflow checks, optimised) but with 16 codegen
-# units instead of 1 and no debug information, which builds faster: a short run gains more
-# from that than it loses in speed. The inputs found go to a scratch corpus that is thrown
-# away; the seeds are not touched. A failing input is printed in base64, so that the CI log
-# is enough to reproduce it (in fuzz/: `base64 -d > crash`, then
+# RUSTC_BOOTSTRAP=1, since cargo-fuzz passes unstable flags. The build is not run.sh's (see
+# below) but has no sanitizer and has debug assertions too. The inputs found go to a scratch
+# corpus that is thrown away; the seeds are not touched. A failing input is printed in
+# base64, so that the CI log is enough to reproduce it (in fuzz/: `base64 -d > crash`, then
 # `cargo fuzz run -s none -a TARGET crash`).
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -22,10 +20,12 @@ fi
 # the compiler the rest of CI uses, allowed cargo-fuzz's unstable flags
 export RUSTC_BOOTSTRAP=1
 source ./common.sh
-# no debug information (a panic names its file and line without it) and 16 codegen units:
-# a faster build
-export CARGO_PROFILE_RELEASE_DEBUG=0
-build+=(--codegen-units 16)
+# the development profile at opt-level 1, without debug information: from nothing it builds
+# in 5.6 minutes of processor time against 7.3 to 7.9 for the optimised build (1 or 16
+# codegen units), and runs 28% slower (mitsuba_xml: 3,659 against 5,082 executions a second),
+# which for a short run is the better trade; debug assertions and overflow checks are on in it
+export CARGO_PROFILE_DEV_OPT_LEVEL=1 CARGO_PROFILE_DEV_DEBUG=0 CARGO_INCREMENTAL=0
+build=(-s none --dev)
 
 cargo fuzz build "${build[@]}"
 scratch=$(mktemp -d)
