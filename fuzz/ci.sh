@@ -4,6 +4,8 @@
 #
 #   fuzz/ci.sh [SECONDS per target, default 20]
 #
+# From nothing it needs some 6 to 7 minutes on 2 idle cores (install, build, 5 x 22 s of
+# runs; the figures are in README.md, "In CI"), about 2 with cargo-fuzz and fuzz/target/ kept.
 # Installs cargo-fuzz when it is missing, and builds with the default (stable) compiler and
 # RUSTC_BOOTSTRAP=1, since cargo-fuzz passes unstable flags. The build is not run.sh's (see
 # below) but has no sanitizer and has debug assertions too. The inputs found go to a scratch
