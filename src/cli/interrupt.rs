@@ -39,24 +39,28 @@ extern "C" fn on_signal(signal: libc::c_int) {
     unsafe { libc::_exit(128 + signal) };
 }
 
-/// From now on, a first SIGINT or SIGTERM asks to stop ([`requested`]), and a second removes
-/// `temporaries` and ends the process.
-pub fn install(temporaries: &[&Path]) {
+/// From now on, a first SIGINT or SIGTERM asks to stop ([`requested`]), and a second ends the
+/// process at once (removing the files given to [`remove_on_second_signal`] by then).
+/// Installed before anything is loaded or reserved: a signal that came between the
+/// temporary file's creation and the handler killed the process and left the file behind.
+pub fn install() {
+    for signal in [libc::SIGINT, libc::SIGTERM] {
+        // SAFETY: `on_signal` is an `extern "C" fn(c_int)` that calls only async-signal-safe
+        // functions on data set before it reads them; `signal` is a valid signal number.
+        unsafe {
+            libc::signal(signal, on_signal as *const () as libc::sighandler_t);
+        }
+    }
+}
+
+/// The temporary files a second signal removes (set once, right after they are created).
+pub fn remove_on_second_signal(temporaries: &[&Path]) {
     use std::os::unix::ffi::OsStrExt;
     let paths = temporaries
         .iter()
         .filter_map(|p| CString::new(p.as_os_str().as_bytes()).ok())
         .collect();
-    if TEMPORARY.set(paths).is_err() {
-        return;
-    }
-    for signal in [libc::SIGINT, libc::SIGTERM] {
-        // SAFETY: `on_signal` is an `extern "C" fn(c_int)` that calls only async-signal-safe
-        // functions on data set before this call; `signal` is a valid signal number.
-        unsafe {
-            libc::signal(signal, on_signal as *const () as libc::sighandler_t);
-        }
-    }
+    let _ = TEMPORARY.set(paths);
 }
 
 /// The signal that asked the render to stop, if one did.

@@ -148,6 +148,7 @@ pub fn shard_range(spp: u32, (k, n): (u32, u32)) -> std::ops::Range<u32> {
 }
 
 pub fn run(args: RenderArgs) -> Result<u8, String> {
+    super::interrupt::install();
     let mut defines = Vec::new();
     for d in &args.define {
         let (name, value) = d
@@ -317,7 +318,7 @@ pub fn run(args: RenderArgs) -> Result<u8, String> {
         .map(|c| c.with_file_name(format!(".snell-{}-checkpoint.tmp", std::process::id())));
     let mut temporaries = vec![output.temporary_path()];
     temporaries.extend(checkpoint_temp.as_deref());
-    super::interrupt::install(&temporaries);
+    super::interrupt::remove_on_second_signal(&temporaries);
 
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(t) = args.threads {
@@ -348,20 +349,21 @@ pub fn run(args: RenderArgs) -> Result<u8, String> {
     };
     let start = Instant::now();
     let already = acc.samples.clone();
+    // the part of the samples summed so far (a checkpoint, or a shard's output)
+    let part_of = |acc: &Accumulation| Part {
+        job: job.clone().expect("a job for a part"),
+        samples: acc.samples.clone(),
+        window: settings.image.window(),
+        channels: output_channels(&scene, &settings),
+        layers: acc.layers.clone(),
+    };
     // a checkpoint goes to its own temporary file, which a second Ctrl-C removes, then takes
     // the checkpoint's name
     let write_checkpoint = |acc: &Accumulation, target: &std::path::Path| -> Result<(), String> {
         let temp = checkpoint_temp
             .as_deref()
             .expect("a checkpoint's temporary file");
-        let part = Part {
-            job: job.clone().expect("a job for a part"),
-            samples: acc.samples.clone(),
-            window: settings.image.window(),
-            channels: output_channels(&scene, &settings),
-            layers: acc.layers.clone(),
-        };
-        let written = part.write(temp).and_then(|()| {
+        let written = part_of(acc).write(temp).and_then(|()| {
             std::fs::rename(temp, target)
                 .map_err(|e| format!("{}: cannot write the checkpoint: {e}", target.display()))
         });
@@ -424,14 +426,9 @@ pub fn run(args: RenderArgs) -> Result<u8, String> {
     }
     let done = acc.samples.len() as u32;
     if args.shard.is_some() {
-        let part = Part {
-            job: job.clone().expect("a job for a shard"),
-            samples: acc.samples.clone(),
-            window: settings.image.window(),
-            channels: output_channels(&scene, &settings),
-            layers: acc.layers.clone(),
-        };
-        output.commit_part(&part).map_err(|e| e.to_string())?;
+        output
+            .commit_part(&part_of(&acc))
+            .map_err(|e| e.to_string())?;
     } else {
         // one attribute: the crate writes them in a hash map's order, which varies
         output.set_attribute(

@@ -442,13 +442,19 @@ impl Merger {
                     .iter()
                     .map(|l| FilmSums::new(l.kind, 0, 0, w, h, PixelFilter::Box))
                     .collect();
-                // the first part's description, with its sums' kinds but none of its sums
-                let mut first = part.clone_without_sums();
-                first.layers = part
-                    .layers
-                    .iter()
-                    .map(|l| FilmSums::new(l.kind, 0, 0, 0, 0, PixelFilter::Box))
-                    .collect();
+                // the first part's description, with its sums' kinds (empty sums) for the
+                // layout check, but none of its sums
+                let first = Part {
+                    layers: part
+                        .layers
+                        .iter()
+                        .map(|l| FilmSums::new(l.kind, 0, 0, 0, 0, PixelFilter::Box))
+                        .collect(),
+                    job: part.job.clone(),
+                    samples: part.samples.clone(),
+                    window: part.window,
+                    channels: part.channels.clone(),
+                };
                 self.first = Some((path.to_owned(), first));
             }
         }
@@ -533,19 +539,6 @@ impl Merger {
             channels: first.channels.clone(),
             layers: self.layers,
         })
-    }
-}
-
-impl Part {
-    /// The part's description, without its layers.
-    fn clone_without_sums(&self) -> Part {
-        Part {
-            job: self.job.clone(),
-            samples: self.samples.clone(),
-            window: self.window,
-            channels: self.channels.clone(),
-            layers: Vec::new(),
-        }
     }
 }
 
