@@ -16,6 +16,12 @@ set -euo pipefail
 cd "$(dirname "$0")"
 seconds=${1:-20}
 
+# libfuzzer-sys compiles libFuzzer, which is C++
+if ! command -v c++ >/dev/null 2>&1; then
+    echo "fuzz/ci.sh: installing a C++ compiler (apt-get)"
+    apt-get install -y -qq g++ >/dev/null 2>&1 ||
+        { apt-get update -qq >/dev/null && apt-get install -y -qq g++ >/dev/null; }
+fi
 if ! cargo fuzz --version >/dev/null 2>&1; then
     cargo install cargo-fuzz --locked
 fi
