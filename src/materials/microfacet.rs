@@ -25,7 +25,11 @@
 //!   distribution and stretching them by (α_u, α_v) (Heitz 2014, section 5).
 //!
 //! Roughness is kept at 1e-4 or more, as Mitsuba 3 keeps it (`MicrofacetDistribution::
-//! configure`): α = 0 is a valid scene value that means "as smooth as the model goes".
+//! configure`): α = 0 is a valid scene value that means "as smooth as the model goes". It is
+//! kept at 1e4 or less too, which Mitsuba does not do: beyond some 1e19 the squares in D, Λ
+//! and the stretched slopes overflow to infinity and the sampling's root finding gets a NaN
+//! (a roughness texture or a scene value of 1e30 panicked there); at α = 1e4 almost every
+//! normal is already within 1e-4 of the surface plane, so no material changes.
 //! Smith's Λ of Beckmann is the exact one (with erf), where Mitsuba 3 uses a rational
 //! approximation of G1 (relative error below 0.35%).
 
@@ -35,6 +39,9 @@ use std::f32::consts::{PI, TAU};
 
 /// Mitsuba 3's lower limit of the roughness.
 pub const MIN_ALPHA: f32 = 1e-4;
+
+/// Snell's upper limit of the roughness (the module's docs say why).
+pub const MAX_ALPHA: f32 = 1e4;
 
 /// Which distribution of normals.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -213,13 +220,23 @@ fn beckmann_visible_slope(tan_theta: f32, u: f32) -> f32 {
     erfinv(e.clamp(-1.0 + 1e-7, 1.0 - 1e-7))
 }
 
+/// A roughness kept within [`MIN_ALPHA`] and [`MAX_ALPHA`]; a NaN becomes `MIN_ALPHA`.
+fn within_limits(alpha: f32) -> f32 {
+    if alpha.is_nan() {
+        MIN_ALPHA
+    } else {
+        alpha.clamp(MIN_ALPHA, MAX_ALPHA)
+    }
+}
+
 impl Microfacet {
-    /// A distribution of roughness (`alpha_u`, `alpha_v`), each kept at [`MIN_ALPHA`] or more.
+    /// A distribution of roughness (`alpha_u`, `alpha_v`), each kept within [`MIN_ALPHA`] and
+    /// [`MAX_ALPHA`] (a NaN becomes `MIN_ALPHA`).
     pub fn new(kind: MicrofacetKind, alpha_u: f32, alpha_v: f32, sample_visible: bool) -> Self {
         Microfacet {
             kind,
-            alpha_u: alpha_u.max(MIN_ALPHA),
-            alpha_v: alpha_v.max(MIN_ALPHA),
+            alpha_u: within_limits(alpha_u),
+            alpha_v: within_limits(alpha_v),
             sample_visible,
         }
     }
@@ -545,11 +562,42 @@ mod tests {
         assert!(!d.with_textured_alpha(0, 0.5).unwrap().sample_visible);
     }
 
-    /// Mitsuba's lower limit of the roughness.
+    /// Mitsuba's lower limit of the roughness, and Snell's upper one.
     #[test]
-    fn roughness_is_kept_above_its_limit() {
+    fn roughness_is_kept_within_its_limits() {
         let d = Microfacet::new(MicrofacetKind::Ggx, 0.0, -1.0, true);
         assert_eq!((d.alpha_u, d.alpha_v), (MIN_ALPHA, MIN_ALPHA));
+        let d = Microfacet::new(MicrofacetKind::Beckmann, 1e30, f32::INFINITY, true);
+        assert_eq!((d.alpha_u, d.alpha_v), (MAX_ALPHA, MAX_ALPHA));
+        let d = Microfacet::new(MicrofacetKind::Beckmann, f32::NAN, 0.5, true);
+        assert_eq!((d.alpha_u, d.alpha_v), (MIN_ALPHA, 0.5));
+    }
+
+    /// At the roughness limits (and with one of each), sampling, D, the pdf and G stay finite
+    /// for every kind and sampling, from any direction above the surface: a roughness of 1e30
+    /// once made Beckmann's visible-slope root finding clamp to a NaN bound and panic.
+    #[test]
+    fn extreme_roughness_stays_finite() {
+        let mut rng = crate::sampling::SampleRng::new(23, 0, 0, 0);
+        for kind in [MicrofacetKind::Beckmann, MicrofacetKind::Ggx] {
+            for visible in [false, true] {
+                for (au, av) in [(1e30, 1e30), (MAX_ALPHA, MIN_ALPHA), (0.0, 1e30)] {
+                    let d = Microfacet::new(kind, au, av, visible);
+                    for _ in 0..2000 {
+                        let phi = TAU * rng.next_f32();
+                        let z = rng.next_f32().max(1e-4);
+                        let r = (1.0 - z * z).sqrt();
+                        let wi = Vec3::new(r * phi.cos(), r * phi.sin(), z);
+                        let (m, pdf) = d.sample(wi, (rng.next_f32(), rng.next_f32()));
+                        assert!(m.is_finite() && pdf.is_finite(), "{kind:?} {au} {av} {wi}");
+                        let wo = (2.0 * wi.dot(m) * m - wi).normalize_or_zero();
+                        for value in [d.d(m), d.pdf(wi, m), d.g(wi, wo, m), d.lambda(wi)] {
+                            assert!(value.is_finite(), "{kind:?} {au} {av} {wi} {m}: {value}");
+                        }
+                    }
+                }
+            }
+        }
     }
 
     /// The sampled normals are unit vectors above the surface, with their density.

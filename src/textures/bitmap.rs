@@ -120,6 +120,29 @@ pub fn srgb_to_linear(c: f32) -> f32 {
 
 /// Reads an image file into linear texels.
 pub fn read_image(path: &Path, raw: bool) -> Result<Texels, String> {
+    let texels = decode_image(path, raw)?;
+    check_finite(path, &texels)?;
+    Ok(texels)
+}
+
+/// An OpenEXR (half or float) texel may be infinite or NaN, which no texture, environment map
+/// or emission profile can use: a NaN radiance spreads to every pixel it lights, and an
+/// infinite roughness or a NaN weight once reached a panic in the BSDFs' sampling. Mitsuba
+/// reads them as they are; Snell names the first one (and its texel) instead.
+fn check_finite(path: &Path, texels: &Texels) -> Result<(), String> {
+    let Some(index) = texels.values.iter().position(|v| !v.is_finite()) else {
+        return Ok(());
+    };
+    let texel = index / texels.channels as usize;
+    let (x, y) = (texel % texels.width as usize, texel / texels.width as usize);
+    Err(format!(
+        "{}: texel ({x}, {y}) (from the top left) holds {}: an image texture must hold finite numbers",
+        path.display(),
+        texels.values[index]
+    ))
+}
+
+fn decode_image(path: &Path, raw: bool) -> Result<Texels, String> {
     crate::params::inputs::record(path);
     let is_exr = path
         .extension()
@@ -435,6 +458,46 @@ mod tests {
         assert_eq!(got, vec![3, 3, 2, 1, 0, 0, 1, 2, 3, 3, 2, 1, 0, 0]);
         let got: Vec<i64> = (-5..9).map(|i| WrapMode::Repeat.wrap(i, n)).collect();
         assert_eq!(got, vec![3, 0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3, 0]);
+    }
+
+    /// An OpenEXR texel that is infinite or NaN is refused, naming the file and the texel; a
+    /// finite one (negative and huge included, as Mitsuba reads them) is kept.
+    #[test]
+    fn non_finite_texels_are_refused() {
+        let dir = std::env::temp_dir().join(format!("snell-bitmap-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        for (name, bad, expected) in [
+            (
+                "inf.exr",
+                f32::INFINITY,
+                Some("texel (1, 2) (from the top left) holds inf"),
+            ),
+            (
+                "nan.exr",
+                f32::NAN,
+                Some("texel (1, 2) (from the top left) holds NaN"),
+            ),
+            ("finite.exr", -3.0e38, None),
+        ] {
+            let path = dir.join(name);
+            exr::prelude::write_rgb_file(&path, 3, 4, |x, y| {
+                let v = if (x, y) == (1, 2) { bad } else { 0.5 };
+                (0.5f32, v, 0.5f32)
+            })
+            .unwrap();
+            let got = read_image(&path, false);
+            match expected {
+                Some(message) => {
+                    let e = got.unwrap_err();
+                    assert!(
+                        e.starts_with(&path.display().to_string()) && e.contains(message),
+                        "{e}"
+                    );
+                }
+                None => assert_eq!(got.unwrap().values[(2 * 3 + 1) * 3 + 1], -3.0e38),
+            }
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     /// The sRGB decoding against the standard's formula at its break point and a few values.
