@@ -113,6 +113,162 @@ fn deep_nesting() {
     assert!(!run.stderr.contains("nested more than"), "{}", run.stderr);
 }
 
+/// Nesting that overflowed the stack inside the XML parser itself (roxmltree recurses once an
+/// element: 100,000 levels of `<shape>`, a million of an unknown tag) is refused before it
+/// is parsed, at the element past the limit.
+#[test]
+fn nesting_deeper_than_the_parser_can_go() {
+    for (case, open, n) in [
+        ("shapes", "<shape type=\"sphere\">", 100_000),
+        ("unknown", "<a>", 1_000_000),
+    ] {
+        let text = format!("<scene version=\"3.0.0\">\n{}", open.repeat(n));
+        let (run, dir) = render_bytes(case, "s.xml", text.as_bytes(), &[]);
+        // the scene is 1 deep: the 128th element of line 2 is the 129th level
+        let col = 127 * open.chars().count() + 1;
+        assert_refused(
+            &run,
+            &dir,
+            Some(&format!("s.xml:2:{col}:")),
+            "nested more than 128 deep",
+        );
+    }
+}
+
+/// `<ref>`s that make a cycle (an object containing itself, directly or through others,
+/// used or not) overflowed the stack while the scene was built; a chain of refs deeper than
+/// the nesting limit too. Both are refused at the `<ref>` that closes them.
+#[test]
+fn ref_cycles_and_chains() {
+    let cases = [
+        (
+            "self",
+            r#"<bsdf type="twosided" id="a"><ref id="a"/></bsdf>"#.to_owned(),
+            "s.xml:3:",
+            "a -> a",
+        ),
+        (
+            "three",
+            r#"<bsdf type="twosided" id="a"><ref id="b"/></bsdf>
+<bsdf type="twosided" id="b"><ref id="c"/></bsdf>
+<bsdf type="twosided" id="c"><ref id="a"/></bsdf>"#
+                .to_owned(),
+            "s.xml:5:",
+            "a -> b -> c -> a",
+        ),
+        (
+            "chain",
+            (0..300)
+                .map(|i| {
+                    format!(
+                        "<bsdf type=\"twosided\" id=\"b{i}\"><ref id=\"b{}\"/></bsdf>\n",
+                        i + 1
+                    )
+                })
+                .collect::<String>()
+                + "<bsdf type=\"diffuse\" id=\"b300\"/>",
+            // counted from the innermost object (b300, 1 level): b172 .. b300 are 129
+            // levels, and the ref that names b172 (in b171, line 3 + 171) is refused
+            "s.xml:174:",
+            "objects nested more than 128 deep through <ref>s",
+        ),
+    ];
+    for (case, body, at, expect) in cases {
+        let text = xml(&format!("{}\n{body}\n{SPHERE}", film("8", "6")));
+        let (run, dir) = render_bytes(case, "s.xml", text.as_bytes(), &[]);
+        assert_refused(&run, &dir, Some(at), expect);
+    }
+    // a shared object, referred to from many places, is no cycle
+    let shared = xml(&format!(
+        "{}\n<bsdf type=\"diffuse\" id=\"m\"/>\n<bsdf type=\"twosided\" id=\"t\"><ref id=\"m\"/></bsdf>\n{}",
+        film("8", "6"),
+        "<shape type=\"sphere\"><ref id=\"t\"/></shape>\n".repeat(3)
+    ));
+    let (run, dir) = render_bytes("shared", "s.xml", shared.as_bytes(), &[]);
+    assert_eq!(run.status, Some(0), "{}", run.stderr);
+    assert_ne!(std::fs::read(dir.join("out.png")).unwrap(), b"old");
+}
+
+/// Reconstruction filters wider than 16 pixels are refused before the film is allocated (a
+/// tent of radius 1e9 asked for an impossible allocation and panicked, one of 3,000 took
+/// 7.8 GB for 64 pixels, a Gaussian of stddev 1e6 aborted); 16 still renders.
+#[test]
+fn filters_wider_than_the_limit() {
+    for (case, filter, expect) in [
+        (
+            "tent",
+            r#"<rfilter type="tent"><float name="radius" value="1e9"/></rfilter>"#,
+            "radius must be at most 16",
+        ),
+        (
+            "tent17",
+            r#"<rfilter type="tent"><float name="radius" value="16.5"/></rfilter>"#,
+            "radius must be at most 16",
+        ),
+        (
+            "gaussian",
+            r#"<rfilter type="gaussian"><float name="stddev" value="1e6"/></rfilter>"#,
+            "stddev must be at most 4",
+        ),
+    ] {
+        let text = xml(&format!(
+            r#"<sensor type="perspective"><film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/>{filter}</film></sensor>
+{SPHERE}"#
+        ));
+        let (run, dir) = render_bytes(case, "s.xml", text.as_bytes(), &[]);
+        assert_refused(&run, &dir, Some("s.xml:2:"), expect);
+    }
+    let widest = xml(&format!(
+        r#"<sensor type="perspective"><film type="hdrfilm"><integer name="width" value="8"/><integer name="height" value="8"/><rfilter type="tent"><float name="radius" value="16"/></rfilter></film></sensor>
+{SPHERE}"#
+    ));
+    let (run, _) = render_bytes("tent16", "s.xml", widest.as_bytes(), &[]);
+    assert_eq!(run.status, Some(0), "{}", run.stderr);
+}
+
+/// A named pipe (FIFO) as the scene, an included file, a mesh or a texture: opening one
+/// waits for a writer, without end; each is refused at once as not a regular file.
+#[test]
+fn named_pipes_are_refused() {
+    let dir = temp_dir("fifos");
+    let fifo = |name: &str| {
+        let status = Command::new("mkfifo").arg(dir.join(name)).status();
+        status.is_ok_and(|s| s.success())
+    };
+    if !fifo("scene.xml") {
+        eprintln!("no mkfifo here: skipped");
+        return;
+    }
+    for name in ["inc.xml", "mesh.obj", "mesh.ply", "tex.png"] {
+        assert!(fifo(name));
+    }
+    let cases = [
+        ("scene.xml", None),
+        ("include.xml", Some("<include filename=\"inc.xml\"/>")),
+        ("obj.xml", Some("<shape type=\"obj\"><string name=\"filename\" value=\"mesh.obj\"/></shape>")),
+        ("ply.xml", Some("<shape type=\"ply\"><string name=\"filename\" value=\"mesh.ply\"/></shape>")),
+        (
+            "texture.xml",
+            Some("<shape type=\"sphere\"><bsdf type=\"diffuse\"><texture type=\"bitmap\" name=\"reflectance\"><string name=\"filename\" value=\"tex.png\"/></texture></bsdf></shape>"),
+        ),
+    ];
+    for (scene, body) in cases {
+        if let Some(body) = body {
+            std::fs::write(dir.join(scene), xml(&format!("{}\n{body}", film("8", "6")))).unwrap();
+        }
+        let started = std::time::Instant::now();
+        let run = render_in(&dir, scene, &[]);
+        assert!(started.elapsed().as_secs() < 20, "{scene} waited");
+        assert_eq!(run.status, Some(2), "{scene}: {}", run.stderr);
+        assert!(
+            run.stderr.contains("not a regular file"),
+            "{scene}: {}",
+            run.stderr
+        );
+        assert_eq!(std::fs::read(dir.join("out.png")).unwrap(), b"old");
+    }
+}
+
 /// A tree of includes, each file including the next level ten times, would expand to
 /// millions of shapes: the number of files read is limited.
 #[test]

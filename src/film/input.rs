@@ -5,9 +5,42 @@ use super::{ChannelImage, Image};
 use glam::Vec3;
 use std::path::Path;
 
+/// Checks, before an image of it is allocated, that `path` is a regular file and an OpenEXR
+/// image within Snell's image limits, and says what a Snell part file (which holds sums,
+/// not pixels) needs instead.
+fn check_exr(path: &Path) -> Result<(), String> {
+    use crate::params::limits::{check_regular, MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE};
+    let fail = |why: String| format!("{}: cannot read the EXR image: {why}", path.display());
+    check_regular(path).map_err(|e| fail(e.to_string()))?;
+    let meta = exr::meta::MetaData::read_from_file(path, false).map_err(|e| fail(e.to_string()))?;
+    for header in &meta.headers {
+        let (w, h) = (header.layer_size.width(), header.layer_size.height());
+        if w > MAX_IMAGE_SIDE as usize
+            || h > MAX_IMAGE_SIDE as usize
+            || (w as u64) * (h as u64) > MAX_IMAGE_PIXELS
+        {
+            return Err(fail(format!(
+                "it declares {w} x {h} pixels, more than an image may have \
+                 ({MAX_IMAGE_SIDE} a side, {MAX_IMAGE_PIXELS} in all)"
+            )));
+        }
+        let mut names =
+            (header.shared_attributes.other.keys()).chain(header.own_attributes.other.keys());
+        if names.any(|k| k == "snell.part") {
+            return Err(fail(
+                "it is a Snell part file (sums of samples, not an image): \
+                 `snell merge` it into an image first"
+                    .into(),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Reads the RGB channels of the first layer of the EXR file at `path` (alpha is dropped).
 pub fn read_exr(path: &Path) -> Result<Image, String> {
     use exr::prelude::{read_first_rgba_layer_from_file, Vec2};
+    check_exr(path)?;
     let image = read_first_rgba_layer_from_file(
         path,
         |resolution: Vec2<usize>, _| {
@@ -25,6 +58,7 @@ pub fn read_exr(path: &Path) -> Result<Image, String> {
 /// file's order (OpenEXR keeps channels sorted by name).
 pub fn read_exr_channels(path: &Path) -> Result<ChannelImage, String> {
     use exr::prelude::{read, ReadChannels, ReadLayers};
+    check_exr(path)?;
     let image = read()
         .no_deep_data()
         .largest_resolution_level()

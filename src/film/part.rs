@@ -81,8 +81,33 @@ impl Job {
         fields
             .into_iter()
             .find(|(_, a, b)| a != b)
-            .map(|(name, a, b)| format!("{name}: {a} against {b}"))
+            .map(|(name, a, b)| match name {
+                "render settings" => format!("render settings: {}", first_difference(&a, &b)),
+                _ => format!("{name}: {a} against {b}"),
+            })
     }
+}
+
+/// Where two descriptions of render settings first differ, as `name: value against value`
+/// (the descriptions are long lists of `name: value` fields, and only one may differ).
+fn first_difference(a: &str, b: &str) -> String {
+    let fields = |s: &str| -> Vec<String> {
+        s.split([',', '{', '}'])
+            .map(|f| f.trim().to_owned())
+            .filter(|f| !f.is_empty())
+            .collect()
+    };
+    let (fa, fb) = (fields(a), fields(b));
+    let at = (0..fa.len().max(fb.len()))
+        .find(|&i| fa.get(i) != fb.get(i))
+        .unwrap_or(0);
+    let (x, y) = (
+        fa.get(at).map_or("nothing", |s| s),
+        fb.get(at).map_or("nothing", |s| s),
+    );
+    // the field's name from the first one, the other's value alone
+    let value_b = y.split_once(": ").map_or(y, |(_, v)| v);
+    format!("{x} against {value_b}")
 }
 
 /// A range of samples of a window of a render: its sums and what they belong to.
@@ -194,7 +219,8 @@ impl Part {
         use exr::prelude::{FlatSamples, ReadChannels, ReadLayers};
         let fail = |why: String| format!("{}: {why}", path.display());
         let not_part = |why: &str| fail(format!("not a Snell part file ({why})"));
-        let file = std::fs::File::open(path).map_err(|e| fail(format!("cannot read it: {e}")))?;
+        let file = crate::params::limits::open_regular(path)
+            .map_err(|e| fail(format!("cannot read it: {e}")))?;
         let len = crate::params::limits::regular_file_len(&file, u64::MAX)
             .map_err(|e| fail(format!("cannot read it: {e}")))?;
         drop(file);
@@ -546,6 +572,22 @@ impl Merger {
 mod tests {
     use super::*;
     use glam::Vec3;
+
+    /// Render settings that differ are named by their first differing field, not dumped.
+    #[test]
+    fn settings_differences_name_the_field() {
+        let a = "RenderSettings { image: ImageSettings { width: 8, height: 4, spp: 2 }, max_depth: Some(5) }";
+        let b = "RenderSettings { image: ImageSettings { width: 16, height: 4, spp: 2 }, max_depth: Some(5) }";
+        assert_eq!(first_difference(a, b), "width: 8 against 16");
+        let c = "RenderSettings { image: ImageSettings { width: 8, height: 4, spp: 2 }, max_depth: Some(6) }";
+        assert_eq!(first_difference(a, c), "max_depth: Some(5) against Some(6)");
+        let (mut ja, mut jb) = (job(), job());
+        (ja.settings, jb.settings) = (a.into(), b.into());
+        assert_eq!(
+            ja.difference(&jb).unwrap(),
+            "render settings: width: 8 against 16"
+        );
+    }
 
     fn job() -> Job {
         Job {

@@ -36,7 +36,7 @@ pub fn take() -> Vec<PathBuf> {
 pub fn hash_files(files: &[PathBuf]) -> Result<String, String> {
     let mut hashes = Vec::with_capacity(files.len());
     for path in files {
-        let mut file = std::fs::File::open(path).map_err(|e| {
+        let mut file = crate::params::limits::open_regular(path).map_err(|e| {
             format!(
                 "{}: cannot read it to identify the job: {e}",
                 path.display()

@@ -27,15 +27,43 @@ pub const MAX_IMAGE_SIDE: u32 = 65_536;
 /// and variance, f32) is about 7 GiB.
 pub const MAX_IMAGE_PIXELS: u64 = 1 << 28;
 
+/// The widest reconstruction filter, in pixels from the centre to the edge: 16, Lanczos' most
+/// lobes (Mitsuba's filters are 0.5 to 2 wide by default). A sample splats into
+/// (2 radius + 1)^2 pixels, and each tile keeps a border of `radius` pixels: a tent of radius
+/// 1e9 asked for an impossible allocation, one of 3,000 for 7.8 GB for an 8 x 8 film.
+pub const MAX_FILTER_RADIUS: f32 = 16.0;
+
 /// The most worker threads (`--threads`): more than any machine has cores; asking the
 /// operating system for 100,000 threads fails after seconds of trying.
 pub const MAX_THREADS: usize = 1024;
+
+/// Opens `path` for reading if it is a regular file (through links), refusing anything else
+/// before opening it: a device such as `/dev/zero` has no end, and opening a named pipe
+/// (FIFO) waits, without end, for a writer. Every reader of scene, mesh, image and part
+/// files opens its file so (or calls [`check_regular`] before a library opens it).
+pub fn open_regular(path: &Path) -> std::io::Result<std::fs::File> {
+    check_regular(path)?;
+    std::fs::File::open(path)
+}
+
+/// Fails unless `path` is a regular file (through links): see [`open_regular`].
+pub fn check_regular(path: &Path) -> std::io::Result<()> {
+    if std::fs::metadata(path)?.is_file() {
+        Ok(())
+    } else {
+        Err(not_regular())
+    }
+}
+
+fn not_regular() -> std::io::Error {
+    std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a regular file")
+}
 
 /// Reads the regular file `path` whole, refusing one larger than `max_bytes` (before reading
 /// it) and anything that is not a regular file (a device such as `/dev/zero` has no end).
 pub fn read_bounded(path: &Path, max_bytes: u64) -> std::io::Result<Vec<u8>> {
     super::inputs::record(path);
-    let file = std::fs::File::open(path)?;
+    let file = open_regular(path)?;
     let len = regular_file_len(&file, max_bytes)?;
     let mut bytes = Vec::with_capacity(len as usize);
     // the file may grow while it is read: never read past the limit
@@ -51,10 +79,7 @@ pub fn read_bounded(path: &Path, max_bytes: u64) -> std::io::Result<Vec<u8>> {
 pub fn regular_file_len(file: &std::fs::File, max_bytes: u64) -> std::io::Result<u64> {
     let meta = file.metadata()?;
     if !meta.is_file() {
-        return Err(std::io::Error::new(
-            std::io::ErrorKind::InvalidInput,
-            "not a regular file",
-        ));
+        return Err(not_regular());
     }
     if meta.len() > max_bytes {
         return Err(too_large(meta.len(), max_bytes));
@@ -99,6 +124,21 @@ mod tests {
     fn devices_are_not_read() {
         let e = read_bounded(Path::new("/dev/zero"), 1 << 20).unwrap_err();
         assert!(e.to_string().contains("not a regular file"), "{e}");
+    }
+
+    /// A named pipe with no writer is refused at once: opening it would wait for ever.
+    #[test]
+    fn named_pipes_are_not_opened() {
+        let dir = std::env::temp_dir().join(format!("snell_fifo_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let fifo = dir.join("pipe.obj");
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+        if made.is_ok_and(|s| s.success()) {
+            let e = read_bounded(&fifo, 1 << 20).unwrap_err();
+            assert!(e.to_string().contains("not a regular file"), "{e}");
+            assert!(open_regular(&fifo).is_err());
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

@@ -301,6 +301,26 @@ impl<'a> Params<'a> {
         Ok(x)
     }
 
+    /// A number greater than 0 and at most `max` (a limit the message names as `what`),
+    /// `default` if not given.
+    pub fn positive_at_most_or(
+        &mut self,
+        names: &[&str],
+        default: f32,
+        max: f32,
+        what: &str,
+    ) -> Result<f32> {
+        let loc = self.loc_of(names);
+        let x = self.positive_or(names, default)?;
+        if x > max {
+            return Err(self.error(
+                &loc.unwrap_or_else(|| self.kind_loc.clone()),
+                format!("{} must be at most {max} ({what}), not {x}", names[0]),
+            ));
+        }
+        Ok(x)
+    }
+
     /// A number of at least 0, `default` if not given.
     pub fn non_negative_or(&mut self, names: &[&str], default: f32) -> Result<f32> {
         let loc = self.loc_of(names);

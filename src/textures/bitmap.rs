@@ -144,6 +144,8 @@ fn check_finite(path: &Path, texels: &Texels) -> Result<(), String> {
 
 fn decode_image(path: &Path, raw: bool) -> Result<Texels, String> {
     crate::params::inputs::record(path);
+    crate::params::limits::check_regular(path)
+        .map_err(|e| format!("{}: cannot read the image: {e}", path.display()))?;
     let is_exr = path
         .extension()
         .and_then(|e| e.to_str())

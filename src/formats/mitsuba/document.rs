@@ -80,11 +80,107 @@ pub fn read_document(path: &Path, defines: &[(String, String)]) -> Result<Docume
     }
     let mut ids = HashMap::new();
     collect_ids(&root, &mut ids, &reader.sources)?;
+    check_refs(&root, &ids, &reader.sources)?;
     Ok(Document {
         sources: reader.sources,
         root,
         ids,
     })
+}
+
+/// Refuses `<ref>`s that would make the scene's objects endless or too deep, before they are
+/// built (the builder follows a `<ref>` into the element it names, recursively): an element
+/// that refers to itself, through any chain of `<ref>`s, and objects nested more than
+/// [`MAX_NESTING`] deep counting the levels `<ref>`s add. Mitsuba 3 refuses a cycle too.
+fn check_refs(
+    root: &Element,
+    ids: &HashMap<String, Element>,
+    sources: &Sources,
+) -> Result<(), SceneError> {
+    let mut heights = HashMap::new();
+    let mut path = Vec::new();
+    // the root's own refs, and every element with an id (a cycle that nothing uses included)
+    ref_height(root, ids, sources, &mut heights, &mut path)?;
+    let mut names: Vec<&String> = ids.keys().collect();
+    names.sort();
+    for name in names {
+        id_height(name, ids, sources, &mut heights, &mut path, None)?;
+    }
+    Ok(())
+}
+
+/// How many levels the `<ref>`s inside `e` add below it: the most, over its `<ref>`s, of the
+/// ref's depth in `e` and the height of the element it names.
+fn ref_height<'a>(
+    e: &'a Element,
+    ids: &'a HashMap<String, Element>,
+    sources: &Sources,
+    heights: &mut HashMap<&'a str, usize>,
+    path: &mut Vec<&'a str>,
+) -> Result<usize, SceneError> {
+    // the elements of one file nest at most MAX_NESTING deep: this walk is bounded
+    let mut highest = 0;
+    let mut todo = vec![(e, 0usize)];
+    while let Some((node, depth)) = todo.pop() {
+        for c in &node.children {
+            if c.tag == "ref" {
+                if let Some(id) = c.attr("id") {
+                    let below = id_height(&id.value, ids, sources, heights, path, Some(&id.loc))?;
+                    highest = highest.max(depth + 1 + below);
+                }
+            } else {
+                todo.push((c, depth + 1));
+            }
+        }
+    }
+    Ok(highest)
+}
+
+/// The height of the element named `name` (0 for a name that names nothing: the builder
+/// reports that where it reads the `<ref>`), `from` being the `<ref>` that names it.
+fn id_height<'a>(
+    name: &'a str,
+    ids: &'a HashMap<String, Element>,
+    sources: &Sources,
+    heights: &mut HashMap<&'a str, usize>,
+    path: &mut Vec<&'a str>,
+    from: Option<&Loc>,
+) -> Result<usize, SceneError> {
+    let Some((key, target)) = ids.get_key_value(name) else {
+        return Ok(0);
+    };
+    if let Some(&h) = heights.get(key.as_str()) {
+        return Ok(h);
+    }
+    let at = from.unwrap_or(&target.loc);
+    if let Some(start) = path.iter().position(|p| *p == name) {
+        let mut chain: Vec<&str> = path[start..].to_vec();
+        chain.push(name);
+        return Err(sources.error(
+            at,
+            format!(
+                "the <ref>s make a cycle: {} (an object cannot contain itself)",
+                chain.join(" -> ")
+            ),
+        ));
+    }
+    if path.len() >= MAX_NESTING {
+        return Err(sources.error(
+            at,
+            format!("objects nested more than {MAX_NESTING} deep through <ref>s"),
+        ));
+    }
+    path.push(key.as_str());
+    let h = ref_height(target, ids, sources, heights, path)?;
+    path.pop();
+    if h + 1 > MAX_NESTING {
+        return Err(sources.error(
+            at,
+            format!("objects nested more than {MAX_NESTING} deep through <ref>s"),
+        ));
+    }
+    heights.insert(key.as_str(), h);
+    Ok(h)
 }
 
 fn collect_ids(
@@ -158,6 +254,17 @@ impl Reader {
         let file = self.sources.files.len();
         self.sources.files.push((path.to_path_buf(), text));
         let text = self.sources.files[file].1.clone();
+        // roxmltree's parser recurses once an element: a file nested deeper than the limit
+        // is refused before it is parsed (100,000 levels overflowed the stack in it)
+        if let Some(offset) = too_deep(&text, MAX_NESTING.saturating_sub(self.nesting)) {
+            let name_len = text[offset + 1..]
+                .find(|c: char| c.is_whitespace() || c == '>' || c == '/')
+                .unwrap_or(0);
+            return Err(self.nesting_error(&Loc {
+                file,
+                span: offset..offset + 1 + name_len,
+            }));
+        }
         let doc = roxmltree::Document::parse(&text).map_err(|e| {
             let offset = match e {
                 // errors roxmltree places nowhere (at 1:1): at the DOCTYPE, at the end
@@ -196,15 +303,27 @@ impl Reader {
             span: node.range().start..node.range().start + 1 + node.tag_name().name().len(),
         };
         if self.nesting >= MAX_NESTING {
-            return Err(self.sources.error(
-                &loc,
-                format!("elements nested more than {MAX_NESTING} deep"),
-            ));
+            return Err(self.nesting_error(&loc));
         }
         self.nesting += 1;
         let e = self.element_body(node, file, depth, loc);
         self.nesting -= 1;
         e
+    }
+
+    /// The error of an element at `loc` nested deeper than [`MAX_NESTING`], saying how many
+    /// of the levels are files including files.
+    fn nesting_error(&self, loc: &Loc) -> SceneError {
+        let includes = self.stack.len();
+        let through = match includes {
+            0 => String::new(),
+            1 => " (counted through 1 <include>)".to_owned(),
+            n => format!(" (counted through {n} nested <include>s)"),
+        };
+        self.sources.error(
+            loc,
+            format!("elements nested more than {MAX_NESTING} deep{through}"),
+        )
     }
 
     /// [`Reader::element`] once its nesting is checked.
@@ -358,6 +477,62 @@ impl Reader {
     }
 }
 
+/// The offset of the first element of the XML `text` nested more than `limit` deep (the root
+/// is 1 deep), if one is: a scan of the tags alone, skipping comments, processing
+/// instructions, CDATA sections, declarations and quoted attribute values. It needs no
+/// well-formed input: roxmltree reports what is malformed once the depth is known to be safe.
+fn too_deep(text: &str, limit: usize) -> Option<usize> {
+    let bytes = text.as_bytes();
+    let skip_past = |from: usize, end: &str| {
+        text[from..]
+            .find(end)
+            .map_or(bytes.len(), |i| from + i + end.len())
+    };
+    let (mut depth, mut i) = (0usize, 0usize);
+    while let Some(lt) = text[i..].find('<').map(|k| i + k) {
+        let rest = &text[lt..];
+        if rest.starts_with("<!--") {
+            i = skip_past(lt + 4, "-->");
+        } else if rest.starts_with("<![CDATA[") {
+            i = skip_past(lt + 9, "]]>");
+        } else if rest.starts_with("<?") {
+            i = skip_past(lt + 2, "?>");
+        } else if rest.starts_with("<!") {
+            i = skip_past(lt + 2, ">");
+        } else if rest.starts_with("</") {
+            depth = depth.saturating_sub(1);
+            i = skip_past(lt + 2, ">");
+        } else {
+            // a start tag: to its `>` outside quotes; `/>` closes it at once
+            let (mut j, mut quote, mut empty) = (lt + 1, None, false);
+            while j < bytes.len() {
+                match (quote, bytes[j]) {
+                    (Some(q), b) if b == q => quote = None,
+                    (Some(_), _) => {}
+                    (None, b'"' | b'\'') => quote = Some(bytes[j]),
+                    (None, b'>') => {
+                        empty = j > lt + 1 && bytes[j - 1] == b'/';
+                        break;
+                    }
+                    (None, _) => {}
+                }
+                j += 1;
+            }
+            if !empty {
+                depth += 1;
+                if depth > limit {
+                    return Some(lt);
+                }
+            }
+            i = (j + 1).min(bytes.len());
+        }
+        if i >= bytes.len() {
+            break;
+        }
+    }
+    None
+}
+
 /// The byte offset of 1-based (row, column in characters).
 fn offset_of(text: &str, row: usize, col: usize) -> usize {
     let line_start: usize = text
@@ -371,4 +546,30 @@ fn offset_of(text: &str, row: usize, col: usize) -> usize {
             .char_indices()
             .nth(col.saturating_sub(1))
             .map_or(line.len(), |(i, _)| i)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The tag scan counts as an XML parser nests: comments, CDATA, processing instructions,
+    /// quoted `>` and `/>`, and empty elements do not open a level.
+    #[test]
+    fn nesting_scan() {
+        let flat = r#"<?xml version="1.0"?><!-- <a><b> --><scene v="a>b/>"><x/><y a='>'/>
+            <![CDATA[<c><d><e>]]><z></z></scene>"#;
+        assert_eq!(too_deep(flat, 2), None);
+        assert_eq!(too_deep(flat, 1), Some(flat.find("<z>").unwrap()));
+        let deep = "<a>".repeat(100_000);
+        assert_eq!(too_deep(&deep, 128), Some(128 * 3));
+        assert_eq!(too_deep("<a><b></b><b><c/></b></a>", 2), None);
+        assert_eq!(too_deep("<a><b></b><b><c></c></b></a>", 2), Some(13));
+        // unterminated constructs end the scan without a panic
+        for text in ["<a", "<!--", "<a b=\"", "<![CDATA[", "<?", "</", "<"] {
+            assert_eq!(
+                too_deep(text, 0).is_some(),
+                text == "<a" || text == "<a b=\"" || text == "<"
+            );
+        }
+    }
 }

@@ -38,6 +38,7 @@ use crate::integrators::{AovIntegrator, Integrator, PathSettings};
 use crate::lights::{light_from_params, AreaLight, Emitter};
 use crate::materials::composite::{self, Built};
 use crate::materials::{Bsdf, Diffuse, Material};
+use crate::params::limits::MAX_FILTER_RADIUS;
 use crate::params::{Param, Params, Value};
 use crate::sampling::{PixelFilter, SamplerKind};
 use crate::scene::Scene;
@@ -506,10 +507,21 @@ impl<'a> Builder<'a> {
         let mut p = self.plugin(e, "rfilter", &kinds)?;
         let filter = match p.kind.as_str() {
             "tent" => PixelFilter::Tent {
-                radius: p.positive_or(&["radius"], 1.0)?,
+                radius: p.positive_at_most_or(
+                    &["radius"],
+                    1.0,
+                    MAX_FILTER_RADIUS,
+                    "pixels: Snell's widest filter",
+                )?,
             },
+            // the Gaussian reaches 4 stddev
             "gaussian" => PixelFilter::Gaussian {
-                stddev: p.positive_or(&["stddev"], 0.5)?,
+                stddev: p.positive_at_most_or(
+                    &["stddev"],
+                    0.5,
+                    MAX_FILTER_RADIUS / 4.0,
+                    "pixels: the filter reaches 4 stddev, and Snell's widest is 16",
+                )?,
             },
             // Mitsuba 3.9.1 src/rfilters/mitchell.cpp and catmullrom.cpp
             "mitchell" => PixelFilter::Mitchell {

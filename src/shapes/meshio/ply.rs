@@ -242,7 +242,7 @@ fn check_ascii_payload(path: &Path, header: &Header, header_len: u64) -> Result<
         file: path.to_path_buf(),
         source,
     };
-    let file = std::fs::File::open(path).map_err(io)?;
+    let file = crate::params::limits::open_regular(path).map_err(io)?;
     let mut lines = std::io::BufReader::new(file);
     let mut head = Vec::new();
     (&mut lines)
@@ -451,7 +451,7 @@ fn header_error(path: &Path, e: ply_rs_bw::parser::ParseError) -> MeshError {
     let Some(number) = e.line() else {
         return read_error(path, std::io::Error::from(e));
     };
-    let quoted = std::fs::File::open(path)
+    let quoted = crate::params::limits::open_regular(path)
         .ok()
         .and_then(|f| {
             std::io::BufReader::new(std::io::Read::take(f, MAX_HEADER_BYTES))
@@ -504,7 +504,7 @@ pub fn load_ply(path: &Path, material: u32) -> Result<Loaded, MeshError> {
         file: path.to_path_buf(),
         source,
     };
-    let file = std::fs::File::open(path).map_err(io)?;
+    let file = crate::params::limits::open_regular(path).map_err(io)?;
     let file_len =
         crate::params::limits::regular_file_len(&file, crate::params::limits::MAX_MESH_FILE_BYTES)
             .map_err(io)?;
