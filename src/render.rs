@@ -90,12 +90,34 @@ const PARTICLE_STREAMS: u64 = 0x7074_7261_6365_7221;
 /// refuses some scenes ([`ParticleSettings::check`]). The scene formats and the command line
 /// ask before rendering.
 pub fn check(scene: &Scene, settings: &RenderSettings) -> Result<(), String> {
+    let [_, _, w, h] = settings.image.window();
+    crate::params::limits::check_memory(
+        memory_needed(settings),
+        &format!("a render of {w} x {h} pixels"),
+        "render it in pieces (--crop or --shard, docs/render-farm.md), or on a larger machine",
+    )?;
     match settings.integrator {
         Integrator::ParticleTracer(pt) => {
             pt.check(scene, &settings.camera(scene), settings.image.spp)
         }
         _ => Ok(()),
     }
+}
+
+/// About how many bytes a render of `settings` holds at once: each layer's sums twice (the
+/// passes' total and the pass being rendered, 16 bytes a sum) and, per layer, the developed
+/// image and variance (24 bytes a pixel) with the output's copy (16). A 4096 x 4096 path
+/// traced render of an empty scene measured 3.5 GiB of resident memory against 4.1 GiB here.
+pub fn memory_needed(settings: &RenderSettings) -> u64 {
+    let [_, _, w, h] = settings.image.window();
+    let pixels = w as u64 * h as u64;
+    layer_kinds(settings)
+        .iter()
+        .map(|(kind, [_, _, lw, lh])| {
+            let sums = *lw as u64 * *lh as u64 * kind.quantities() as u64 * 16;
+            2 * sums + pixels * (24 + 16)
+        })
+        .sum()
 }
 
 /// The sums of a range of sample indices of every pixel, one layer for each image of the

@@ -681,11 +681,43 @@ fn output_paths() {
     assert!(dir.join(&long).is_file());
 }
 
-/// Ctrl-C (SIGINT) and SIGTERM during a render remove the temporary file and exit 130 and
-/// 143, leaving the file at the output path as it was or replaced by the complete image of the
-/// finished passes (tests/farm.rs checks that image).
+/// Whether process `pid` catches `signal` (Linux: the `SigCgt` mask of /proc/PID/status).
+fn catches(pid: u32, signal: i32) -> bool {
+    let Ok(status) = std::fs::read_to_string(format!("/proc/{pid}/status")) else {
+        return false;
+    };
+    status
+        .lines()
+        .find_map(|l| l.strip_prefix("SigCgt:"))
+        .and_then(|m| u64::from_str_radix(m.trim(), 16).ok())
+        .is_some_and(|mask| mask & (1 << (signal - 1)) != 0)
+}
+
+/// Ctrl-C (SIGINT) and SIGTERM during a render exit 130 and 143, leaving the file at the
+/// output path as it was or replaced by the complete image of the finished passes
+/// (tests/farm.rs checks that image), and no temporary file; SIGKILL leaves nothing at all
+/// (the temporary file exists only while the image is written).
 #[test]
 fn signals_leave_nothing_behind() {
+    let dir = temp_dir("killed");
+    let scene = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/lecture.toml");
+    // SIGKILL cannot be caught: what a killed render leaves is only what it had written
+    let mut child = Command::new(SNELL)
+        .args(["render", "--quiet", "--spp", "4096"])
+        .arg(&scene)
+        .arg("-o")
+        .arg(dir.join("out.png"))
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(700));
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let left: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert!(left.is_empty(), "a killed render left {left:?}");
+
     let dir = temp_dir("signals");
     let scene = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/lecture.toml");
     for (signal, status) in [(libc::SIGINT, 130), (libc::SIGTERM, 143)] {
@@ -697,17 +729,21 @@ fn signals_leave_nothing_behind() {
             .arg(dir.join("out.png"))
             .spawn()
             .unwrap();
-        // wait for the temporary file: the render has started
+        // wait until Snell catches the signal (its handler is installed first thing: the
+        // kernel's mask of caught signals says so), then a little into the render
         let temporary = || {
             std::fs::read_dir(&dir)
                 .unwrap()
                 .any(|e| e.unwrap().file_name().to_string_lossy().ends_with(".tmp"))
         };
         let start = std::time::Instant::now();
-        while !temporary() && start.elapsed().as_secs() < 60 {
-            std::thread::sleep(std::time::Duration::from_millis(20));
+        while !catches(child.id(), signal) && start.elapsed().as_secs() < 60 {
+            std::thread::sleep(std::time::Duration::from_millis(10));
         }
-        assert!(temporary(), "the render did not start");
+        assert!(catches(child.id(), signal), "no signal handler");
+        std::thread::sleep(std::time::Duration::from_millis(300));
+        // while it renders, no file is in the output's folder but the old one
+        assert!(!temporary(), "a temporary file while rendering");
         // SAFETY: kill with a valid signal to the child this test spawned.
         assert_eq!(unsafe { libc::kill(child.id() as libc::pid_t, signal) }, 0);
         assert_eq!(child.wait().unwrap().code(), Some(status));

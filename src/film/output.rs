@@ -1,10 +1,12 @@
 //! Writing images: the format follows the extension, and a file appears only when complete.
 //!
-//! [`OutputFile::create`] runs *before* rendering: it checks the extension and creates a
-//! temporary file beside the target, so a missing folder or a read-only location is an error
-//! before any time is spent. [`OutputFile::commit`] writes the image into the temporary file
-//! and renames it over the target, so a reader never sees a half-written image; a render that
-//! fails or is interrupted leaves only the temporary file's removal behind (on drop).
+//! [`OutputFile::create`] runs *before* rendering: it checks the extension and creates (and
+//! at once removes) a temporary file beside the target, so a missing folder or a read-only
+//! location is an error before any time is spent. [`OutputFile::commit`] writes the image
+//! into the temporary file and renames it over the target, so a reader never sees a
+//! half-written image. The temporary file exists only while the image is written: a render
+//! killed (SIGKILL, an abort) leaves nothing behind, and one that fails while writing removes
+//! it (on drop).
 
 use super::image::to_srgb8;
 use super::{ChannelImage, Image};
@@ -78,6 +80,9 @@ impl OutputFile {
             path: target.to_owned(),
             source,
         })?;
+        // the folder takes a new file; it is made again when the image is written, so that
+        // a process killed while rendering leaves no empty file
+        let _ = std::fs::remove_file(&temp);
         Ok(OutputFile {
             target: target.to_owned(),
             temp,
@@ -111,7 +116,11 @@ impl OutputFile {
     /// Checks, before rendering, that the target's file system has `needed` bytes free (a
     /// part file's size is known only from its sums: see `snell render --shard`).
     pub fn check_bytes(&self, needed: u64) -> Result<(), OutputError> {
-        match free_bytes(&self.temp) {
+        let folder = match self.temp.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p,
+            _ => Path::new("."),
+        };
+        match free_bytes(folder) {
             Some(free) if free < needed => Err(OutputError::Io {
                 path: self.target.clone(),
                 source: std::io::Error::new(
@@ -425,6 +434,23 @@ mod tests {
             OutputFile::create(&dir().join("no/such/folder/a.png")),
             Err(OutputError::Io { .. })
         ));
+    }
+
+    /// Between `create` and `commit` (while rendering) no file is in the target's folder: a
+    /// process killed then leaves nothing; `commit` writes the image whole.
+    #[test]
+    fn a_reserved_output_holds_no_file() {
+        let folder = dir().join("reserved");
+        std::fs::create_dir_all(&folder).unwrap();
+        let target = folder.join("out.exr");
+        let output = OutputFile::create(&target).unwrap();
+        assert_eq!(std::fs::read_dir(&folder).unwrap().count(), 0);
+        output.commit(&Image::new(2, 2)).unwrap();
+        let names: Vec<_> = std::fs::read_dir(&folder)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(names, ["out.exr"]);
     }
 
     #[test]

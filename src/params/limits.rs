@@ -37,6 +37,53 @@ pub const MAX_FILTER_RADIUS: f32 = 16.0;
 /// operating system for 100,000 threads fails after seconds of trying.
 pub const MAX_THREADS: usize = 1024;
 
+/// The memory this process may still take, in bytes, if the system says: the kernel's
+/// estimate of what can be allocated without swapping (`MemAvailable` of `/proc/meminfo`),
+/// or less where a control group (a container, a Slurm job, a Kubernetes pod) sets a lower
+/// limit (`memory.max` less `memory.current`, cgroup v2). None elsewhere: nothing is checked.
+pub fn available_memory() -> Option<u64> {
+    let meminfo = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let kib: u64 = meminfo
+        .lines()
+        .find_map(|l| l.strip_prefix("MemAvailable:"))?
+        .trim()
+        .trim_end_matches("kB")
+        .trim()
+        .parse()
+        .ok()?;
+    let mut available = kib.saturating_mul(1024);
+    let read = |name: &str| -> Option<u64> {
+        std::fs::read_to_string(Path::new("/sys/fs/cgroup").join(name))
+            .ok()?
+            .trim()
+            .parse()
+            .ok()
+    };
+    if let (Some(max), Some(current)) = (read("memory.max"), read("memory.current")) {
+        available = available.min(max.saturating_sub(current));
+    }
+    Some(available)
+}
+
+/// Fails if `bytes` (what `what` needs) is more than [`available_memory`]: a clear error
+/// before the allocation, where the allocation would abort the process or make the machine
+/// swap. `remedy` says how to need less.
+pub fn check_memory(bytes: u64, what: &str, remedy: &str) -> Result<(), String> {
+    match available_memory() {
+        Some(available) if bytes > available => Err(format!(
+            "{what} needs about {} of memory, more than the {} this machine has available: {remedy}",
+            gib(bytes),
+            gib(available)
+        )),
+        _ => Ok(()),
+    }
+}
+
+/// `bytes` in GiB, for messages.
+pub fn gib(bytes: u64) -> String {
+    format!("{:.1} GiB", bytes as f64 / (1u64 << 30) as f64)
+}
+
 /// Opens `path` for reading if it is a regular file (through links), refusing anything else
 /// before opening it: a device such as `/dev/zero` has no end, and opening a named pipe
 /// (FIFO) waits, without end, for a writer. Every reader of scene, mesh, image and part
@@ -124,6 +171,22 @@ mod tests {
     fn devices_are_not_read() {
         let e = read_bounded(Path::new("/dev/zero"), 1 << 20).unwrap_err();
         assert!(e.to_string().contains("not a regular file"), "{e}");
+    }
+
+    /// A render needing more than the machine has is refused, one needing little is not.
+    #[test]
+    fn memory_checks() {
+        if let Some(available) = available_memory() {
+            assert!(available > 0);
+            let e =
+                check_memory(available.saturating_mul(4).max(1 << 50), "it", "less").unwrap_err();
+            assert!(
+                e.starts_with("it needs about ") && e.ends_with(": less"),
+                "{e}"
+            );
+            assert!(check_memory(1 << 20, "it", "less").is_ok());
+        }
+        assert_eq!(gib(3 << 29), "1.5 GiB");
     }
 
     /// A named pipe with no writer is refused at once: opening it would wait for ever.
