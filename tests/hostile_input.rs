@@ -759,3 +759,82 @@ fn signals_leave_nothing_behind() {
         }
     }
 }
+
+/// `--checkpoint` paths that could never be resumed are refused before the scene is read: a
+/// name that is not `.exr` (a part file was written under `.png`), the output's own path (the
+/// image replaced the checkpoint), and a missing folder (the error named Snell's temporary
+/// file, not the path given).
+#[test]
+fn checkpoint_paths_that_cannot_be_resumed() {
+    let dir = temp_dir("checkpoint-paths");
+    let scene = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/lecture.toml");
+    let out = dir.join("out.exr");
+    let missing = dir.join("no/such/folder/c.exr");
+    for (checkpoint, expect) in [
+        (dir.join("c.png"), "use an .exr name"),
+        (dir.join("c"), "use an .exr name"),
+        (out.clone(), "it is the output's path"),
+        (missing.clone(), "cannot write there"),
+    ] {
+        let run = Command::new(SNELL)
+            .args(["render", "--quiet", "--spp", "1"])
+            .arg(&scene)
+            .arg("-o")
+            .arg(&out)
+            .arg("--checkpoint")
+            .arg(&checkpoint)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert_eq!(run.status.code(), Some(2), "{stderr}");
+        let named = format!("--checkpoint {}: ", checkpoint.display());
+        assert!(
+            stderr.contains(&named) && stderr.contains(expect),
+            "{stderr}"
+        );
+        assert!(!stderr.contains(".snell-"), "{stderr}");
+        assert!(!out.exists() && !checkpoint.exists());
+    }
+}
+
+/// `snell compare` with NaN or infinite pixels fails its thresholds (NaN measures compared
+/// false and passed, at "0% deviation"); a NaN threshold is refused.
+#[test]
+fn compare_fails_on_non_finite_pixels() {
+    let dir = temp_dir("compare-nan");
+    let write = |name: &str, bad: f32| {
+        let path = dir.join(name);
+        exr::prelude::write_rgb_file(&path, 4, 4, |x, y| {
+            let r = if (x, y) == (2, 1) { bad } else { 0.5 };
+            (r, 0.5f32, 0.5f32)
+        })
+        .unwrap();
+        path
+    };
+    let reference = write("ref.exr", 0.5);
+    let compare = |image: &Path, extra: &[&str]| {
+        let out = Command::new(SNELL)
+            .arg("compare")
+            .arg(image)
+            .arg(&reference)
+            .args(extra)
+            .output()
+            .unwrap();
+        (
+            out.status.code(),
+            String::from_utf8_lossy(&out.stdout).into_owned(),
+        )
+    };
+    let gates = ["--max-relmse", "0.01", "--max-mean-deviation", "0.01"];
+    assert_eq!(compare(&reference, &gates).0, Some(0));
+    for (name, bad) in [("nan.exr", f32::NAN), ("inf.exr", f32::INFINITY)] {
+        let (status, stdout) = compare(&write(name, bad), &gates);
+        assert_eq!(status, Some(1), "{stdout}");
+        assert!(
+            stdout.contains("non-finite pixels   1 in the image"),
+            "{stdout}"
+        );
+    }
+    let (status, _) = compare(&reference, &["--max-relmse", "nan"]);
+    assert_eq!(status, Some(2));
+}

@@ -8,7 +8,7 @@ use snell::formats::{load_scene_with, LoadedScene, MitsubaOptions};
 use snell::integrators::Integrator;
 use snell::render::{output_channels, render_aov, render_passes, tile_count, Accumulation, Aov};
 use snell::sampling::{FilterMode, SamplerKind};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 #[derive(Args)]
@@ -172,6 +172,9 @@ pub fn run(args: RenderArgs) -> Result<u8, String> {
             "{}: a shard writes a part file, an OpenEXR file: use an .exr name (then `snell merge` the parts)",
             args.output.display()
         ));
+    }
+    if let Some(c) = &args.checkpoint {
+        check_checkpoint_path(c, &args.output)?;
     }
     let options = MitsubaOptions {
         defines,
@@ -363,10 +366,18 @@ pub fn run(args: RenderArgs) -> Result<u8, String> {
         let temp = checkpoint_temp
             .as_deref()
             .expect("a checkpoint's temporary file");
-        let written = part_of(acc).write(temp).and_then(|()| {
-            std::fs::rename(temp, target)
-                .map_err(|e| format!("{}: cannot write the checkpoint: {e}", target.display()))
-        });
+        let written = part_of(acc)
+            .write(temp)
+            .map_err(|e| {
+                let why = e
+                    .strip_prefix(&format!("{}: ", temp.display()))
+                    .unwrap_or(&e);
+                format!("{}: cannot write the checkpoint: {why}", target.display())
+            })
+            .and_then(|()| {
+                std::fs::rename(temp, target)
+                    .map_err(|e| format!("{}: cannot write the checkpoint: {e}", target.display()))
+            });
         if written.is_err() {
             let _ = std::fs::remove_file(temp);
         }
@@ -614,5 +625,31 @@ fn check_resume(
             part.samples.start, part.samples.end, range.start, range.end
         ));
     }
+    Ok(())
+}
+
+/// Refuses, before the scene is read, a checkpoint that could not be resumed: one not named
+/// `.exr` (it is a part file, an OpenEXR file), one at the output's path (the finished image
+/// would replace it), and one whose folder does not take a new file.
+fn check_checkpoint_path(checkpoint: &Path, output: &Path) -> Result<(), String> {
+    let fail = |why: String| format!("--checkpoint {}: {why}", checkpoint.display());
+    if ImageFormat::from_path(checkpoint) != Some(ImageFormat::Exr) {
+        return Err(fail(
+            "a checkpoint is a part file, an OpenEXR file: use an .exr name".to_owned(),
+        ));
+    }
+    let same = checkpoint == output
+        || matches!(
+            (checkpoint.canonicalize(), output.canonicalize()),
+            (Ok(a), Ok(b)) if a == b
+        );
+    if same {
+        return Err(fail(
+            "it is the output's path: the finished image would replace the checkpoint".to_owned(),
+        ));
+    }
+    let probe = checkpoint.with_file_name(format!(".snell-{}-probe.tmp", std::process::id()));
+    std::fs::File::create(&probe).map_err(|e| fail(format!("cannot write there: {e}")))?;
+    let _ = std::fs::remove_file(&probe);
     Ok(())
 }

@@ -104,12 +104,22 @@ fn mesh_files_from_params(
                 }
             }
             let path = p.sources.resolve(&loc, &name)?;
-            let loaded = if p.kind == "serialized" {
-                let index = shape_index(p)?;
-                super::meshio::serialized::load_serialized(&path, index, material)
-            } else {
-                flip_v_default = super::meshio::is_obj(&path);
-                super::meshio::load_mesh(&path, material)
+            // the plugin names the format, as in Mitsuba (its `ply` plugin reads a file of
+            // any name as PLY); the generic `mesh` goes by the file's extension
+            let loaded = match p.kind.as_str() {
+                "serialized" => {
+                    let index = shape_index(p)?;
+                    super::meshio::serialized::load_serialized(&path, index, material)
+                }
+                "obj" => {
+                    flip_v_default = true;
+                    super::meshio::obj::load_obj(&path, material)
+                }
+                "ply" => super::meshio::ply::load_ply(&path, material),
+                _ => {
+                    flip_v_default = super::meshio::is_obj(&path);
+                    super::meshio::load_mesh(&path, material)
+                }
             }
             .map_err(|err| p.error(&loc, err.to_string()))?;
             warnings.extend(loaded.warnings);

@@ -111,10 +111,20 @@ impl UvTransform {
         UvTransform { rows: [r(0), r(1)] }
     }
 
-    /// The `to_uv` parameter, identity if not given.
+    /// The `to_uv` parameter, identity if not given; its numbers must be finite, in either
+    /// format (a TOML `to_uv = [nan, 1]` was taken, and every lookup was NaN).
     pub fn from_params(p: &mut Params) -> Result<Self, SceneError> {
-        Ok(p.transform(&["to_uv"])?
-            .map_or(UvTransform::IDENTITY, UvTransform::from_mat4))
+        let loc = p.loc_of(&["to_uv"]);
+        let t = p
+            .transform(&["to_uv"])?
+            .map_or(UvTransform::IDENTITY, UvTransform::from_mat4);
+        if let (Some(loc), false) = (loc, t.rows.iter().flatten().all(|x| x.is_finite())) {
+            return Err(p.error(
+                &loc,
+                format!("to_uv must be finite, not the rows {:?}", t.rows),
+            ));
+        }
+        Ok(t)
     }
 
     #[inline]

@@ -266,6 +266,8 @@ def toml_cases():
     toml("texture_color_4", tex + "@@{ texture = \"checkerboard\", color0 = [1, 1, 1, 1] }\n" + SPHERE_T, "")
     toml("texture_to_uv_3", tex + "@@{ texture = \"checkerboard\", to_uv = [1, 2, 3] }\n" + SPHERE_T, "")
     toml("texture_kind_number", tex + "@@{ texture = 5 }\n" + SPHERE_T, "")
+    toml("texture_to_uv_nan", tex + "@@{ texture = \"checkerboard\", to_uv = [nan, 1] }\n" + SPHERE_T, "to_uv must be finite")
+    toml("texture_to_uv_inf", tex + "@@{ texture = \"checkerboard\", to_uv = [1, -inf] }\n" + SPHERE_T, "to_uv must be finite")
     # lights
     light = "{CAM}" + SPHERE_T + "\n[[lights]]\n"
     toml("light_unknown_type", light + "type = @@\"laser\"\n", "")
@@ -392,6 +394,19 @@ def xml_cases():
     # xml("ref_before_definition", "{SENSOR}\n    <shape type=\"sphere\">@@<ref id=\"m\"/></shape>\n    <bsdf type=\"diffuse\" id=\"m\"/>", "")
     xml("duplicate_id", "{SENSOR}\n    <bsdf type=\"diffuse\" id=\"m\"/>\n    <bsdf type=\"diffuse\" id=\"@@m\"/>\n    <shape type=\"sphere\"><ref id=\"m\"/></shape>", "")
     xml("ref_without_id", "{SENSOR}\n    <shape type=\"sphere\">@@<ref/></shape>", "")
+    # <ref>s that make a cycle, used or not, and a chain of them too deep (issue #19: each
+    # overflowed the stack while the scene was built)
+    xml("ref_self", "{SENSOR}\n    <bsdf type=\"twosided\" id=\"a\"><ref id=\"@@a\"/></bsdf>\n    <shape type=\"sphere\"><ref id=\"a\"/></shape>", "the <ref>s make a cycle: a -> a")
+    xml("ref_cycle_unused", "{SENSOR}\n    <bsdf type=\"twosided\" id=\"a\"><ref id=\"b\"/></bsdf>\n    <bsdf type=\"twosided\" id=\"b\"><ref id=\"@@a\"/></bsdf>\n{SPHERE}", "the <ref>s make a cycle: a -> b -> a")
+    # counted from the innermost (c200): the ref that names c72 makes 129 levels
+    chain = "".join(f'    <bsdf type="twosided" id="c{i}"><ref id="{"@@" if i == 200 - 129 else ""}c{i + 1}"/></bsdf>\n' for i in range(200))
+    xml("ref_chain_too_deep", "{SENSOR}\n" + chain + "    <bsdf type=\"diffuse\" id=\"c200\"/>\n{SPHERE}", "objects nested more than 128 deep through <ref>s")
+    # reconstruction filters wider than Snell's 16 pixels (a tent of radius 1e9 panicked)
+    for case, kind, name, value, limit in [("tent_radius_1e9", "tent", "radius", "1e9", "16"), ("tent_radius_17", "tent", "radius", "17", "16"), ("gaussian_stddev_1e6", "gaussian", "stddev", "1e6", "4")]:
+        xml(f"rfilter_{case}", f'    <sensor type="perspective"><film type="hdrfilm"><rfilter type="{kind}"><float name="{name}" value="@@{value}"/></rfilter></film></sensor>\n{{SPHERE}}', f"{name} must be at most {limit}")
+    # the plugin names the mesh format, whatever the file's extension (as in Mitsuba)
+    write("xml", "triangle_for_ply.obj", TRI + "f 1 2 3\n")
+    scene_pointing("xml", "ply_plugin_obj_file", "xml", '<scene version="3.0.0">\n' + SENSOR + '\n    <shape type="ply"><string name="filename" value="triangle_for_ply.obj"/></shape>\n</scene>\n', "triangle_for_ply.obj:1:1", "a PLY file starts with the line `ply`")
     xml("instance_unknown", "{SENSOR}\n    <shape type=\"instance\"><ref id=\"@@g\"/></shape>", "")
     xml("instance_of_bsdf", "{SENSOR}\n    @@<bsdf type=\"diffuse\" id=\"g\"/>\n    <shape type=\"instance\"><ref id=\"g\"/></shape>", "")
     xml("shapegroup_emitter", "{SENSOR}\n    <shape type=\"shapegroup\" id=\"g\"><shape type=\"sphere\">@@<emitter type=\"area\"/></shape></shape>", "")
@@ -486,6 +501,11 @@ def obj_cases():
     o("normal_2_numbers", TRI + "@@vn 0 1\nf 1//1 2//1 3//1\n")
     o("texcoord_inf", TRI + "vt 0 @@-inf\nf 1/1 2/1 3/1\n")
     o("texcoord_1_number", TRI + "@@vt 0\nf 1/1 2/1 3/1\n")
+    # a file of no faces: most likely no OBJ file (a PLY file given to the obj plugin
+    # rendered as an empty scene)
+    o("no_faces", "@@v 0 0 0\nv 1 0 0\nv 0 1 0\n")
+    o("comments_only", "@@# nothing\n", "toml")
+    o("ply_text", "@@" + PLY_HEAD + PLY_BODY)
     mesh_case("obj", "invalid_utf8", "obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 \xff3\n", "", "xml", where="invalid_utf8.obj:4:7")
     mesh_case("obj", "binary_garbage", "obj", bytes(range(256)) * 4, "", "xml", where="binary_garbage.obj:2:118")
 

@@ -32,6 +32,7 @@ fn words(line: &str, start: usize) -> impl Iterator<Item = (&str, std::ops::Rang
 fn scan(path: &Path, text: &str) -> Result<(), MeshError> {
     // how many positions, texture coordinates and normals are defined so far
     let mut defined = [0i64; 3];
+    let mut faces = 0usize;
     let mut start = 0;
     for line in text.split_inclusive('\n') {
         let line_start = start;
@@ -46,6 +47,7 @@ fn scan(path: &Path, text: &str) -> Result<(), MeshError> {
             "vt" => (1, &[2, 3]),
             "vn" => (2, &[3]),
             "f" => {
+                faces += 1;
                 let refs: Vec<_> = ws.collect();
                 if refs.len() < 3 {
                     return Err(located(
@@ -144,6 +146,17 @@ fn scan(path: &Path, text: &str) -> Result<(), MeshError> {
             ));
         }
         defined[kind] += 1;
+    }
+    // a file of no faces draws nothing: it is most likely no OBJ file at all (a PLY file
+    // given to the `obj` plugin read as nothing and rendered as an empty scene)
+    if faces == 0 {
+        let first = words(text, 0).next().map_or(0..0, |(_, span)| span);
+        let why = if text.starts_with("ply") {
+            "this is a PLY file, not an OBJ file (the `ply` shape reads it)".to_owned()
+        } else {
+            "no faces: an OBJ mesh lists its polygons on `f` lines".to_owned()
+        };
+        return Err(located(path, text, first, why));
     }
     Ok(())
 }
