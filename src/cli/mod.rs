@@ -37,6 +37,8 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Render a scene to a PNG (8-bit sRGB) or EXR (linear float) image.
+    // `--threads -1` reaches the number's parser ("invalid digit"), not "unexpected argument"
+    #[command(allow_negative_numbers = true)]
     Render(Box<render::RenderArgs>),
     /// Merge the parts of a render (its shards and crops) into its image, bit-identical to
     /// rendering it on one machine.

@@ -97,7 +97,7 @@ impl EnvironmentMap {
             return Err(p.error(
                 &loc,
                 format!(
-                    "{}: an environment map of {} x {} texels (it needs at least 2 x 3, as in Mitsuba)",
+                    "{}: an environment map {} texels wide and {} high (it needs at least 2 wide and 3 high, as in Mitsuba)",
                     path.display(),
                     texels.width,
                     texels.height

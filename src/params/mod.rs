@@ -44,17 +44,23 @@ pub enum Value {
 
 impl Value {
     /// What it is, for messages.
-    fn describe(&self) -> &'static str {
+    fn describe(&self) -> String {
         match self {
-            Value::Bool(_) => "a boolean",
-            Value::Integer(_) => "a whole number",
-            Value::Float(_) => "a number",
-            Value::String(_) => "a string",
-            Value::Vector(_) => "three numbers",
-            Value::Color(_) => "a colour",
-            Value::Transform(_) => "a transform",
-            Value::Rows(_) => "a list of lists",
-            Value::Texture(_) => "a texture",
+            Value::Bool(_) => "a boolean".into(),
+            Value::Integer(_) => "a whole number".into(),
+            // `max_depth` given as <float> or 3.0: "a whole number, not a floating-point one"
+            Value::Float(_) => "a floating-point number".into(),
+            Value::String(_) => "a string".into(),
+            Value::Vector(_) => "three numbers".into(),
+            Value::Color(_) => "a colour".into(),
+            Value::Transform(_) => "a transform".into(),
+            // a TOML list that is no vector or colour: say how long it is
+            Value::Rows(r) if r.len() == 1 => match r[0].len() {
+                1 => "a list of 1 number".into(),
+                n => format!("a list of {n} numbers"),
+            },
+            Value::Rows(r) => format!("a list of {} lists", r.len()),
+            Value::Texture(_) => "a texture".into(),
         }
     }
 }

@@ -153,20 +153,37 @@ fn decode_image(path: &Path, raw: bool) -> Result<Texels, String> {
     if is_exr {
         return read_exr_texels(path);
     }
-    let fail =
-        |e: &dyn std::fmt::Display| format!("{}: cannot read the image: {e}", path.display());
+    let fail = |e: &dyn std::fmt::Display| {
+        format!(
+            "{}: cannot read the image: {}",
+            path.display(),
+            tidy_decoder_message(&e.to_string())
+        )
+    };
     let reader = image::ImageReader::open(path)
         .map_err(|e| fail(&e))?
         .with_guessed_format()
         .map_err(|e| fail(&e))?;
     let (width, height) = reader.into_dimensions().map_err(|e| fail(&e))?;
     check_size(path, width, height)?;
-    let img = image::ImageReader::open(path)
+    let mut reader = image::ImageReader::open(path)
         .map_err(|e| fail(&e))?
         .with_guessed_format()
-        .map_err(|e| fail(&e))?
-        .decode()
         .map_err(|e| fail(&e))?;
+    // the decoder's own limit (the image crate's default is 512 MiB, which a 16k x 8k
+    // HDR environment map exceeds): half the memory available, 4 GiB where it is not known
+    let budget = crate::params::limits::available_memory().map_or(4 << 30, |m| m / 2);
+    let mut limits = image::Limits::default();
+    limits.max_alloc = Some(budget);
+    reader.limits(limits);
+    let img = reader.decode().map_err(|e| match e {
+        image::ImageError::Limits(_) => format!(
+            "{}: cannot read the image: decoding its {width} x {height} texels needs more than the {} Snell gives an image (half the memory available)",
+            path.display(),
+            crate::params::limits::gib(budget)
+        ),
+        e => fail(&e),
+    })?;
     let float = matches!(
         img.color(),
         image::ColorType::Rgb32F | image::ColorType::Rgba32F
@@ -195,6 +212,23 @@ fn decode_image(path: &Path, raw: bool) -> Result<Texels, String> {
         channels: if grey { 1 } else { 3 },
         values,
     })
+}
+
+/// A decoder's message without the Rust structure some print (the `png` crate says `while
+/// decoding ChunkType { type: IHDR, critical: true, ... } chunk`): the chunk's name stays.
+fn tidy_decoder_message(message: &str) -> String {
+    let mut out = message.to_owned();
+    while let Some(start) = out.find("ChunkType {") {
+        let end = out[start..].find('}').map_or(out.len(), |e| start + e + 1);
+        let name = out[start..end]
+            .split("type: ")
+            .nth(1)
+            .and_then(|t| t.split([',', ' ', '}']).next())
+            .unwrap_or("")
+            .to_owned();
+        out.replace_range(start..end, &format!("the {name}"));
+    }
+    out
 }
 
 fn check_size(path: &Path, width: u32, height: u32) -> Result<(), String> {
@@ -500,6 +534,17 @@ mod tests {
             }
         }
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn decoder_messages_lose_their_debug_dumps() {
+        let png = "Format error decoding Png: CRC error: expected 0x0 have 0x26930929 while decoding ChunkType { type: IHDR, critical: true, private: false, reserved: false, safecopy: false } chunk.";
+        assert_eq!(
+            tidy_decoder_message(png),
+            "Format error decoding Png: CRC error: expected 0x0 have 0x26930929 while decoding the IHDR chunk."
+        );
+        assert_eq!(tidy_decoder_message("plain"), "plain");
+        assert_eq!(tidy_decoder_message("a ChunkType { type: "), "a the ");
     }
 
     /// The sRGB decoding against the standard's formula at its break point and a few values.
