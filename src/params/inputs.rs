@@ -11,10 +11,14 @@ use std::sync::Mutex;
 
 static READ: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
 
-/// Records that the scene being loaded reads `path`.
+/// Records that the scene being loaded reads `path` (once: a process that loads scenes
+/// without taking the list, a fuzzer or a library's user, would otherwise grow it without
+/// bound; the image fuzz target's memory grew by 2 GB over 1.6 million inputs).
 pub fn record(path: &Path) {
     if let Ok(mut read) = READ.lock() {
-        read.push(path.to_owned());
+        if !read.iter().any(|p| p == path) {
+            read.push(path.to_owned());
+        }
     }
 }
 
@@ -70,6 +74,17 @@ pub fn hash_files(files: &[PathBuf]) -> Result<String, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A file read again and again is recorded once (the list stays bounded without `take`).
+    #[test]
+    fn a_file_is_recorded_once() {
+        let path = Path::new("/nowhere/snell-recorded-once");
+        for _ in 0..1000 {
+            record(path);
+        }
+        let count = READ.lock().unwrap().iter().filter(|p| *p == path).count();
+        assert_eq!(count, 1);
+    }
 
     /// The hash follows the contents, not the names or the order.
     #[test]
