@@ -254,7 +254,10 @@ fn bad_envmap_files_are_located_errors() {
         ("missing.exr", "cannot find `missing.exr`"),
         ("broken.exr", "cannot read the EXR image"),
         ("broken.hdr", "cannot read the image"),
-        ("tiny.png", "4 texels wide and 2 high (it needs at least 2 wide and 3 high"),
+        (
+            "tiny.png",
+            "4 texels wide and 2 high (it needs at least 2 wide and 3 high",
+        ),
     ] {
         let scene = format!(
             "<scene version=\"3.0.0\">\n<sensor type=\"perspective\"/>\n<emitter type=\"envmap\">\n    <string name=\"filename\" value=\"{file}\"/>\n</emitter>\n</scene>\n"

@@ -838,3 +838,32 @@ fn compare_fails_on_non_finite_pixels() {
     let (status, _) = compare(&reference, &["--max-relmse", "nan"]);
     assert_eq!(status, Some(2));
 }
+
+/// Valid Mitsuba input that was refused: a scene with two sensors renders the first (Mitsuba
+/// renders sensor 0 by default) with a warning at the second, which is still checked.
+#[test]
+fn a_second_sensor_is_set_aside() {
+    let sensor = |w: u32, extra: &str| {
+        format!(
+            r#"<sensor type="perspective">{extra}<film type="hdrfilm"><integer name="width" value="{w}"/><integer name="height" value="6"/></film></sensor>"#
+        )
+    };
+    let two = xml(&format!("{}\n{}\n{SPHERE}", sensor(8, ""), sensor(12, "")));
+    let (run, dir) = render_bytes("two-sensors", "s.xml", two.as_bytes(), &[]);
+    assert_eq!(run.status, Some(0), "{}", run.stderr);
+    assert!(
+        run.stderr.contains("s.xml:3:1: a second <sensor>"),
+        "{}",
+        run.stderr
+    );
+    let image = image::open(dir.join("out.png")).unwrap();
+    assert_eq!((image.width(), image.height()), (8, 6));
+    // the second is read as the first would be: its errors are errors
+    let bad = xml(&format!(
+        "{}\n{}\n{SPHERE}",
+        sensor(8, ""),
+        sensor(12, r#"<float name="fov" value="nan"/>"#)
+    ));
+    let (run, dir) = render_bytes("bad-second-sensor", "s.xml", bad.as_bytes(), &[]);
+    assert_refused(&run, &dir, Some("s.xml:3:"), "fov");
+}

@@ -91,7 +91,16 @@ pub fn load_mitsuba(path: &Path, options: &MitsubaOptions) -> Result<LoadedScene
             }
             "sensor" => {
                 if camera.is_some() {
-                    return Err(doc.sources.error(&e.loc, "only one <sensor> is supported"));
+                    // Mitsuba loads every sensor and renders the first by default
+                    // (`mi.render(scene, sensor=0)`): this one is checked, then set aside
+                    let mut unused = image.clone();
+                    b.sensor(e, &mut unused)?;
+                    let note = doc.sources.error(
+                        &e.loc,
+                        "a second <sensor>: Snell renders the first, as Mitsuba renders sensor 0 by default",
+                    );
+                    b.warnings.push(format!("warning: {note}"));
+                    continue;
                 }
                 camera = Some(b.sensor(e, &mut image)?);
             }
