@@ -93,7 +93,7 @@ pub fn load_mitsuba(path: &Path, options: &MitsubaOptions) -> Result<LoadedScene
                 if camera.is_some() {
                     // Mitsuba loads every sensor and renders the first by default
                     // (`mi.render(scene, sensor=0)`): this one is checked, then set aside
-                    let mut unused = image.clone();
+                    let mut unused = image;
                     b.sensor(e, &mut unused)?;
                     let note = doc.sources.error(
                         &e.loc,
