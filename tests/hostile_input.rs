@@ -867,3 +867,24 @@ fn a_second_sensor_is_set_aside() {
     let (run, dir) = render_bytes("bad-second-sensor", "s.xml", bad.as_bytes(), &[]);
     assert_refused(&run, &dir, Some("s.xml:3:"), "fov");
 }
+
+/// `-D` names that no `$name` could use (empty, with a space) are refused.
+#[test]
+fn defines_need_parameter_names() {
+    let scene =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/bench/near_light.xml");
+    for define in ["=1", "a b=1", "$spp=4"] {
+        let dir = temp_dir("defines-names");
+        let out = Command::new(SNELL)
+            .args(["render", "--quiet", "-D", define])
+            .arg(&scene)
+            .arg("-o")
+            .arg(dir.join("out.png"))
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{stderr}");
+        assert!(stderr.contains("is not a parameter name"), "{stderr}");
+        assert!(!dir.join("out.png").exists());
+    }
+}

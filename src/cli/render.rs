@@ -154,6 +154,13 @@ pub fn run(args: RenderArgs) -> Result<u8, String> {
         let (name, value) = d
             .split_once('=')
             .ok_or_else(|| format!("-D {d}: expected NAME=VALUE"))?;
+        // a name `$name` can reach in the scene: letters, digits and `_` (what the XML
+        // reader's substitution reads as a name); another could never be used
+        if name.is_empty() || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
+            return Err(format!(
+                "-D {d}: `{name}` is not a parameter name (letters, digits and _, as $name in the scene)"
+            ));
+        }
         defines.push((name.to_owned(), value.to_owned()));
     }
     let aov = match &args.aov {

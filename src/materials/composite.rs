@@ -325,7 +325,19 @@ pub struct Built {
 fn texture_param(p: &mut Params, name: &str, default: f32) -> Result<Texture, SceneError> {
     Ok(match p.take_texture(&[name])? {
         Some((t, _)) => t,
-        None => Texture::Constant(Vec3::splat(p.float_or(&[name], default)?)),
+        None => {
+            // a mask's opacity and a blend's weight are probabilities (Mitsuba does not
+            // check them; an opacity of 2 or -1 was taken)
+            let loc = p.loc_of(&[name]);
+            let value = p.float_or(&[name], default)?;
+            if !(0.0..=1.0).contains(&value) {
+                return Err(p.error(
+                    &loc.unwrap_or_else(|| p.kind_loc.clone()),
+                    format!("{name} must lie within [0, 1], not {value}"),
+                ));
+            }
+            Texture::Constant(Vec3::splat(value))
+        }
     })
 }
 

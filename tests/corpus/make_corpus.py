@@ -256,6 +256,9 @@ def toml_cases():
     toml("blend_unknown_bsdf", "{CAM}\n[materials.a]\ntype = \"diffuse\"\n\n[materials.m]\ntype = \"blendbsdf\"\nweight = 0.5\nbsdfs = @@[\"a\", \"b\"]\n" + SPHERE_T, "")
     toml("blend_cycle", "{CAM}\n[materials.a]\ntype = \"blendbsdf\"\nweight = 0.5\nbsdfs = [\"b\", \"b\"]\n\n[materials.b]\ntype = \"mask\"\nbsdf = @@\"a\"\n" + SPHERE_T, "")
     toml("mask_self", "{CAM}\n[materials.a]\ntype = \"mask\"\nbsdf = @@\"a\"\n" + SPHERE_T, "")
+    # a mask's opacity and a blend's weight are probabilities
+    toml("mask_opacity_2", "{CAM}\n[materials.a]\ntype = \"diffuse\"\n\n[materials.m]\ntype = \"mask\"\nopacity = @@2.0\nbsdf = \"a\"\n" + SPHERE_T, "opacity must lie within [0, 1], not 2")
+    toml("blend_weight_negative", "{CAM}\n[materials.a]\ntype = \"diffuse\"\n\n[materials.m]\ntype = \"blendbsdf\"\nweight = @@-0.5\nbsdfs = [\"a\", \"a\"]\n" + SPHERE_T, "weight must lie within [0, 1], not -0.5")
     toml("blend_one_bsdf", "{CAM}\n[materials.a]\ntype = \"diffuse\"\n\n[materials.m]\ntype = @@\"blendbsdf\"\nbsdfs = [\"a\"]\n" + SPHERE_T, "")
     toml("twosided_three", "{CAM}\n[materials.a]\ntype = \"diffuse\"\n\n[materials.m]\ntype = @@\"twosided\"\nbsdfs = [\"a\", \"a\", \"a\"]\n" + SPHERE_T, "")
     # textures
@@ -394,6 +397,7 @@ def xml_cases():
     # xml("ref_before_definition", "{SENSOR}\n    <shape type=\"sphere\">@@<ref id=\"m\"/></shape>\n    <bsdf type=\"diffuse\" id=\"m\"/>", "")
     xml("duplicate_id", "{SENSOR}\n    <bsdf type=\"diffuse\" id=\"m\"/>\n    <bsdf type=\"diffuse\" id=\"@@m\"/>\n    <shape type=\"sphere\"><ref id=\"m\"/></shape>", "")
     xml("ref_without_id", "{SENSOR}\n    <shape type=\"sphere\">@@<ref/></shape>", "")
+    xml("blend_weight_2", "{SENSOR}\n    <shape type=\"sphere\"><bsdf type=\"blendbsdf\"><float name=\"weight\" value=\"@@2\"/><bsdf type=\"diffuse\"/><bsdf type=\"conductor\"/></bsdf></shape>", "weight must lie within [0, 1], not 2")
     # <ref>s that make a cycle, used or not, and a chain of them too deep (issue #19: each
     # overflowed the stack while the scene was built)
     xml("ref_self", "{SENSOR}\n    <bsdf type=\"twosided\" id=\"a\"><ref id=\"@@a\"/></bsdf>\n    <shape type=\"sphere\"><ref id=\"a\"/></shape>", "the <ref>s make a cycle: a -> a")
