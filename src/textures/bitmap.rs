@@ -28,6 +28,10 @@ use std::sync::Arc;
 /// 4 x 3 x 32768^2 bytes).
 const MAX_SIDE: u32 = 32768;
 
+/// The most memory an image decoder may allocate for one PNG, JPEG or HDR file (before its
+/// texels are converted to floats): 2 GiB.
+const MAX_DECODE_BYTES: u64 = 2 << 30;
+
 /// The texels of an image, linear, row by row from the top, `channels` (1 or 3) numbers each.
 #[derive(Debug, PartialEq)]
 pub struct Texels {
@@ -166,19 +170,25 @@ fn decode_image(path: &Path, raw: bool) -> Result<Texels, String> {
         .map_err(|e| fail(&e))?;
     let (width, height) = reader.into_dimensions().map_err(|e| fail(&e))?;
     check_size(path, width, height)?;
+    // the float texels (up to 3 channels) beside the decoded image
+    check_texel_memory(path, width, height, 3 * 4 + 4)?;
     let mut reader = image::ImageReader::open(path)
         .map_err(|e| fail(&e))?
         .with_guessed_format()
         .map_err(|e| fail(&e))?;
-    // the decoder's own limit (the image crate's default is 512 MiB, which a 16k x 8k
-    // HDR environment map exceeds): half the memory available, 4 GiB where it is not known
-    let budget = crate::params::limits::available_memory().map_or(4 << 30, |m| m / 2);
+    // the decoder's own limit: the image crate's default of 512 MiB refuses a 16k x 8k HDR
+    // environment map (1.5 GiB of float texels); 2 GiB takes it, and bounds what a small
+    // hostile file declaring a huge image (within MAX_SIDE) can make the decoder allocate
+    // (with half the available memory, 11 GiB here, the image fuzz target's memory grew
+    // past 2.6 GB within 90,000 inputs)
+    let budget = crate::params::limits::available_memory()
+        .map_or(MAX_DECODE_BYTES, |m| (m / 2).min(MAX_DECODE_BYTES));
     let mut limits = image::Limits::default();
     limits.max_alloc = Some(budget);
     reader.limits(limits);
     let img = reader.decode().map_err(|e| match e {
         image::ImageError::Limits(_) => format!(
-            "{}: cannot read the image: decoding its {width} x {height} texels needs more than the {} Snell gives an image (half the memory available)",
+            "{}: cannot read the image: decoding its {width} x {height} texels needs more than the {} Snell gives an image decoder",
             path.display(),
             crate::params::limits::gib(budget)
         ),
@@ -231,6 +241,21 @@ fn tidy_decoder_message(message: &str) -> String {
     out
 }
 
+/// Fails if `bytes_per_texel` for each of `width` x `height` texels is more memory than the
+/// machine has available.
+fn check_texel_memory(
+    path: &Path,
+    width: u32,
+    height: u32,
+    bytes_per_texel: u64,
+) -> Result<(), String> {
+    crate::params::limits::check_memory(
+        width as u64 * height as u64 * bytes_per_texel,
+        &format!("{}: an image of {width} x {height} texels", path.display()),
+        "use a smaller image",
+    )
+}
+
 fn check_size(path: &Path, width: u32, height: u32) -> Result<(), String> {
     if width == 0 || height == 0 || width > MAX_SIDE || height > MAX_SIDE {
         return Err(format!(
@@ -250,6 +275,14 @@ fn read_exr_texels(path: &Path) -> Result<Texels, String> {
     let header = meta.headers.first().ok_or_else(|| fail(&"no layer"))?;
     let size = header.layer_size;
     check_size(path, size.width() as u32, size.height() as u32)?;
+    // every channel as 32-bit floats while reading, then up to 3 of them
+    let channels = header.channels.list.len() as u64;
+    check_texel_memory(
+        path,
+        size.width() as u32,
+        size.height() as u32,
+        (channels + 3) * 4,
+    )?;
     let image = read()
         .no_deep_data()
         .largest_resolution_level()

@@ -570,6 +570,14 @@ def png(width, height, rows=None, crc_ok=True):
     return b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", ihdr) + chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b"")
 
 
+def png_rgba16(width, height):
+    """A PNG header of RGBA at 16 bits (8 bytes a texel) with one byte of image data."""
+    def chunk(kind, data):
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF)
+    ihdr = struct.pack(">IIBBBBB", width, height, 16, 6, 0, 0, 0)
+    return b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", ihdr) + chunk(b"IDAT", zlib.compress(b"\x00")) + chunk(b"IEND", b"")
+
+
 def image_case(name, ext, data, fmt):
     """A texture file and a scene that names it: the error is at the name in the scene."""
     global COUNT
@@ -597,6 +605,9 @@ def image_cases():
     image_case("png_truncated", "png", png(4, 3)[:40], "xml")
     image_case("png_bad_crc", "png", png(4, 3, crc_ok=False), "xml")
     image_case("png_huge", "png", png(100000, 100000, rows=b"\x00"), "xml")
+    # within the side limit, but 2.15 GB to decode: past the decoder's 2 GiB, before it
+    # allocates (a few hundred bytes must not make Snell allocate gigabytes)
+    image_case("png_decode_over_2_gib", "png", png_rgba16(16400, 16400), "xml")
     image_case("png_zero_width", "png", png(0, 3, rows=b""), "toml")
     image_case("png_short_data", "png", png(4, 3, rows=b"\x00\x80\x80"), "envmap")
     # a PNG named .jpg is read by its content
