@@ -30,7 +30,15 @@ const MAX_SIDE: u32 = 32768;
 
 /// The most memory an image decoder may allocate for one PNG, JPEG or HDR file (before its
 /// texels are converted to floats): 2 GiB.
+#[cfg(not(fuzzing))]
 const MAX_DECODE_BYTES: u64 = 2 << 30;
+
+/// Under the fuzzer (fuzz/), 64 MiB: a few hundred bytes of image that decode to 2 GiB are
+/// valid input, and legitimately slow, and libFuzzer keeps such inputs for their coverage,
+/// which slowed the image target from 7,000 to 430 inputs a second. The code that applies
+/// the limit is the same.
+#[cfg(fuzzing)]
+const MAX_DECODE_BYTES: u64 = 64 << 20;
 
 /// The texels of an image, linear, row by row from the top, `channels` (1 or 3) numbers each.
 #[derive(Debug, PartialEq)]
