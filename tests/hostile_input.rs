@@ -681,6 +681,17 @@ fn output_paths() {
     assert!(dir.join(&long).is_file());
 }
 
+/// A render of `scene` into `dir/out.png` that takes minutes, started.
+fn spawn_long_render(scene: &Path, dir: &Path) -> std::process::Child {
+    Command::new(SNELL)
+        .args(["render", "--quiet", "--spp", "4096"])
+        .arg(scene)
+        .arg("-o")
+        .arg(dir.join("out.png"))
+        .spawn()
+        .unwrap()
+}
+
 /// Whether process `pid` catches `signal` (Linux: the `SigCgt` mask of /proc/PID/status).
 fn catches(pid: u32, signal: i32) -> bool {
     let Ok(status) = std::fs::read_to_string(format!("/proc/{pid}/status")) else {
@@ -702,13 +713,7 @@ fn signals_leave_nothing_behind() {
     let dir = temp_dir("killed");
     let scene = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/lecture.toml");
     // SIGKILL cannot be caught: what a killed render leaves is only what it had written
-    let mut child = Command::new(SNELL)
-        .args(["render", "--quiet", "--spp", "4096"])
-        .arg(&scene)
-        .arg("-o")
-        .arg(dir.join("out.png"))
-        .spawn()
-        .unwrap();
+    let mut child = spawn_long_render(&scene, &dir);
     std::thread::sleep(std::time::Duration::from_millis(700));
     child.kill().unwrap();
     child.wait().unwrap();
@@ -722,13 +727,7 @@ fn signals_leave_nothing_behind() {
     let scene = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/lecture.toml");
     for (signal, status) in [(libc::SIGINT, 130), (libc::SIGTERM, 143)] {
         std::fs::write(dir.join("out.png"), b"old").unwrap();
-        let mut child = Command::new(SNELL)
-            .args(["render", "--quiet", "--spp", "4096"])
-            .arg(&scene)
-            .arg("-o")
-            .arg(dir.join("out.png"))
-            .spawn()
-            .unwrap();
+        let mut child = spawn_long_render(&scene, &dir);
         // wait until Snell catches the signal (its handler is installed first thing: the
         // kernel's mask of caught signals says so), then a little into the render
         let temporary = || {
