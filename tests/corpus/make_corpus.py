@@ -364,6 +364,8 @@ def xml_cases():
     xml("rgb_inf", "{SENSOR}\n    <shape type=\"sphere\"><emitter type=\"area\"><rgb name=\"radiance\" value=\"@@inf, 1, 1\"/></emitter></shape>", "")
     xml("spectrum_bad", "{SENSOR}\n    <shape type=\"sphere\"><bsdf type=\"diffuse\"><spectrum name=\"reflectance\" value=\"@@400:0.5, 500:x\"/></bsdf></shape>", "")
     xml("spectrum_unsorted", "{SENSOR}\n    <shape type=\"sphere\"><bsdf type=\"diffuse\"><spectrum name=\"reflectance\" value=\"@@500:0.5, 400:0.5\"/></bsdf></shape>", "")
+    xml("spectrum_negative_wavelength", "{SENSOR}\n{SPHERE}\n    <emitter type=\"constant\"><spectrum name=\"radiance\" value=\"@@-500:1, 600:1\"/></emitter>", "a spectrum's wavelengths must be positive nanometres and its values finite (at -500)")
+    xml("spectrum_infinite_value", "{SENSOR}\n{SPHERE}\n    <emitter type=\"constant\"><spectrum name=\"radiance\" value=\"@@400:1, 600:inf\"/></emitter>", "a spectrum's wavelengths must be positive nanometres and its values finite (at 600)")
     # wrong types
     xml("type_float_for_integer", "    <sensor type=\"perspective\"><sampler type=\"independent\"><float name=\"sample_count\" value=\"@@4\"/></sampler></sensor>\n{SPHERE}", "")
     xml("type_string_for_float", "{SENSOR}\n    <shape type=\"sphere\"><string name=\"radius\" value=\"@@1\"/></shape>", "")

@@ -178,6 +178,17 @@ fn color_value(doc: &Document, e: &Element, a: &super::document::Attr, name: &st
                 "a spectrum needs at least two wavelength:value pairs in increasing wavelength",
             ));
         }
+        // wavelengths are lengths, in nanometres (`-500:1` was taken, and extended the
+        // spectrum over the whole visible range)
+        if let Some((l, _)) = pairs
+            .iter()
+            .find(|(l, v)| !(l.is_finite() && *l > 0.0) || !v.is_finite())
+        {
+            return Err(doc.sources.error(
+                &a.loc,
+                format!("a spectrum's wavelengths must be positive nanometres and its values finite (at {l})"),
+            ));
+        }
         return Ok(spectrum_to_rgb(&pairs));
     }
     let v: Option<Vec<f32>> = split_list(&a.value).map(parse_number).collect();
