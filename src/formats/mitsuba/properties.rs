@@ -182,7 +182,7 @@ fn color_value(doc: &Document, e: &Element, a: &super::document::Attr, name: &st
         // spectrum over the whole visible range)
         if let Some((l, _)) = pairs
             .iter()
-            .find(|(l, v)| !(l.is_finite() && *l > 0.0) || !v.is_finite())
+            .find(|(l, v)| !(l.is_finite() && *l > 0.0 && v.is_finite()))
         {
             return Err(doc.sources.error(
                 &a.loc,
