@@ -33,12 +33,13 @@ const MAX_SIDE: u32 = 32768;
 #[cfg(not(fuzzing))]
 const MAX_DECODE_BYTES: u64 = 2 << 30;
 
-/// Under the fuzzer (fuzz/), 64 MiB: a few hundred bytes of image that decode to 2 GiB are
-/// valid input, and legitimately slow, and libFuzzer keeps such inputs for their coverage,
-/// which slowed the image target from 7,000 to 430 inputs a second. The code that applies
-/// the limit is the same.
+/// Under the fuzzer (fuzz/), 4 MiB (and 16 MiB of float texels): a few hundred bytes of
+/// image that decode to 2 GiB are valid input, and legitimately slow, and libFuzzer keeps
+/// such inputs for their coverage, which slowed the image target from 7,000 to 430 inputs a
+/// second (at 64 MiB, half its time went to the kernel's zeroing of fresh pages). The code
+/// that applies the limits is the same.
 #[cfg(fuzzing)]
-const MAX_DECODE_BYTES: u64 = 64 << 20;
+const MAX_DECODE_BYTES: u64 = 4 << 20;
 
 /// The texels of an image, linear, row by row from the top, `channels` (1 or 3) numbers each.
 #[derive(Debug, PartialEq)]
@@ -257,8 +258,18 @@ fn check_texel_memory(
     height: u32,
     bytes_per_texel: u64,
 ) -> Result<(), String> {
+    let bytes = width as u64 * height as u64 * bytes_per_texel;
+    // under the fuzzer, as for MAX_DECODE_BYTES: a header of a few bytes may declare an
+    // image of gigabytes, which is valid, and which the readers allocate and fill
+    #[cfg(fuzzing)]
+    if bytes > 4 * MAX_DECODE_BYTES {
+        return Err(format!(
+            "{}: over the fuzzing build's limit",
+            path.display()
+        ));
+    }
     crate::params::limits::check_memory(
-        width as u64 * height as u64 * bytes_per_texel,
+        bytes,
         &format!("{}: an image of {width} x {height} texels", path.display()),
         "use a smaller image",
     )
