@@ -23,8 +23,10 @@ pub const MAX_MESH_FILE_BYTES: u64 = 8 << 30;
 /// largest side a PNG viewer or an EXR tool commonly opens).
 pub const MAX_IMAGE_SIDE: u32 = 65_536;
 
-/// The most pixels an image may have: 2^28 (a 16k x 16k render), whose film (RGB, its weights
-/// and variance, f32) is about 7 GiB.
+/// The most pixels an image may have: 2^28 (a 16k x 16k render). A render's exact sums take
+/// some 250 bytes a pixel, 66 GiB at this size: [`check_memory`] (through `render::check`)
+/// refuses, before rendering, a frame the machine cannot hold, which `--crop` or `--shard`
+/// then render in pieces.
 pub const MAX_IMAGE_PIXELS: u64 = 1 << 28;
 
 /// The widest reconstruction filter, in pixels from the centre to the edge: 16, Lanczos' most
