@@ -106,8 +106,9 @@ pub fn check(scene: &Scene, settings: &RenderSettings) -> Result<(), String> {
 
 /// About how many bytes a render of `settings` holds at once: each layer's sums twice (the
 /// passes' total and the pass being rendered, 16 bytes a sum) and, per layer, the developed
-/// image and variance (24 bytes a pixel) with the output's copy (16). A 4096 x 4096 path
-/// traced render of an empty scene measured 3.5 GiB of resident memory against 4.1 GiB here.
+/// image and variance (24 bytes a pixel) with the output's copy (16). At 4096 x 4096 this
+/// says 4.1 GiB; `/usr/bin/time -f %M target/release/snell render scenes/lecture.toml --width
+/// 4096 --height 4096 --spp 1 -o out.png` measured 3.5 GiB resident (2026-12-24).
 pub fn memory_needed(settings: &RenderSettings) -> u64 {
     let [_, _, w, h] = settings.image.window();
     let pixels = w as u64 * h as u64;

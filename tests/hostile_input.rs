@@ -235,10 +235,8 @@ fn named_pipes_are_refused() {
         let status = Command::new("mkfifo").arg(dir.join(name)).status();
         status.is_ok_and(|s| s.success())
     };
-    if !fifo("scene.xml") {
-        eprintln!("no mkfifo here: skipped");
-        return;
-    }
+    // coreutils' mkfifo is on every Linux machine CI runs on: a skip would hide the case
+    assert!(fifo("scene.xml"), "mkfifo failed");
     for name in ["inc.xml", "mesh.obj", "mesh.ply", "tex.png"] {
         assert!(fifo(name));
     }

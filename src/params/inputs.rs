@@ -13,7 +13,7 @@ static READ: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
 
 /// Records that the scene being loaded reads `path` (once: a process that loads scenes
 /// without taking the list, a fuzzer or a library's user, would otherwise grow it without
-/// bound; the image fuzz target's memory grew by 2 GB over 1.6 million inputs).
+/// bound: some 100 bytes an input, a gigabyte over a fuzzer's ten million).
 pub fn record(path: &Path) {
     if let Ok(mut read) = READ.lock() {
         if !read.iter().any(|p| p == path) {

@@ -178,7 +178,10 @@ mod tests {
     /// A render needing more than the machine has is refused, one needing little is not.
     #[test]
     fn memory_checks() {
-        if let Some(available) = available_memory() {
+        // Linux always says; elsewhere nothing is checked
+        let said = available_memory();
+        assert_eq!(said.is_some(), cfg!(target_os = "linux"));
+        if let Some(available) = said {
             assert!(available > 0);
             let e =
                 check_memory(available.saturating_mul(4).max(1 << 50), "it", "less").unwrap_err();
@@ -198,11 +201,11 @@ mod tests {
         std::fs::create_dir_all(&dir).unwrap();
         let fifo = dir.join("pipe.obj");
         let made = std::process::Command::new("mkfifo").arg(&fifo).status();
-        if made.is_ok_and(|s| s.success()) {
-            let e = read_bounded(&fifo, 1 << 20).unwrap_err();
-            assert!(e.to_string().contains("not a regular file"), "{e}");
-            assert!(open_regular(&fifo).is_err());
-        }
+        // coreutils' mkfifo is on every Linux machine CI runs on: a skip would hide the case
+        assert!(made.is_ok_and(|s| s.success()), "mkfifo failed");
+        let e = read_bounded(&fifo, 1 << 20).unwrap_err();
+        assert!(e.to_string().contains("not a regular file"), "{e}");
+        assert!(open_regular(&fifo).is_err());
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
